@@ -1,0 +1,52 @@
+#!/bin/bash
+# Builds prt and runs every test: the full suite in build/, then the CPU
+# suites again under AddressSanitizer + UndefinedBehaviorSanitizer in
+# build-asan/. Ends with one line "N passed, N failed, N skipped".
+#
+# With CI=true (or PRT_REQUIRE_GPU=1) a GPU test that finds no Vulkan device
+# fails instead of skipping: CI always has lavapipe.
+set -u
+cd "$(dirname "$0")/.."
+sh scripts/setup.sh || { echo "setup failed"; echo "0 passed, 1 failed"; exit 1; }
+werror=""
+[ "${CI:-}" = true ] && { werror="--werror"; export PRT_REQUIRE_GPU=1; }
+
+passed=0; failed=0; skipped=0
+# run_suite DIR [meson test args...]: runs the tests, adds to the totals.
+run_suite() {
+    dir=$1; shift
+    meson test -C "$dir" --print-errorlogs --num-processes 2 "$@"
+    status=$?
+    local log="$dir/meson-logs/testlog.json"
+    if [ -f "$log" ]; then
+        read -r p f s < <(python3 - "$log" <<'PY'
+import json, sys
+p = f = s = 0
+for line in open(sys.argv[1]):
+    r = json.loads(line)["result"]
+    if r in ("OK", "EXPECTEDFAIL"): p += 1
+    elif r == "SKIP": s += 1
+    else: f += 1
+print(p, f, s)
+PY
+)
+        passed=$((passed + p)); failed=$((failed + f)); skipped=$((skipped + s))
+    elif [ $status != 0 ]; then
+        failed=$((failed + 1))
+    fi
+}
+
+if ! sh scripts/build.sh build $werror; then
+    echo "build failed"; echo "$passed passed, $((failed + 1)) failed, $skipped skipped"; exit 1
+fi
+run_suite build
+
+if [ "${PRT_SKIP_ASAN:-0}" != 1 ]; then
+    if sh scripts/build.sh build-asan $werror -Db_sanitize=address,undefined -Db_lundef=false; then
+        ASAN_OPTIONS=detect_leaks=1 run_suite build-asan --suite cpu --suite cli
+    else
+        echo "sanitizer build failed"; failed=$((failed + 1))
+    fi
+fi
+echo "$passed passed, $failed failed, $skipped skipped"
+[ $failed = 0 ]

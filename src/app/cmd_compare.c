@@ -1,0 +1,12 @@
+/* prt compare: not written yet (see the open issues). */
+#include <stdio.h>
+
+#include "app/commands.h"
+
+int prt_cmd_compare(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    fprintf(stderr, "prt: compare: not available in this build yet\n");
+    return 1;
+}

@@ -1,0 +1,12 @@
+/* prt render: not written yet (see the open issues). */
+#include <stdio.h>
+
+#include "app/commands.h"
+
+int prt_cmd_render(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    fprintf(stderr, "prt: render: not available in this build yet\n");
+    return 1;
+}

@@ -1,0 +1,1 @@
+prt_sources += files()

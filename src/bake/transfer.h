@@ -1,0 +1,47 @@
+/* Baked transfer for one policy (CONVENTIONS.md "Shading model").
+ *
+ * Diffuse: per vertex a vector T with N^2 entries per channel such that the
+ * diffuse exit radiance is rho_d(p) * sum_i T_i L_i, L_i the environment's
+ * coefficients. T is the projection of V(w) max(n.w, 0) / pi (plus
+ * interreflected light), so albedo and textures stay per pixel. One channel
+ * for unshadowed and shadowed; three when neighbours' colours enter through
+ * interreflection.
+ *
+ * Glossy: for vertices of glossy materials only, a matrix M (N^2 x N^2, row
+ * major, row j = output coefficient) mapping the environment's coefficients
+ * to those of the incident radiance L_in(p, w); the Phong lobe is applied at
+ * shading time as a zonal kernel evaluated at the reflection direction.
+ * Channels as for diffuse. */
+#ifndef PRT_BAKE_TRANSFER_H
+#define PRT_BAKE_TRANSFER_H
+
+#include <stdint.h>
+
+typedef enum prt_policy {
+    PRT_POLICY_UNSHADOWED = 0,
+    PRT_POLICY_SHADOWED = 1,
+    PRT_POLICY_INTERREFLECTED = 2,
+} prt_policy;
+
+typedef struct prt_transfer {
+    prt_policy policy;
+    int32_t bounces;          /* interreflected only, else 0 */
+    int32_t order;            /* N: N^2 coefficients */
+    int32_t samples;          /* directions per vertex */
+    uint32_t seed;
+    int32_t channels;         /* 1 or 3 */
+    uint32_t vertex_count;
+    float *diffuse;           /* vertex_count * channels * N^2, layout [v][c][i] */
+    float diffuse_stderr;     /* RMS Monte Carlo standard error of the diffuse entries */
+    uint32_t glossy_count;    /* vertices with a glossy matrix */
+    int32_t *glossy_slot;     /* vertex_count entries: index into glossy, -1 for none */
+    float *glossy;            /* glossy_count * channels * N^2 * N^2, layout [g][c][j][k] */
+    float glossy_stderr;
+} prt_transfer;
+
+void prt_transfer_free(prt_transfer *t);
+const char *prt_policy_name(prt_policy p);
+/* Returns -1 for an unknown name. */
+int prt_policy_parse(const char *name);
+
+#endif

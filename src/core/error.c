@@ -1,0 +1,34 @@
+#include "core/error.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+
+static bool quiet_warnings;
+
+bool prt_fail(prt_error *err, const char *fmt, ...)
+{
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        va_end(ap);
+    }
+    return false;
+}
+
+void prt_warn(const char *fmt, ...)
+{
+    if (quiet_warnings)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("prt: warning: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+void prt_set_quiet(bool quiet)
+{
+    quiet_warnings = quiet;
+}

@@ -1,0 +1,34 @@
+/* Error reporting shared by every module.
+ *
+ * Functions that can fail on user input return bool (true = success) and fill a
+ * caller-owned prt_error with one line the user can act on, normally
+ * "FILE: what is wrong". Nothing in the library prints an error or exits; the
+ * command-line front end prints "prt: <message>" and chooses the exit status. */
+#ifndef PRT_CORE_ERROR_H
+#define PRT_CORE_ERROR_H
+
+#include <stdbool.h>
+
+#define PRT_ERROR_MAX 1024
+
+typedef struct prt_error {
+    char message[PRT_ERROR_MAX];
+} prt_error;
+
+#if defined(__GNUC__)
+#define PRT_PRINTF(fmt, args) __attribute__((format(printf, fmt, args)))
+#else
+#define PRT_PRINTF(fmt, args)
+#endif
+
+/* Sets err (may be NULL) to the formatted message and returns false, so that
+ * `return prt_fail(err, "%s: truncated", path);` reads naturally. */
+bool prt_fail(prt_error *err, const char *fmt, ...) PRT_PRINTF(2, 3);
+
+/* Prints "prt: warning: <message>" on stderr unless warnings are silenced. */
+void prt_warn(const char *fmt, ...) PRT_PRINTF(1, 2);
+
+/* Silences prt_warn (tests that provoke warnings on purpose). */
+void prt_set_quiet(bool quiet);
+
+#endif

@@ -1,0 +1,3 @@
+# OpenImageIO is C++: image_oiio.cpp is the only C++ here and exposes image.h.
+prt_sources += files('image_oiio.cpp', 'image.c', 'envmap.c')
+prt_deps += oiio_dep

@@ -1,0 +1,36 @@
+/* The .prt file: everything rendering needs (mesh, materials, textures) and
+ * one or more baked transfers (one per policy), written atomically.
+ *
+ * The reader validates every count and offset against the file size and the
+ * payload checksum, and reports corruption naming the file. Transfer data is
+ * stored as float32 or, on request, float16; in memory it is always float32. */
+#ifndef PRT_PRTFILE_PRTFILE_H
+#define PRT_PRTFILE_PRTFILE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "bake/transfer.h"
+#include "core/error.h"
+#include "scene/scene.h"
+
+typedef struct prt_file {
+    prt_scene scene;
+    uint32_t transfer_count;
+    prt_transfer *transfers;
+    char source[512];       /* the glTF file the bake read */
+    int32_t stored_half;    /* set by the reader: transfer data was float16 */
+} prt_file;
+
+typedef struct prt_write_options {
+    bool half;              /* store transfer data as float16 */
+} prt_write_options;
+
+bool prt_file_write(const char *path, const prt_file *f, const prt_write_options *opt, prt_error *err);
+bool prt_file_read(const char *path, prt_file *f, prt_error *err);
+/* Frees the scene and transfers and zeroes the struct; NULL-safe. */
+void prt_file_free(prt_file *f);
+/* The transfer of a policy, or NULL. */
+const prt_transfer *prt_file_find(const prt_file *f, prt_policy policy);
+
+#endif

@@ -1,0 +1,65 @@
+/* A scene in world space: one indexed triangle mesh merging every primitive
+ * of the glTF default scene (node transforms applied), its materials and
+ * base-colour textures. This is what the bake traces, what the .prt file
+ * stores and what the renderer draws.
+ *
+ * Vertices are never shared between primitives, so every vertex belongs to
+ * exactly one material (vertex_material). */
+#ifndef PRT_SCENE_SCENE_H
+#define PRT_SCENE_SCENE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "core/error.h"
+
+typedef struct prt_material {
+    char name[64];
+    float base_color[4]; /* linear RGBA factor (glTF baseColorFactor) */
+    float metallic, roughness;
+    float specular;      /* KHR_materials_specular factor, 1 when absent */
+    int32_t texture;     /* index into prt_scene.textures, -1 for none */
+    int32_t double_sided;
+    /* Derived by prt_material_derive (CONVENTIONS.md "Shading model"): */
+    float rho_d[3];      /* diffuse albedo factor (times texture and vertex colour) */
+    float k_s[3];        /* glossy weight */
+    float phong_s;       /* Phong exponent s = max(0, 1 / (2 alpha^2) - 1/2), alpha = roughness^2 */
+} prt_material;
+
+typedef struct prt_texture {
+    int32_t width, height;
+    uint8_t *rgba;       /* width * height * 4, sRGB-encoded as in the glTF file */
+    float average[3];    /* linear average colour, used inside interreflection */
+} prt_texture;
+
+typedef struct prt_scene {
+    uint32_t vertex_count, triangle_count;
+    float *positions;        /* 3 * vertex_count, world space, metres */
+    float *normals;          /* 3 * vertex_count, unit */
+    float *uvs;              /* 2 * vertex_count, or NULL when no material has a texture */
+    float *colors;           /* 4 * vertex_count linear vertex colour (COLOR_0), or NULL */
+    uint32_t *indices;       /* 3 * triangle_count, counter-clockwise front faces */
+    uint32_t *vertex_material; /* vertex_count indices into materials */
+    uint32_t material_count;
+    prt_material *materials;
+    uint32_t texture_count;
+    prt_texture *textures;
+    float bounds_min[3], bounds_max[3];
+} prt_scene;
+
+/* Loads a .gltf (external or data-URI buffers) or .glb file. */
+bool prt_scene_load_gltf(const char *path, prt_scene *scene, prt_error *err);
+
+/* Fills the derived fields of a material from its glTF factors. */
+void prt_material_derive(prt_material *m);
+
+/* True when the material has a glossy part (any k_s > 0). */
+bool prt_material_is_glossy(const prt_material *m);
+
+/* Recomputes bounds_min / bounds_max from the positions. */
+void prt_scene_update_bounds(prt_scene *scene);
+
+/* Frees everything and zeroes the struct; accepts a zeroed or half-built scene. */
+void prt_scene_free(prt_scene *scene);
+
+#endif

@@ -1,0 +1,2 @@
+test('image_envmap', executable('test_envmap', 'test_envmap.c', dependencies : test_dep),
+  env : test_env, suite : ['cpu'])
