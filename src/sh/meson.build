@@ -1,1 +1,1 @@
-prt_sources += files('sh_eval.c')
+prt_sources += files('sh_eval.c', 'sh_project.c', 'sh_rotate.c', 'sh_zonal.c')

@@ -1,2 +1,11 @@
-test('sh_eval', executable('test_sh_eval', 'test_sh_eval.c', dependencies : test_dep),
-  env : test_env, suite : ['cpu'])
+# SH library tests (suite cpu; numerical-stability cases also in 'hard').
+foreach t : [
+    ['sh_eval', ['cpu']],
+    ['sh_eval_poles', ['cpu', 'hard']],
+    ['sh_project', ['cpu']],
+    ['sh_rotate', ['cpu']],
+    ['sh_rotate_chain', ['cpu', 'hard']],
+  ]
+  test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
+    env : test_env, suite : t[1])
+endforeach
