@@ -10,3 +10,12 @@ foreach t : [
   test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
     env : test_env, suite : t[1])
 endforeach
+
+# Every shared environment map projects (one test per asset folder, plus one
+# for folders not named here).
+env_dirs = ['debevec', 'polyhaven-1k', 'probulator', 'blender-studiolights', 'openexr-images']
+test_sh_assets = executable('test_sh_assets', 'test_sh_assets.c', dependencies : test_dep)
+foreach d : env_dirs
+  test('sh_assets_' + d, test_sh_assets, args : [d], env : test_env, suite : ['cpu'])
+endforeach
+test('sh_assets_others', test_sh_assets, args : ['--others'] + env_dirs, env : test_env, suite : ['cpu'])
