@@ -85,8 +85,9 @@ int prt_cmd_project(int argc, char **argv)
             printf("%s[%.9g, %.9g, %.9g]", i ? ", " : "", coeffs[3 * i], coeffs[3 * i + 1], coeffs[3 * i + 2]);
         printf("]}\n");
     } else {
-        printf("# %s: %dx%d, order %d (%d coefficients per channel), window %s%s%s\n", path, width, height,
-               order, n, prt_sh_window_name(window), rotate ? ", rotated by " : "", rotate ? rotate : "");
+        printf("# %s: %dx%d, order %d (%d coefficient%s per channel), window %s%s%s\n", path, width, height,
+               order, n, n == 1 ? "" : "s", prt_sh_window_name(window), rotate ? ", rotated by " : "",
+               rotate ? rotate : "");
         printf("%5s %3s %4s %16s %16s %16s\n", "index", "l", "m", "r", "g", "b");
         for (int l = 0; l < order; l++)
             for (int m = -l; m <= l; m++) {

@@ -19,3 +19,6 @@ foreach d : env_dirs
   test('sh_assets_' + d, test_sh_assets, args : [d], env : test_env, suite : ['cpu'])
 endforeach
 test('sh_assets_others', test_sh_assets, args : ['--others'] + env_dirs, env : test_env, suite : ['cpu'])
+
+test('cli_project', find_program('sh'), args : [files('test_cli_project.sh')], env : test_env,
+  depends : prt_exe, suite : ['cli'])
