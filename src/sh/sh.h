@@ -38,7 +38,8 @@ void prt_sh_project_latlong(const struct prt_image *img, int order, double *coef
  * per RGB texel at order 10); the result is rotated back to the world basis
  * (CONVENTIONS.md, polar axis +z) by prt_sh_rotation_build. Pixels are sampled
  * at their centres, weighted by their exact solid angle. Order 1..PRT_SH_MAX_ORDER;
- * channels beyond the first 3 are ignored. */
+ * img->channels >= 3 (prt_envmap_load gives 3; further channels are ignored);
+ * coeffs holds 3 N^2 doubles. No allocation, no failure. */
 
 /* ---- Rotation (sh_rotate.c) -------------------------------------------- */
 /* A rotation of SH coefficient vectors is block diagonal, one (2l+1)^2 block

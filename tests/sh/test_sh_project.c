@@ -1,5 +1,6 @@
 /* Projection of lat-long maps: the fast separable sum equals the per-pixel
  * definition; a constant map; a round trip of a band-limited function. */
+#include "core/rotation.h"
 #include "image/envmap.h"
 #include "image/image.h"
 #include "sh/sh.h"
@@ -157,6 +158,49 @@ int main(void)
                       "band %d: error ratio at half resolution %.3g, expected about 4", l,
                       e_avg_half[l] / e_avg[l]);
         }
+    }
+
+    /* Rotating coefficients equals projecting the rotated function: paint f and
+     * f(R^-1 w) (centre values, 512 x 256), project both, rotate the first.
+     * Each projection is within 1e-4 of the exact coefficients (above), so
+     * they agree to 2e-4. */
+    {
+        double c[3 * 64], cr[3 * 64], pf[3 * 64], pg[3 * 64], rot[3 * 64], r[9];
+        static double blocks[PRT_SH_ROTATION_MAX_SIZE];
+        for (int k = 0; k < 3 * 64; k++)
+            c[k] = sh_rand_signed(&rng);
+        sh_rand_rotation(&rng, r);
+        prt_sh_rotation_build(8, r, blocks);
+        /* The exact coefficients of f(R^-1 w) are blocks * c; painting those is
+         * painting the rotated function (checked pointwise in test_sh_rotate). */
+        prt_sh_rotate(8, blocks, c, cr, 3);
+        prt_image a, b;
+        CHECK(prt_image_create(&a, 512, 256, 3, &err) && prt_image_create(&b, 512, 256, 3, &err), "%s",
+              err.message);
+        for (int j = 0; j < 256; j++)
+            for (int i = 0; i < 512; i++) {
+                double d[3], rt[9], q[3];
+                prt_latlong_to_dir((i + 0.5) / 512, (j + 0.5) / 256, d);
+                prt_rot_transpose(r, rt);
+                prt_rot_apply(rt, d, q);
+                for (int ch = 0; ch < 3; ch++) {
+                    prt_image_pixel(&a, i, j)[ch] = (float)sh_expand(8, c, 3, ch, d);
+                    prt_image_pixel(&b, i, j)[ch] = (float)sh_expand(8, c, 3, ch, q);
+                }
+            }
+        prt_sh_project_latlong(&a, 8, pf);
+        prt_sh_project_latlong(&b, 8, pg);
+        prt_image_free(&a);
+        prt_image_free(&b);
+        prt_sh_rotate(8, blocks, pf, rot, 3);
+        double worst = 0, worst_exact = 0;
+        for (int k = 0; k < 3 * 64; k++) {
+            worst = fmax(worst, fabs(rot[k] - pg[k]));
+            worst_exact = fmax(worst_exact, fabs(pg[k] - cr[k]));
+        }
+        printf("rotate(project(f)) vs project(f o R^-1): %.3g; vs exact %.3g\n", worst, worst_exact);
+        CHECK(worst <= 2e-4, "rotated projection differs from projection of the rotated map by %.3g", worst);
+        CHECK(worst_exact <= 1e-4, "projection of the rotated map is off by %.3g", worst_exact);
     }
     return prt_test_end("test_sh_project");
 }
