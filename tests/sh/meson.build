@@ -20,5 +20,8 @@ foreach d : env_dirs
 endforeach
 test('sh_assets_others', test_sh_assets, args : ['--others'] + env_dirs, env : test_env, suite : ['cpu'])
 
-test('cli_project', find_program('sh'), args : [files('test_cli_project.sh')], env : test_env,
-  depends : prt_exe, suite : ['cli'])
+# Two halves, so each stays short even under ASan (where every prt start costs ~2 s).
+foreach part : ['format', 'errors']
+  test('cli_project_' + part, find_program('sh'), args : [files('test_cli_project.sh'), part],
+    env : test_env, depends : prt_exe, suite : ['cli'], timeout : 60)
+endforeach

@@ -5,7 +5,8 @@
 # start-up here (its many shared libraries), so the cases are chosen, not
 # exhaustive; the library tests cover the rest.
 prt="$PRT_EXE"
-tmp="$PRT_TEST_TMP/cli_project"
+part=${1:-all} # format | errors | all (meson runs the two halves as two tests)
+tmp="$PRT_TEST_TMP/cli_project_$part" # one folder per half: they run in parallel
 mkdir -p "$tmp"
 env="$PRT_ASSETS/env/probulator/grace.hdr"
 [ -f "$env" ] || { echo "SKIP: $env not found"; exit 77; }
@@ -34,6 +35,7 @@ py() {
     python3 -c "$script" "$@" || { echo "FAIL: $what"; fail=1; }
 }
 
+if [ "$part" != errors ]; then
 # --json: exactly {"order": N, "coefficients": [[r, g, b], ...]}, N^2 rows.
 expect 0 "--json" -- "$prt" project "$env" --order 4 --json
 cp "$tmp/out.txt" "$tmp/o4.json"
@@ -94,6 +96,9 @@ assert all(abs(h[0][c] - a[0][c]) <= 1e-7 * abs(a[0][c]) for c in range(3))
 assert all(abs(h[i][c] - w * a[i][c]) <= 1e-7 * (1 + abs(a[i][c])) for i in (1, 2, 3) for c in range(3))
 ' "$tmp/o4.json" "$tmp/out.txt"
 
+fi
+
+if [ "$part" != format ]; then
 # Runtime errors: exit 1, "prt: FILE: what is wrong".
 expect 1 "missing file" -- "$prt" project "$tmp/no_such_map.hdr"
 has "prt: $tmp/no_such_map.hdr: " "missing file"
@@ -129,4 +134,5 @@ expect 2 "order 0" -- "$prt" project "$env" --order 0
 expect 2 "bad window" -- "$prt" project "$env" --window gauss
 expect 2 "bad rotation" -- "$prt" project "$env" --rotate 1,0,0
 expect 0 "--help" -- "$prt" project --help
+fi
 exit $fail
