@@ -83,14 +83,15 @@ int main(void)
     prt_image img;
     prt_error err;
 
-    /* Fast = naive, on a random map with an odd width and every order. Metric:
+    /* Fast = naive, on a random map with an odd width (3 column chunks, the last
+     * partial) and every order. Metric:
      * max |difference| over coefficients relative to the sum of |L| dw (a bound
      * on every coefficient times 1/Ymax); 1e-13: roundoff of ~10^4 terms. */
-    CHECK(prt_image_create(&img, 77, 40, 3, &err), "%s", err.message);
+    CHECK(prt_image_create(&img, 301, 40, 3, &err), "%s", err.message);
     double total = 0;
-    for (int k = 0; k < 77 * 40 * 3; k++) {
+    for (int k = 0; k < 301 * 40 * 3; k++) {
         img.pixels[k] = (float)sh_rand(&rng);
-        total += img.pixels[k] * (4 * M_PI / (77 * 40));
+        total += img.pixels[k] * (4 * M_PI / (301 * 40));
     }
     for (int order = 1; order <= PRT_SH_MAX_ORDER; order++) {
         double fast[3 * PRT_SH_MAX_COEFFS], slow[3 * PRT_SH_MAX_COEFFS], worst = 0;
@@ -127,21 +128,23 @@ int main(void)
 
     prt_image_free(&img);
 
-    /* Round trip of random coefficients up to order 8 (|c| <= 1).
-     * (a) Painted with centre values at 512 x 256: the only error is the
-     *     midpoint rule in theta (azimuth sums are exact for W > 2 * 7), O(h^2)
-     *     with h = pi / 256; measured max 9.2e-5, threshold 1e-4.
+    /* Round trip of random coefficients up to order 8 (|c| <= 1), h = pi / 256.
+     * (a) Painted with centre values at 512 x 256: the azimuth sums are exact
+     *     (W > 2 * 7), the error is the midpoint rule in theta, O(h^2) with the
+     *     function's own band limit: bound h^2 / 24 (7 * 8 + 1) = 3.6e-4;
+     *     measured 0.15 to 0.38 of it over 12 random draws (1.3e-4 here).
      * (b) Painted with pixel averages (the box-filtered map a renderer writes):
      *     a pixel's average differs from its centre value by about
      *     h^2 / 24 times the Laplacian, and Y_lm's Laplacian is -l(l+1) Y_lm, so
-     *     band l's error is about h^2 / 24 (l(l+1) + 1) (measured 0.85 times
-     *     that at every band; 3.0e-4 at l = 7). Threshold: 1.5 times that bound.
-     *     At half the resolution the error must grow by 4 (3 to 5): O(h^2),
-     *     no bias that would hide a wrong weight. */
+     *     band l's error is about h^2 / 24 (l(l+1) + 1) (measured 0.88 to 1.05
+     *     times that over 8 draws; 3.0e-4 at l = 7). Threshold: 1.5 times it.
+     *     At half the resolution the error must grow by 4 (3.9 to 4.1; measured
+     *     4.00): O(h^2), no bias that would hide a wrong weight. */
     {
         double c[3 * 64], e_centre[8], e_avg[8], e_avg_half[8];
+        uint64_t seed = 2024; /* its own seed: the draw does not depend on the code above */
         for (int k = 0; k < 3 * 64; k++)
-            c[k] = sh_rand_signed(&rng);
+            c[k] = sh_rand_signed(&seed);
         round_trip(512, c, 0, e_centre);
         round_trip(512, c, 4, e_avg);
         round_trip(256, c, 4, e_avg_half);
@@ -149,12 +152,13 @@ int main(void)
         for (int l = 0; l < 8; l++) {
             printf("band %d: centre-painted %.3g, averaged %.3g, averaged at half size %.3g\n", l,
                    e_centre[l], e_avg[l], e_avg_half[l]);
-            CHECK(e_centre[l] <= 1e-4, "band %d: round trip (centre values) error %.3g", l, e_centre[l]);
+            CHECK(e_centre[l] <= h * h / 24 * 57, "band %d: round trip (centre values) error %.3g", l,
+                  e_centre[l]);
             double bound = 1.5 * h * h / 24 * (l * (l + 1) + 1);
             CHECK(e_avg[l] <= bound, "band %d: round trip (pixel averages) error %.3g > %.3g", l, e_avg[l],
                   bound);
             if (l >= 2)
-                CHECK(e_avg_half[l] >= 3 * e_avg[l] && e_avg_half[l] <= 5 * e_avg[l],
+                CHECK(e_avg_half[l] >= 3.9 * e_avg[l] && e_avg_half[l] <= 4.1 * e_avg[l],
                       "band %d: error ratio at half resolution %.3g, expected about 4", l,
                       e_avg_half[l] / e_avg[l]);
         }
@@ -162,14 +166,15 @@ int main(void)
 
     /* Rotating coefficients equals projecting the rotated function: paint f and
      * f(R^-1 w) (centre values, 512 x 256), project both, rotate the first.
-     * Each projection is within 1e-4 of the exact coefficients (above), so
-     * they agree to 2e-4. */
+     * Each projection is within the centre-value bound 3.6e-4 of the exact
+     * coefficients (above), so they agree to twice that. */
     {
+        uint64_t seed = 7;
         double c[3 * 64], cr[3 * 64], pf[3 * 64], pg[3 * 64], rot[3 * 64], r[9];
         static double blocks[PRT_SH_ROTATION_MAX_SIZE];
         for (int k = 0; k < 3 * 64; k++)
-            c[k] = sh_rand_signed(&rng);
-        sh_rand_rotation(&rng, r);
+            c[k] = sh_rand_signed(&seed);
+        sh_rand_rotation(&seed, r);
         prt_sh_rotation_build(8, r, blocks);
         /* The exact coefficients of f(R^-1 w) are blocks * c; painting those is
          * painting the rotated function (checked pointwise in test_sh_rotate). */
@@ -199,8 +204,9 @@ int main(void)
             worst_exact = fmax(worst_exact, fabs(pg[k] - cr[k]));
         }
         printf("rotate(project(f)) vs project(f o R^-1): %.3g; vs exact %.3g\n", worst, worst_exact);
-        CHECK(worst <= 2e-4, "rotated projection differs from projection of the rotated map by %.3g", worst);
-        CHECK(worst_exact <= 1e-4, "projection of the rotated map is off by %.3g", worst_exact);
+        double h = M_PI / 256, bound = h * h / 24 * 57;
+        CHECK(worst <= 2 * bound, "rotated projection differs from projection of the rotated map by %.3g", worst);
+        CHECK(worst_exact <= bound, "projection of the rotated map is off by %.3g", worst_exact);
     }
     return prt_test_end("test_sh_project");
 }
