@@ -19,14 +19,18 @@
 #include "image/image.h"
 
 #define PRT_SH_MAX_AZ (2 * PRT_SH_MAX_ORDER - 1)
+/* Columns per azimuth table: the table lives on the stack (no allocation, so
+ * no failure path) and stays in L1 while the rows stream past. */
+#define PRT_SH_CHUNK 128
 
 /* Azimuth table: for each column, 1, cos alpha, sin alpha, cos 2 alpha, ... */
 static void azimuth_table(int first, int cols, int width, int order, double *table)
 {
     const int k = 2 * order - 1;
+    (void)k;
     for (int c = 0; c < cols; c++) {
         int i = first + c;
-        double *t = table + (long)c * k;
+        double *t = table + c; /* entry q at t[q * PRT_SH_CHUNK] */
         t[0] = 1;
         /* m alpha_i = 2 pi m (3 W - 4 i - 2) / (4 W): reduce the integer numerator
          * exactly so the argument of cos/sin stays in [0, 2 pi). */
@@ -36,37 +40,48 @@ static void azimuth_table(int first, int cols, int width, int order, double *tab
             if (r < 0)
                 r += den;
             double a = 2.0 * M_PI * (double)r / (double)den;
-            t[2 * m - 1] = cos(a);
-            t[2 * m] = sin(a);
+            t[(2 * m - 1) * PRT_SH_CHUNK] = cos(a);
+            t[2 * m * PRT_SH_CHUNK] = sin(a);
         }
     }
 }
 
-/* Azimuthal moments sum_i L(i, j) A_q(alpha_i) of part of a row, RGB. */
-static void row_moments(const float *row, int width, int channels, int k, const double *table,
+/* Azimuthal moments sum_i L(i, j) A_q(alpha_i) of part of a row, RGB. The
+ * chunk is first split into channels, then each moment is three dot products
+ * with two partial sums each (independent chains the compiler can pair). */
+static void row_moments(const float *row, int cols, int channels, int k, const double *table,
                         double *moments /* k x 3 */)
 {
-    double ar[PRT_SH_MAX_AZ] = {0}, ag[PRT_SH_MAX_AZ] = {0}, ab[PRT_SH_MAX_AZ] = {0};
-    for (int i = 0; i < width; i++) {
+    double r[PRT_SH_CHUNK], g[PRT_SH_CHUNK], b[PRT_SH_CHUNK];
+    for (int i = 0; i < cols; i++) {
         const float *p = row + (long)i * channels;
-        const double r = p[0], g = p[1], b = p[2];
-        const double *t = table + (long)i * k;
-        for (int q = 0; q < k; q++) {
-            ar[q] += t[q] * r;
-            ag[q] += t[q] * g;
-            ab[q] += t[q] * b;
-        }
+        r[i] = p[0];
+        g[i] = p[1];
+        b[i] = p[2];
     }
     for (int q = 0; q < k; q++) {
-        moments[3 * q] = ar[q];
-        moments[3 * q + 1] = ag[q];
-        moments[3 * q + 2] = ab[q];
+        const double *t = table + q * PRT_SH_CHUNK;
+        double r0 = 0, r1 = 0, g0 = 0, g1 = 0, b0 = 0, b1 = 0;
+        int i = 0;
+        for (; i + 1 < cols; i += 2) {
+            r0 += t[i] * r[i];
+            r1 += t[i + 1] * r[i + 1];
+            g0 += t[i] * g[i];
+            g1 += t[i + 1] * g[i + 1];
+            b0 += t[i] * b[i];
+            b1 += t[i + 1] * b[i + 1];
+        }
+        if (i < cols) {
+            r0 += t[i] * r[i];
+            g0 += t[i] * g[i];
+            b0 += t[i] * b[i];
+        }
+        moments[3 * q] = r0 + r1;
+        moments[3 * q + 1] = g0 + g1;
+        moments[3 * q + 2] = b0 + b1;
     }
 }
 
-/* Columns per azimuth table: the table lives on the stack (no allocation, so
- * no failure path) and stays in L1 while the rows stream past. */
-#define PRT_SH_CHUNK 128
 
 void prt_sh_project_latlong(const struct prt_image *img, int order, double *coeffs)
 {
