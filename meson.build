@@ -16,6 +16,12 @@ add_project_arguments(cc.get_supported_arguments([
     '-Wno-unused-parameter', '-fno-math-errno',
   ]), language : 'c')
 
+if get_option('fuzz')
+  # Coverage instrumentation for all of libprt so libFuzzer can steer into it.
+  add_project_arguments('-fsanitize=fuzzer-no-link,address,undefined', language : ['c', 'cpp'])
+  add_project_link_arguments('-fsanitize=address,undefined', language : ['c', 'cpp'])
+endif
+
 m_dep = cc.find_library('m')
 thread_dep = dependency('threads')
 oiio_dep = dependency('OpenImageIO')

@@ -4,7 +4,8 @@
 # build-asan/. Ends with one line "N passed, N failed, N skipped".
 #
 # With CI=true (or PRT_REQUIRE_GPU=1) a GPU test that finds no Vulkan device
-# fails instead of skipping: CI always has lavapipe.
+# fails instead of skipping: CI always has lavapipe. CI also runs each libFuzzer
+# target for PRT_FUZZ_SECONDS (default 60; 0 skips) - locally set it to opt in.
 set -u
 cd "$(dirname "$0")/.."
 sh scripts/setup.sh || { echo "setup failed"; echo "0 passed, 1 failed"; exit 1; }
@@ -47,6 +48,14 @@ if [ "${PRT_SKIP_ASAN:-0}" != 1 ]; then
     else
         echo "sanitizer build failed"; failed=$((failed + 1))
     fi
+fi
+# Fuzz targets for a bounded time each (CI: 60 s); each counts as one test.
+fuzz_seconds=${PRT_FUZZ_SECONDS:-0}
+[ "${CI:-}" = true ] && fuzz_seconds=${PRT_FUZZ_SECONDS:-60}
+if [ "$fuzz_seconds" -gt 0 ]; then
+    for t in $(cd tests/fuzz && ls fuzz_*.c | sed 's/\.c$//'); do
+        if bash scripts/fuzz.sh "$fuzz_seconds" "$t"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
+    done
 fi
 echo "$passed passed, $failed failed, $skipped skipped"
 [ $failed = 0 ]
