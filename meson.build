@@ -48,6 +48,7 @@ subdir('shaders')
 subdir('src/gpu')
 subdir('src/render')
 subdir('src/reference')
+subdir('src/view')
 
 libprt = static_library('prt', prt_sources, shader_headers,
   include_directories : prt_inc,

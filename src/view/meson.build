@@ -1,0 +1,2 @@
+# The windowed demo's interaction state (GLFW-free, testable).
+prt_sources += files('controls.c')
