@@ -37,6 +37,10 @@ typedef struct prt_transfer {
     int32_t *glossy_slot;     /* vertex_count entries: index into glossy, -1 for none */
     float *glossy;            /* glossy_count * channels * N^2 * N^2, layout [g][c][j][k] */
     float glossy_stderr;
+    /* Set by prt_file_read (0 when stored as float32): the float16 rounding
+     * error measured when the file was written, |half(x) - x| / max(|x|, 2^-14)
+     * over all diffuse and glossy entries. */
+    float half_max_rel_error, half_rms_rel_error;
 } prt_transfer;
 
 void prt_transfer_free(prt_transfer *t);

@@ -30,6 +30,9 @@ bool prt_file_write(const char *path, const prt_file *f, const prt_write_options
 bool prt_file_read(const char *path, prt_file *f, prt_error *err);
 /* Frees the scene and transfers and zeroes the struct; NULL-safe. */
 void prt_file_free(prt_file *f);
+/* The float16 rounding error the writer would store for t (see
+ * prt_transfer.half_max_rel_error); for the bake's report. */
+void prt_transfer_half_error(const prt_transfer *t, double *max_rel, double *rms_rel);
 /* The transfer of a policy, or NULL. */
 const prt_transfer *prt_file_find(const prt_file *f, prt_policy policy);
 

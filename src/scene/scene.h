@@ -9,6 +9,7 @@
 #define PRT_SCENE_SCENE_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "core/error.h"
@@ -47,8 +48,38 @@ typedef struct prt_scene {
     float bounds_min[3], bounds_max[3];
 } prt_scene;
 
-/* Loads a .gltf (external or data-URI buffers) or .glb file. */
+/* Loads a .gltf (external or data-URI buffers) or .glb file: every mesh of
+ * the default scene (glTF "scene", else scene 0, else every root node) with
+ * node transforms applied. Primitives without a material get the glTF
+ * default material (appended last, named "default": white, metallic 1,
+ * roughness 1). On failure scene is left zeroed and err names the file. */
 bool prt_scene_load_gltf(const char *path, prt_scene *scene, prt_error *err);
+
+/* The same from memory (a .glb when it starts with "glTF", else JSON);
+ * name is used in messages and its directory resolves external URIs. */
+bool prt_scene_load_gltf_memory(const void *data, size_t size, const char *name,
+                                prt_scene *scene, prt_error *err);
+
+/* Writes the scene as .glb or .gltf (by extension; buffers embedded), one
+ * primitive per material, through a temporary file and rename. */
+bool prt_scene_write_gltf(const char *path, const prt_scene *scene, prt_error *err);
+
+/* Builds the bundled default scene (`prt scene`, data/default.glb). */
+bool prt_scene_build_default(prt_scene *scene, prt_error *err);
+
+/* Angle-weighted smooth vertex normals of an indexed triangle mesh (vertices
+ * shared by index only). A vertex used by no non-degenerate triangle gets
+ * (0, 0, 0). */
+void prt_mesh_generate_normals(const float *positions, uint32_t vertex_count,
+                               const uint32_t *indices, uint32_t triangle_count,
+                               float *normals);
+
+/* Normalises normals in place; replaces zero-length, NaN or infinite ones by
+ * the generated normal (or +Y where none exists). Returns how many were
+ * replaced (the caller warns). */
+uint32_t prt_mesh_repair_normals(const float *positions, uint32_t vertex_count,
+                                 const uint32_t *indices, uint32_t triangle_count,
+                                 float *normals);
 
 /* Fills the derived fields of a material from its glTF factors. */
 void prt_material_derive(prt_material *m);
