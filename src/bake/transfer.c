@@ -1,0 +1,35 @@
+/* prt_transfer helpers shared by the bake, the .prt file and the renderer. */
+#include "bake/transfer.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void prt_transfer_free(prt_transfer *t)
+{
+    if (!t)
+        return;
+    free(t->diffuse);
+    free(t->glossy_slot);
+    free(t->glossy);
+    memset(t, 0, sizeof *t);
+}
+
+const char *prt_policy_name(prt_policy p)
+{
+    switch (p) {
+    case PRT_POLICY_UNSHADOWED: return "unshadowed";
+    case PRT_POLICY_SHADOWED: return "shadowed";
+    case PRT_POLICY_INTERREFLECTED: return "interreflected";
+    }
+    return "unknown";
+}
+
+int prt_policy_parse(const char *name)
+{
+    if (!name)
+        return -1;
+    for (int p = PRT_POLICY_UNSHADOWED; p <= PRT_POLICY_INTERREFLECTED; p++)
+        if (strcmp(name, prt_policy_name((prt_policy)p)) == 0)
+            return p;
+    return -1;
+}
