@@ -1,1 +1,1 @@
-prt_sources += files()
+prt_sources += files('prtfile.c', 'half.c')

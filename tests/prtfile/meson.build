@@ -1,1 +1,4 @@
 # tests for src/prtfile
+foreach t : ['test_half', 'test_prtfile_roundtrip', 'test_prtfile_corrupt']
+  test(t, executable(t, t + '.c', dependencies : test_dep), env : test_env, suite : ['cpu'])
+endforeach

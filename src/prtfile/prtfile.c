@@ -1,0 +1,713 @@
+/* The .prt file format, version 1. All numbers little-endian; every section
+ * starts on a 16-byte boundary (zero padding between sections).
+ *
+ * Header, 128 bytes:
+ *     0  u8[8]  magic "\x89PRT\r\n\x1a\n" (PNG-style: catches text-mode and 7-bit damage)
+ *     8  u32    format version (PRT_FILE_VERSION)
+ *    12  u32    header size (128)
+ *    16  u64    file size in bytes
+ *    24  u64    FNV-1a 64 checksum of bytes [32, file size)
+ *    32  u32    flags: 1 transfer data float16, 2 uvs present, 4 vertex colours present
+ *    36  u32    section count
+ *    40  u64    section table offset
+ *    48  u32    vertex count, 52 triangle count, 56 material count, 60 texture count,
+ *    64  u32    transfer count
+ *    68  f32[3] bounds min, 80 f32[3] bounds max, 92..127 zero
+ * Section table: section count entries of {u32 tag, u32 index, u64 offset, u64 size}.
+ * Sections (tag, index): 'SRC ' source glTF path (UTF-8, no NUL); 'POS ' f32[3V];
+ * 'NRM ' f32[3V]; 'UV  ' f32[2V]; 'COL ' f32[4V]; 'IDX ' u32[3T]; 'VMAT' u32[V];
+ * 'MATL' 128-byte records (see write_material); 'TEX ' k: {i32 w, i32 h, f32 average[3],
+ * u32 0[3]} then w*h*4 RGBA8 sRGB bytes; per transfer k: 'XFER' k a 64-byte header
+ * (see write_transfer_header), 'DIFF' k diffuse values [v][c][i], 'GSLT' k i32[V]
+ * glossy slots, 'GLOS' k glossy values [g][c][j][k]; values are f32, or f16 when the
+ * header's value size is 2. */
+#include "prtfile/prtfile.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/fileio.h"
+#include "prtfile/half.h"
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "the .prt reader and writer assume a little-endian host"
+#endif
+
+#define PRT_FILE_VERSION 1u
+#define HEADER_SIZE 128u
+#define ENTRY_SIZE 24u
+#define MATERIAL_SIZE 128u
+#define TEXTURE_HEADER_SIZE 32u
+#define TRANSFER_HEADER_SIZE 64u
+#define MAX_ORDER 16
+#define FLAG_HALF 1u
+#define FLAG_UVS 2u
+#define FLAG_COLORS 4u
+
+static const unsigned char magic[8] = {0x89, 'P', 'R', 'T', '\r', '\n', 0x1a, '\n'};
+
+#define TAG(a, b, c, d) ((uint32_t)(a) | (uint32_t)(b) << 8 | (uint32_t)(c) << 16 | (uint32_t)(d) << 24)
+enum {
+    TAG_SRC = TAG('S', 'R', 'C', ' '),
+    TAG_POS = TAG('P', 'O', 'S', ' '),
+    TAG_NRM = TAG('N', 'R', 'M', ' '),
+    TAG_UV = TAG('U', 'V', ' ', ' '),
+    TAG_COL = TAG('C', 'O', 'L', ' '),
+    TAG_IDX = TAG('I', 'D', 'X', ' '),
+    TAG_VMAT = TAG('V', 'M', 'A', 'T'),
+    TAG_MATL = TAG('M', 'A', 'T', 'L'),
+    TAG_TEX = TAG('T', 'E', 'X', ' '),
+    TAG_XFER = TAG('X', 'F', 'E', 'R'),
+    TAG_DIFF = TAG('D', 'I', 'F', 'F'),
+    TAG_GSLT = TAG('G', 'S', 'L', 'T'),
+    TAG_GLOS = TAG('G', 'L', 'O', 'S'),
+};
+
+static uint64_t fnv1a64(const unsigned char *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+static uint64_t align16(uint64_t x)
+{
+    return (x + 15) & ~(uint64_t)15;
+}
+
+static void put32(unsigned char *p, uint32_t v) { memcpy(p, &v, 4); }
+static void put64(unsigned char *p, uint64_t v) { memcpy(p, &v, 8); }
+static void putf(unsigned char *p, float v) { memcpy(p, &v, 4); }
+static uint32_t get32(const unsigned char *p) { uint32_t v; memcpy(&v, p, 4); return v; }
+static uint64_t get64(const unsigned char *p) { uint64_t v; memcpy(&v, p, 8); return v; }
+static float getf(const unsigned char *p) { float v; memcpy(&v, p, 4); return v; }
+
+static uint64_t coeffs(int32_t order)
+{
+    return (uint64_t)order * (uint64_t)order;
+}
+
+static uint64_t diffuse_count(const prt_transfer *t)
+{
+    return (uint64_t)t->vertex_count * (uint64_t)t->channels * coeffs(t->order);
+}
+
+static uint64_t glossy_count(const prt_transfer *t)
+{
+    return (uint64_t)t->glossy_count * (uint64_t)t->channels * coeffs(t->order) * coeffs(t->order);
+}
+
+static void half_error_of(const float *v, uint64_t n, double *max_rel, double *sum_sq)
+{
+    for (uint64_t i = 0; i < n; i++) {
+        float x = v[i];
+        if (x > 65504.0f)
+            x = 65504.0f;
+        if (x < -65504.0f)
+            x = -65504.0f;
+        /* Clamped values count with their full error. */
+        double h = prt_half_to_float(prt_float_to_half(x)), a = fabs((double)v[i]);
+        double e = fabs(h - v[i]) / (a > 0x1p-14 ? a : 0x1p-14);
+        if (e > *max_rel)
+            *max_rel = e;
+        *sum_sq += e * e;
+    }
+}
+
+void prt_transfer_half_error(const prt_transfer *t, double *max_rel, double *rms_rel)
+{
+    double mx = 0, sq = 0;
+    uint64_t nd = t->diffuse ? diffuse_count(t) : 0, ng = t->glossy ? glossy_count(t) : 0;
+    if (nd)
+        half_error_of(t->diffuse, nd, &mx, &sq);
+    if (ng)
+        half_error_of(t->glossy, ng, &mx, &sq);
+    *max_rel = mx;
+    *rms_rel = nd + ng ? sqrt(sq / (double)(nd + ng)) : 0;
+}
+
+static bool all_finite(const float *v, uint64_t n)
+{
+    for (uint64_t i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return false;
+    return true;
+}
+
+/* ---- Writing ---------------------------------------------------------- */
+
+typedef struct section {
+    uint32_t tag, index;
+    uint64_t offset, size;
+} section;
+
+typedef struct out_file {
+    section *sections;
+    uint32_t count, capacity;
+    uint64_t end; /* running end of the payload */
+    unsigned char *buf;
+    bool oom;
+} out_file;
+
+/* Two passes over the same code: the first (buf NULL) lays out sections, the
+ * second writes them into the allocated buffer. */
+static unsigned char *add_section(out_file *o, uint32_t tag, uint32_t index, uint64_t size)
+{
+    uint64_t off = align16(o->end);
+    o->end = off + size;
+    if (!o->buf) {
+        if (o->count == o->capacity) {
+            uint32_t cap = o->capacity ? 2 * o->capacity : 32;
+            section *s = realloc(o->sections, cap * sizeof *s);
+            if (!s) {
+                o->oom = true;
+                return NULL;
+            }
+            o->sections = s;
+            o->capacity = cap;
+        }
+        o->sections[o->count++] = (section){tag, index, off, size};
+        return NULL;
+    }
+    return o->buf + off;
+}
+
+static void write_floats(unsigned char *p, const float *v, uint64_t n, bool half)
+{
+    if (!p)
+        return;
+    if (!half) {
+        memcpy(p, v, n * 4);
+        return;
+    }
+    for (uint64_t i = 0; i < n; i++) {
+        float x = v[i] > 65504.0f ? 65504.0f : v[i] < -65504.0f ? -65504.0f : v[i];
+        uint16_t h = prt_float_to_half(x);
+        memcpy(p + 2 * i, &h, 2);
+    }
+}
+
+static void write_material(unsigned char *p, const prt_material *m)
+{
+    memset(p, 0, MATERIAL_SIZE);
+    size_t n = strnlen(m->name, sizeof m->name - 1);
+    memcpy(p, m->name, n);
+    for (int k = 0; k < 4; k++)
+        putf(p + 64 + 4 * k, m->base_color[k]);
+    putf(p + 80, m->metallic);
+    putf(p + 84, m->roughness);
+    putf(p + 88, m->specular);
+    put32(p + 92, (uint32_t)m->texture);
+    put32(p + 96, (uint32_t)m->double_sided);
+    for (int k = 0; k < 3; k++) {
+        putf(p + 100 + 4 * k, m->rho_d[k]);
+        putf(p + 112 + 4 * k, m->k_s[k]);
+    }
+    putf(p + 124, m->phong_s);
+}
+
+static void write_transfer_header(unsigned char *p, const prt_transfer *t, bool half)
+{
+    memset(p, 0, TRANSFER_HEADER_SIZE);
+    put32(p + 0, (uint32_t)t->policy);
+    put32(p + 4, (uint32_t)t->bounces);
+    put32(p + 8, (uint32_t)t->order);
+    put32(p + 12, (uint32_t)t->samples);
+    put32(p + 16, t->seed);
+    put32(p + 20, (uint32_t)t->channels);
+    put32(p + 24, t->vertex_count);
+    put32(p + 28, t->glossy_count);
+    putf(p + 32, t->diffuse_stderr);
+    putf(p + 36, t->glossy_stderr);
+    put32(p + 40, half ? 2u : 4u); /* bytes per stored value */
+    double mx = 0, rms = 0;
+    if (half)
+        prt_transfer_half_error(t, &mx, &rms);
+    putf(p + 44, (float)mx);
+    putf(p + 48, (float)rms);
+}
+
+static void lay_out(out_file *o, const prt_file *f, bool half)
+{
+    const prt_scene *s = &f->scene;
+    uint64_t nv = s->vertex_count, vb = half ? 2 : 4;
+    unsigned char *p;
+    size_t src_len = strnlen(f->source, sizeof f->source);
+    if ((p = add_section(o, TAG_SRC, 0, src_len)))
+        memcpy(p, f->source, src_len);
+    if ((p = add_section(o, TAG_POS, 0, nv * 12)))
+        memcpy(p, s->positions, nv * 12);
+    if ((p = add_section(o, TAG_NRM, 0, nv * 12)))
+        memcpy(p, s->normals, nv * 12);
+    if (s->uvs && (p = add_section(o, TAG_UV, 0, nv * 8)))
+        memcpy(p, s->uvs, nv * 8);
+    if (s->colors && (p = add_section(o, TAG_COL, 0, nv * 16)))
+        memcpy(p, s->colors, nv * 16);
+    if ((p = add_section(o, TAG_IDX, 0, (uint64_t)s->triangle_count * 12)))
+        memcpy(p, s->indices, (uint64_t)s->triangle_count * 12);
+    if ((p = add_section(o, TAG_VMAT, 0, nv * 4)))
+        memcpy(p, s->vertex_material, nv * 4);
+    if ((p = add_section(o, TAG_MATL, 0, (uint64_t)s->material_count * MATERIAL_SIZE)))
+        for (uint32_t m = 0; m < s->material_count; m++)
+            write_material(p + (uint64_t)m * MATERIAL_SIZE, &s->materials[m]);
+    for (uint32_t k = 0; k < s->texture_count; k++) {
+        const prt_texture *t = &s->textures[k];
+        uint64_t bytes = (uint64_t)t->width * (uint64_t)t->height * 4;
+        if ((p = add_section(o, TAG_TEX, k, TEXTURE_HEADER_SIZE + bytes))) {
+            memset(p, 0, TEXTURE_HEADER_SIZE);
+            put32(p, (uint32_t)t->width);
+            put32(p + 4, (uint32_t)t->height);
+            for (int c = 0; c < 3; c++)
+                putf(p + 8 + 4 * c, t->average[c]);
+            memcpy(p + TEXTURE_HEADER_SIZE, t->rgba, bytes);
+        }
+    }
+    for (uint32_t k = 0; k < f->transfer_count; k++) {
+        const prt_transfer *t = &f->transfers[k];
+        if ((p = add_section(o, TAG_XFER, k, TRANSFER_HEADER_SIZE)))
+            write_transfer_header(p, t, half);
+        p = add_section(o, TAG_DIFF, k, diffuse_count(t) * vb);
+        write_floats(p, t->diffuse, diffuse_count(t), half);
+        if (t->glossy_count) {
+            if ((p = add_section(o, TAG_GSLT, k, nv * 4)))
+                memcpy(p, t->glossy_slot, nv * 4);
+            p = add_section(o, TAG_GLOS, k, glossy_count(t) * vb);
+            write_floats(p, t->glossy, glossy_count(t), half);
+        }
+    }
+}
+
+/* What the reader will check, checked before writing so that a bad bake is
+ * caught where it happens. */
+static bool check_for_write(const char *path, const prt_file *f, prt_error *err)
+{
+    const prt_scene *s = &f->scene;
+    if (!s->vertex_count || !s->triangle_count || !s->positions || !s->normals || !s->indices ||
+        !s->vertex_material || !s->material_count || !s->materials)
+        return prt_fail(err, "%s: cannot write: the scene is empty or incomplete", path);
+    for (uint64_t i = 0; i < 3 * (uint64_t)s->triangle_count; i++)
+        if (s->indices[i] >= s->vertex_count)
+            return prt_fail(err, "%s: cannot write: index %u out of range", path, s->indices[i]);
+    for (uint32_t v = 0; v < s->vertex_count; v++)
+        if (s->vertex_material[v] >= s->material_count)
+            return prt_fail(err, "%s: cannot write: vertex %u has material %u of %u", path, v,
+                            s->vertex_material[v], s->material_count);
+    for (uint32_t m = 0; m < s->material_count; m++)
+        if (s->materials[m].texture < -1 || s->materials[m].texture >= (int32_t)s->texture_count)
+            return prt_fail(err, "%s: cannot write: material %u has texture %d of %u", path, m,
+                            s->materials[m].texture, s->texture_count);
+    for (uint32_t k = 0; k < s->texture_count; k++)
+        if (s->textures[k].width <= 0 || s->textures[k].height <= 0 || !s->textures[k].rgba)
+            return prt_fail(err, "%s: cannot write: texture %u is empty", path, k);
+    for (uint32_t k = 0; k < f->transfer_count; k++) {
+        const prt_transfer *t = &f->transfers[k];
+        if ((unsigned)t->policy > PRT_POLICY_INTERREFLECTED || t->order < 1 || t->order > MAX_ORDER ||
+            (t->channels != 1 && t->channels != 3) || t->vertex_count != s->vertex_count || !t->diffuse ||
+            t->glossy_count > t->vertex_count || (t->glossy_count && (!t->glossy || !t->glossy_slot)) ||
+            !isfinite(t->diffuse_stderr) || !isfinite(t->glossy_stderr) || t->diffuse_stderr < 0 ||
+            t->glossy_stderr < 0 || t->bounces < 0 || t->samples < 0)
+            return prt_fail(err, "%s: cannot write: transfer %u is inconsistent with the scene", path, k);
+        for (uint32_t j = 0; j < k; j++)
+            if (f->transfers[j].policy == t->policy)
+                return prt_fail(err, "%s: cannot write: two %s transfers", path, prt_policy_name(t->policy));
+        if (!all_finite(t->diffuse, diffuse_count(t)) || (t->glossy_count && !all_finite(t->glossy, glossy_count(t))))
+            return prt_fail(err, "%s: cannot write: transfer %u has NaN or infinite values", path, k);
+        if (t->glossy_count)
+            for (uint32_t v = 0; v < t->vertex_count; v++)
+                if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
+                    return prt_fail(err, "%s: cannot write: glossy slot %d of vertex %u out of range", path,
+                                    t->glossy_slot[v], v);
+    }
+    return true;
+}
+
+bool prt_file_write(const char *path, const prt_file *f, const prt_write_options *opt, prt_error *err)
+{
+    bool half = opt && opt->half;
+    if (!check_for_write(path, f, err))
+        return false;
+    out_file o = {0};
+    o.end = HEADER_SIZE; /* the table goes right after the header; sized in the first pass */
+    lay_out(&o, f, half);
+    if (o.oom || !o.sections) {
+        free(o.sections);
+        return prt_fail(err, "%s: out of memory", path);
+    }
+    /* Second pass: shift everything past the section table. */
+    uint64_t table = HEADER_SIZE, table_size = (uint64_t)o.count * ENTRY_SIZE;
+    uint64_t first = align16(table + table_size);
+    uint32_t count = o.count;
+    section *laid = o.sections;
+    uint64_t shift = first - HEADER_SIZE;
+    uint64_t total = o.end + shift;
+    if (total > SIZE_MAX) {
+        free(laid);
+        return prt_fail(err, "%s: too large for this machine", path);
+    }
+    unsigned char *buf = calloc(1, (size_t)total);
+    if (!buf) {
+        free(laid);
+        return prt_fail(err, "%s: out of memory (%llu bytes)", path, (unsigned long long)total);
+    }
+    out_file w = {.buf = buf, .end = first, .capacity = 0};
+    lay_out(&w, f, half);
+    /* Same layout, shifted by a multiple of 16: record the final offsets. */
+    memcpy(buf, magic, 8);
+    put32(buf + 8, PRT_FILE_VERSION);
+    put32(buf + 12, HEADER_SIZE);
+    put64(buf + 16, total);
+    const prt_scene *s = &f->scene;
+    uint32_t flags = (half ? FLAG_HALF : 0) | (s->uvs ? FLAG_UVS : 0) | (s->colors ? FLAG_COLORS : 0);
+    put32(buf + 32, flags);
+    put32(buf + 36, count);
+    put64(buf + 40, table);
+    put32(buf + 48, s->vertex_count);
+    put32(buf + 52, s->triangle_count);
+    put32(buf + 56, s->material_count);
+    put32(buf + 60, s->texture_count);
+    put32(buf + 64, f->transfer_count);
+    for (int k = 0; k < 3; k++) {
+        putf(buf + 68 + 4 * k, s->bounds_min[k]);
+        putf(buf + 80 + 4 * k, s->bounds_max[k]);
+    }
+    for (uint32_t k = 0; k < count; k++) {
+        unsigned char *e = buf + table + (uint64_t)k * ENTRY_SIZE;
+        put32(e, laid[k].tag);
+        put32(e + 4, laid[k].index);
+        put64(e + 8, laid[k].offset + shift);
+        put64(e + 16, laid[k].size);
+    }
+    free(laid);
+    put64(buf + 24, fnv1a64(buf + 32, (size_t)total - 32));
+    bool ok = prt_write_file_atomic(path, buf, (size_t)total, err);
+    free(buf);
+    return ok;
+}
+
+/* ---- Reading ---------------------------------------------------------- */
+
+typedef struct in_file {
+    const char *path;
+    const unsigned char *data;
+    uint64_t size;
+    uint32_t count;
+    const unsigned char *table;
+    prt_error *err;
+} in_file;
+
+#define CORRUPT(in, fmt, ...) (prt_fail((in)->err, "%s: corrupt .prt: " fmt, (in)->path, ##__VA_ARGS__), false)
+
+/* Finds section (tag, index) and checks its size is exactly `expect`
+ * (UINT64_MAX: any size). Missing optional sections give *p = NULL. */
+static bool find_section(in_file *in, uint32_t tag, uint32_t index, uint64_t expect, bool required,
+                         const unsigned char **p, uint64_t *size)
+{
+    *p = NULL;
+    if (size)
+        *size = 0;
+    for (uint32_t k = 0; k < in->count; k++) {
+        const unsigned char *e = in->table + (uint64_t)k * ENTRY_SIZE;
+        if (get32(e) != tag || get32(e + 4) != index)
+            continue;
+        uint64_t off = get64(e + 8), sz = get64(e + 16);
+        char name[5] = {(char)(tag & 255), (char)(tag >> 8 & 255), (char)(tag >> 16 & 255), (char)(tag >> 24), 0};
+        if (off > in->size || sz > in->size - off)
+            return CORRUPT(in, "section '%s' %u (offset %llu, %llu bytes) runs past the end of the file", name, index,
+                           (unsigned long long)off, (unsigned long long)sz);
+        if (expect != UINT64_MAX && sz != expect)
+            return CORRUPT(in, "section '%s' %u has %llu bytes, expected %llu", name, index,
+                           (unsigned long long)sz, (unsigned long long)expect);
+        *p = in->data + off;
+        if (size)
+            *size = sz;
+        return true;
+    }
+    if (required) {
+        char name[5] = {(char)(tag & 255), (char)(tag >> 8 & 255), (char)(tag >> 16 & 255), (char)(tag >> 24), 0};
+        return CORRUPT(in, "section '%s' %u is missing", name, index);
+    }
+    return true;
+}
+
+static void *dup_bytes(const void *p, uint64_t n)
+{
+    void *q = malloc((size_t)n + 1);
+    if (q && n)
+        memcpy(q, p, (size_t)n);
+    return q;
+}
+
+static float *read_values(const unsigned char *p, uint64_t n, uint32_t value_bytes)
+{
+    float *v = malloc((size_t)n * sizeof *v + 1);
+    if (!v)
+        return NULL;
+    if (value_bytes == 4)
+        memcpy(v, p, (size_t)n * 4);
+    else
+        for (uint64_t i = 0; i < n; i++) {
+            uint16_t h;
+            memcpy(&h, p + 2 * i, 2);
+            v[i] = prt_half_to_float(h);
+        }
+    return v;
+}
+
+static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, prt_transfer *t)
+{
+    const unsigned char *h, *p;
+    if (!find_section(in, TAG_XFER, k, TRANSFER_HEADER_SIZE, true, &h, NULL))
+        return false;
+    uint32_t policy = get32(h), value_bytes = get32(h + 40);
+    t->policy = (prt_policy)policy;
+    t->bounces = (int32_t)get32(h + 4);
+    t->order = (int32_t)get32(h + 8);
+    t->samples = (int32_t)get32(h + 12);
+    t->seed = get32(h + 16);
+    t->channels = (int32_t)get32(h + 20);
+    t->vertex_count = get32(h + 24);
+    t->glossy_count = get32(h + 28);
+    t->diffuse_stderr = getf(h + 32);
+    t->glossy_stderr = getf(h + 36);
+    t->half_max_rel_error = getf(h + 44);
+    t->half_rms_rel_error = getf(h + 48);
+    if (policy > PRT_POLICY_INTERREFLECTED)
+        return CORRUPT(in, "transfer %u has unknown policy %u", k, policy);
+    if (t->order < 1 || t->order > MAX_ORDER)
+        return CORRUPT(in, "transfer %u has SH order %d (1 to %d)", k, t->order, MAX_ORDER);
+    if (t->channels != 1 && t->channels != 3)
+        return CORRUPT(in, "transfer %u has %d channels (1 or 3)", k, t->channels);
+    if (t->bounces < 0 || t->samples < 0)
+        return CORRUPT(in, "transfer %u has negative samples or bounces", k);
+    if (t->vertex_count != nv)
+        return CORRUPT(in, "transfer %u has %u vertices, the mesh %u", k, t->vertex_count, nv);
+    if (t->glossy_count > nv)
+        return CORRUPT(in, "transfer %u has %u glossy vertices of %u", k, t->glossy_count, nv);
+    if (value_bytes != ((flags & FLAG_HALF) ? 2u : 4u))
+        return CORRUPT(in, "transfer %u stores %u-byte values, the header says %s", k, value_bytes,
+                       (flags & FLAG_HALF) ? "float16" : "float32");
+    if (!(t->diffuse_stderr >= 0) || !(t->glossy_stderr >= 0) || !isfinite(t->diffuse_stderr) ||
+        !isfinite(t->glossy_stderr) || !(t->half_max_rel_error >= 0) || !(t->half_rms_rel_error >= 0) ||
+        !isfinite(t->half_max_rel_error) || !isfinite(t->half_rms_rel_error))
+        return CORRUPT(in, "transfer %u has bad error figures", k);
+    /* All sizes below are < 2^52 (counts < 2^32, channels <= 3, order <= 16). */
+    uint64_t nd = diffuse_count(t), ng = glossy_count(t);
+    if (!find_section(in, TAG_DIFF, k, nd * value_bytes, true, &p, NULL))
+        return false;
+    if (!(t->diffuse = read_values(p, nd, value_bytes)))
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    if (!all_finite(t->diffuse, nd))
+        return CORRUPT(in, "transfer %u has NaN or infinite diffuse values", k);
+    if (t->glossy_count) {
+        if (!find_section(in, TAG_GSLT, k, (uint64_t)nv * 4, true, &p, NULL))
+            return false;
+        if (!(t->glossy_slot = dup_bytes(p, (uint64_t)nv * 4)))
+            return prt_fail(in->err, "%s: out of memory", in->path);
+        for (uint32_t v = 0; v < nv; v++)
+            if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
+                return CORRUPT(in, "transfer %u: vertex %u has glossy slot %d of %u", k, v, t->glossy_slot[v],
+                               t->glossy_count);
+        if (!find_section(in, TAG_GLOS, k, ng * value_bytes, true, &p, NULL))
+            return false;
+        if (!(t->glossy = read_values(p, ng, value_bytes)))
+            return prt_fail(in->err, "%s: out of memory", in->path);
+        if (!all_finite(t->glossy, ng))
+            return CORRUPT(in, "transfer %u has NaN or infinite glossy values", k);
+    } else {
+        /* No glossy vertices: still give consumers a slot array, all -1. */
+        if (!(t->glossy_slot = malloc((size_t)nv * 4 + 1)))
+            return prt_fail(in->err, "%s: out of memory", in->path);
+        for (uint32_t v = 0; v < nv; v++)
+            t->glossy_slot[v] = -1;
+    }
+    return true;
+}
+
+static bool read_material(in_file *in, const unsigned char *p, uint32_t index, uint32_t texture_count,
+                          prt_material *m)
+{
+    memset(m, 0, sizeof *m);
+    memcpy(m->name, p, 63);
+    m->name[63] = 0;
+    for (int k = 0; k < 4; k++)
+        m->base_color[k] = getf(p + 64 + 4 * k);
+    m->metallic = getf(p + 80);
+    m->roughness = getf(p + 84);
+    m->specular = getf(p + 88);
+    m->texture = (int32_t)get32(p + 92);
+    m->double_sided = (int32_t)get32(p + 96);
+    for (int k = 0; k < 3; k++) {
+        m->rho_d[k] = getf(p + 100 + 4 * k);
+        m->k_s[k] = getf(p + 112 + 4 * k);
+    }
+    m->phong_s = getf(p + 124);
+    float all[16] = {m->base_color[0], m->base_color[1], m->base_color[2], m->base_color[3], m->metallic,
+                     m->roughness, m->specular, m->rho_d[0], m->rho_d[1], m->rho_d[2], m->k_s[0], m->k_s[1],
+                     m->k_s[2], m->phong_s, 0, 0};
+    if (!all_finite(all, 16) || m->phong_s < 0)
+        return CORRUPT(in, "material %u has NaN, infinite or negative factors", index);
+    if (m->texture < -1 || m->texture >= (int32_t)texture_count)
+        return CORRUPT(in, "material %u uses texture %d of %u", index, m->texture, texture_count);
+    return true;
+}
+
+static bool parse(in_file *in, prt_file *f)
+{
+    const unsigned char *d = in->data;
+    if (in->size < 8 || memcmp(d, magic, 8) != 0)
+        return prt_fail(in->err, "%s: not a .prt file (bad magic)", in->path);
+    if (in->size < 32)
+        return CORRUPT(in, "truncated header (%llu bytes)", (unsigned long long)in->size);
+    uint32_t version = get32(d + 8);
+    if (version != PRT_FILE_VERSION)
+        return prt_fail(in->err, "%s: .prt format version %u, this prt reads version %u%s", in->path, version,
+                        PRT_FILE_VERSION, version > PRT_FILE_VERSION ? " (re-bake or update prt)" : "");
+    if (get64(d + 16) != in->size)
+        return CORRUPT(in, "the header says %llu bytes, the file has %llu (truncated or appended to)",
+                       (unsigned long long)get64(d + 16), (unsigned long long)in->size);
+    if (get32(d + 12) != HEADER_SIZE || in->size < HEADER_SIZE)
+        return CORRUPT(in, "bad header size");
+    if (fnv1a64(d + 32, (size_t)in->size - 32) != get64(d + 24))
+        return CORRUPT(in, "checksum mismatch (the file was damaged after writing)");
+
+    /* The checksum matched, but validate everything anyway: a file can be
+     * crafted, and a checksum says nothing about the writer's bugs. */
+    uint32_t flags = get32(d + 32);
+    in->count = get32(d + 36);
+    uint64_t table = get64(d + 40);
+    if (flags & ~(FLAG_HALF | FLAG_UVS | FLAG_COLORS))
+        return CORRUPT(in, "unknown flags 0x%x", flags);
+    if (table > in->size || (uint64_t)in->count * ENTRY_SIZE > in->size - table)
+        return CORRUPT(in, "section table runs past the end of the file");
+    in->table = d + table;
+    prt_scene *s = &f->scene;
+    uint32_t nv = get32(d + 48), nt = get32(d + 52), nm = get32(d + 56), ntex = get32(d + 60);
+    uint32_t nx = get32(d + 64);
+    for (int k = 0; k < 3; k++) {
+        s->bounds_min[k] = getf(d + 68 + 4 * k);
+        s->bounds_max[k] = getf(d + 80 + 4 * k);
+    }
+    if (!nv || !nt || !nm)
+        return CORRUPT(in, "no vertices, triangles or materials");
+    if (!all_finite(s->bounds_min, 3) || !all_finite(s->bounds_max, 3))
+        return CORRUPT(in, "NaN bounds");
+    /* Every count must be backed by sections inside the file, so corrupt
+     * counts fail on size before anything is allocated. */
+    if ((uint64_t)ntex * TEXTURE_HEADER_SIZE > in->size || (uint64_t)nx * TRANSFER_HEADER_SIZE > in->size)
+        return CORRUPT(in, "texture or transfer count too large for the file");
+
+    const unsigned char *p;
+    uint64_t sz;
+    if (!find_section(in, TAG_SRC, 0, UINT64_MAX, false, &p, &sz))
+        return false;
+    if (p) {
+        if (sz >= sizeof f->source)
+            return CORRUPT(in, "source path longer than %zu bytes", sizeof f->source - 1);
+        memcpy(f->source, p, (size_t)sz);
+        f->source[sz] = 0;
+    }
+    uint64_t v12 = (uint64_t)nv * 12;
+    const unsigned char *pos, *nrm, *uv = NULL, *col = NULL, *idx, *vmat, *matl;
+    if (!find_section(in, TAG_POS, 0, v12, true, &pos, NULL) || !find_section(in, TAG_NRM, 0, v12, true, &nrm, NULL) ||
+        !find_section(in, TAG_IDX, 0, (uint64_t)nt * 12, true, &idx, NULL) ||
+        !find_section(in, TAG_VMAT, 0, (uint64_t)nv * 4, true, &vmat, NULL) ||
+        !find_section(in, TAG_MATL, 0, (uint64_t)nm * MATERIAL_SIZE, true, &matl, NULL) ||
+        ((flags & FLAG_UVS) && !find_section(in, TAG_UV, 0, (uint64_t)nv * 8, true, &uv, NULL)) ||
+        ((flags & FLAG_COLORS) && !find_section(in, TAG_COL, 0, (uint64_t)nv * 16, true, &col, NULL)))
+        return false;
+
+    s->vertex_count = nv;
+    s->triangle_count = nt;
+    s->material_count = nm;
+    if (!(s->positions = dup_bytes(pos, v12)) || !(s->normals = dup_bytes(nrm, v12)) ||
+        !(s->indices = dup_bytes(idx, (uint64_t)nt * 12)) || !(s->vertex_material = dup_bytes(vmat, (uint64_t)nv * 4)) ||
+        (uv && !(s->uvs = dup_bytes(uv, (uint64_t)nv * 8))) || (col && !(s->colors = dup_bytes(col, (uint64_t)nv * 16))) ||
+        !(s->materials = calloc(nm, sizeof *s->materials)))
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    if (!all_finite(s->positions, 3 * (uint64_t)nv) || !all_finite(s->normals, 3 * (uint64_t)nv) ||
+        (s->uvs && !all_finite(s->uvs, 2 * (uint64_t)nv)) || (s->colors && !all_finite(s->colors, 4 * (uint64_t)nv)))
+        return CORRUPT(in, "NaN or infinite vertex data");
+    for (uint64_t i = 0; i < 3 * (uint64_t)nt; i++)
+        if (s->indices[i] >= nv)
+            return CORRUPT(in, "index %u out of range (%u vertices)", s->indices[i], nv);
+    for (uint32_t v = 0; v < nv; v++)
+        if (s->vertex_material[v] >= nm)
+            return CORRUPT(in, "vertex %u has material %u of %u", v, s->vertex_material[v], nm);
+    for (uint32_t m = 0; m < nm; m++)
+        if (!read_material(in, matl + (uint64_t)m * MATERIAL_SIZE, m, ntex, &s->materials[m]))
+            return false;
+
+    if (ntex && !(s->textures = calloc(ntex, sizeof *s->textures)))
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    s->texture_count = ntex;
+    for (uint32_t k = 0; k < ntex; k++) {
+        if (!find_section(in, TAG_TEX, k, UINT64_MAX, true, &p, &sz))
+            return false;
+        if (sz < TEXTURE_HEADER_SIZE)
+            return CORRUPT(in, "texture %u section too short", k);
+        prt_texture *t = &s->textures[k];
+        t->width = (int32_t)get32(p);
+        t->height = (int32_t)get32(p + 4);
+        for (int c = 0; c < 3; c++)
+            t->average[c] = getf(p + 8 + 4 * c);
+        if (t->width <= 0 || t->height <= 0 || (uint64_t)t->width * (uint64_t)t->height * 4 != sz - TEXTURE_HEADER_SIZE)
+            return CORRUPT(in, "texture %u is %dx%d but holds %llu bytes", k, t->width, t->height,
+                           (unsigned long long)(sz - TEXTURE_HEADER_SIZE));
+        if (!all_finite(t->average, 3))
+            return CORRUPT(in, "texture %u has a NaN average", k);
+        if (!(t->rgba = dup_bytes(p + TEXTURE_HEADER_SIZE, sz - TEXTURE_HEADER_SIZE)))
+            return prt_fail(in->err, "%s: out of memory", in->path);
+    }
+
+    if (nx && !(f->transfers = calloc(nx, sizeof *f->transfers)))
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    f->transfer_count = nx;
+    for (uint32_t k = 0; k < nx; k++) {
+        if (!read_transfer(in, k, nv, flags, &f->transfers[k]))
+            return false;
+        for (uint32_t j = 0; j < k; j++)
+            if (f->transfers[j].policy == f->transfers[k].policy)
+                return CORRUPT(in, "two %s transfers", prt_policy_name(f->transfers[k].policy));
+    }
+    f->stored_half = (flags & FLAG_HALF) ? 1 : 0;
+    return true;
+}
+
+bool prt_file_read(const char *path, prt_file *f, prt_error *err)
+{
+    memset(f, 0, sizeof *f);
+    unsigned char *data;
+    size_t size;
+    if (!prt_read_file(path, &data, &size, err))
+        return false;
+    in_file in = {.path = path, .data = data, .size = size, .err = err};
+    bool ok = parse(&in, f);
+    free(data);
+    if (!ok)
+        prt_file_free(f);
+    return ok;
+}
+
+void prt_file_free(prt_file *f)
+{
+    if (!f)
+        return;
+    prt_scene_free(&f->scene);
+    if (f->transfers)
+        for (uint32_t k = 0; k < f->transfer_count; k++)
+            prt_transfer_free(&f->transfers[k]);
+    free(f->transfers);
+    memset(f, 0, sizeof *f);
+}
+
+const prt_transfer *prt_file_find(const prt_file *f, prt_policy policy)
+{
+    for (uint32_t k = 0; k < f->transfer_count; k++)
+        if (f->transfers[k].policy == policy)
+            return &f->transfers[k];
+    return NULL;
+}

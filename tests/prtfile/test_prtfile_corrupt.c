@@ -1,0 +1,184 @@
+/* Damaged .prt files are rejected with one line naming the file, never a
+ * crash: truncation at a set of cut points (header, section table, every
+ * section boundary, inside data), single bit flips (caught by the checksum or
+ * the header checks), and crafted files whose checksum is right but whose
+ * content is not (bad indices, materials, slots, counts, offsets). */
+#include <stdio.h>
+
+#include "core/fileio.h"
+#include "synthetic.h"
+#include "test.h"
+
+static unsigned char *good;
+static size_t good_size;
+
+static uint64_t fnv(const unsigned char *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ p[i]) * 0x100000001b3ull;
+    return h;
+}
+
+/* Writes bytes to a scratch file and expects the reader to reject them with
+ * a message naming the file and containing `want`. */
+static void expect_reject(const unsigned char *d, size_t n, const char *want, const char *what)
+{
+    const char *path = prt_test_tmp("corrupt.prt");
+    prt_error err;
+    CHECK(prt_write_file_atomic(path, d, n, &err), "scratch write");
+    prt_file f;
+    memset(&f, 0x5a, sizeof f); /* the reader must not rely on a zeroed struct */
+    bool ok = prt_file_read(path, &f, &err);
+    CHECK(!ok, "%s: accepted", what);
+    if (ok) {
+        prt_file_free(&f);
+        return;
+    }
+    CHECK(strstr(err.message, "corrupt.prt") && strstr(err.message, want) && !strchr(err.message, '\n'),
+          "%s: message '%s' (want '%s')", what, err.message, want);
+    CHECK(f.transfers == NULL && f.scene.positions == NULL, "%s: struct zeroed on failure", what);
+}
+
+static unsigned char *copy(void)
+{
+    unsigned char *d = malloc(good_size);
+    memcpy(d, good, good_size);
+    return d;
+}
+
+static void reseal(unsigned char *d, size_t n)
+{
+    uint64_t h = fnv(d + 32, n - 32);
+    memcpy(d + 24, &h, 8);
+}
+
+/* Offset of section (tag, index) in the good file. */
+static size_t section(const char tag[4], uint32_t index, uint64_t *size)
+{
+    uint32_t count, t, i;
+    uint64_t table, off;
+    memcpy(&count, good + 36, 4);
+    memcpy(&table, good + 40, 8);
+    for (uint32_t k = 0; k < count; k++) {
+        const unsigned char *e = good + table + 24 * k;
+        memcpy(&t, e, 4);
+        memcpy(&i, e + 4, 4);
+        if (!memcmp(&t, tag, 4) && i == index) {
+            memcpy(&off, e + 8, 8);
+            if (size)
+                memcpy(size, e + 16, 8);
+            return (size_t)off;
+        }
+    }
+    return 0;
+}
+
+static void crafted(const char tag[4], uint32_t index, size_t at, const void *value, size_t n, const char *want,
+                    const char *what)
+{
+    size_t off = tag ? section(tag, index, NULL) : 0;
+    CHECK(!tag || off, "%s: section found", what);
+    unsigned char *d = copy();
+    memcpy(d + off + at, value, n);
+    reseal(d, good_size);
+    expect_reject(d, good_size, want, what);
+    free(d);
+}
+
+int main(void)
+{
+    prt_file f;
+    prt_error err;
+    synth_file(&f, 3, 6);
+    const char *path = prt_test_tmp("corrupt_good.prt");
+    prt_write_options opt = {0};
+    CHECK(prt_file_write(path, &f, &opt, &err), "write: %s", err.message);
+    prt_file_free(&f);
+    CHECK(prt_read_file(path, &good, &good_size, &err), "read back: %s", err.message);
+    CHECK(prt_file_read(path, &f, &err), "the good file reads: %s", err.message);
+    prt_file_free(&f);
+
+    /* Truncation. The cut points: inside the header, the section table, at
+     * and around every section boundary, and spread through the data. */
+    size_t cuts[512];
+    int nc = 0;
+    size_t fixed[] = {0, 1, 7, 8, 16, 31, 32, 33, 64, 127, 128, 129, 150};
+    for (size_t k = 0; k < sizeof fixed / sizeof *fixed; k++)
+        cuts[nc++] = fixed[k];
+    uint32_t count;
+    uint64_t table;
+    memcpy(&count, good + 36, 4);
+    memcpy(&table, good + 40, 8);
+    for (uint32_t k = 0; k < count && nc < 400; k++) {
+        uint64_t off;
+        memcpy(&off, good + table + 24 * k + 8, 8);
+        cuts[nc++] = (size_t)off - 1;
+        cuts[nc++] = (size_t)off;
+        cuts[nc++] = (size_t)off + 1;
+    }
+    for (int k = 1; k < 64; k++)
+        cuts[nc++] = good_size * (size_t)k / 64;
+    cuts[nc++] = good_size - 1;
+    for (int k = 0; k < nc; k++) {
+        if (cuts[k] >= good_size)
+            continue;
+        char what[64];
+        snprintf(what, sizeof what, "truncated to %zu of %zu bytes", cuts[k], good_size);
+        expect_reject(good, cuts[k], cuts[k] < 8 ? "not a .prt" : "corrupt .prt", what);
+    }
+    /* Appended garbage is corruption too (the size is in the header). */
+    unsigned char *longer = malloc(good_size + 5);
+    memcpy(longer, good, good_size);
+    memset(longer + good_size, 0, 5);
+    expect_reject(longer, good_size + 5, "corrupt .prt", "appended bytes");
+    free(longer);
+
+    /* Bit flips: every bit of the header's first 32 bytes, then one bit in
+     * every 97th byte of the rest (all caught by the checksum). */
+    for (size_t pos = 0; pos < good_size; pos += pos < 32 ? 1 : 97) {
+        for (int bit = 0; bit < (pos < 32 ? 8 : 1); bit++) {
+            unsigned char *d = copy();
+            d[pos] ^= (unsigned char)(1u << ((pos + (size_t)bit) % 8));
+            char what[64];
+            snprintf(what, sizeof what, "bit flip at byte %zu", pos);
+            const char *want = pos < 8 ? "not a .prt" : (pos >= 8 && pos < 12) ? "version" : "corrupt .prt";
+            expect_reject(d, good_size, want, what);
+            free(d);
+        }
+    }
+
+    /* Crafted: the checksum is right, the content is not. */
+    uint32_t big = 0xfffffff0u, nv;
+    memcpy(&nv, good + 48, 4);
+    int32_t slot = 1000000, tex = 7;
+    crafted("IDX ", 0, 8, &nv, 4, "index", "index == vertex_count");
+    crafted("VMAT", 0, 4, &big, 4, "material", "vertex_material out of range");
+    crafted("MATL", 0, 92, &tex, 4, "texture", "material texture out of range");
+    crafted("GSLT", 1, 0, &slot, 4, "glossy slot", "glossy slot out of range");
+    crafted(NULL, 0, 48, &big, 4, "corrupt .prt", "huge vertex count");
+    crafted(NULL, 0, 52, &big, 4, "corrupt .prt", "huge triangle count");
+    crafted(NULL, 0, 60, &big, 4, "too large", "huge texture count");
+    crafted(NULL, 0, 36, &big, 4, "section table", "huge section count");
+    uint64_t far = (uint64_t)-8;
+    crafted(NULL, 0, 40, &far, 8, "section table", "section table offset overflow");
+    crafted(NULL, 0, table + 8 - 0, &far, 8, "past the end", "section offset overflow");
+    crafted(NULL, 0, table + 16, &far, 8, "past the end", "section size overflow");
+    float nan = NAN;
+    crafted("POS ", 0, 4, &nan, 4, "NaN", "NaN position");
+    crafted("DIFF", 2, 0, &nan, 4, "NaN", "NaN diffuse value");
+    int32_t order = 40, channels = 2, policy = 9, half_bytes = 2;
+    crafted("XFER", 0, 8, &order, 4, "order", "bad order");
+    crafted("XFER", 0, 20, &channels, 4, "channels", "bad channels");
+    crafted("XFER", 1, 0, &policy, 4, "policy", "bad policy");
+    crafted("XFER", 1, 40, &half_bytes, 4, "float32", "value size disagrees with the flags");
+    int32_t dup = 0;
+    crafted("XFER", 1, 0, &dup, 4, "two unshadowed", "duplicate policy");
+
+    /* Not a .prt at all, and a missing file. */
+    expect_reject((const unsigned char *)"glTF....", 8, "not a .prt", "a glb");
+    CHECK(!prt_file_read(prt_test_tmp("no_such_file.prt"), &f, &err), "missing file");
+    CHECK(strstr(err.message, "no_such_file.prt") != NULL, "missing file message: %s", err.message);
+    free(good);
+    return prt_test_end("test_prtfile_corrupt");
+}
