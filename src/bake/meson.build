@@ -1,1 +1,2 @@
-prt_sources += files()
+prt_sources += files('bake.c', 'bake_embree.c', 'bake_samples.c')
+prt_deps += embree_dep

@@ -1,0 +1,109 @@
+/* The transfer bake (CONVENTIONS.md "Shading model", bake/transfer.h).
+ *
+ * One Embree 3 scene of the whole model, re-centred on its bounding box so
+ * that translated models keep their float precision. Every vertex casts S
+ * rays over the hemisphere of its normal: Hammersley points with a per-vertex
+ * Cranley-Patterson shift from a hash of (seed, vertex), cosine-weighted for
+ * vertices of diffuse-only materials, uniform over the hemisphere for
+ * vertices of glossy materials (their matrices have no cosine factor). The
+ * result depends only on the scene, order, samples and seed: never on the
+ * thread count.
+ *
+ * Directions below a vertex's tangent plane carry no light for either policy
+ * (the surface itself is there). Ray origins move off the surface by
+ * eps = 1e-5 * scene extent (at most 1e-2 of the vertex's shortest edge, at
+ * least 1e-6 extent) + 32 float ulps of the re-centred coordinate, along
+ * the normal and slightly into the vertex's best-aligned triangle, so that
+ * edges and corners of closed rooms do not leak.
+ *
+ * Interreflection is gathered bounce by bounce: the hits of pass 0 are kept
+ * (triangle id + back-face bit, 2 x uint16 barycentrics: 8 bytes) within a
+ * memory budget, and each bounce interpolates the previous bounce's exit
+ * transfer (rho_d x vertex colour x texture average x T) at each hit. Hits on
+ * the back face of a double-sided material see that vertex's back side,
+ * baked as an extra point with the flipped normal; back faces of
+ * single-sided materials block light and reflect none (a single-sided
+ * surface is the boundary of a closed object whose inside is unlit). Beyond
+ * the hit budget, a bounce traces the rays again (same rays, same result).
+ *
+ * Memory bound (bytes): Embree BVH (about 100 per triangle) + transfers out
+ * + per bake point 4 N^2 (1 + 2 x 3 for interreflection) + S / 8 (hit mask)
+ * + stored hits min(8 x hits, hit_memory). */
+#ifndef PRT_BAKE_BAKE_H
+#define PRT_BAKE_BAKE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "bake/transfer.h"
+#include "core/error.h"
+#include "scene/scene.h"
+
+#define PRT_BAKE_MIN_ORDER 1
+#define PRT_BAKE_MAX_ORDER 8
+#define PRT_BAKE_DEFAULT_ORDER 3
+#define PRT_BAKE_DEFAULT_SAMPLES 256
+#define PRT_BAKE_MAX_SAMPLES 1048576
+#define PRT_BAKE_DEFAULT_BOUNCES 2
+#define PRT_BAKE_MAX_BOUNCES 1000
+#define PRT_BAKE_DEFAULT_HIT_MEMORY ((size_t)512 << 20)
+
+/* Bit of a policy in prt_bake_params.policies. */
+#define PRT_BAKE_POLICY_BIT(p) (1u << (unsigned)(p))
+#define PRT_BAKE_ALL_POLICIES 7u
+
+/* Progress of a running bake, reported about five times a second from the
+ * thread that called prt_bake. */
+typedef struct prt_bake_progress {
+    double fraction;        /* 0 .. 1 of the estimated work */
+    uint64_t rays;          /* rays traced so far */
+    double seconds;         /* since prt_bake started */
+    const char *stage;      /* "trace", "bounce 2/3", "error estimate" */
+} prt_bake_progress;
+
+/* Zero means "default" everywhere. */
+typedef struct prt_bake_params {
+    uint32_t policies;      /* PRT_BAKE_POLICY_BIT per transfer; 0 = shadowed */
+    int bounces;            /* interreflected: 1 .. PRT_BAKE_MAX_BOUNCES */
+    int order;              /* PRT_BAKE_MIN_ORDER .. PRT_BAKE_MAX_ORDER */
+    int samples;            /* directions per vertex, 1 .. PRT_BAKE_MAX_SAMPLES */
+    int threads;            /* 0 = every online CPU */
+    uint32_t seed;
+    size_t hit_memory;      /* bytes of stored hits; 0 = PRT_BAKE_DEFAULT_HIT_MEMORY */
+    void (*progress)(void *user, const prt_bake_progress *p); /* may be NULL */
+    void *progress_user;
+} prt_bake_params;
+
+typedef struct prt_bake_stats {
+    uint64_t rays;          /* rays traced, all passes */
+    double seconds;         /* wall clock of the whole bake, BVH build included */
+    double build_seconds;   /* Embree BVH build */
+    double rays_per_second; /* rays / seconds */
+    uint32_t bake_points;   /* vertices + back sides of double-sided vertices */
+    uint32_t glossy_vertices;
+    size_t hit_bytes;       /* stored hits and masks */
+    bool retraced;          /* the hit budget was too small: some bounces re-traced */
+    int threads;
+} prt_bake_stats;
+
+/* Number of transfers prt_bake fills for these params (bits set, >= 1). */
+int prt_bake_policy_count(const prt_bake_params *params);
+
+/* Bakes every policy in params->policies, in enum order (unshadowed,
+ * shadowed, interreflected), into out[0 .. prt_bake_policy_count - 1]; the
+ * caller owns them (prt_transfer_free). Shadowed and interreflected share
+ * their rays. On failure out is zeroed and err says why ("bake: ..."); the
+ * scene is never modified. stats may be NULL. */
+bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfer *out,
+              prt_bake_stats *stats, prt_error *err);
+
+/* Benchmark baseline: the rays a shadowed bake casts from every stride-th
+ * vertex (same origins and directions), generated beforehand and then traced
+ * with bare rtcOccluded1 calls on params->threads threads in the same Embree
+ * scene set-up. Reports the rays traced and the wall-clock seconds of the
+ * tracing alone. */
+bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *params, uint32_t stride,
+                             uint64_t *rays, double *seconds, prt_error *err);
+
+#endif

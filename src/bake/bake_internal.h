@@ -1,0 +1,99 @@
+/* Internals shared by the bake's files: the Embree scene, per-vertex ray
+ * sets and a table-driven SH evaluator. Not a public header. */
+#ifndef PRT_BAKE_BAKE_INTERNAL_H
+#define PRT_BAKE_BAKE_INTERNAL_H
+
+#include <embree3/rtcore.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "bake/bake.h"
+#include "core/error.h"
+#include "scene/scene.h"
+
+/* ---- Embree scene (bake_embree.c) ----------------------------------------- */
+
+typedef struct prt_bake_device {
+    RTCDevice device;
+    RTCScene scene;
+    float center[3];        /* subtracted from every position */
+    float extent;           /* largest side of the bounding box */
+    float *positions;       /* re-centred copy, 3 floats per vertex (+1 pad) */
+    char error[256];        /* first message from the device error callback */
+    int failed;
+} prt_bake_device;
+
+/* Creates the device (one error callback), copies the re-centred positions
+ * and builds the BVH. threads: the Embree build thread count (0 = all). */
+bool prt_bake_device_create(prt_bake_device *d, const prt_scene *scene, int threads, prt_error *err);
+void prt_bake_device_destroy(prt_bake_device *d);
+
+/* ---- Ray sets (bake_samples.c) -------------------------------------------- */
+
+/* Per-bake tables: the azimuth of Hammersley point s is 2 pi radinv(s). */
+typedef struct prt_bake_samples {
+    int count;
+    float *cos_phi, *sin_phi; /* count entries */
+} prt_bake_samples;
+
+bool prt_bake_samples_init(prt_bake_samples *s, int count, prt_error *err);
+void prt_bake_samples_free(prt_bake_samples *s);
+
+/* The ray set of one bake point: origin, orthonormal frame (the azimuth
+ * rotated by the point's shift), shift of the first coordinate. */
+typedef struct prt_bake_frame {
+    float origin[3];
+    float n[3], t[3], b[3];
+    float shift;            /* Cranley-Patterson shift of s / S */
+    int uniform;            /* 1: uniform hemisphere, 0: cosine-weighted */
+} prt_bake_frame;
+
+/* Splitmix64-based hash of (seed, point) to two uniform [0, 1) numbers. */
+void prt_bake_hash2(uint32_t seed, uint32_t point, float out[2]);
+
+/* Builds the frame about unit normal n (origin given). */
+void prt_bake_frame_init(prt_bake_frame *f, const float origin[3], const float n[3], uint32_t seed,
+                         uint32_t point, int uniform);
+
+/* Direction of sample s; returns cos(theta) to the normal (> 0). */
+static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_samples *tab, int s,
+                                       float dir[3])
+{
+    float u = (float)s / (float)tab->count + f->shift;
+    if (u >= 1.0f)
+        u -= 1.0f;
+    float z, r;
+    if (f->uniform) {
+        z = 1.0f - u;
+        r = sqrtf(u * (2.0f - u));
+    } else {
+        z = sqrtf(1.0f - u);
+        r = sqrtf(u);
+    }
+    float x = r * tab->cos_phi[s], y = r * tab->sin_phi[s];
+    float d0 = x * f->t[0] + y * f->b[0] + z * f->n[0];
+    float d1 = x * f->t[1] + y * f->b[1] + z * f->n[1];
+    float d2 = x * f->t[2] + y * f->b[2] + z * f->n[2];
+    float inv = 1.0f / sqrtf(d0 * d0 + d1 * d1 + d2 * d2);
+    dir[0] = d0 * inv;
+    dir[1] = d1 * inv;
+    dir[2] = d2 * inv;
+    return z;
+}
+
+/* ---- Fast SH evaluation (bake_samples.c) ---------------------------------- */
+
+/* The recurrence of sh_eval.c with its constants precomputed (no square roots
+ * per call). Same values as prt_sh_eval_f up to float rounding. */
+typedef struct prt_bake_sh {
+    int order;
+    float nmm[PRT_BAKE_MAX_ORDER];                       /* N_mm, sqrt(2) applied for m > 0 */
+    float c1[PRT_BAKE_MAX_ORDER];                        /* sqrt(2m + 3) */
+    float a[PRT_BAKE_MAX_ORDER][PRT_BAKE_MAX_ORDER];     /* a_lm */
+    float b[PRT_BAKE_MAX_ORDER][PRT_BAKE_MAX_ORDER];     /* a_lm b_lm */
+} prt_bake_sh;
+
+void prt_bake_sh_init(prt_bake_sh *t, int order);
+void prt_bake_sh_eval(const prt_bake_sh *t, const float dir[3], float *out);
+
+#endif
