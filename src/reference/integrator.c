@@ -1,0 +1,454 @@
+/* Shading for the reference path tracer: the estimator of CONVENTIONS.md's
+ * exit radiance (see reference.h for the strategies). All in the local frame
+ * (world minus the scene centre; directions are world directions). */
+#include <math.h>
+#include <string.h>
+
+#include "core/rotation.h"
+#include "reference/reference_internal.h"
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static double max3(const double a[3])
+{
+    return fmax(a[0], fmax(a[1], a[2]));
+}
+
+static bool normalize3(double v[3])
+{
+    double l = sqrt(dot3(v, v));
+    if (!(l > 0) || !isfinite(l))
+        return false;
+    for (int i = 0; i < 3; i++)
+        v[i] /= l;
+    return true;
+}
+
+/* Orthonormal basis around unit n (Duff et al. 2017). */
+static void basis(const double n[3], double t[3], double b[3])
+{
+    double sign = copysign(1.0, n[2]);
+    double a = -1.0 / (sign + n[2]);
+    double c = n[0] * n[1] * a;
+    t[0] = 1.0 + sign * n[0] * n[0] * a;
+    t[1] = sign * c;
+    t[2] = -sign * n[0];
+    b[0] = c;
+    b[1] = sign + n[1] * n[1] * a;
+    b[2] = -n[1];
+}
+
+static void from_local(const double n[3], double x, double y, double z, double out[3])
+{
+    double t[3], b[3];
+    basis(n, t, b);
+    for (int i = 0; i < 3; i++)
+        out[i] = x * t[i] + y * b[i] + z * n[i];
+}
+
+/* Cosine-weighted direction about n; returns cos. */
+static double sample_cosine(const double n[3], prt_ref_rng *rng, double w[3])
+{
+    double u1 = prt_ref_rand(rng), u2 = prt_ref_rand(rng);
+    double r = sqrt(u1), phi = 2.0 * M_PI * u2;
+    double z = sqrt(fmax(0.0, 1.0 - u1));
+    from_local(n, r * cos(phi), r * sin(phi), z, w);
+    return z;
+}
+
+/* The normalised Phong lobe P_s(t) = (s + 1) / (2 pi) max(t, 0)^s. */
+static double phong(double s, double t)
+{
+    return t > 0 ? (s + 1.0) / (2.0 * M_PI) * pow(t, s) : 0.0;
+}
+
+/* A direction with density P_s(R.w) about R. */
+static void sample_phong(const double r[3], double s, prt_ref_rng *rng, double w[3])
+{
+    double u1 = prt_ref_rand(rng), u2 = prt_ref_rand(rng);
+    /* cos = u^(1/(s+1)) with u in (0, 1]: exp(log(u) / (s + 1)) keeps large s exact. */
+    double ct = exp(log(1.0 - u1) / (s + 1.0));
+    double st = sqrt(fmax(0.0, 1.0 - ct * ct)), phi = 2.0 * M_PI * u2;
+    from_local(r, st * cos(phi), st * sin(phi), ct, w);
+}
+
+static double power_heuristic(double pa, double pb)
+{
+    double a = pa * pa, b = pb * pb;
+    return a + b > 0 ? a / (a + b) : 0.0;
+}
+
+/* Order-N truncated zonal kernel K_N(t) = sum_l f_l (2l + 1) / (4 pi) P_l(t). */
+static double zonal_kernel(const double *f, int order, double t)
+{
+    double p0 = 1, p1 = t, sum = f[0] / (4.0 * M_PI);
+    if (order > 1)
+        sum += f[1] * 3.0 / (4.0 * M_PI) * t;
+    for (int l = 2; l < order; l++) {
+        double p2 = ((2 * l - 1) * t * p1 - (l - 1) * p0) / l;
+        sum += f[l] * (2 * l + 1) / (4.0 * M_PI) * p2;
+        p0 = p1;
+        p1 = p2;
+    }
+    return sum;
+}
+
+void prt_ref_env(const prt_reference *ref, const double w[3], bool lighting, double out[3])
+{
+    double d[3];
+    prt_rot_apply(ref->env_rot_inv, w, d);
+    if (lighting && ref->order > 0) {
+        double y[PRT_SH_MAX_COEFFS];
+        int n = prt_sh_count(ref->order);
+        if (!normalize3(d)) {
+            out[0] = out[1] = out[2] = 0;
+            return;
+        }
+        prt_sh_eval_d(ref->order, d, y);
+        double acc[3] = {0, 0, 0};
+        for (int i = 0; i < n; i++)
+            for (int c = 0; c < 3; c++)
+                acc[c] += ref->sh[3 * i + c] * y[i];
+        memcpy(out, acc, sizeof acc);
+        return;
+    }
+    prt_env_dist_radiance(&ref->env, d, out);
+}
+
+/* Bilinear, repeat-wrapped lookup of a linear texture at glTF UV (v down). */
+static void texture_sample(const prt_ref_texture *t, double u, double v, double out[3])
+{
+    double x = u * t->width - 0.5, y = v * t->height - 0.5;
+    double fx = floor(x), fy = floor(y);
+    double ax = x - fx, ay = y - fy;
+    long x0 = (long)fx, y0 = (long)fy;
+    out[0] = out[1] = out[2] = 0;
+    for (int k = 0; k < 4; k++) {
+        long xi = x0 + (k & 1), yi = y0 + (k >> 1);
+        xi %= t->width;
+        yi %= t->height;
+        if (xi < 0)
+            xi += t->width;
+        if (yi < 0)
+            yi += t->height;
+        double wgt = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
+        const float *p = t->rgb + ((size_t)yi * t->width + xi) * 3;
+        for (int c = 0; c < 3; c++)
+            out[c] += wgt * p[c];
+    }
+}
+
+bool prt_ref_surface_at(const prt_reference *ref, unsigned prim, double bu, double bv,
+                        const double wo[3], prt_ref_surface *s)
+{
+    const uint32_t *tri = ref->idx + 3 * (size_t)prim;
+    double b[3] = {1.0 - bu - bv, bu, bv};
+    const prt_material *m = &ref->materials[ref->tri_mat[prim]];
+    for (int i = 0; i < 3; i++) {
+        s->p[i] = 0;
+        s->n[i] = 0;
+        s->ng[i] = ref->tri_ng[3 * (size_t)prim + i];
+    }
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 3; i++) {
+            s->p[i] += b[k] * ref->pos[3 * (size_t)tri[k] + i];
+            if (ref->nrm)
+                s->n[i] += b[k] * ref->nrm[3 * (size_t)tri[k] + i];
+        }
+    if (!ref->nrm || !normalize3(s->n))
+        memcpy(s->n, s->ng, sizeof s->n);
+    if (dot3(s->ng, wo) < 0) {
+        if (!m->double_sided)
+            return false;
+        for (int i = 0; i < 3; i++) {
+            s->ng[i] = -s->ng[i];
+            s->n[i] = -s->n[i];
+        }
+    }
+    for (int c = 0; c < 3; c++) {
+        s->rho[c] = m->rho_d[c];
+        s->ks[c] = m->k_s[c];
+    }
+    if (ref->col)
+        for (int c = 0; c < 3; c++) {
+            double v = 0;
+            for (int k = 0; k < 3; k++)
+                v += b[k] * ref->col[4 * (size_t)tri[k] + c];
+            s->rho[c] *= v;
+        }
+    if (ref->uv && m->texture >= 0 && (uint32_t)m->texture < ref->texture_count) {
+        double uv[2] = {0, 0}, t[3];
+        for (int k = 0; k < 3; k++)
+            for (int i = 0; i < 2; i++)
+                uv[i] += b[k] * ref->uv[2 * (size_t)tri[k] + i];
+        texture_sample(&ref->textures[m->texture], uv[0], uv[1], t);
+        for (int c = 0; c < 3; c++)
+            s->rho[c] *= t[c];
+    }
+    s->s = m->phong_s;
+    s->kernel = ref->kernel ? ref->kernel + (size_t)ref->tri_mat[prim] * ref->order : NULL;
+    return true;
+}
+
+enum { RAY_ESCAPED, RAY_HIT, RAY_BLOCKED };
+
+/* Follows a secondary ray from s along w. With want_hit, a hit on a visible
+ * side fills q (RAY_HIT); otherwise any hit is RAY_BLOCKED. */
+static int trace(const prt_reference *ref, const prt_ref_surface *s, const double w[3],
+                 bool want_hit, prt_ref_surface *q)
+{
+    if (ref->policy == PRT_POLICY_UNSHADOWED)
+        return RAY_ESCAPED;
+    double side = dot3(s->ng, w) >= 0 ? ref->offset : -ref->offset;
+    struct RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    if (!want_hit) {
+        struct RTCRay ray = {0};
+        ray.org_x = (float)(s->p[0] + side * s->ng[0]);
+        ray.org_y = (float)(s->p[1] + side * s->ng[1]);
+        ray.org_z = (float)(s->p[2] + side * s->ng[2]);
+        ray.dir_x = (float)w[0];
+        ray.dir_y = (float)w[1];
+        ray.dir_z = (float)w[2];
+        ray.tnear = 0;
+        ray.tfar = INFINITY;
+        ray.mask = 0xFFFFFFFFu;
+        rtcOccluded1(ref->rtc_scene, &ctx, &ray);
+        return ray.tfar == -INFINITY ? RAY_BLOCKED : RAY_ESCAPED;
+    }
+    struct RTCRayHit rh = {0};
+    rh.ray.org_x = (float)(s->p[0] + side * s->ng[0]);
+    rh.ray.org_y = (float)(s->p[1] + side * s->ng[1]);
+    rh.ray.org_z = (float)(s->p[2] + side * s->ng[2]);
+    rh.ray.dir_x = (float)w[0];
+    rh.ray.dir_y = (float)w[1];
+    rh.ray.dir_z = (float)w[2];
+    rh.ray.tnear = 0;
+    rh.ray.tfar = INFINITY;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(ref->rtc_scene, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+        return RAY_ESCAPED;
+    double wo[3] = {-w[0], -w[1], -w[2]};
+    return prt_ref_surface_at(ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, q) ? RAY_HIT
+                                                                             : RAY_BLOCKED;
+}
+
+/* Estimator with the SH-reconstructed environment (env_order > 0): signed
+ * integrands, so no environment importance sampling. */
+static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const double *v,
+                     int bounces, prt_ref_rng *rng, double out[3])
+{
+    bool indirect = ref->policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
+    out[0] = out[1] = out[2] = 0;
+    if (max3(s->rho) > 0) {
+        double w[3], l[3];
+        sample_cosine(s->n, rng, w);
+        prt_ref_surface q;
+        int hit = trace(ref, s, w, indirect, &q);
+        if (hit == RAY_ESCAPED)
+            prt_ref_env(ref, w, true, l);
+        else if (hit == RAY_HIT)
+            prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
+        else
+            l[0] = l[1] = l[2] = 0;
+        for (int c = 0; c < 3; c++)
+            out[c] += s->rho[c] * l[c]; /* (rho / pi) cos / (cos / pi) */
+    }
+    if (v && max3(s->ks) > 0) {
+        double r[3], w[3], sv = fmin(s->s, PRT_REFERENCE_MIRROR_S);
+        double nv = dot3(s->n, v);
+        for (int i = 0; i < 3; i++)
+            r[i] = 2 * nv * s->n[i] - v[i];
+        normalize3(r);
+        if (prt_ref_rand(rng) < 0.5) {
+            double z = 2 * prt_ref_rand(rng) - 1, phi = 2 * M_PI * prt_ref_rand(rng);
+            double rr = sqrt(fmax(0.0, 1 - z * z));
+            w[0] = rr * cos(phi);
+            w[1] = rr * sin(phi);
+            w[2] = z;
+        } else {
+            sample_phong(r, sv, rng, w);
+        }
+        double rw = dot3(r, w);
+        double pdf = 0.5 / (4 * M_PI) + 0.5 * phong(sv, rw);
+        if (dot3(s->n, w) > 0) {
+            double k = zonal_kernel(s->kernel, ref->order, rw) / pdf, l[3];
+            prt_ref_surface q;
+            int hit = trace(ref, s, w, indirect, &q);
+            if (hit == RAY_ESCAPED)
+                prt_ref_env(ref, w, true, l);
+            else if (hit == RAY_HIT)
+                prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
+            else
+                l[0] = l[1] = l[2] = 0;
+            for (int c = 0; c < 3; c++)
+                out[c] += s->ks[c] * k * l[c];
+        }
+    }
+}
+
+void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const double *v,
+                   int bounces, prt_ref_rng *rng, double out[3])
+{
+    if (ref->order > 0) {
+        shade_sh(ref, s, v, bounces, rng, out);
+        return;
+    }
+    out[0] = out[1] = out[2] = 0;
+    bool diffuse = max3(s->rho) > 0, glossy = v && max3(s->ks) > 0;
+    if (!diffuse && !glossy)
+        return;
+    bool indirect = ref->policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
+    bool env_ok = ref->env.total > 0 && ref->sampling != PRT_REFERENCE_SAMPLE_LOBE;
+    bool lobe_env = ref->sampling != PRT_REFERENCE_SAMPLE_ENV || !(ref->env.total > 0);
+    bool mirror = !(s->s <= PRT_REFERENCE_MIRROR_S);
+    double r[3] = {0, 0, 0};
+    if (glossy) {
+        double nv = dot3(s->n, v);
+        for (int i = 0; i < 3; i++)
+            r[i] = 2 * nv * s->n[i] - v[i];
+        normalize3(r);
+    }
+
+    /* 1. One environment sample for both terms, MIS-weighted against each lobe. */
+    if (env_ok && !(mirror && !diffuse)) {
+        double xi[4] = {prt_ref_rand(rng), prt_ref_rand(rng), prt_ref_rand(rng),
+                        prt_ref_rand(rng)};
+        double d[3], w[3];
+        double pe = prt_env_dist_sample(&ref->env, xi, d);
+        prt_rot_apply(ref->env_rot, d, w);
+        double cn = dot3(s->n, w);
+        if (cn > 0) {
+            double fd = diffuse ? cn / M_PI : 0;
+            double fg = glossy && !mirror ? phong(s->s, dot3(r, w)) : 0;
+            if ((fd > 0 || fg > 0) && trace(ref, s, w, false, NULL) == RAY_ESCAPED) {
+                double wd = lobe_env ? power_heuristic(pe, cn / M_PI) : 1;
+                double wg = lobe_env ? power_heuristic(pe, fg) : 1;
+                double l[3];
+                prt_ref_env(ref, w, true, l);
+                for (int c = 0; c < 3; c++)
+                    out[c] += l[c] * (s->rho[c] * fd * wd + s->ks[c] * fg * wg) / pe;
+            }
+        }
+    }
+
+    /* 2. A cosine sample: the diffuse term's other strategy, and indirect light. */
+    if (diffuse && (lobe_env || indirect)) {
+        double w[3];
+        double cn = sample_cosine(s->n, rng, w);
+        prt_ref_surface q;
+        int hit = trace(ref, s, w, indirect, &q);
+        if (hit == RAY_ESCAPED && lobe_env) {
+            double wgt = env_ok ? power_heuristic(cn / M_PI, prt_ref_env_pdf(ref, w)) : 1, l[3];
+            prt_ref_env(ref, w, true, l);
+            for (int c = 0; c < 3; c++)
+                out[c] += s->rho[c] * l[c] * wgt;
+        } else if (hit == RAY_HIT) {
+            double l[3];
+            prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
+            for (int c = 0; c < 3; c++)
+                out[c] += s->rho[c] * l[c];
+        }
+    }
+
+    /* 3. A Phong-lobe sample about R: the glossy term's other strategy, and
+     * indirect light (a mirror has only this strategy). */
+    if (glossy && (lobe_env || indirect || mirror)) {
+        double w[3];
+        if (mirror)
+            memcpy(w, r, sizeof w);
+        else
+            sample_phong(r, s->s, rng, w);
+        if (dot3(s->n, w) > 0) {
+            prt_ref_surface q;
+            int hit = trace(ref, s, w, indirect, &q);
+            if (hit == RAY_ESCAPED && (lobe_env || mirror)) {
+                double wgt = env_ok && !mirror
+                                 ? power_heuristic(phong(s->s, dot3(r, w)), prt_ref_env_pdf(ref, w))
+                                 : 1,
+                       l[3];
+                prt_ref_env(ref, w, true, l);
+                for (int c = 0; c < 3; c++)
+                    out[c] += s->ks[c] * l[c] * wgt;
+            } else if (hit == RAY_HIT) {
+                double l[3];
+                prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
+                for (int c = 0; c < 3; c++)
+                    out[c] += s->ks[c] * l[c];
+            }
+        }
+    }
+}
+
+void prt_reference_exit_radiance(const prt_reference *ref, const prt_reference_point *pt,
+                                 const double v[3], int samples, uint64_t seed, double mean[3],
+                                 double stderr_out[3])
+{
+    prt_ref_surface s;
+    for (int i = 0; i < 3; i++) {
+        s.p[i] = pt->p[i] - ref->centre[i];
+        s.n[i] = pt->n[i];
+        s.ng[i] = pt->ng[i];
+        s.rho[i] = pt->rho_d[i];
+        s.ks[i] = pt->k_s[i];
+    }
+    s.s = pt->phong_s;
+    /* The point's own zonal factors: the first material's with this exponent
+     * would be a guess, so compute them here when needed. */
+    double kernel[PRT_SH_MAX_ORDER];
+    s.kernel = NULL;
+    if (ref->order > 0) {
+        prt_ref_phong_factors(ref->order, pt->phong_s, kernel);
+        s.kernel = kernel;
+    }
+    int bounces = ref->policy == PRT_POLICY_INTERREFLECTED ? ref->bounces : 0;
+    double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+    for (int k = 0; k < samples; k++) {
+        prt_ref_rng rng = prt_ref_rng_seed(seed, UINT64_MAX, (uint64_t)k);
+        double x[3];
+        prt_ref_shade(ref, &s, v, bounces, &rng, x);
+        for (int c = 0; c < 3; c++) {
+            sum[c] += x[c];
+            sum2[c] += x[c] * x[c];
+        }
+    }
+    for (int c = 0; c < 3; c++) {
+        double m = samples > 0 ? sum[c] / samples : 0;
+        mean[c] = m;
+        if (stderr_out) {
+            double var = samples > 1 ? (sum2[c] - samples * m * m) / (samples - 1) : 0;
+            stderr_out[c] = sqrt(fmax(0.0, var) / (samples > 0 ? samples : 1));
+        }
+    }
+}
+
+double prt_ref_env_pdf(const prt_reference *ref, const double w[3])
+{
+    double d[3];
+    prt_rot_apply(ref->env_rot_inv, w, d);
+    return prt_env_dist_pdf(&ref->env, d);
+}
+
+void prt_ref_phong_factors(int order, double s, double *factors)
+{
+    /* f_l = (s + 1) int_0^1 t^s P_l(t) dt: f_0 = 1, f_1 = (s + 1) / (s + 2),
+     * f_l = f_(l-2) (s - l + 2) / (s + l + 1) (from the Legendre recurrence;
+     * ratios of nearby numbers, so stable for any s). Independent of the SH
+     * library on purpose: the reference checks it. */
+    bool mirror = !(s <= PRT_REFERENCE_MIRROR_S);
+    for (int l = 0; l < order; l++) {
+        if (mirror)
+            factors[l] = 1;
+        else if (l == 0)
+            factors[l] = 1;
+        else if (l == 1)
+            factors[l] = (s + 1) / (s + 2);
+        else
+            factors[l] = factors[l - 2] * (s - l + 2) / (s + l + 1);
+    }
+}
