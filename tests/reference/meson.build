@@ -1,6 +1,9 @@
 # tests for src/reference (scenes built in code: tests/reference/ref_scenes.h)
 foreach t : [
     ['ref_furnace', ['cpu']],
+    ['ref_sphere_plane', ['cpu', 'hard']],
+    ['ref_env_sampling', ['cpu']],
+    ['ref_interreflect', ['cpu', 'hard']],
   ]
   test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
     env : test_env, suite : t[1], timeout : 60)
