@@ -127,10 +127,12 @@ static volatile double sink; /* keeps results alive */
 
 typedef enum rot_kind { ROT_BUILD_APPLY, ROT_APPLY, ROT_FLOAT, ROT_TEXTBOOK } rot_kind;
 
-/* Microseconds per call of one rotation variant (median over runs of the mean
- * over enough calls to take ~5 ms). */
+/* Microseconds per call of one rotation variant: the median over 5 x runs
+ * short runs (~1 ms each, so that most runs are not preempted on a busy
+ * machine) of the mean time per call. */
 static double time_rotation(rot_kind kind, int order, int runs)
 {
+    runs = runs * 5 > 64 ? 64 : runs * 5;
     static double blocks[PRT_SH_ROTATION_MAX_SIZE];
     static float fblocks[PRT_SH_ROTATION_MAX_SIZE];
     double in[3 * PRT_SH_MAX_COEFFS], out[3 * PRT_SH_MAX_COEFFS];
@@ -171,12 +173,12 @@ static double time_rotation(rot_kind kind, int order, int runs)
         }
         double dt = prt_now_seconds() - t0;
         if (run < 0) {
-            /* One call at first; then enough calls for ~5 ms per run. */
+            /* One call at first; then enough calls for ~1 ms per run. */
             if (iters == 1) {
                 iters = 1000;
                 run = -2;
             } else {
-                iters = (int)fmin(1e7, fmax(1, 5e-3 / (dt / iters)));
+                iters = (int)fmin(1e7, fmax(1, 1e-3 / (dt / iters)));
             }
             continue;
         }
@@ -265,8 +267,9 @@ int prt_bench_sh(int argc, char **argv)
     }
     prt_image_free(&img);
 
-    printf("\nRotation of an RGB coefficient vector (microseconds per call). Baseline: the textbook\n"
-           "Ivanic-Ruedenberg recurrence (u, v, w and their square roots per entry), same apply.\n\n");
+    printf("\nRotation of an RGB coefficient vector (microseconds per call, median of %d runs of ~1 ms).\n"
+           "Baseline: the textbook Ivanic-Ruedenberg recurrence (u, v, w and their square roots per\n"
+           "entry), same apply.\n\n", runs * 5 > 64 ? 64 : runs * 5);
     printf("| order | build + rotate | rotate only | float build + rotate | textbook build + rotate | speed-up |\n");
     printf("|------:|---------------:|------------:|---------------------:|------------------------:|---------:|\n");
     for (int order = 2; order <= 10; order++) {
