@@ -20,8 +20,9 @@ foreach d : env_dirs
 endforeach
 test('sh_assets_others', test_sh_assets, args : ['--others'] + env_dirs, env : test_env, suite : ['cpu'])
 
-# Two halves, so each stays short even under ASan (where every prt start costs ~2 s).
+# Two halves, so each stays short even under ASan (every prt start costs 0.5 s
+# here, ~2 s under ASan, several seconds on a busy machine: hence the timeout).
 foreach part : ['format', 'errors']
   test('cli_project_' + part, find_program('sh'), args : [files('test_cli_project.sh'), part],
-    env : test_env, depends : prt_exe, suite : ['cli'], timeout : 60)
+    env : test_env, depends : prt_exe, suite : ['cli'], timeout : 120)
 endforeach

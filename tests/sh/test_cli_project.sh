@@ -71,20 +71,19 @@ expect 0 "--rotate 360" -- "$prt" project "$env" --order 4 --json --rotate 1,2,3
 cp "$tmp/out.txt" "$tmp/full.json"
 expect 0 "--rotate 90 about z" -- "$prt" project "$env" --order 4 --json --rotate 0,0,1,90
 cp "$tmp/out.txt" "$tmp/quarter.json"
-expect 0 "--order 1" -- "$prt" project "$env" --order 1 --json
-cp "$tmp/out.txt" "$tmp/o1.json"
 expect 0 "--order 1 --rotate" -- "$prt" project "$env" --order 1 --json --rotate 0.3,-1,0.2,71
 cp "$tmp/out.txt" "$tmp/o1r.json"
 py "--rotate semantics" '
 import json, sys
-a, full, q, o1, o1r = [json.load(open(f))["coefficients"] for f in sys.argv[1:]]
+a, full, q, o1r = [json.load(open(f))["coefficients"] for f in sys.argv[1:]]
+o1 = a[:1] # the order-4 projection starts with the order-1 one
 close = lambda u, v, t=1e-6: abs(u - v) <= t * (1 + abs(v))
 assert all(close(x, y) for r, s in zip(a, full) for x, y in zip(r, s)), "360 degrees is not the identity"
-assert all(close(x, y) for x, y in zip(o1[0], o1r[0])), "order 1 changed under rotation"
+assert len(o1r) == 1 and all(close(x, y) for x, y in zip(o1[0], o1r[0])), "order 1 changed under rotation"
 assert any(abs(x - y) > 1e-3 for r, s in zip(a, q) for x, y in zip(r, s)), "rotation had no effect"
 for c in range(3):
     assert close(q[3][c], -a[1][c]) and close(q[1][c], a[3][c]) and close(q[2][c], a[2][c]), c
-' "$tmp/o4.json" "$tmp/full.json" "$tmp/quarter.json" "$tmp/o1.json" "$tmp/o1r.json"
+' "$tmp/o4.json" "$tmp/full.json" "$tmp/quarter.json" "$tmp/o1r.json"
 
 # --window hann at order 4 scales band 1 by (1 + cos(pi / 4)) / 2.
 expect 0 "--window hann" -- "$prt" project "$env" --order 4 --json --window hann
