@@ -3,6 +3,7 @@ foreach t : [
     ['sh_eval', ['cpu']],
     ['sh_eval_poles', ['cpu', 'hard']],
     ['sh_project', ['cpu']],
+    ['sh_project_pixels', ['cpu', 'hard']],
     ['sh_rotate', ['cpu']],
     ['sh_rotate_chain', ['cpu', 'hard']],
     ['sh_zonal', ['cpu', 'hard']],
