@@ -1,12 +1,209 @@
-/* prt info: not written yet (see the open issues). */
+/* prt info: what a .prt file holds (the reader has validated all of it). */
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include "app/cli.h"
 #include "app/commands.h"
+#include "prtfile/prtfile.h"
+
+static const char usage[] =
+    "usage: prt info FILE.prt [--json]\n"
+    "\n"
+    "Prints what a .prt file holds: format version and storage precision, the\n"
+    "source scene, mesh counts and bounds, each baked transfer (policy, SH order,\n"
+    "samples, bounces, channels, Monte Carlo standard errors, bytes), each\n"
+    "material (rho_d, k_s, Phong exponent, whether glossy transfer is stored and\n"
+    "why not), and the memory per vertex. --json prints the same as one object.\n";
+
+typedef struct transfer_stats {
+    uint64_t file_bytes, memory_bytes;
+} transfer_stats;
+
+static transfer_stats stats_of(const prt_transfer *t, bool half)
+{
+    uint64_t n2 = (uint64_t)t->order * (uint64_t)t->order, vb = half ? 2 : 4;
+    uint64_t nd = (uint64_t)t->vertex_count * (uint64_t)t->channels * n2;
+    uint64_t ng = (uint64_t)t->glossy_count * (uint64_t)t->channels * n2 * n2;
+    uint64_t slots = t->glossy_count ? (uint64_t)t->vertex_count * 4 : 0;
+    return (transfer_stats){(nd + ng) * vb + slots, (nd + ng) * 4 + (uint64_t)t->vertex_count * 4};
+}
+
+static uint64_t mesh_bytes(const prt_scene *s)
+{
+    uint64_t nv = s->vertex_count;
+    return nv * (12 + 12 + 4 + (s->uvs ? 8 : 0) + (s->colors ? 16 : 0)) + (uint64_t)s->triangle_count * 12;
+}
+
+/* Vertices of material m, and how many of them have a glossy matrix in t. */
+static void material_counts(const prt_file *f, uint32_t m, const prt_transfer *t, uint32_t *verts,
+                            uint32_t *glossy)
+{
+    *verts = *glossy = 0;
+    for (uint32_t v = 0; v < f->scene.vertex_count; v++)
+        if (f->scene.vertex_material[v] == m) {
+            (*verts)++;
+            if (t && t->glossy_slot && t->glossy_slot[v] >= 0)
+                (*glossy)++;
+        }
+}
+
+/* Why a material has (or lacks) glossy transfer in t, in words. */
+static const char *glossy_reason(const prt_material *m, uint32_t verts, uint32_t glossy)
+{
+    if (!prt_material_is_glossy(m))
+        return "not needed (k_s = 0: Lambertian)";
+    if (glossy == 0)
+        return "not stored (the bake folded the lobe into the diffuse transfer)";
+    if (glossy < verts)
+        return "stored for part of its vertices";
+    return "stored";
+}
+
+static void json_string(const char *s)
+{
+    putchar('"');
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            printf("\\%c", c);
+        else if (c < 0x20)
+            printf("\\u%04x", c);
+        else
+            putchar(c);
+    }
+    putchar('"');
+}
+
+static void print_json(const char *path, const prt_file *f)
+{
+    const prt_scene *s = &f->scene;
+    printf("{\"file\": ");
+    json_string(path);
+    printf(", \"format_version\": 1, \"storage\": \"%s\", \"source\": ", f->stored_half ? "float16" : "float32");
+    json_string(f->source);
+    printf(",\n \"vertex_count\": %u, \"triangle_count\": %u, \"material_count\": %u, \"texture_count\": %u, \"uvs\": %s, "
+           "\"vertex_colors\": %s,\n",
+           s->vertex_count, s->triangle_count, s->material_count, s->texture_count, s->uvs ? "true" : "false",
+           s->colors ? "true" : "false");
+    printf(" \"bounds\": [[%.9g, %.9g, %.9g], [%.9g, %.9g, %.9g]],\n", s->bounds_min[0] + 0.0, s->bounds_min[1] + 0.0,
+           s->bounds_min[2] + 0.0, s->bounds_max[0] + 0.0, s->bounds_max[1] + 0.0, s->bounds_max[2] + 0.0);
+    printf(" \"mesh_bytes_per_vertex\": %.1f,\n \"transfers\": [", (double)mesh_bytes(s) / s->vertex_count);
+    for (uint32_t k = 0; k < f->transfer_count; k++) {
+        const prt_transfer *t = &f->transfers[k];
+        transfer_stats st = stats_of(t, f->stored_half);
+        printf("%s\n  {\"policy\": \"%s\", \"order\": %d, \"coefficients\": %d, \"samples\": %d, \"seed\": %u, "
+               "\"bounces\": %d, \"channels\": %d, \"diffuse_stderr\": %.6g, \"glossy_vertices\": %u, "
+               "\"glossy_stderr\": %.6g, \"file_bytes\": %llu, \"memory_bytes\": %llu, "
+               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g}",
+               k ? "," : "", prt_policy_name(t->policy), t->order, t->order * t->order, t->samples, t->seed,
+               t->bounces, t->channels, t->diffuse_stderr, t->glossy_count, t->glossy_stderr,
+               (unsigned long long)st.file_bytes, (unsigned long long)st.memory_bytes,
+               (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error);
+    }
+    printf("],\n \"materials\": [");
+    for (uint32_t m = 0; m < s->material_count; m++) {
+        const prt_material *mt = &s->materials[m];
+        printf("%s\n  {\"name\": ", m ? "," : "");
+        json_string(mt->name);
+        printf(", \"rho_d\": [%.6g, %.6g, %.6g], \"k_s\": [%.6g, %.6g, %.6g], \"phong_s\": %.6g, "
+               "\"roughness\": %.6g, \"metallic\": %.6g, \"specular\": %.6g, \"texture\": %d, \"double_sided\": %s, "
+               "\"glossy\": {",
+               mt->rho_d[0], mt->rho_d[1], mt->rho_d[2], mt->k_s[0], mt->k_s[1], mt->k_s[2], mt->phong_s,
+               mt->roughness, mt->metallic, mt->specular, mt->texture, mt->double_sided ? "true" : "false");
+        for (uint32_t k = 0; k < f->transfer_count; k++) {
+            uint32_t verts, glossy;
+            material_counts(f, m, &f->transfers[k], &verts, &glossy);
+            printf("%s\"%s\": {\"vertices\": %u, \"stored\": %u, \"why\": \"%s\"}", k ? ", " : "",
+                   prt_policy_name(f->transfers[k].policy), verts, glossy,
+                   glossy_reason(mt, verts, glossy));
+        }
+        printf("}}");
+    }
+    printf("]}\n");
+}
+
+static void print_text(const char *path, const prt_file *f)
+{
+    const prt_scene *s = &f->scene;
+    printf("%s\n", path);
+    printf("  format      .prt version 1, transfer data stored as %s\n", f->stored_half ? "float16" : "float32");
+    printf("  source      %s\n", f->source[0] ? f->source : "(not recorded)");
+    printf("  mesh        %u vertices, %u triangles, %u material%s, %u texture%s%s%s\n", s->vertex_count,
+           s->triangle_count, s->material_count, s->material_count == 1 ? "" : "s", s->texture_count,
+           s->texture_count == 1 ? "" : "s", s->uvs ? ", uvs" : "",
+           s->colors ? ", vertex colours" : "");
+    /* + 0.0 prints -0 as 0 */
+    printf("  bounds      (%.6g, %.6g, %.6g) to (%.6g, %.6g, %.6g)\n", s->bounds_min[0] + 0.0, s->bounds_min[1] + 0.0,
+           s->bounds_min[2] + 0.0, s->bounds_max[0] + 0.0, s->bounds_max[1] + 0.0, s->bounds_max[2] + 0.0);
+    uint64_t mesh = mesh_bytes(s), file_total = mesh, mem_total = mesh;
+    printf("  transfers   %u\n", f->transfer_count);
+    for (uint32_t k = 0; k < f->transfer_count; k++) {
+        const prt_transfer *t = &f->transfers[k];
+        transfer_stats st = stats_of(t, f->stored_half);
+        file_total += st.file_bytes;
+        mem_total += st.memory_bytes;
+        printf("    %-15s order %d (%d coefficients), %d samples/vertex, seed %u", prt_policy_name(t->policy),
+               t->order, t->order * t->order, t->samples, t->seed);
+        if (t->policy == PRT_POLICY_INTERREFLECTED)
+            printf(", %d bounce%s", t->bounces, t->bounces == 1 ? "" : "s");
+        printf(", %d channel%s\n", t->channels, t->channels == 1 ? "" : "s");
+        printf("%20sdiffuse stderr %.3g (RMS Monte Carlo standard error per entry)\n", "", t->diffuse_stderr);
+        if (t->glossy_count)
+            printf("%20sglossy: %u vertices, %dx%d matrix per channel, stderr %.3g\n", "", t->glossy_count,
+                   t->order * t->order, t->order * t->order, t->glossy_stderr);
+        else
+            printf("%20sglossy: none stored\n", "");
+        printf("%20s%.2f MB in the file (%.1f B/vertex), %.2f MB in memory as float32\n", "",
+               st.file_bytes / 1e6, (double)st.file_bytes / t->vertex_count, st.memory_bytes / 1e6);
+        if (f->stored_half)
+            printf("%20sfloat16 rounding error: max %.3g, RMS %.3g (relative, floor 2^-14)\n", "",
+                   t->half_max_rel_error, t->half_rms_rel_error);
+    }
+    printf("  materials\n");
+    for (uint32_t m = 0; m < s->material_count; m++) {
+        const prt_material *mt = &s->materials[m];
+        printf("    %u %s%s%s\n", m, mt->name, mt->texture >= 0 ? " (textured)" : "",
+               mt->double_sided ? " (double-sided)" : "");
+        printf("%8srho_d (%.4g, %.4g, %.4g), k_s (%.4g, %.4g, %.4g), Phong s %.4g (roughness %.3g)\n", "",
+               mt->rho_d[0], mt->rho_d[1], mt->rho_d[2], mt->k_s[0], mt->k_s[1], mt->k_s[2], mt->phong_s,
+               mt->roughness);
+        for (uint32_t k = 0; k < f->transfer_count; k++) {
+            uint32_t verts, glossy;
+            material_counts(f, m, &f->transfers[k], &verts, &glossy);
+            printf("%8s%s glossy transfer: %s (%u of %u vertices)\n", "", prt_policy_name(f->transfers[k].policy),
+                   glossy_reason(mt, verts, glossy), glossy, verts);
+        }
+    }
+    printf("  per vertex  mesh %.1f B; everything %.1f B in the file, %.1f B in memory\n",
+           (double)mesh / s->vertex_count, (double)file_total / s->vertex_count,
+           (double)mem_total / s->vertex_count);
+}
 
 int prt_cmd_info(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "prt: info: not available in this build yet\n");
-    return 1;
+    const char *path = NULL;
+    bool json = false;
+    prt_cli cli = prt_cli_begin("info", argc, argv, usage);
+    while (prt_cli_next(&cli)) {
+        if (prt_cli_flag(&cli, "--json"))
+            json = true;
+        else if (prt_cli_positional(&cli, &path)) {
+        } else
+            prt_cli_unknown(&cli);
+    }
+    if (cli.status >= 0)
+        return cli.status;
+    if (!path)
+        return prt_cli_usage_error(&cli, "FILE.prt is required");
+    prt_file f;
+    prt_error err;
+    if (!prt_file_read(path, &f, &err))
+        return prt_report(&err);
+    if (json)
+        print_json(path, &f);
+    else
+        print_text(path, &f);
+    prt_file_free(&f);
+    return 0;
 }
