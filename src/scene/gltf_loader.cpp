@@ -132,7 +132,8 @@ struct loader {
     /* Reads accessor `index` as `comps` doubles per element (count elements).
      * `allowed` lists acceptable component counts, e.g. {3} or {3, 4}. */
     std::vector<double> read_accessor(int index, const char *what, std::initializer_list<int> allowed,
-                                      int *comps_out, size_t *count_out, bool integer_only = false)
+                                      int *comps_out, size_t *count_out, bool integer_only = false,
+                                      bool finite_only = true)
     {
         if (index < 0 || (size_t)index >= model.accessors.size())
             fail("%s: %s: accessor %d does not exist", path, what, index);
@@ -161,9 +162,10 @@ struct loader {
                       out.data(), nullptr, what, index);
         if (a.sparse.isSparse)
             apply_sparse(a, index, elem, csize, comps, out, what);
-        for (double v : out)
-            if (!std::isfinite(v))
-                fail("%s: %s: accessor %d holds NaN or infinite values", path, what, index);
+        if (finite_only)
+            for (double v : out)
+                if (!std::isfinite(v))
+                    fail("%s: %s: accessor %d holds NaN or infinite values", path, what, index);
         *comps_out = comps;
         *count_out = count;
         return out;
@@ -357,7 +359,8 @@ struct loader {
         if (nrm_acc >= 0) {
             snprintf(what, sizeof what, "mesh %d primitive %d NORMAL", mesh_index, prim_index);
             size_t cnt;
-            std::vector<double> nn = read_accessor(nrm_acc, what, {3}, &comps, &cnt);
+            /* NaN normals are repaired below, not an error. */
+            std::vector<double> nn = read_accessor(nrm_acc, what, {3}, &comps, &cnt, false, false);
             if (cnt != nv)
                 fail("%s: %s has %zu elements, POSITION has %zu", path, what, cnt, nv);
             for (size_t v = 0; v < nv; v++)
@@ -744,7 +747,7 @@ extern "C" bool prt_scene_load_gltf_memory(const void *data, size_t size, const 
                       : gltf.LoadASCIIFromString(&model, &terr, &twarn, (const char *)d, (unsigned)size,
                                                  dir_of(name));
         if (!ok)
-            fail("%s: %s", name, terr.empty() ? "tinygltf could not parse the file" : one_line(terr).c_str());
+            fail("%s: cannot parse: %s", name, terr.empty() ? "tinygltf gave no reason" : one_line(terr).c_str());
         loader l(name, model, scene);
         l.run();
         return true;
