@@ -56,7 +56,7 @@ static uint32_t add_vertex(builder *b, const double p[3], const double n[3], uin
     double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     for (int k = 0; k < 3; k++) {
         s->positions[3 * (size_t)v + k] = (float)p[k];
-        s->normals[3 * (size_t)v + k] = (float)(n[k] / l);
+        s->normals[3 * (size_t)v + k] = (float)(n[k] / l) + 0.0f; /* no -0 */
     }
     s->vertex_material[v] = mat;
     return v;
@@ -123,54 +123,103 @@ static void knot_point(double t, double scale, double out[3])
     out[2] = -scale * sin(q * t);
 }
 
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void normalize3(double v[3])
+{
+    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; k++)
+        v[k] /= l;
+}
+
+static void knot_tangent(double t, double scale, double out[3])
+{
+    double a[3], z[3], h = 1e-5;
+    knot_point(t - h, scale, a);
+    knot_point(t + h, scale, z);
+    for (int k = 0; k < 3; k++)
+        out[k] = z[k] - a[k];
+    normalize3(out);
+}
+
 /* A tube of radius rt around the knot, segs x sides cells, wrapped in both
  * directions (no seam vertices). Normals are exact: surface point minus
- * centre line point. Frames are Frenet frames, periodic because the knot's
- * curvature never vanishes. */
+ * centre line point. The frames are rotation-minimising (double reflection,
+ * Wang et al. 2008) with the closing twist spread evenly, so consecutive
+ * rings line up and the quads stay nearly rectangular. */
 static void add_knot(builder *b, const double centre[3], double scale, double rt, int segs, int sides, uint32_t mat)
 {
     if (!reserve(b, (uint32_t)(segs * sides), (uint32_t)(2 * segs * sides)))
         return;
+    double (*fr)[2][3] = malloc(sizeof *fr * (size_t)(segs + 1));
+    if (!fr) {
+        b->oom = true;
+        return;
+    }
+    double t0[3], tn[3];
+    knot_tangent(0, scale, t0);
+    double ref[3] = {0, 0, 1}, d = t0[2]; /* any vector not along the tangent */
+    for (int k = 0; k < 3; k++)
+        fr[0][0][k] = ref[k] - d * t0[k];
+    normalize3(fr[0][0]);
+    cross3(t0, fr[0][0], fr[0][1]);
+    double tprev[3] = {t0[0], t0[1], t0[2]};
+    for (int i = 1; i <= segs; i++) {
+        double ti = 2 * M_PI * i / segs, pa[3], pb[3], v1[3], r[3], tl[3], v2[3];
+        knot_point(2 * M_PI * (i - 1) / segs, scale, pa);
+        knot_point(ti, scale, pb);
+        knot_tangent(ti, scale, tn);
+        for (int k = 0; k < 3; k++)
+            v1[k] = pb[k] - pa[k];
+        double c1 = v1[0] * v1[0] + v1[1] * v1[1] + v1[2] * v1[2];
+        double dr = 2 * (v1[0] * fr[i - 1][0][0] + v1[1] * fr[i - 1][0][1] + v1[2] * fr[i - 1][0][2]) / c1;
+        double dt = 2 * (v1[0] * tprev[0] + v1[1] * tprev[1] + v1[2] * tprev[2]) / c1;
+        for (int k = 0; k < 3; k++) {
+            r[k] = fr[i - 1][0][k] - dr * v1[k];
+            tl[k] = tprev[k] - dt * v1[k];
+            v2[k] = tn[k] - tl[k];
+        }
+        double c2 = v2[0] * v2[0] + v2[1] * v2[1] + v2[2] * v2[2];
+        double d2 = c2 > 0 ? 2 * (v2[0] * r[0] + v2[1] * r[1] + v2[2] * r[2]) / c2 : 0;
+        for (int k = 0; k < 3; k++)
+            fr[i][0][k] = r[k] - d2 * v2[k];
+        normalize3(fr[i][0]);
+        cross3(tn, fr[i][0], fr[i][1]);
+        memcpy(tprev, tn, sizeof tprev);
+    }
+    /* Twist left after a full loop: the angle from frame 0 to frame segs. */
+    double twist = atan2(fr[segs][0][0] * fr[0][1][0] + fr[segs][0][1] * fr[0][1][1] + fr[segs][0][2] * fr[0][1][2],
+                         fr[segs][0][0] * fr[0][0][0] + fr[segs][0][1] * fr[0][0][1] + fr[segs][0][2] * fr[0][0][2]);
     uint32_t first = b->s->vertex_count;
     for (int i = 0; i < segs; i++) {
-        double t = 2 * M_PI * i / segs, h = 1e-4, c[3], a[3], z[3];
-        knot_point(t, scale, c);
-        knot_point(t - h, scale, a);
-        knot_point(t + h, scale, z);
-        double tan[3], acc[3], nrm[3], bin[3];
-        for (int k = 0; k < 3; k++) {
-            tan[k] = z[k] - a[k];
-            acc[k] = z[k] - 2 * c[k] + a[k];
-        }
-        double tl = sqrt(tan[0] * tan[0] + tan[1] * tan[1] + tan[2] * tan[2]);
-        for (int k = 0; k < 3; k++)
-            tan[k] /= tl;
-        double d = acc[0] * tan[0] + acc[1] * tan[1] + acc[2] * tan[2];
-        for (int k = 0; k < 3; k++)
-            nrm[k] = acc[k] - d * tan[k];
-        double nl = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-        for (int k = 0; k < 3; k++)
-            nrm[k] /= nl;
-        bin[0] = tan[1] * nrm[2] - tan[2] * nrm[1];
-        bin[1] = tan[2] * nrm[0] - tan[0] * nrm[2];
-        bin[2] = tan[0] * nrm[1] - tan[1] * nrm[0];
+        double c[3];
+        knot_point(2 * M_PI * i / segs, scale, c);
+        double undo = -twist * i / segs;
         for (int j = 0; j < sides; j++) {
-            double phi = 2 * M_PI * j / sides, dir[3], p[3];
+            double phi = 2 * M_PI * j / sides + undo, dir[3], p[3];
             for (int k = 0; k < 3; k++) {
-                dir[k] = cos(phi) * nrm[k] + sin(phi) * bin[k];
+                dir[k] = cos(phi) * fr[i][0][k] + sin(phi) * fr[i][1][k];
                 p[k] = centre[k] + c[k] + rt * dir[k];
             }
             add_vertex(b, p, dir, mat);
         }
     }
+    free(fr);
     for (int i = 0; i < segs; i++)
         for (int j = 0; j < sides; j++) {
             int i1 = (i + 1) % segs, j1 = (j + 1) % sides;
             uint32_t q = first + (uint32_t)(i * sides + j), r = first + (uint32_t)(i1 * sides + j);
             uint32_t s = first + (uint32_t)(i * sides + j1), t = first + (uint32_t)(i1 * sides + j1);
-            /* (tangent, around) order: counter-clockwise seen from outside */
-            add_triangle(b, q, r, t);
-            add_triangle(b, q, t, s);
+            /* (around, tangent) order is counter-clockwise seen from
+             * outside: in the right-handed frame (tangent, u, v), around x
+             * tangent = v x tangent = u points away from the centre line. */
+            add_triangle(b, q, t, r);
+            add_triangle(b, q, s, t);
         }
 }
 
@@ -205,8 +254,9 @@ bool prt_scene_build_default(prt_scene *scene, prt_error *err)
     add_quad(&b, (double[3]){0, 0, 0}, (double[3]){0, 0, 2}, (double[3]){2, 0, 0}, 50, 50, 0);
     /* Knot: centre line radius up to 3 * 0.15 m in the XY plane, tube 7 cm. */
     add_knot(&b, (double[3]){0, 0.56, 0}, 0.15, 0.07, 240, 20, 1);
-    /* Plate: 1.0 m wide, 0.8 m tall, 2 cm thick, behind and left, turned 35 degrees. */
-    add_box(&b, (double[3]){-0.85, 0.4, -0.55}, (double[3]){0.5, 0.4, 0.01}, 35 * M_PI / 180, 16, 2);
+    /* Plate: 1.0 m wide, 0.8 m tall, 2 cm thick, behind and left, turned 35
+     * degrees, 1 cm above the ground (no face coplanar with the ground). */
+    add_box(&b, (double[3]){-0.85, 0.41, -0.55}, (double[3]){0.5, 0.4, 0.01}, 35 * M_PI / 180, 16, 2);
     if (b.oom) {
         prt_scene_free(scene);
         return prt_fail(err, "default scene: out of memory");

@@ -124,8 +124,9 @@ uint32_t prt_mesh_repair_normals(const float *positions, uint32_t vertex_count,
         float *n = normals + 3 * (size_t)v;
         double l = sqrt((double)n[0] * n[0] + (double)n[1] * n[1] + (double)n[2] * n[2]);
         if (l > 1e-20 && isfinite(l)) {
-            for (int j = 0; j < 3; j++)
-                n[j] = (float)(n[j] / l);
+            if (fabs(l - 1) > 1e-6) /* keep already-unit normals bit for bit */
+                for (int j = 0; j < 3; j++)
+                    n[j] = (float)(n[j] / l);
         } else {
             n[0] = n[1] = n[2] = NAN; /* mark for replacement */
             bad++;

@@ -1,4 +1,4 @@
 # tests for src/scene
-foreach t : ['test_scene_transforms', 'test_scene_assets', 'test_scene_errors']
+foreach t : ['test_scene_transforms', 'test_scene_assets', 'test_scene_errors', 'test_material', 'test_normals', 'test_default_scene']
   test(t, executable(t, t + '.c', dependencies : test_dep), env : test_env, suite : ['cpu'])
 endforeach
