@@ -11,9 +11,10 @@
 static const char usage[] =
     "usage: prt scene -o OUT.glb|OUT.gltf\n"
     "\n"
-    "Writes the default scene: a 4 m ground plane, a glossy red torus knot\n"
-    "(dielectric, roughness 0.3) and a thin blue diffuse plate, about 8k vertices\n"
-    "and 15k triangles, +Y up, in metres. .gltf embeds its buffer as a data URI.\n";
+    "Writes the default scene: a studio backdrop (floor curving up into a wall\n"
+    "behind, facing the default camera on +Z), a glossy red torus knot (dielectric,\n"
+    "roughness 0.3) and a thin blue diffuse plate; about 7.8k vertices and 15k\n"
+    "triangles, +Y up, in metres. .gltf embeds its buffer as a data URI.\n";
 
 int prt_cmd_scene(int argc, char **argv)
 {

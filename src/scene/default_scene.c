@@ -1,8 +1,10 @@
 /* The bundled default scene (`prt scene`, data/default.glb), built
- * procedurally so that it is reproducible and small (about 7k vertices, 14k
+ * procedurally so that it is reproducible and small (about 8k vertices, 15k
  * triangles) yet shows what PRT is for:
- *   - a ground plane, finely tessellated because transfer lives at vertices
- *     (shadows are only as sharp as the vertex spacing, 8 cm here);
+ *   - a studio backdrop (floor curving up into a wall behind), finely
+ *     tessellated because transfer lives at vertices (shadows are only as
+ *     sharp as the vertex spacing, 6 cm here); the wall faces the default
+ *     camera on +Z, so shadows and colour bleeding show;
  *   - a (2,3) torus knot standing on it: concave, self-shadowing, a glossy
  *     red dielectric (roughness 0.3, so k_s = 0.04 and Phong s = 61);
  *   - a thin blue plate (2 cm thick box) beside it: a thin part for ray-offset
@@ -87,6 +89,44 @@ static void add_quad(builder *b, const double c[3], const double u[3], const dou
     for (int j = 0; j < nv; j++)
         for (int i = 0; i < nu; i++) {
             uint32_t q = first + (uint32_t)(j * (nu + 1) + i), r = q + 1, s = q + (uint32_t)nu + 1, t = s + 1;
+            add_triangle(b, q, r, t);
+            add_triangle(b, q, t, s);
+        }
+}
+
+/* A studio backdrop ("cyclorama"): a floor from z = z_front back to z_cove,
+ * a quarter-circle cove of radius rc rising into a vertical wall at
+ * z = z_cove - rc up to y = top, half-width hw, spacing about h. Normals are
+ * exact (up on the floor, towards the cove's axis, +Z on the wall), so the
+ * default camera on +Z sees the wall face-on: shadows and colour bleeding
+ * land where they show. */
+static void add_backdrop(builder *b, double hw, double z_front, double z_cove, double rc, double top, double h,
+                         uint32_t mat)
+{
+    int n1 = (int)ceil((z_front - z_cove) / h), n2 = (int)ceil(M_PI / 2 * rc / h), n3 = (int)ceil((top - rc) / h);
+    int rows = n1 + n2 + n3 + 1, cols = (int)ceil(2 * hw / h) + 1;
+    if (!reserve(b, (uint32_t)(rows * cols), (uint32_t)(2 * (rows - 1) * (cols - 1))))
+        return;
+    uint32_t first = b->s->vertex_count;
+    for (int j = 0; j < rows; j++) {
+        double y, z, ny, nz;
+        if (j <= n1) {
+            y = 0, z = z_front - (z_front - z_cove) * j / n1, ny = 1, nz = 0;
+        } else if (j <= n1 + n2) {
+            double th = M_PI / 2 * (j - n1) / n2;
+            y = rc - rc * cos(th), z = z_cove - rc * sin(th), ny = cos(th), nz = sin(th);
+        } else {
+            y = rc + (top - rc) * (j - n1 - n2) / n3, z = z_cove - rc, ny = 0, nz = 1;
+        }
+        for (int i = 0; i < cols; i++) {
+            double p[3] = {-hw + 2 * hw * i / (cols - 1), y, z}, n[3] = {0, ny, nz};
+            add_vertex(b, p, n, mat);
+        }
+    }
+    for (int j = 0; j + 1 < rows; j++)
+        for (int i = 0; i + 1 < cols; i++) {
+            /* +x then along the profile: counter-clockwise seen from the normal side */
+            uint32_t q = first + (uint32_t)(j * cols + i), r = q + 1, s = q + (uint32_t)cols, t = s + 1;
             add_triangle(b, q, r, t);
             add_triangle(b, q, t, s);
         }
@@ -245,18 +285,19 @@ bool prt_scene_build_default(prt_scene *scene, prt_error *err)
     scene->materials = calloc(3, sizeof *scene->materials);
     if (!scene->materials)
         return prt_fail(err, "default scene: out of memory");
-    /* specular 0: pure Lambertian (no glossy transfer for the big ground). */
-    set_material(&scene->materials[0], "ground", 0.8f, 0.8f, 0.8f, 0, 1, 0, false);
+    /* specular 0: pure Lambertian (no glossy transfer for the big backdrop). */
+    set_material(&scene->materials[0], "backdrop", 0.8f, 0.8f, 0.8f, 0, 1, 0, false);
     set_material(&scene->materials[1], "glossy red knot", 0.8f, 0.12f, 0.08f, 0, 0.3f, 1, false);
     set_material(&scene->materials[2], "blue plate", 0.15f, 0.35f, 0.8f, 0, 0.9f, 0, false);
 
-    /* Ground: 4 m x 4 m, 50 x 50 cells, facing +Y. */
-    add_quad(&b, (double[3]){0, 0, 0}, (double[3]){0, 0, 2}, (double[3]){2, 0, 0}, 50, 50, 0);
+    /* Backdrop: 2.4 m wide, floor 1.6 m deep, cove radius 0.5 m, wall up to 1.6 m, 6 cm cells. */
+    add_backdrop(&b, 1.2, 1.0, -0.6, 0.5, 1.6, 0.06, 0);
     /* Knot: centre line radius up to 3 * 0.15 m in the XY plane, tube 7 cm. */
-    add_knot(&b, (double[3]){0, 0.56, 0}, 0.15, 0.07, 240, 20, 1);
-    /* Plate: 1.0 m wide, 0.8 m tall, 2 cm thick, behind and left, turned 35
-     * degrees, 1 cm above the ground (no face coplanar with the ground). */
-    add_box(&b, (double[3]){-0.85, 0.41, -0.55}, (double[3]){0.5, 0.4, 0.01}, 35 * M_PI / 180, 16, 2);
+    add_knot(&b, (double[3]){0.1, 0.56, 0}, 0.15, 0.07, 240, 20, 1);
+    /* Plate: 0.7 m wide, 0.8 m tall, 2 cm thick, left of the knot, its broad
+     * face turned 45 degrees towards the knot and the camera, 1 cm above the
+     * floor (no face coplanar with it). */
+    add_box(&b, (double[3]){-0.8, 0.41, -0.1}, (double[3]){0.35, 0.4, 0.01}, 45 * M_PI / 180, 16, 2);
     if (b.oom) {
         prt_scene_free(scene);
         return prt_fail(err, "default scene: out of memory");
