@@ -4,6 +4,7 @@
 #define PRT_BAKE_BAKE_INTERNAL_H
 
 #include <embree3/rtcore.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdint.h>
 
