@@ -1,12 +1,177 @@
-/* prt bake: not written yet (see the open issues). */
+/* prt bake: loads a glTF scene, bakes one or more transfer policies
+ * (bake/bake.h) and writes a .prt file through a temporary file and rename. */
+#include <limits.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
+#include "app/cli.h"
 #include "app/commands.h"
+#include "bake/bake.h"
+#include "prtfile/prtfile.h"
+#include "scene/scene.h"
+
+static const char usage[] =
+    "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
+    "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
+    "\n"
+    "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
+    "  --policy    unshadowed, shadowed, interreflected, a comma list, or all\n"
+    "              (default shadowed); several policies share their rays\n"
+    "  --bounces   interreflected bounces of diffuse light (default 2)\n"
+    "  --order     SH order N, N^2 coefficients, 1..8 (default 3)\n"
+    "  --samples   rays per vertex over its hemisphere (default 256)\n"
+    "  --threads   worker threads (default: every core); results do not depend on it\n"
+    "  --seed      sample pattern seed (default 0)\n"
+    "  --half      store the transfer as float16 (half the size; error reported)\n"
+    "Glossy matrices are baked only for vertices of glossy materials.\n";
+
+typedef struct bar_state {
+    bool tty;
+    double last;
+} bar_state;
+
+static void progress_bar(void *user, const prt_bake_progress *p)
+{
+    bar_state *b = user;
+    if (!b->tty)
+        return;
+    const int width = 30;
+    int fill = (int)(p->fraction * width + 0.5);
+    char bar[64];
+    for (int i = 0; i < width; i++)
+        bar[i] = i < fill ? '#' : '.';
+    bar[width] = 0;
+    double rate = p->seconds > 0 ? p->rays / p->seconds : 0;
+    double left = p->fraction > 0.01 ? p->seconds * (1 - p->fraction) / p->fraction : -1;
+    char eta[32];
+    if (left >= 0)
+        snprintf(eta, sizeof eta, "%.0f s left", left);
+    else
+        snprintf(eta, sizeof eta, "-- s left");
+    fprintf(stderr, "\rprt: bake [%s] %3.0f%% %6.2f Mrays/s %-12s %-16s", bar, 100 * p->fraction, rate / 1e6,
+            eta, p->stage);
+    fflush(stderr);
+    b->last = p->seconds;
+}
+
+/* Parses "shadowed,interreflected" or "all" into policy bits. */
+static bool parse_policies(const char *text, uint32_t *bits, char *bad, size_t n)
+{
+    *bits = 0;
+    if (strcmp(text, "all") == 0) {
+        *bits = PRT_BAKE_ALL_POLICIES;
+        return true;
+    }
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", text);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        int p = prt_policy_parse(tok);
+        if (p < 0) {
+            snprintf(bad, n, "%s", tok);
+            return false;
+        }
+        *bits |= PRT_BAKE_POLICY_BIT(p);
+    }
+    if (!*bits) {
+        snprintf(bad, n, "%s", text);
+        return false;
+    }
+    return true;
+}
 
 int prt_cmd_bake(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "prt: bake: not available in this build yet\n");
-    return 1;
+    const char *in_path = NULL, *out_path = NULL, *policy_text = "shadowed";
+    int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
+    int seed = 0;
+    bool half = false, bounces_set = false;
+    prt_cli cli = prt_cli_begin("bake", argc, argv, usage);
+    while (prt_cli_next(&cli)) {
+        if (prt_cli_string(&cli, "-o", &out_path)) {
+        } else if (prt_cli_string(&cli, "--policy", &policy_text)) {
+        } else if (prt_cli_int(&cli, "--bounces", 1, PRT_BAKE_MAX_BOUNCES, &bounces)) {
+            bounces_set = true;
+        } else if (prt_cli_int(&cli, "--order", PRT_BAKE_MIN_ORDER, PRT_BAKE_MAX_ORDER, &order)) {
+        } else if (prt_cli_int(&cli, "--samples", 1, PRT_BAKE_MAX_SAMPLES, &samples)) {
+        } else if (prt_cli_int(&cli, "--threads", 1, 256, &threads)) {
+        } else if (prt_cli_int(&cli, "--seed", 0, INT_MAX, &seed)) {
+        } else if (prt_cli_flag(&cli, "--half")) {
+            half = true;
+        } else if (prt_cli_positional(&cli, &in_path)) {
+        } else
+            prt_cli_unknown(&cli);
+    }
+    if (cli.status >= 0)
+        return cli.status;
+    if (!in_path)
+        return prt_cli_usage_error(&cli, "a SCENE.gltf or SCENE.glb is required");
+    if (!out_path)
+        return prt_cli_usage_error(&cli, "-o OUT.prt is required");
+    uint32_t policies;
+    char bad[256];
+    if (!parse_policies(policy_text, &policies, bad, sizeof bad))
+        return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, "
+                                         "interreflected, all)", bad);
+    if (bounces_set && !(policies & PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED)))
+        prt_warn("bake: --bounces applies to the interreflected policy only");
+
+    prt_file f;
+    memset(&f, 0, sizeof f);
+    prt_error err;
+    if (!prt_scene_load_gltf(in_path, &f.scene, &err))
+        return prt_report(&err);
+    snprintf(f.source, sizeof f.source, "%s", in_path);
+
+    bar_state bar = {.tty = isatty(STDERR_FILENO) != 0};
+    prt_bake_params params = {
+        .policies = policies, .bounces = bounces, .order = order, .samples = samples,
+        .threads = threads, .seed = (uint32_t)seed, .progress = progress_bar, .progress_user = &bar,
+    };
+    int count = prt_bake_policy_count(&params);
+    prt_transfer transfers[3];
+    prt_bake_stats st;
+    bool ok = prt_bake(&f.scene, &params, transfers, &st, &err);
+    if (bar.tty)
+        fputc('\n', stderr);
+    if (!ok) {
+        prt_file_free(&f);
+        return prt_report(&err);
+    }
+    f.transfers = transfers;
+    f.transfer_count = (uint32_t)count;
+    prt_write_options opt = {.half = half};
+    ok = prt_file_write(out_path, &f, &opt, &err);
+    if (ok) {
+        fprintf(stderr, "prt: bake: %u vertices (%u glossy), order %d, %d samples: %.1f M rays in %.2f s "
+                        "(%.2f M rays/s, %d threads; BVH %.2f s)\n",
+                f.scene.vertex_count, st.glossy_vertices, order, samples, st.rays / 1e6, st.seconds,
+                st.rays_per_second / 1e6, st.threads, st.build_seconds);
+        for (int i = 0; i < count; i++) {
+            const prt_transfer *t = &transfers[i];
+            char extra[96] = "";
+            if (half) {
+                double mx, rms;
+                prt_transfer_half_error(t, &mx, &rms);
+                snprintf(extra, sizeof extra, ", float16 rel. error max %.2g rms %.2g", mx, rms);
+            }
+            char bb[32] = "";
+            if (t->policy == PRT_POLICY_INTERREFLECTED)
+                snprintf(bb, sizeof bb, " (%d bounces)", t->bounces);
+            fprintf(stderr, "prt: bake: %s%s: Monte Carlo std. error diffuse %.2g, glossy %.2g%s\n",
+                    prt_policy_name(t->policy), bb, t->diffuse_stderr, t->glossy_stderr, extra);
+        }
+        if (st.retraced)
+            fprintf(stderr, "prt: bake: hits exceeded %zu MiB; bounces traced their rays again\n",
+                    (size_t)(PRT_BAKE_DEFAULT_HIT_MEMORY >> 20));
+        fprintf(stderr, "prt: wrote %s\n", out_path);
+    }
+    f.transfers = NULL;
+    f.transfer_count = 0;
+    for (int i = 0; i < count; i++)
+        prt_transfer_free(&transfers[i]);
+    prt_file_free(&f);
+    return ok ? 0 : prt_report(&err);
 }

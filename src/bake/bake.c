@@ -27,6 +27,15 @@
 
 typedef float v8f __attribute__((vector_size(32)));
 
+/* Kernels compiled for AVX2 + FMA too, picked at load time where the CPU has
+ * them (GCC/clang function multi-versioning). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#define PRT_SIMD_CLONES __attribute__((target_clones("avx2,fma", "default")))
+#else
+#define PRT_SIMD_CLONES
+#endif
+
+
 /* A stored hit: triangle (BACK_BIT: the back face of a double-sided
  * material) and barycentrics (u, v) of Embree, quantised to 16 bits. */
 typedef struct hit_rec {
@@ -58,6 +67,7 @@ typedef struct thread_state {
     uint32_t *ps;             /* their sample indices */
     double *vd;               /* variance sums: 2 x (1 + 1 + 3) x n2 */
     double *vg;               /* 2 x (1 + 1 + 3) x n2 x n2 */
+    double cpu_seconds;       /* thread CPU time of the last pass */
 } thread_state;
 
 typedef struct bake_ctx {
@@ -108,25 +118,12 @@ typedef struct bake_ctx {
     const char *stage;
 } bake_ctx;
 
-static bool material_glossy(const prt_material *m)
-{
-    return m->k_s[0] > 0 || m->k_s[1] > 0 || m->k_s[2] > 0;
-}
-
 int prt_bake_policy_count(const prt_bake_params *params)
 {
     uint32_t p = params->policies & PRT_BAKE_ALL_POLICIES;
     if (!p)
         return 1;
     return (p & 1) + ((p >> 1) & 1) + ((p >> 2) & 1);
-}
-
-static void transfer_release(prt_transfer *t)
-{
-    free(t->diffuse);
-    free(t->glossy_slot);
-    free(t->glossy);
-    memset(t, 0, sizeof *t);
 }
 
 static void *aligned_zalloc(size_t bytes)
@@ -281,7 +278,7 @@ static bool ctx_init(bake_ctx *c, const prt_scene *scene, const prt_bake_params 
         if (mi >= scene->material_count)
             return prt_fail(err, "bake: vertex %u has material %u of %u", v, mi, scene->material_count);
         const prt_material *m = &scene->materials[mi];
-        c->glossy_slot[v] = material_glossy(m) ? (int32_t)c->G++ : -1;
+        c->glossy_slot[v] = prt_material_is_glossy(m) ? (int32_t)c->G++ : -1;
         const float *tex = NULL;
         if (m->texture >= 0) {
             if ((uint32_t)m->texture >= scene->texture_count)
@@ -417,7 +414,7 @@ static bool ctx_init(bake_ctx *c, const prt_scene *scene, const prt_bake_params 
 
 /* m (rows of n2p floats, 32-byte aligned) += y y^T on and above the diagonal,
  * in blocks of 8 columns. */
-static void rank1_upper(float *m, int n2, int n2p, const float *y)
+PRT_SIMD_CLONES static void rank1_upper(float *m, int n2, int n2p, const float *y)
 {
     for (int j = 0; j < n2; j++) {
         v8f yj = {y[j], y[j], y[j], y[j], y[j], y[j], y[j], y[j]};
@@ -429,7 +426,7 @@ static void rank1_upper(float *m, int n2, int n2p, const float *y)
 }
 
 /* m (n2 rows of n2p) += a e^T for a full matrix. */
-static void rank1_full(float *m, int n2, int n2p, const float *a, const float *e)
+PRT_SIMD_CLONES static void rank1_full(float *m, int n2, int n2p, const float *a, const float *e)
 {
     const v8f *ev = (const v8f *)e;
     for (int j = 0; j < n2; j++) {
@@ -498,25 +495,26 @@ static bool trace_occluded(bake_ctx *c, const float o[3], const float d[3])
     return r.tfar < 0.0f;
 }
 
-/* eq[c][k] (3 rows of n2p) = exit transfer of the previous bounce at a hit. */
-static void interpolate_exit(const bake_ctx *c, const hit_rec *rec, float *eq)
+/* eq[c][k] (3 rows of n2p) = exit transfer of the previous bounce at a hit
+ * (e_prev rows are n2p long, zero padded). */
+PRT_SIMD_CLONES static void interpolate_exit(const bake_ctx *c, const hit_rec *rec, float *eq)
 {
     uint32_t prim = rec->prim & ~BACK_BIT;
     bool back = rec->prim & BACK_BIT;
     const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
-    float w1 = rec->b1 * (1.0f / 65535.0f), w2 = rec->b2 * (1.0f / 65535.0f);
-    float w[3] = {1.0f - w1 - w2, w1, w2};
-    const int n2 = c->n2, n2p = c->n2p;
-    for (int k = 0; k < 3 * n2p; k++)
-        eq[k] = 0;
+    float w1 = rec->b1 * (1.0f / 65535.0f), w2 = rec->b2 * (1.0f / 65535.0f), w0 = 1.0f - w1 - w2;
+    const int nb = 3 * c->n2p / 8;
+    const v8f *e[3];
     for (int corner = 0; corner < 3; corner++) {
         uint32_t v = tri[corner];
         uint32_t pt = back ? (uint32_t)c->back_point[v] : v;
-        const float *e = c->e_prev + (size_t)pt * 3 * n2;
-        for (int ch = 0; ch < 3; ch++)
-            for (int i = 0; i < n2; i++)
-                eq[ch * n2p + i] += w[corner] * e[ch * n2 + i];
+        e[corner] = (const v8f *)(c->e_prev + (size_t)pt * 3 * c->n2p);
     }
+    v8f a = {w0, w0, w0, w0, w0, w0, w0, w0}, b = {w1, w1, w1, w1, w1, w1, w1, w1};
+    v8f d = {w2, w2, w2, w2, w2, w2, w2, w2};
+    v8f *out = (v8f *)eq;
+    for (int k = 0; k < nb; k++)
+        out[k] = a * e[0][k] + b * e[1][k] + d * e[2][k];
 }
 
 static void point_frame(const bake_ctx *c, uint32_t p, prt_bake_frame *f)
@@ -780,6 +778,8 @@ static void variance_point(bake_ctx *c, thread_state *ts, uint32_t vi, double *o
     double *sg = ts->vg, *qg = glossy ? ts->vg + 5 * n4 : NULL;
     if (glossy)
         memset(ts->vg, 0, sizeof(double) * 10 * n4);
+    /* Entries of the wanted policies only: k0 .. k1 - 1 of (u, s, i r, g, b). */
+    const int k0 = c->want_u ? 0 : c->want_s ? 1 : 2, k1 = c->want_i ? 5 : c->want_s ? 2 : 1;
     float dir[3];
     for (int s = 0; s < S; s++) {
         float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
@@ -802,7 +802,7 @@ static void variance_point(bake_ctx *c, thread_state *ts, uint32_t vi, double *o
             x[1] = vis * x[0];
             for (int ch = 0; ch < 3; ch++)
                 x[2 + ch] = x[1] + (h == 1 ? w * ts->eq[ch * n2p + i] : 0.0);
-            for (int k = 0; k < 5; k++) {
+            for (int k = k0; k < k1; k++) {
                 sd[k * n2 + i] += x[k];
                 qd[k * n2 + i] += x[k] * x[k];
             }
@@ -818,7 +818,7 @@ static void variance_point(bake_ctx *c, thread_state *ts, uint32_t vi, double *o
                 for (int ch = 0; ch < 3; ch++)
                     x[2 + ch] = x[1] + (h == 1 ? tp * ts->y[j] * ts->eq[ch * n2p + k] : 0.0);
                 size_t e = (size_t)j * n2 + k;
-                for (int q = 0; q < 5; q++) {
+                for (int q = k0; q < k1; q++) {
                     sg[q * n4 + e] += x[q];
                     qg[q * n4 + e] += x[q] * x[q];
                 }
@@ -826,13 +826,13 @@ static void variance_point(bake_ctx *c, thread_state *ts, uint32_t vi, double *o
     }
     /* var of the mean = (sum x^2 - (sum x)^2 / S) / (S (S - 1)) */
     const double norm = 1.0 / ((double)S * (S - 1));
-    for (int k = 0; k < 5; k++)
+    for (int k = k0; k < k1; k++)
         for (int i = 0; i < n2; i++) {
             double v = (qd[k * n2 + i] - sd[k * n2 + i] * sd[k * n2 + i] / S) * norm;
             out[k < 2 ? k : 2] += v > 0 ? v : 0;
         }
     if (glossy)
-        for (int k = 0; k < 5; k++)
+        for (int k = k0; k < k1; k++)
             for (size_t e = 0; e < n4; e++) {
                 double v = (qg[k * n4 + e] - sg[k * n4 + e] * sg[k * n4 + e] / S) * norm;
                 out[3 + (k < 2 ? k : 2)] += v > 0 ? v : 0;
@@ -867,10 +867,19 @@ typedef struct worker_arg {
     thread_state *ts;
 } worker_arg;
 
+static double thread_cpu_seconds(void)
+{
+    struct timespec t;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0)
+        return 0;
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 static void *worker(void *arg)
 {
     worker_arg *a = arg;
     bake_ctx *c = a->c;
+    double cpu0 = thread_cpu_seconds();
     for (;;) {
         uint32_t chunk = atomic_fetch_add(&c->next_chunk, 1);
         if (chunk >= c->items)
@@ -883,6 +892,7 @@ static void *worker(void *arg)
         }
         atomic_fetch_add_explicit(&c->units, 1, memory_order_relaxed);
     }
+    a->ts->cpu_seconds = thread_cpu_seconds() - cpu0;
     atomic_fetch_add(&c->workers_done, 1);
     return NULL;
 }
@@ -956,7 +966,7 @@ static bool transfer_alloc(bake_ctx *c, prt_transfer *t, prt_policy policy)
     t->glossy_slot = malloc(sizeof(int32_t) * (c->V ? c->V : 1));
     t->glossy = c->G ? calloc((size_t)c->G * t->channels * n2 * n2, sizeof(float)) : NULL;
     if (!t->diffuse || !t->glossy_slot || (c->G && !t->glossy)) {
-        transfer_release(t);
+        prt_transfer_free(t);
         return false;
     }
     memcpy(t->glossy_slot, c->glossy_slot, sizeof(int32_t) * c->V);
@@ -1002,7 +1012,7 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
             goto oom;
         size_t n2 = (size_t)c->n2;
         c->tsh = calloc((size_t)c->P * n2 + 1, sizeof(float));
-        c->e_prev = malloc(sizeof(float) * c->P * 3 * n2);
+        c->e_prev = aligned_zalloc(sizeof(float) * c->P * 3 * (size_t)c->n2p);
         c->t_cur = malloc(sizeof(float) * c->P * 3 * n2);
         c->nchunks = (c->P + CHUNK - 1) / CHUNK;
         c->chunks = calloc(c->nchunks, sizeof(chunk_hits));
@@ -1038,11 +1048,12 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
     if (c->want_i) {
         const size_t n2 = (size_t)c->n2;
         char stage[64];
+        const size_t n2p = (size_t)c->n2p;
         for (uint32_t p = 0; p < c->P; p++) {
             const float *a = c->albedo + 3 * (size_t)c->point_vertex[p];
             for (int ch = 0; ch < 3; ch++)
                 for (size_t i = 0; i < n2; i++)
-                    c->e_prev[(p * 3 + ch) * n2 + i] = a[ch] * c->tsh[p * n2 + i];
+                    c->e_prev[(p * 3 + ch) * n2p + i] = a[ch] * c->tsh[p * n2 + i];
         }
         for (int b = 1; b <= c->bounces; b++) {
             snprintf(stage, sizeof stage, "bounce %d/%d", b, c->bounces);
@@ -1055,7 +1066,7 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
                 const float *a = c->albedo + 3 * (size_t)c->point_vertex[p];
                 for (int ch = 0; ch < 3; ch++)
                     for (size_t i = 0; i < n2; i++)
-                        c->e_prev[(p * 3 + ch) * n2 + i] = a[ch] * c->t_cur[(p * 3 + ch) * n2 + i];
+                        c->e_prev[(p * 3 + ch) * n2p + i] = a[ch] * c->t_cur[(p * 3 + ch) * n2 + i];
             }
         }
         memcpy(c->out_i->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
@@ -1104,12 +1115,12 @@ done:
     free(c);
     if (!ok)
         for (int i = 0; i < nout; i++)
-            transfer_release(&out[i]);
+            prt_transfer_free(&out[i]);
     return ok;
 }
 
 bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *params, uint32_t stride,
-                             uint64_t *rays, double *seconds, prt_error *err)
+                             uint64_t *rays, double *seconds, double *cpu_seconds, prt_error *err)
 {
     prt_bake_params p = *params;
     p.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED);
@@ -1149,6 +1160,9 @@ bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *para
     run_pass(c, PASS_BARE, (uint32_t)((n + c->per_chunk - 1) / c->per_chunk), &units, 1);
     *seconds = prt_now_seconds() - t0;
     *rays = n;
+    *cpu_seconds = 0;
+    for (int i = 0; i < c->threads; i++)
+        *cpu_seconds += c->ts[i].cpu_seconds;
     ok = true;
 done:
     ctx_free(c);

@@ -101,9 +101,10 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
 /* Benchmark baseline: the rays a shadowed bake casts from every stride-th
  * vertex (same origins and directions), generated beforehand and then traced
  * with bare rtcOccluded1 calls on params->threads threads in the same Embree
- * scene set-up. Reports the rays traced and the wall-clock seconds of the
- * tracing alone. */
+ * scene set-up. Reports the rays traced, the wall-clock seconds of the
+ * tracing alone and the CPU seconds of the tracing threads (robust against
+ * other processes sharing the cores). */
 bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *params, uint32_t stride,
-                             uint64_t *rays, double *seconds, prt_error *err);
+                             uint64_t *rays, double *seconds, double *cpu_seconds, prt_error *err);
 
 #endif

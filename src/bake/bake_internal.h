@@ -34,6 +34,7 @@ void prt_bake_device_destroy(prt_bake_device *d);
 /* Per-bake tables: the azimuth of Hammersley point s is 2 pi radinv(s). */
 typedef struct prt_bake_samples {
     int count;
+    float *u;                 /* s / count */
     float *cos_phi, *sin_phi; /* count entries */
 } prt_bake_samples;
 
@@ -60,7 +61,7 @@ void prt_bake_frame_init(prt_bake_frame *f, const float origin[3], const float n
 static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_samples *tab, int s,
                                        float dir[3])
 {
-    float u = (float)s / (float)tab->count + f->shift;
+    float u = tab->u[s] + f->shift;
     if (u >= 1.0f)
         u -= 1.0f;
     float z, r;
@@ -72,13 +73,10 @@ static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_s
         r = sqrtf(u);
     }
     float x = r * tab->cos_phi[s], y = r * tab->sin_phi[s];
-    float d0 = x * f->t[0] + y * f->b[0] + z * f->n[0];
-    float d1 = x * f->t[1] + y * f->b[1] + z * f->n[1];
-    float d2 = x * f->t[2] + y * f->b[2] + z * f->n[2];
-    float inv = 1.0f / sqrtf(d0 * d0 + d1 * d1 + d2 * d2);
-    dir[0] = d0 * inv;
-    dir[1] = d1 * inv;
-    dir[2] = d2 * inv;
+    /* Unit to float rounding: the frame is orthonormal and x^2 + y^2 + z^2 = 1. */
+    dir[0] = x * f->t[0] + y * f->b[0] + z * f->n[0];
+    dir[1] = x * f->t[1] + y * f->b[1] + z * f->n[1];
+    dir[2] = x * f->t[2] + y * f->b[2] + z * f->n[2];
     return z;
 }
 

@@ -7,9 +7,10 @@
 bool prt_bake_samples_init(prt_bake_samples *s, int count, prt_error *err)
 {
     s->count = count;
+    s->u = malloc(sizeof(float) * (size_t)count);
     s->cos_phi = malloc(sizeof(float) * (size_t)count);
     s->sin_phi = malloc(sizeof(float) * (size_t)count);
-    if (!s->cos_phi || !s->sin_phi) {
+    if (!s->u || !s->cos_phi || !s->sin_phi) {
         prt_bake_samples_free(s);
         return prt_fail(err, "bake: out of memory for %d sample directions", count);
     }
@@ -22,6 +23,7 @@ bool prt_bake_samples_init(prt_bake_samples *s, int count, prt_error *err)
         v = ((v >> 8) & 0x00FF00FFu) | ((v & 0x00FF00FFu) << 8);
         v = (v >> 16) | (v << 16);
         double phi = 2 * M_PI * (double)v * (1.0 / 4294967296.0);
+        s->u[i] = (float)((double)i / count);
         s->cos_phi[i] = (float)cos(phi);
         s->sin_phi[i] = (float)sin(phi);
     }
@@ -30,9 +32,10 @@ bool prt_bake_samples_init(prt_bake_samples *s, int count, prt_error *err)
 
 void prt_bake_samples_free(prt_bake_samples *s)
 {
+    free(s->u);
     free(s->cos_phi);
     free(s->sin_phi);
-    s->cos_phi = s->sin_phi = NULL;
+    s->u = s->cos_phi = s->sin_phi = NULL;
     s->count = 0;
 }
 

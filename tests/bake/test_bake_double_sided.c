@@ -59,8 +59,8 @@ int main(void)
      * 0.02 more than a black underside everywhere below the plate. */
     CHECK(min_ac > 0.02, "single-sided back face reflects nothing (min gain %g)", min_ac);
     for (int k = 0; k < 3; k++) {
-        tm_transfer_free(&t[k][0]);
-        tm_transfer_free(&t[k][1]);
+        prt_transfer_free(&t[k][0]);
+        prt_transfer_free(&t[k][1]);
         tm_free(&s[k]);
     }
     return prt_test_end("test_bake_double_sided");

@@ -70,7 +70,7 @@ int main(void)
     prt_error err;
     CHECK(prt_bake(&s, &p, &t, NULL, &err), "zero normal: %s", err.message);
     CHECK_NEAR(t.diffuse[0], 0.28209479, 1e-6, "zero normal replaced by the face normal");
-    tm_transfer_free(&t);
+    prt_transfer_free(&t);
     tm_free(&s);
     return prt_test_end("test_bake_errors");
 }

@@ -50,7 +50,7 @@ int main(void)
         for (int k = 0; k < 3; k++) {
             exit_stats(&s, &t[k], 0.6, &mean, &dev);
             CHECK(dev < 1e-5, "convex sphere, policy %d: exit = albedo (max dev %g)", k, dev);
-            tm_transfer_free(&t[k]);
+            prt_transfer_free(&t[k]);
         }
     }
     tm_free(&s);
@@ -64,7 +64,7 @@ int main(void)
         for (int k = 0; k < 2; k++) {
             exit_stats(&s, &t[k], 0, &mean, &dev);
             CHECK(dev == 0, "closed sphere inside, policy %d: no light leaks in (max %g)", k, dev);
-            tm_transfer_free(&t[k]);
+            prt_transfer_free(&t[k]);
         }
     }
     tm_free(&s);
@@ -105,8 +105,8 @@ int main(void)
             CHECK(dev < 0.1 * want, "integrating sphere, interreflected worst vertex %g", dev);
             CHECK(mean > prev_mean, "each bounce adds light");
             prev_mean = mean;
-            tm_transfer_free(&t[0]);
-            tm_transfer_free(&t[1]);
+            prt_transfer_free(&t[0]);
+            prt_transfer_free(&t[1]);
         }
         tm_free(&s);
     }
@@ -124,7 +124,7 @@ int main(void)
             break;
         exit_stats(&s, &t[0], 0, &e[k], &dev);
         CHECK(isfinite(e[k]) && e[k] < 1, "albedo 0.99, %d bounces: finite, below 1 (%g)", bl[k], e[k]);
-        tm_transfer_free(&t[0]);
+        prt_transfer_free(&t[0]);
     }
     double limit = 0.99 * f / (1 - 0.99 * (1 - f));
     printf("albedo 0.99: B=5 %.6f B=10 %.6f B=50 %.6f limit %.6f\n", e[0], e[1], e[2], limit);

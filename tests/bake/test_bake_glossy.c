@@ -71,7 +71,7 @@ int main(void)
     /* 3 RMS standard errors of an entry, scaled by |L_00| = 2 sqrt(pi). */
     CHECK(sqrt(se) < 3 * 2 * sqrt(M_PI) * t[0].glossy_stderr, "M L_const = hemisphere projection");
     for (int k = 0; k < 3; k++)
-        tm_transfer_free(&t[k]);
+        prt_transfer_free(&t[k]);
     tm_free(&s);
 
     /* Glossy plane under a sphere of albedo (0.2, 0.5, 0.8). */
@@ -123,7 +123,7 @@ int main(void)
         CHECK_NEAR((ti[2 * N2] - ts[0]) / (ti[0] - ts[0]), 4.0, 1e-3, "diffuse bounce linear in albedo");
     }
     for (int k = 0; k < 2; k++)
-        tm_transfer_free(&t[k]);
+        prt_transfer_free(&t[k]);
     tm_free(&s);
     return prt_test_end("test_bake_glossy");
 }

@@ -108,13 +108,13 @@ int main(void)
             /* 8 mm of rounding on a 2 m model moves edges by 0.4%: a few percent
              * of the transfer at worst. */
             CHECK(loose < 0.05, "translated vs unrounded model: max %g", loose);
-            tm_transfer_free(&t[q]);
+            prt_transfer_free(&t[q]);
         }
         tm_free(&s);
     }
     for (int q = 0; q < 3; q++) {
-        tm_transfer_free(&ref[q]);
-        tm_transfer_free(&rounded[q]);
+        prt_transfer_free(&ref[q]);
+        prt_transfer_free(&rounded[q]);
     }
     return prt_test_end("test_bake_scale");
 }

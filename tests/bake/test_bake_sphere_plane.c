@@ -46,7 +46,7 @@ int main(void)
     /* The sphere's top sees the whole hemisphere (the plane is below its horizon). */
     double top[3] = {0, h + r, 0};
     CHECK_NEAR(tm_furnace_exit(&s, &t, tm_nearest(&s, top), 0), 0.3, 1e-5, "sphere top unshadowed");
-    tm_transfer_free(&t);
+    prt_transfer_free(&t);
     tm_free(&s);
     return prt_test_end("test_bake_sphere_plane");
 }

@@ -51,7 +51,7 @@ int main(void)
         for (int q = 0; q < 3; q++) {
             CHECK(same(&ref[q], &t[q], (size_t)order * order), "policy %d: %d threads%s = 1 thread bit for bit",
                   q, threads[k], k == 2 ? " re-tracing" : "");
-            tm_transfer_free(&t[q]);
+            prt_transfer_free(&t[q]);
         }
     }
     /* A different seed gives different (but equally valid) samples. */
@@ -61,8 +61,8 @@ int main(void)
     CHECK(prt_bake(&s, &p, t, NULL, &err), "bake: %s", err.message);
     CHECK(!same(&ref[1], &t[1], (size_t)order * order), "seed changes the samples");
     for (int q = 0; q < 3; q++) {
-        tm_transfer_free(&t[q]);
-        tm_transfer_free(&ref[q]);
+        prt_transfer_free(&t[q]);
+        prt_transfer_free(&ref[q]);
     }
     tm_free(&s);
     return prt_test_end("test_bake_threads");

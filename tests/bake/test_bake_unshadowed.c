@@ -71,7 +71,7 @@ static result run(prt_scene *s, int samples, const double *A, const double *H)
     CHECK(t.policy == PRT_POLICY_UNSHADOWED && t.order == ORDER && t.samples == samples &&
               t.channels == 1 && t.vertex_count == s->vertex_count && t.seed == 3,
           "header fields");
-    tm_transfer_free(&t);
+    prt_transfer_free(&t);
     return r;
 }
 

@@ -20,24 +20,8 @@ static tm_caps tm_cap;
 
 static inline void tm_free(prt_scene *s)
 {
-    free(s->positions);
-    free(s->normals);
-    free(s->uvs);
-    free(s->colors);
-    free(s->indices);
-    free(s->vertex_material);
-    free(s->materials);
-    free(s->textures);
-    memset(s, 0, sizeof *s);
+    prt_scene_free(s);
     tm_cap.vcap = tm_cap.tcap = 0;
-}
-
-static inline void tm_transfer_free(prt_transfer *t)
-{
-    free(t->diffuse);
-    free(t->glossy_slot);
-    free(t->glossy);
-    memset(t, 0, sizeof *t);
 }
 
 /* Starts an empty scene with `count` white diffuse single-sided materials. */
@@ -189,18 +173,7 @@ static inline void tm_transform(prt_scene *s, double scale, const double offset[
             s->positions[3 * v + k] = (float)(s->positions[3 * v + k] * scale + offset[k]);
 }
 
-static inline void tm_bounds(prt_scene *s)
-{
-    for (int k = 0; k < 3; k++) {
-        s->bounds_min[k] = INFINITY;
-        s->bounds_max[k] = -INFINITY;
-    }
-    for (uint32_t v = 0; v < s->vertex_count; v++)
-        for (int k = 0; k < 3; k++) {
-            s->bounds_min[k] = fminf(s->bounds_min[k], s->positions[3 * v + k]);
-            s->bounds_max[k] = fmaxf(s->bounds_max[k], s->positions[3 * v + k]);
-        }
-}
+static inline void tm_bounds(prt_scene *s) { prt_scene_update_bounds(s); }
 
 /* Exit radiance of channel ch at vertex v under a constant environment of
  * radiance 1 (L_00 = 2 sqrt(pi)): rho_d sum T_i L_i. */
