@@ -1,1 +1,2 @@
-prt_sources += files()
+prt_sources += files('device.c', 'resources.c')
+prt_deps += vulkan_dep

@@ -1,1 +1,1 @@
-prt_sources += files()
+prt_sources += files('renderer.c', 'light.c')

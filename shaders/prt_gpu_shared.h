@@ -1,0 +1,99 @@
+/* Layouts shared by the C renderer and the GLSL shaders: workgroup size,
+ * descriptor bindings, the per-frame uniform block and the material record.
+ * GLSL sees the VULKAN macro (glslang defines it for --target-env vulkan*);
+ * C sees the struct mirrors, whose sizes and offsets are checked with
+ * _Static_assert against the std140 / std430 rules. */
+#ifndef PRT_GPU_SHARED_H
+#define PRT_GPU_SHARED_H
+
+/* Invocations per relight workgroup: one vertex (or glossy vertex) each. */
+#define PRT_RELIGHT_WG 64
+/* Largest SH order the renderer supports (bands 0..7, 64 coefficients). */
+#define PRT_GPU_MAX_ORDER 8
+#define PRT_GPU_MAX_COEFFS (PRT_GPU_MAX_ORDER * PRT_GPU_MAX_ORDER)
+
+/* Relight (compute) descriptor set 0. */
+#define PRT_RELIGHT_BIND_FRAME 0    /* uniform Frame */
+#define PRT_RELIGHT_BIND_TRANSFER 1 /* one chunk of transfer data, SoA (see relight.comp) */
+#define PRT_RELIGHT_BIND_OUT 2      /* per-vertex exit data */
+
+/* Raster descriptor set 0 (shade.vert, shade.frag, background.frag). */
+#define PRT_SHADE_BIND_FRAME 0
+#define PRT_SHADE_BIND_INDICES 1    /* uint[3 T], triangles grouped by material */
+#define PRT_SHADE_BIND_POSITIONS 2  /* float[3 V] object space */
+#define PRT_SHADE_BIND_NORMALS 3    /* float[3 V] */
+#define PRT_SHADE_BIND_UVS 4        /* float[2 V] */
+#define PRT_SHADE_BIND_COLORS 5     /* float[4 V] */
+#define PRT_SHADE_BIND_DIFFUSE 6    /* vec4[V]: sum_i T_i L_i (rgb) */
+#define PRT_SHADE_BIND_SLOTS 7      /* int[V]: glossy slot or -1 */
+#define PRT_SHADE_BIND_GLOSSY 8     /* float[G][N^2][3]: c = M L */
+#define PRT_SHADE_BIND_MATERIALS 9  /* prt_gpu_material[] */
+#define PRT_SHADE_BIND_TEXTURES 10  /* sampler2D[max(1, texture count)], sRGB */
+#define PRT_SHADE_BIND_ENV 11       /* sampler2D lat-long environment, RGBA32F */
+
+/* Shade push-constant flags. */
+#define PRT_SHADE_HAS_UVS 1
+#define PRT_SHADE_HAS_COLORS 2
+
+#ifdef VULKAN
+/* Per-frame data (std140). model: object to world (rotation about the box
+ * centre). cam_pos_obj: the eye in object space (glossy shading works in
+ * object space, where the transfer and the rotated light live). cam_u/v/w:
+ * the world camera basis as prt_camera (u.w = tan(fov/2) aspect, v.w =
+ * tan(fov/2)), for the background rays. env_inv: world direction to the
+ * unrotated map's direction (R_env^-1). viewport: width, height. light:
+ * environment coefficients rotated into object space, rgb. */
+#define PRT_FRAME_BLOCK(binding_)                                                   \
+    layout(std140, set = 0, binding = binding_) uniform Frame {                     \
+        mat4 view; mat4 proj; mat4 model;                                           \
+        vec4 cam_pos_obj; vec4 cam_u; vec4 cam_v; vec4 cam_w;                       \
+        mat4 env_inv; vec4 viewport;                                                \
+        vec4 light[PRT_GPU_MAX_COEFFS];                                             \
+    } frame;
+
+/* std430: rho_d (rgb), k_s (rgb), phong f_l for l = 0..7, info = (texture or
+ * -1, double sided, glossy, 0). */
+struct prt_gpu_material {
+    vec4 rho_d;
+    vec4 k_s;
+    vec4 phong[2];
+    ivec4 info;
+};
+#else
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct prt_gpu_frame {
+    float view[16], proj[16], model[16]; /* column-major */
+    float cam_pos_obj[4], cam_u[4], cam_v[4], cam_w[4];
+    float env_inv[16];
+    float viewport[4];
+    float light[4 * PRT_GPU_MAX_COEFFS];
+} prt_gpu_frame;
+_Static_assert(offsetof(prt_gpu_frame, cam_pos_obj) == 192, "std140 Frame layout");
+_Static_assert(offsetof(prt_gpu_frame, env_inv) == 256, "std140 Frame layout");
+_Static_assert(offsetof(prt_gpu_frame, light) == 336, "std140 Frame layout");
+_Static_assert(sizeof(prt_gpu_frame) == 336 + 16 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
+
+typedef struct prt_gpu_material {
+    float rho_d[4];
+    float k_s[4];
+    float phong[8];
+    int32_t info[4];
+} prt_gpu_material;
+_Static_assert(sizeof(prt_gpu_material) == 80, "std430 material size");
+_Static_assert(offsetof(prt_gpu_material, info) == 64, "std430 material layout");
+
+typedef struct prt_gpu_relight_push {
+    uint32_t first;  /* global index of the chunk's first item */
+    uint32_t count;  /* items in this chunk */
+    uint32_t stride; /* the chunk's capacity: SoA stride of its transfer data */
+} prt_gpu_relight_push;
+
+typedef struct prt_gpu_shade_push {
+    uint32_t material;
+    uint32_t flags;
+} prt_gpu_shade_push;
+#endif
+
+#endif

@@ -1,0 +1,937 @@
+/* The PRT renderer: resources sized from a .prt, one frame recorded into a
+ * caller's command buffer (see renderer.h). */
+#include "render/renderer.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render/light.h"
+
+#include "background.frag.h"
+#include "background.vert.h"
+#include "relight.comp.h"
+#include "shade.frag.h"
+#include "shade.vert.h"
+
+#define TIMESTAMPS 3
+
+static const prt_transfer *find_transfer(const prt_file *f, prt_policy p)
+{
+    for (uint32_t i = 0; i < f->transfer_count; i++)
+        if (f->transfers[i].policy == p)
+            return &f->transfers[i];
+    return NULL;
+}
+
+static const char *policy_name(prt_policy p)
+{
+    return p == PRT_POLICY_UNSHADOWED ? "unshadowed" : p == PRT_POLICY_SHADOWED ? "shadowed"
+         : p == PRT_POLICY_INTERREFLECTED ? "interreflected" : "unknown";
+}
+
+static uint32_t gcd_u64(uint64_t a, uint64_t b)
+{
+    while (b) {
+        uint64_t t = a % b;
+        a = b;
+        b = t;
+    }
+    return (uint32_t)a;
+}
+
+/* Splits `items` items of `item_floats` floats into chunks no larger than
+ * max_bytes, each starting at an offset aligned for a storage binding. */
+static bool plan_chunks(uint32_t items, uint32_t item_floats, uint64_t max_bytes, uint64_t align,
+                        prt_render_chunk **out, uint32_t *count, VkDeviceSize *total, const char *what,
+                        prt_error *err)
+{
+    *out = NULL;
+    *count = 0;
+    *total = 0;
+    if (items == 0)
+        return true;
+    uint64_t item_bytes = (uint64_t)item_floats * 4;
+    uint64_t step = align / gcd_u64(align, item_bytes); /* items per aligned offset */
+    uint64_t cap = max_bytes / item_bytes;
+    cap -= cap % step;
+    if (cap == 0)
+        return prt_fail(err, "%s transfer: one vertex (%llu bytes) exceeds the storage binding limit of %llu bytes",
+                        what, (unsigned long long)item_bytes, (unsigned long long)max_bytes);
+    if (cap > items)
+        cap = items;
+    uint32_t n = (uint32_t)((items + cap - 1) / cap);
+    prt_render_chunk *c = calloc(n, sizeof *c);
+    if (!c)
+        return prt_fail(err, "out of memory");
+    VkDeviceSize offset = 0;
+    for (uint32_t q = 0; q < n; q++) {
+        c[q].first = (uint32_t)(q * cap);
+        c[q].count = (uint32_t)((items - c[q].first) < cap ? items - c[q].first : cap);
+        c[q].stride = c[q].count;
+        c[q].offset = offset;
+        c[q].bytes = (VkDeviceSize)c[q].stride * item_bytes;
+        offset += c[q].bytes; /* aligned: every chunk but the last holds cap items */
+    }
+    *out = c;
+    *count = n;
+    *total = offset;
+    return true;
+}
+
+/* Uploads transfer data (layout [item][e]) into SoA chunks ([e][item]). */
+static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_chunk *chunks, uint32_t n,
+                          const float *src, uint32_t item_floats, prt_error *err)
+{
+    size_t max_bytes = 0;
+    for (uint32_t q = 0; q < n; q++)
+        if (chunks[q].bytes > max_bytes)
+            max_bytes = chunks[q].bytes;
+    float *tmp = malloc(max_bytes ? max_bytes : 4);
+    if (!tmp)
+        return prt_fail(err, "out of memory staging %zu bytes of transfer data", max_bytes);
+    bool ok = true;
+    for (uint32_t q = 0; q < n && ok; q++) {
+        const prt_render_chunk *c = &chunks[q];
+        for (uint32_t i = 0; i < c->count; i++) {
+            const float *s = src + (size_t)(c->first + i) * item_floats;
+            for (uint32_t e = 0; e < item_floats; e++)
+                tmp[(size_t)e * c->stride + i] = s[e];
+        }
+        ok = prt_gpu_buffer_upload(gpu, buf, c->offset, tmp, c->bytes, err);
+    }
+    free(tmp);
+    return ok;
+}
+
+static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *buf, const char *what,
+                           prt_error *err)
+{
+    if (size > r->gpu->max_storage_range)
+        return prt_fail(err, "%s: %llu bytes exceed the device's storage binding limit (%llu bytes)", what,
+                        (unsigned long long)size, (unsigned long long)r->gpu->max_storage_range);
+    return prt_gpu_buffer_create(r->gpu, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, buf, err);
+}
+
+static bool upload_storage(prt_renderer *r, prt_gpu_buffer *buf, const void *data, VkDeviceSize size,
+                           const char *what, prt_error *err)
+{
+    return storage_buffer(r, size, buf, what, err) && prt_gpu_buffer_upload(r->gpu, buf, 0, data, size, err);
+}
+
+static bool create_textures(prt_renderer *r, const prt_scene *scene, prt_error *err)
+{
+    r->texture_count = scene->texture_count ? scene->texture_count : 1;
+    r->textures = calloc(r->texture_count, sizeof *r->textures);
+    if (!r->textures)
+        return prt_fail(err, "out of memory");
+    for (uint32_t i = 0; i < r->texture_count; i++) {
+        static const uint8_t white[4] = {255, 255, 255, 255};
+        const prt_texture *t = scene->texture_count ? &scene->textures[i] : NULL;
+        uint32_t w = t ? (uint32_t)t->width : 1, h = t ? (uint32_t)t->height : 1;
+        /* sRGB format: the sampler decodes base colour to linear per texel. */
+        if (!prt_gpu_image_create(r->gpu, w, h, VK_FORMAT_R8G8B8A8_SRGB,
+                                  VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                  VK_IMAGE_ASPECT_COLOR_BIT, &r->textures[i], err) ||
+            !prt_gpu_image_upload(r->gpu, &r->textures[i], t ? t->rgba : white, 4, err))
+            return false;
+    }
+    VkSamplerCreateInfo sci = {.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
+                               .magFilter = VK_FILTER_LINEAR, .minFilter = VK_FILTER_LINEAR,
+                               .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                               .addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+                               .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+                               .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT, .maxLod = 0};
+    if (!VK_CHECK(vkCreateSampler(r->gpu->device, &sci, NULL, &r->tex_sampler)))
+        return false;
+    sci.magFilter = sci.minFilter = VK_FILTER_NEAREST;
+    sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    return VK_CHECK(vkCreateSampler(r->gpu->device, &sci, NULL, &r->env_sampler));
+}
+
+static bool create_env_image(prt_renderer *r, const prt_image *env, prt_error *err)
+{
+    int w = env ? env->width : 1, h = env ? env->height : 1;
+    float *rgba = malloc(sizeof(float) * 4 * (size_t)w * h);
+    if (!rgba)
+        return prt_fail(err, "out of memory");
+    for (long p = 0; p < (long)w * h; p++)
+        for (int c = 0; c < 4; c++)
+            rgba[4 * p + c] = (env && c < 3) ? env->pixels[p * env->channels + (c < env->channels ? c : 0)] : 0.0f;
+    prt_gpu_image img;
+    bool ok = prt_gpu_image_create(r->gpu, (uint32_t)w, (uint32_t)h, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                   VK_IMAGE_ASPECT_COLOR_BIT, &img, err) &&
+              prt_gpu_image_upload(r->gpu, &img, rgba, 16, err);
+    free(rgba);
+    if (!ok)
+        return false;
+    prt_gpu_image_destroy(r->gpu, &r->env);
+    r->env = img;
+    return true;
+}
+
+static bool create_layouts(prt_renderer *r, prt_error *err)
+{
+    VkDevice dev = r->gpu->device;
+    VkDescriptorSetLayoutBinding rb[3] = {
+        {PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
+        {PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
+        {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
+    VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+                                           .bindingCount = 3, .pBindings = rb};
+    if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->relight_dsl)))
+        return false;
+    const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    VkDescriptorSetLayoutBinding sb[12];
+    for (uint32_t b = 0; b < 12; b++)
+        sb[b] = (VkDescriptorSetLayoutBinding){b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vf, NULL};
+    sb[PRT_SHADE_BIND_FRAME].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    sb[PRT_SHADE_BIND_TEXTURES].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    sb[PRT_SHADE_BIND_TEXTURES].descriptorCount = r->texture_count;
+    sb[PRT_SHADE_BIND_TEXTURES].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    sb[PRT_SHADE_BIND_ENV].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    sb[PRT_SHADE_BIND_ENV].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    lci.bindingCount = 12;
+    lci.pBindings = sb;
+    if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->shade_dsl)))
+        return false;
+
+    VkPushConstantRange rpc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(prt_gpu_relight_push)};
+    VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+                                       .setLayoutCount = 1, .pSetLayouts = &r->relight_dsl,
+                                       .pushConstantRangeCount = 1, .pPushConstantRanges = &rpc};
+    if (!VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->relight_layout)))
+        return false;
+    VkPushConstantRange spc = {vf, 0, sizeof(prt_gpu_shade_push)};
+    plci.pSetLayouts = &r->shade_dsl;
+    plci.pPushConstantRanges = &spc;
+    return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->shade_layout));
+}
+
+static bool create_compute(prt_renderer *r, int glossy, VkPipeline *out, prt_error *err)
+{
+    VkShaderModule mod;
+    if (!prt_gpu_shader_create(r->gpu, prt_spv_relight_comp, sizeof prt_spv_relight_comp, &mod, err))
+        return false;
+    int32_t values[3] = {r->order, r->channels, glossy};
+    VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
+    VkSpecializationInfo spec = {3, entries, sizeof values, values};
+    VkComputePipelineCreateInfo ci = {
+        .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+        .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                  .stage = VK_SHADER_STAGE_COMPUTE_BIT, .module = mod, .pName = "main",
+                  .pSpecializationInfo = &spec},
+        .layout = r->relight_layout};
+    bool ok = VK_CHECK(vkCreateComputePipelines(r->gpu->device, VK_NULL_HANDLE, 1, &ci, NULL, out));
+    vkDestroyShaderModule(r->gpu->device, mod, NULL);
+    return ok;
+}
+
+static bool create_render_pass(prt_renderer *r, prt_error *err)
+{
+    VkImageLayout final = r->params.final_layout;
+    VkAttachmentDescription att[2] = {
+        {0, r->params.color_format, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
+         VK_ATTACHMENT_STORE_OP_STORE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
+         VK_IMAGE_LAYOUT_UNDEFINED, final},
+        {0, VK_FORMAT_D32_SFLOAT, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
+         VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
+         VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL}};
+    VkAttachmentReference cref = {0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    VkAttachmentReference dref = {1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub = {.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS,
+                                .colorAttachmentCount = 1, .pColorAttachments = &cref,
+                                .pDepthStencilAttachment = &dref};
+    const VkPipelineStageFlags frag_tests = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                                            VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    bool to_transfer = final == VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    VkSubpassDependency deps[2] = {
+        /* Previous use of the colour and depth images (earlier frames, the
+         * presentation engine through the caller's semaphore). */
+        {VK_SUBPASS_EXTERNAL, 0,
+         VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | frag_tests | VK_PIPELINE_STAGE_TRANSFER_BIT,
+         VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | frag_tests,
+         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_READ_BIT |
+             VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+         0},
+        {0, VK_SUBPASS_EXTERNAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+         to_transfer ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
+         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, to_transfer ? VK_ACCESS_TRANSFER_READ_BIT : 0, 0}};
+    VkRenderPassCreateInfo rci = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO,
+                                  .attachmentCount = 2, .pAttachments = att, .subpassCount = 1,
+                                  .pSubpasses = &sub, .dependencyCount = 2, .pDependencies = deps};
+    return VK_CHECK(vkCreateRenderPass(r->gpu->device, &rci, NULL, &r->render_pass));
+}
+
+static bool create_graphics(prt_renderer *r, bool background, VkCullModeFlags cull, VkPipeline *out,
+                            prt_error *err)
+{
+    VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
+    bool ok = background
+                  ? prt_gpu_shader_create(r->gpu, prt_spv_background_vert, sizeof prt_spv_background_vert, &vs, err) &&
+                        prt_gpu_shader_create(r->gpu, prt_spv_background_frag, sizeof prt_spv_background_frag, &fs, err)
+                  : prt_gpu_shader_create(r->gpu, prt_spv_shade_vert, sizeof prt_spv_shade_vert, &vs, err) &&
+                        prt_gpu_shader_create(r->gpu, prt_spv_shade_frag, sizeof prt_spv_shade_frag, &fs, err);
+    if (ok) {
+        int32_t values[2] = {r->order, (int32_t)r->texture_count};
+        VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
+        VkSpecializationInfo spec = {2, entries, sizeof values, values};
+        VkPipelineShaderStageCreateInfo stages[2] = {
+            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
+             .module = vs, .pName = "main"},
+            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+             .module = fs, .pName = "main", .pSpecializationInfo = background ? NULL : &spec}};
+        VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+        VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+                                                     .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+        VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                                .viewportCount = 1, .scissorCount = 1};
+        /* The projection flips y (Vulkan clip space), which keeps glTF's
+         * counter-clockwise front faces counter-clockwise here. */
+        VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+                                                     .polygonMode = VK_POLYGON_MODE_FILL, .cullMode = cull,
+                                                     .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1};
+        VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+                                                   .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
+        VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+                                                    .depthTestEnable = !background, .depthWriteEnable = !background,
+                                                    .depthCompareOp = VK_COMPARE_OP_LESS};
+        VkPipelineColorBlendAttachmentState cba = {.colorWriteMask = 0xf};
+        VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+                                                  .attachmentCount = 1, .pAttachments = &cba};
+        VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+        VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                               .dynamicStateCount = 2, .pDynamicStates = dyn};
+        VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
+                                           .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
+                                           .pInputAssemblyState = &ia, .pViewportState = &vp,
+                                           .pRasterizationState = &rs, .pMultisampleState = &ms,
+                                           .pDepthStencilState = &ds, .pColorBlendState = &cb,
+                                           .pDynamicState = &dy, .layout = r->shade_layout,
+                                           .renderPass = r->render_pass};
+        ok = VK_CHECK(vkCreateGraphicsPipelines(r->gpu->device, VK_NULL_HANDLE, 1, &ci, NULL, out));
+    }
+    if (vs)
+        vkDestroyShaderModule(r->gpu->device, vs, NULL);
+    if (fs)
+        vkDestroyShaderModule(r->gpu->device, fs, NULL);
+    return ok;
+}
+
+static void write_buffer(VkWriteDescriptorSet *w, VkDescriptorBufferInfo *bi, VkDescriptorSet set,
+                         uint32_t binding, VkDescriptorType type, VkBuffer buf, VkDeviceSize offset,
+                         VkDeviceSize range)
+{
+    *bi = (VkDescriptorBufferInfo){buf, offset, range};
+    *w = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = set,
+                                .dstBinding = binding, .descriptorCount = 1, .descriptorType = type,
+                                .pBufferInfo = bi};
+}
+
+static void write_env_descriptor(prt_renderer *r)
+{
+    VkDescriptorImageInfo ii = {r->env_sampler, r->env.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
+                              .dstBinding = PRT_SHADE_BIND_ENV, .descriptorCount = 1,
+                              .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = &ii};
+    vkUpdateDescriptorSets(r->gpu->device, 1, &w, 0, NULL);
+}
+
+static bool create_descriptors(prt_renderer *r, prt_error *err)
+{
+    VkDevice dev = r->gpu->device;
+    uint32_t relight_sets = r->diffuse_chunk_count + r->glossy_chunk_count;
+    VkDescriptorPoolSize sizes[3] = {
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, relight_sets + 1},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets + 9},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1}};
+    VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
+                                      .maxSets = relight_sets + 1, .poolSizeCount = 3, .pPoolSizes = sizes};
+    if (!VK_CHECK(vkCreateDescriptorPool(dev, &pci, NULL, &r->pool)))
+        return false;
+    VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
+                                      .descriptorPool = r->pool, .descriptorSetCount = 1};
+    for (uint32_t k = 0; k < relight_sets; k++) {
+        bool glossy = k >= r->diffuse_chunk_count;
+        prt_render_chunk *c = glossy ? &r->glossy_chunks[k - r->diffuse_chunk_count] : &r->diffuse_chunks[k];
+        ai.pSetLayouts = &r->relight_dsl;
+        if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &c->set)))
+            return false;
+        VkWriteDescriptorSet w[3];
+        VkDescriptorBufferInfo bi[3];
+        write_buffer(&w[0], &bi[0], c->set, PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                     r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
+        write_buffer(&w[1], &bi[1], c->set, PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                     glossy ? r->glossy_t.buffer : r->diffuse_t.buffer, c->offset, c->bytes);
+        prt_gpu_buffer *out = glossy ? &r->glossy_out : &r->diffuse_out;
+        write_buffer(&w[2], &bi[2], c->set, PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                     out->buffer, 0, VK_WHOLE_SIZE);
+        vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
+    }
+    ai.pSetLayouts = &r->shade_dsl;
+    if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &r->shade_set)))
+        return false;
+    struct {
+        uint32_t binding;
+        prt_gpu_buffer *buf;
+    } bufs[] = {{PRT_SHADE_BIND_INDICES, &r->indices}, {PRT_SHADE_BIND_POSITIONS, &r->positions},
+                {PRT_SHADE_BIND_NORMALS, &r->normals}, {PRT_SHADE_BIND_UVS, &r->uvs},
+                {PRT_SHADE_BIND_COLORS, &r->colors}, {PRT_SHADE_BIND_DIFFUSE, &r->diffuse_out},
+                {PRT_SHADE_BIND_SLOTS, &r->slots}, {PRT_SHADE_BIND_GLOSSY, &r->glossy_out},
+                {PRT_SHADE_BIND_MATERIALS, &r->materials}};
+    VkWriteDescriptorSet w[11];
+    VkDescriptorBufferInfo bi[10];
+    uint32_t n = 0;
+    write_buffer(&w[n], &bi[n], r->shade_set, PRT_SHADE_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                 r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
+    n++;
+    for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++, n++)
+        write_buffer(&w[n], &bi[n], r->shade_set, bufs[k].binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                     bufs[k].buf->buffer, 0, VK_WHOLE_SIZE);
+    VkDescriptorImageInfo *ii = calloc(r->texture_count, sizeof *ii);
+    if (!ii)
+        return prt_fail(err, "out of memory");
+    for (uint32_t t = 0; t < r->texture_count; t++)
+        ii[t] = (VkDescriptorImageInfo){r->tex_sampler, r->textures[t].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    w[n++] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
+                                    .dstBinding = PRT_SHADE_BIND_TEXTURES, .descriptorCount = r->texture_count,
+                                    .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = ii};
+    vkUpdateDescriptorSets(dev, n, w, 0, NULL);
+    free(ii);
+    write_env_descriptor(r);
+    return true;
+}
+
+/* Triangles grouped by material (one draw each), as a flat corner list. */
+static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_corners, prt_error *err)
+{
+    uint32_t nm = s->material_count ? s->material_count : 1;
+    uint32_t *counts = calloc(nm + 1, sizeof *counts);
+    uint32_t *corners = malloc(sizeof *corners * 3 * (size_t)(s->triangle_count ? s->triangle_count : 1));
+    r->draws = calloc(nm, sizeof *r->draws);
+    if (!counts || !corners || !r->draws) {
+        free(counts);
+        free(corners);
+        return prt_fail(err, "out of memory");
+    }
+    for (uint32_t t = 0; t < s->triangle_count; t++) {
+        uint32_t m = s->vertex_material ? s->vertex_material[s->indices[3 * t]] : 0;
+        counts[(m < nm ? m : 0) + 1]++;
+    }
+    for (uint32_t m = 0; m < nm; m++)
+        counts[m + 1] += counts[m]; /* prefix sums: first triangle of material m */
+    uint32_t *next = calloc(nm, sizeof *next);
+    if (!next) {
+        free(counts);
+        free(corners);
+        return prt_fail(err, "out of memory");
+    }
+    memcpy(next, counts, sizeof *next * nm);
+    for (uint32_t t = 0; t < s->triangle_count; t++) {
+        uint32_t m = s->vertex_material ? s->vertex_material[s->indices[3 * t]] : 0;
+        uint32_t d = next[m < nm ? m : 0]++;
+        memcpy(&corners[3 * d], &s->indices[3 * t], 3 * sizeof *corners);
+    }
+    r->draw_count = 0;
+    for (uint32_t m = 0; m < nm; m++) {
+        uint32_t n = counts[m + 1] - counts[m];
+        if (!n)
+            continue;
+        bool ds = s->material_count ? s->materials[m].double_sided != 0 : false;
+        r->draws[r->draw_count++] = (prt_render_draw){3 * counts[m], 3 * n, m, ds};
+    }
+    free(next);
+    free(counts);
+    *out_corners = corners;
+    return true;
+}
+
+static bool upload_materials(prt_renderer *r, const prt_scene *s, const prt_transfer *t, prt_error *err)
+{
+    uint32_t nm = s->material_count ? s->material_count : 1;
+    prt_gpu_material *gm = calloc(nm, sizeof *gm);
+    if (!gm)
+        return prt_fail(err, "out of memory");
+    for (uint32_t m = 0; m < nm; m++) {
+        const prt_material *mat = s->material_count ? &s->materials[m] : NULL;
+        double f[PRT_GPU_MAX_ORDER];
+        prt_render_phong_factors(r->order, mat ? mat->phong_s : 0, f);
+        bool glossy = false;
+        for (int c = 0; c < 3; c++) {
+            gm[m].rho_d[c] = mat ? mat->rho_d[c] : 1.0f;
+            gm[m].k_s[c] = mat ? mat->k_s[c] : 0.0f;
+            glossy |= gm[m].k_s[c] > 0;
+        }
+        for (int l = 0; l < r->order; l++)
+            gm[m].phong[l] = (float)f[l];
+        gm[m].info[0] = (mat && mat->texture >= 0 && (uint32_t)mat->texture < s->texture_count) ? mat->texture : -1;
+        gm[m].info[1] = mat ? mat->double_sided : 0;
+        gm[m].info[2] = glossy && t->glossy_count > 0;
+    }
+    bool ok = upload_storage(r, &r->materials, gm, sizeof *gm * nm, "materials", err);
+    free(gm);
+    return ok;
+}
+
+bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
+                         const prt_render_params *params, prt_error *err)
+{
+    memset(r, 0, sizeof *r);
+    r->gpu = gpu;
+    if (params)
+        r->params = *params;
+    if (!r->params.color_format)
+        r->params.color_format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    if (!r->params.final_layout)
+        r->params.final_layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    uint64_t max_binding = r->params.max_binding_bytes ? r->params.max_binding_bytes : gpu->max_storage_range;
+    if (max_binding > gpu->max_storage_range)
+        max_binding = gpu->max_storage_range;
+
+    const prt_scene *s = &file->scene;
+    const prt_transfer *t = find_transfer(file, r->params.policy);
+    if (!t)
+        return prt_fail(err, "%s: no %s transfer in this file", file->source[0] ? file->source : "scene",
+                        policy_name(r->params.policy));
+    if (t->order < 1 || t->order > PRT_GPU_MAX_ORDER)
+        return prt_fail(err, "transfer order %d: the renderer supports orders 1 to %d", t->order, PRT_GPU_MAX_ORDER);
+    if (t->channels != 1 && t->channels != 3)
+        return prt_fail(err, "transfer has %d channels (expected 1 or 3)", t->channels);
+    if (t->vertex_count != s->vertex_count)
+        return prt_fail(err, "transfer covers %u vertices, the mesh has %u", t->vertex_count, s->vertex_count);
+    if (s->vertex_count == 0 || s->triangle_count == 0)
+        return prt_fail(err, "the scene has no triangles");
+    r->order = t->order;
+    r->channels = t->channels;
+    r->vertex_count = s->vertex_count;
+    r->glossy_count = t->glossy_count;
+    r->material_count = s->material_count;
+    for (int i = 0; i < 3; i++) {
+        r->bounds_min[i] = s->bounds_min[i];
+        r->bounds_max[i] = s->bounds_max[i];
+        r->center[i] = 0.5f * (s->bounds_min[i] + s->bounds_max[i]);
+    }
+    int nc = r->order * r->order;
+    uint64_t align = gpu->props.limits.minStorageBufferOffsetAlignment;
+    if (align < 4)
+        align = 4;
+
+    int32_t *slots = malloc(sizeof *slots * s->vertex_count);
+    uint32_t *corners = NULL;
+    if (!slots) {
+        prt_fail(err, "out of memory");
+        goto fail;
+    }
+    for (uint32_t v = 0; v < s->vertex_count; v++) {
+        int32_t g = t->glossy_slot ? t->glossy_slot[v] : -1;
+        if (g >= (int32_t)t->glossy_count) {
+            prt_fail(err, "vertex %u has glossy slot %d of %u", v, g, t->glossy_count);
+            goto fail;
+        }
+        slots[v] = g;
+    }
+
+    VkDeviceSize dbytes, gbytes;
+    if (!plan_chunks(s->vertex_count, (uint32_t)(t->channels * nc), max_binding, align, &r->diffuse_chunks,
+                     &r->diffuse_chunk_count, &dbytes, "diffuse", err) ||
+        !plan_chunks(t->glossy_count, (uint32_t)(t->channels * nc * nc), max_binding, align, &r->glossy_chunks,
+                     &r->glossy_chunk_count, &gbytes, "glossy", err))
+        goto fail;
+    r->transfer_bytes = dbytes + gbytes;
+    if (!prt_gpu_buffer_create(gpu, dbytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, &r->diffuse_t, err) ||
+        !upload_chunks(gpu, &r->diffuse_t, r->diffuse_chunks, r->diffuse_chunk_count, t->diffuse,
+                       (uint32_t)(t->channels * nc), err) ||
+        !prt_gpu_buffer_create(gpu, gbytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, &r->glossy_t, err) ||
+        !upload_chunks(gpu, &r->glossy_t, r->glossy_chunks, r->glossy_chunk_count, t->glossy,
+                       (uint32_t)(t->channels * nc * nc), err))
+        goto fail;
+
+    if (!storage_buffer(r, (VkDeviceSize)16 * s->vertex_count, &r->diffuse_out, "per-vertex diffuse output", err) ||
+        !storage_buffer(r, (VkDeviceSize)12 * nc * t->glossy_count, &r->glossy_out, "per-vertex glossy output", err) ||
+        !upload_storage(r, &r->slots, slots, sizeof *slots * s->vertex_count, "glossy slots", err) ||
+        !upload_storage(r, &r->positions, s->positions, 12ull * s->vertex_count, "positions", err) ||
+        !upload_storage(r, &r->normals, s->normals, 12ull * s->vertex_count, "normals", err))
+        goto fail;
+    r->flags = 0;
+    if (s->uvs) {
+        r->flags |= PRT_SHADE_HAS_UVS;
+        if (!upload_storage(r, &r->uvs, s->uvs, 8ull * s->vertex_count, "uvs", err))
+            goto fail;
+    } else if (!storage_buffer(r, 16, &r->uvs, "uvs", err))
+        goto fail;
+    if (s->colors) {
+        r->flags |= PRT_SHADE_HAS_COLORS;
+        if (!upload_storage(r, &r->colors, s->colors, 16ull * s->vertex_count, "colours", err))
+            goto fail;
+    } else if (!storage_buffer(r, 16, &r->colors, "colours", err))
+        goto fail;
+    if (!build_draws(r, s, &corners, err) ||
+        !upload_storage(r, &r->indices, corners, 12ull * s->triangle_count, "indices", err) ||
+        !upload_materials(r, s, t, err))
+        goto fail;
+    if (!prt_gpu_buffer_create(gpu, sizeof(prt_gpu_frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, PRT_GPU_DEVICE,
+                               &r->frame_ubo, err) ||
+        !create_textures(r, s, err) || !create_env_image(r, NULL, err) || !create_layouts(r, err) ||
+        !create_compute(r, 0, &r->relight_diffuse, err) ||
+        (t->glossy_count && !create_compute(r, 1, &r->relight_glossy, err)) || !create_render_pass(r, err) ||
+        !create_graphics(r, false, VK_CULL_MODE_BACK_BIT, &r->shade_cull, err) ||
+        !create_graphics(r, false, VK_CULL_MODE_NONE, &r->shade_nocull, err) ||
+        !create_graphics(r, true, VK_CULL_MODE_NONE, &r->background, err) || !create_descriptors(r, err))
+        goto fail;
+    if (r->params.timestamps) {
+        VkQueryPoolCreateInfo qci = {.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
+                                     .queryType = VK_QUERY_TYPE_TIMESTAMP, .queryCount = TIMESTAMPS};
+        if (!VK_CHECK(vkCreateQueryPool(gpu->device, &qci, NULL, &r->queries)))
+            goto fail;
+    }
+    free(slots);
+    free(corners);
+    return true;
+fail:
+    free(slots);
+    free(corners);
+    prt_renderer_destroy(r);
+    return false;
+}
+
+void prt_renderer_destroy(prt_renderer *r)
+{
+    if (!r || !r->gpu || !r->gpu->device)
+        return;
+    prt_gpu *gpu = r->gpu;
+    VkDevice dev = gpu->device;
+    vkDeviceWaitIdle(dev);
+    prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_t, &r->glossy_t, &r->diffuse_out, &r->glossy_out,
+                              &r->indices, &r->positions, &r->normals, &r->uvs, &r->colors, &r->slots,
+                              &r->materials};
+    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
+        prt_gpu_buffer_destroy(gpu, bufs[i]);
+    if (r->textures)
+        for (uint32_t i = 0; i < r->texture_count; i++)
+            prt_gpu_image_destroy(gpu, &r->textures[i]);
+    free(r->textures);
+    prt_gpu_image_destroy(gpu, &r->env);
+    if (r->tex_sampler)
+        vkDestroySampler(dev, r->tex_sampler, NULL);
+    if (r->env_sampler)
+        vkDestroySampler(dev, r->env_sampler, NULL);
+    VkPipeline pipes[] = {r->relight_diffuse, r->relight_glossy, r->shade_cull, r->shade_nocull, r->background};
+    for (size_t i = 0; i < sizeof pipes / sizeof pipes[0]; i++)
+        if (pipes[i])
+            vkDestroyPipeline(dev, pipes[i], NULL);
+    if (r->relight_layout)
+        vkDestroyPipelineLayout(dev, r->relight_layout, NULL);
+    if (r->shade_layout)
+        vkDestroyPipelineLayout(dev, r->shade_layout, NULL);
+    if (r->relight_dsl)
+        vkDestroyDescriptorSetLayout(dev, r->relight_dsl, NULL);
+    if (r->shade_dsl)
+        vkDestroyDescriptorSetLayout(dev, r->shade_dsl, NULL);
+    if (r->render_pass)
+        vkDestroyRenderPass(dev, r->render_pass, NULL);
+    if (r->pool)
+        vkDestroyDescriptorPool(dev, r->pool, NULL);
+    if (r->queries)
+        vkDestroyQueryPool(dev, r->queries, NULL);
+    free(r->diffuse_chunks);
+    free(r->glossy_chunks);
+    free(r->draws);
+    memset(r, 0, sizeof *r);
+}
+
+bool prt_renderer_set_env_map(prt_renderer *r, const prt_image *env, prt_error *err)
+{
+    if (!VK_CHECK(vkDeviceWaitIdle(r->gpu->device)) || !create_env_image(r, env, err))
+        return false;
+    write_env_descriptor(r);
+    return true;
+}
+
+bool prt_render_target_create(prt_renderer *r, VkImage color, VkImageView color_view, uint32_t width,
+                              uint32_t height, prt_render_target *t, prt_error *err)
+{
+    memset(t, 0, sizeof *t);
+    t->color = color;
+    t->color_view = color_view;
+    t->width = width;
+    t->height = height;
+    if (!prt_gpu_image_create(r->gpu, width, height, VK_FORMAT_D32_SFLOAT,
+                              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT,
+                              &t->depth, err))
+        return false;
+    VkImageView views[2] = {color_view, t->depth.view};
+    VkFramebufferCreateInfo fci = {.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO,
+                                   .renderPass = r->render_pass, .attachmentCount = 2, .pAttachments = views,
+                                   .width = width, .height = height, .layers = 1};
+    if (!VK_CHECK(vkCreateFramebuffer(r->gpu->device, &fci, NULL, &t->framebuffer))) {
+        prt_render_target_destroy(r, t);
+        return false;
+    }
+    return true;
+}
+
+void prt_render_target_destroy(prt_renderer *r, prt_render_target *t)
+{
+    if (!t || !r || !r->gpu)
+        return;
+    if (t->framebuffer)
+        vkDestroyFramebuffer(r->gpu->device, t->framebuffer, NULL);
+    prt_gpu_image_destroy(r->gpu, &t->depth);
+    memset(t, 0, sizeof *t);
+}
+
+static void mat3_to_mat4(const double r[9], float m[16])
+{
+    for (int i = 0; i < 16; i++)
+        m[i] = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            m[j * 4 + i] = (float)r[3 * i + j];
+    m[15] = 1;
+}
+
+static void transpose3(const double a[9], double out[9])
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            out[3 * i + j] = a[3 * j + i];
+}
+
+static void mul3(const double a[9], const double b[9], double out[9])
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            out[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+}
+
+bool prt_renderer_object_light(const prt_renderer *r, const prt_render_view *view, double *out, prt_error *err)
+{
+    if (!view->env_coeffs && !r->have_light)
+        return prt_fail(err, "no environment coefficients given");
+    /* In object space the light is the world light rotated by R_obj^-1:
+     * L_obj(w) = L(R_env^-1 R_obj w), so Q = R_obj^T R_env. */
+    double rt[9], q[9];
+    transpose3(view->object_rotation, rt);
+    mul3(rt, view->env_rotation, q);
+    return prt_render_rotate_light(r->order, q, view->env_coeffs ? view->env_coeffs : r->light, out, err);
+}
+
+static void fill_frame(prt_renderer *r, const prt_render_view *view, const double *light, prt_gpu_frame *f)
+{
+    memset(f, 0, sizeof *f);
+    const prt_camera *cam = &view->camera;
+    prt_camera_view_matrix(cam, f->view);
+    double c[3] = {r->center[0], r->center[1], r->center[2]}, rad = 0, dist = 0;
+    for (int i = 0; i < 3; i++) {
+        double h = 0.5 * ((double)r->bounds_max[i] - r->bounds_min[i]);
+        rad += h * h;
+        dist += (cam->pos[i] - c[i]) * (cam->pos[i] - c[i]);
+    }
+    rad = sqrt(rad) * 1.01 + 1e-6;
+    dist = sqrt(dist);
+    double zfar = dist + rad, znear = dist - rad;
+    if (znear < zfar * 1e-4)
+        znear = zfar * 1e-4;
+    prt_camera_proj_matrix(cam, znear, zfar, f->proj);
+    /* model: p' = R (p - c) + c */
+    const double *ro = view->object_rotation;
+    mat3_to_mat4(ro, f->model);
+    double rc[3];
+    for (int i = 0; i < 3; i++)
+        rc[i] = ro[3 * i] * c[0] + ro[3 * i + 1] * c[1] + ro[3 * i + 2] * c[2];
+    for (int i = 0; i < 3; i++)
+        f->model[12 + i] = (float)(c[i] - rc[i]);
+    double d[3] = {cam->pos[0] - c[0], cam->pos[1] - c[1], cam->pos[2] - c[2]};
+    for (int i = 0; i < 3; i++) /* R^T (pos - c) + c */
+        f->cam_pos_obj[i] = (float)(ro[i] * d[0] + ro[3 + i] * d[1] + ro[6 + i] * d[2] + c[i]);
+    double aspect = (double)cam->width / cam->height;
+    for (int i = 0; i < 3; i++) {
+        f->cam_u[i] = (float)cam->u[i];
+        f->cam_v[i] = (float)cam->v[i];
+        f->cam_w[i] = (float)cam->w[i];
+    }
+    f->cam_u[3] = (float)(cam->tan_half_fov * aspect);
+    f->cam_v[3] = (float)cam->tan_half_fov;
+    double rinv[9];
+    transpose3(view->env_rotation, rinv);
+    mat3_to_mat4(rinv, f->env_inv);
+    f->viewport[0] = (float)cam->width;
+    f->viewport[1] = (float)cam->height;
+    for (int k = 0; k < r->order * r->order; k++)
+        for (int ch = 0; ch < 3; ch++)
+            f->light[4 * k + ch] = (float)light[3 * k + ch];
+}
+
+static void dispatch_chunks(prt_renderer *r, VkCommandBuffer cmd, VkPipeline pipe, const prt_render_chunk *chunks,
+                            uint32_t n)
+{
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe);
+    for (uint32_t q = 0; q < n; q++) {
+        prt_gpu_relight_push pc = {chunks[q].first, chunks[q].count, chunks[q].stride};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r->relight_layout, 0, 1, &chunks[q].set, 0, NULL);
+        vkCmdPushConstants(cmd, r->relight_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
+        vkCmdDispatch(cmd, (chunks[q].count + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
+    }
+}
+
+static void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags src_access,
+                           VkPipelineStageFlags dst, VkAccessFlags dst_access)
+{
+    VkMemoryBarrier b = {.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER, .srcAccessMask = src_access,
+                         .dstAccessMask = dst_access};
+    vkCmdPipelineBarrier(cmd, src, dst, 0, 1, &b, 0, NULL, 0, NULL);
+}
+
+bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_target *t,
+                         const prt_render_view *view, prt_error *err)
+{
+    if ((uint32_t)view->camera.width != t->width || (uint32_t)view->camera.height != t->height)
+        return prt_fail(err, "camera is %dx%d but the target is %ux%u", view->camera.width, view->camera.height,
+                        t->width, t->height);
+    if (view->env_coeffs) {
+        memcpy(r->light, view->env_coeffs, sizeof(double) * 3 * (size_t)(r->order * r->order));
+        r->have_light = true;
+    }
+    double light[3 * PRT_GPU_MAX_COEFFS];
+    if (!prt_renderer_object_light(r, view, light, err))
+        return false;
+    prt_gpu_frame frame;
+    fill_frame(r, view, light, &frame);
+
+    const VkPipelineStageFlags shaders = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+                                         VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+    /* The previous frame's shaders read the uniform and output buffers this
+     * frame rewrites (write-after-read: an execution dependency). */
+    memory_barrier(cmd, shaders, 0, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0);
+    vkCmdUpdateBuffer(cmd, r->frame_ubo.buffer, 0, sizeof frame, &frame);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, shaders,
+                   VK_ACCESS_UNIFORM_READ_BIT);
+    if (r->queries) {
+        vkCmdResetQueryPool(cmd, r->queries, 0, TIMESTAMPS);
+        vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, r->queries, 0);
+    }
+    dispatch_chunks(r, cmd, r->relight_diffuse, r->diffuse_chunks, r->diffuse_chunk_count);
+    if (r->glossy_count)
+        dispatch_chunks(r, cmd, r->relight_glossy, r->glossy_chunks, r->glossy_chunk_count);
+    if (r->queries)
+        vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 1);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
+                   VK_ACCESS_SHADER_READ_BIT);
+
+    VkClearValue clears[2] = {{.color = {{0, 0, 0, 0}}}, {.depthStencil = {1.0f, 0}}};
+    VkRenderPassBeginInfo rbi = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = r->render_pass,
+                                 .framebuffer = t->framebuffer, .renderArea = {{0, 0}, {t->width, t->height}},
+                                 .clearValueCount = 2, .pClearValues = clears};
+    vkCmdBeginRenderPass(cmd, &rbi, VK_SUBPASS_CONTENTS_INLINE);
+    VkViewport vp = {0, 0, (float)t->width, (float)t->height, 0, 1};
+    VkRect2D sc = {{0, 0}, {t->width, t->height}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->shade_layout, 0, 1, &r->shade_set, 0, NULL);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    VkPipeline bound = r->background;
+    for (uint32_t d = 0; d < r->draw_count; d++) {
+        const prt_render_draw *dr = &r->draws[d];
+        VkPipeline p = dr->double_sided ? r->shade_nocull : r->shade_cull;
+        if (p != bound)
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
+        bound = p;
+        prt_gpu_shade_push pc = {dr->material, r->flags};
+        vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof pc, &pc);
+        vkCmdDraw(cmd, dr->vertex_count, 1, dr->first_vertex, 0);
+    }
+    vkCmdEndRenderPass(cmd);
+    if (r->queries)
+        vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 2);
+    return true;
+}
+
+bool prt_renderer_timings(prt_renderer *r, double *compute_ms, double *raster_ms, prt_error *err)
+{
+    if (!r->queries)
+        return prt_fail(err, "renderer was created without timestamps");
+    uint64_t ts[TIMESTAMPS];
+    if (!VK_CHECK(vkGetQueryPoolResults(r->gpu->device, r->queries, 0, TIMESTAMPS, sizeof ts, ts, sizeof ts[0],
+                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT)))
+        return false;
+    double period_ms = r->gpu->props.limits.timestampPeriod * 1e-6;
+    *compute_ms = (double)(ts[1] - ts[0]) * period_ms;
+    *raster_ms = (double)(ts[2] - ts[1]) * period_ms;
+    return true;
+}
+
+bool prt_renderer_read_relight(prt_renderer *r, float *diffuse, float *glossy, prt_error *err)
+{
+    int nc = r->order * r->order;
+    return (!diffuse || prt_gpu_buffer_download(r->gpu, &r->diffuse_out, 0, diffuse, 16ull * r->vertex_count, err)) &&
+           (!glossy || !r->glossy_count ||
+            prt_gpu_buffer_download(r->gpu, &r->glossy_out, 0, glossy, 12ull * nc * r->glossy_count, err));
+}
+
+bool prt_offscreen_create(prt_renderer *r, uint32_t width, uint32_t height, prt_offscreen *o, prt_error *err)
+{
+    memset(o, 0, sizeof *o);
+    if (r->params.color_format != VK_FORMAT_R32G32B32A32_SFLOAT ||
+        r->params.final_layout != VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL)
+        return prt_fail(err, "internal: offscreen rendering needs the default colour format and layout");
+    if (!prt_gpu_image_create(r->gpu, width, height, VK_FORMAT_R32G32B32A32_SFLOAT,
+                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                              VK_IMAGE_ASPECT_COLOR_BIT, &o->color, err) ||
+        !prt_render_target_create(r, o->color.image, o->color.view, width, height, &o->target, err) ||
+        !prt_gpu_buffer_create(r->gpu, 16ull * width * height, 0, PRT_GPU_HOST_READ, &o->readback, err)) {
+        prt_offscreen_destroy(r, o);
+        return false;
+    }
+    return true;
+}
+
+void prt_offscreen_destroy(prt_renderer *r, prt_offscreen *o)
+{
+    if (!o || !r || !r->gpu)
+        return;
+    prt_render_target_destroy(r, &o->target);
+    prt_gpu_image_destroy(r->gpu, &o->color);
+    prt_gpu_buffer_destroy(r->gpu, &o->readback);
+}
+
+bool prt_offscreen_render(prt_renderer *r, prt_offscreen *o, const prt_render_view *view, prt_image *img,
+                          prt_error *err)
+{
+    VkCommandBuffer cmd;
+    if (!prt_gpu_cmd_begin(r->gpu, &cmd, err))
+        return false;
+    if (!prt_renderer_record(r, cmd, &o->target, view, err)) {
+        vkEndCommandBuffer(cmd);
+        vkFreeCommandBuffers(r->gpu->device, r->gpu->pool, 1, &cmd);
+        return false;
+    }
+    VkBufferImageCopy region = {.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+                                .imageExtent = {o->target.width, o->target.height, 1}};
+    vkCmdCopyImageToBuffer(cmd, o->color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, o->readback.buffer, 1, &region);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                   VK_ACCESS_HOST_READ_BIT);
+    if (!prt_gpu_cmd_submit_wait(r->gpu, cmd, err))
+        return false;
+    if (!prt_image_create(img, (int)o->target.width, (int)o->target.height, 4, err))
+        return false;
+    VkMappedMemoryRange range = {.sType = VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE, .memory = o->readback.memory,
+                                 .size = VK_WHOLE_SIZE};
+    vkInvalidateMappedMemoryRanges(r->gpu->device, 1, &range);
+    memcpy(img->pixels, o->readback.mapped, 16ull * o->target.width * o->target.height);
+    return true;
+}
+
+void prt_render_view_default(const prt_renderer *r, int width, int height, prt_render_view *view)
+{
+    memset(view, 0, sizeof *view);
+    view->camera.width = width;
+    view->camera.height = height;
+    prt_camera_frame_bounds(&view->camera, r->bounds_min, r->bounds_max);
+    for (int i = 0; i < 9; i++)
+        view->env_rotation[i] = view->object_rotation[i] = (i % 4 == 0) ? 1.0 : 0.0;
+}

@@ -1,0 +1,161 @@
+/* One PRT frame on the GPU (CONVENTIONS.md "Shading model"):
+ *   1. CPU: rotate the environment's SH coefficients into object space
+ *      (Q = R_obj^-1 R_env, prt_sh_rotate in double) and record them into the
+ *      command buffer (vkCmdUpdateBuffer, so frames in flight never race);
+ *   2. compute (relight.comp): per vertex sum_i T_i L_i, and per glossy
+ *      vertex c = M L, into two storage buffers;
+ *   3. raster: the background (the environment map, rotated), then the mesh,
+ *      drawn per material (single-sided culled, double-sided not), shading
+ *      rho_d(p) x diffuse + k_s sum_lm f_l c_lm Y_lm(R) per pixel.
+ *
+ * All buffers are sized once from the .prt at creation; a frame allocates
+ * nothing. Transfer data larger than one storage binding may address
+ * (maxStorageBufferRange, 128 MiB on lavapipe) is split into chunks, each its
+ * own binding and dispatch; nothing is truncated.
+ *
+ * Use from a windowed program (prt view): create the gpu with a surface,
+ * create the renderer with color_format = the swapchain format and
+ * final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, make one prt_render_target
+ * per swapchain image view, and call prt_renderer_record into your own
+ * command buffer each frame (between your vkBeginCommandBuffer / End). The
+ * offscreen helpers at the end do all of that for `prt render` and tests. */
+#ifndef PRT_RENDER_RENDERER_H
+#define PRT_RENDER_RENDERER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "bake/transfer.h"
+#include "core/camera.h"
+#include "core/error.h"
+#include "gpu/gpu.h"
+#include "image/image.h"
+#include "prtfile/prtfile.h"
+#include "prt_gpu_shared.h"
+
+typedef struct prt_render_params {
+    prt_policy policy;              /* which of the file's transfers to use */
+    VkFormat color_format;          /* 0: VK_FORMAT_R32G32B32A32_SFLOAT */
+    VkImageLayout final_layout;     /* 0: TRANSFER_SRC_OPTIMAL (read-back) */
+    uint64_t max_binding_bytes;     /* 0: the device's maxStorageBufferRange; tests lower it */
+    bool timestamps;                /* GPU timestamps around compute and raster */
+} prt_render_params;
+
+/* What one frame shows. camera.width/height must equal the target's size. */
+typedef struct prt_render_view {
+    prt_camera camera;
+    double env_rotation[9];         /* R_env: L'(w) = L(R_env^-1 w) */
+    double object_rotation[9];      /* R_obj, about the centre of the scene's box */
+    /* World-frame environment coefficients, [3 i + c], at least the
+     * renderer's order squared rows; NULL: keep the previous frame's. */
+    const double *env_coeffs;
+} prt_render_view;
+
+/* A transfer chunk: items [first, first + count), SoA with stride items. */
+typedef struct prt_render_chunk {
+    uint32_t first, count, stride;
+    VkDeviceSize offset, bytes;
+    VkDescriptorSet set;
+} prt_render_chunk;
+
+typedef struct prt_render_draw {
+    uint32_t first_vertex, vertex_count, material;
+    bool double_sided;
+} prt_render_draw;
+
+typedef struct prt_renderer {
+    prt_gpu *gpu;
+    int order, channels;
+    uint32_t vertex_count, glossy_count, material_count, texture_count;
+    prt_render_params params;
+    float center[3];                /* object rotation pivot: box centre */
+    float bounds_min[3], bounds_max[3];
+    VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
+
+    prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out;
+    prt_gpu_buffer indices, positions, normals, uvs, colors, slots, materials;
+    prt_render_chunk *diffuse_chunks, *glossy_chunks;
+    uint32_t diffuse_chunk_count, glossy_chunk_count;
+    prt_render_draw *draws;
+    uint32_t draw_count;
+    uint32_t flags;                 /* PRT_SHADE_HAS_* */
+
+    prt_gpu_image *textures;        /* texture_count (at least one: a white texel) */
+    prt_gpu_image env;
+    VkSampler tex_sampler, env_sampler;
+
+    VkDescriptorSetLayout relight_dsl, shade_dsl;
+    VkPipelineLayout relight_layout, shade_layout;
+    VkPipeline relight_diffuse, relight_glossy, shade_cull, shade_nocull, background;
+    VkRenderPass render_pass;
+    VkDescriptorPool pool;
+    VkDescriptorSet shade_set;
+    VkQueryPool queries;
+
+    double light[3 * PRT_GPU_MAX_COEFFS]; /* last world-frame coefficients */
+    bool have_light;
+} prt_renderer;
+
+/* Creates every GPU resource for file's transfer of params->policy (the
+ * file must hold it; orders 1..8). file may be freed afterwards. */
+bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
+                         const prt_render_params *params, prt_error *err);
+/* NULL-safe, accepts a half-built renderer; waits for the device first. */
+void prt_renderer_destroy(prt_renderer *r);
+
+/* Sets the background map (linear RGB, CONVENTIONS.md lat-long). Until it is
+ * called the background is black. Waits for the device to go idle. */
+bool prt_renderer_set_env_map(prt_renderer *r, const prt_image *env, prt_error *err);
+
+/* A framebuffer around a colour image (format = params.color_format, usage
+ * COLOR_ATTACHMENT) with its own depth buffer. */
+typedef struct prt_render_target {
+    VkImage color;
+    VkImageView color_view;
+    uint32_t width, height;
+    prt_gpu_image depth;
+    VkFramebuffer framebuffer;
+} prt_render_target;
+
+bool prt_render_target_create(prt_renderer *r, VkImage color, VkImageView color_view, uint32_t width,
+                              uint32_t height, prt_render_target *t, prt_error *err);
+void prt_render_target_destroy(prt_renderer *r, prt_render_target *t);
+
+/* Records one frame into cmd (in the recording state). The colour image
+ * ends in params.final_layout; its previous content is discarded. */
+bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_target *t,
+                         const prt_render_view *view, prt_error *err);
+
+/* GPU milliseconds of the last recorded frame once it has completed
+ * (params.timestamps): relight compute, and raster (background + mesh). */
+bool prt_renderer_timings(prt_renderer *r, double *compute_ms, double *raster_ms, prt_error *err);
+
+/* The object-space light Q L actually used for a view (double, [3 i + c]). */
+bool prt_renderer_object_light(const prt_renderer *r, const prt_render_view *view, double *out,
+                               prt_error *err);
+
+/* Reads back the per-vertex relight outputs of the last frame (device idle):
+ * diffuse 4 floats per vertex (rgb, 0), glossy glossy_count x N^2 x 3. Either
+ * may be NULL. */
+bool prt_renderer_read_relight(prt_renderer *r, float *diffuse, float *glossy, prt_error *err);
+
+/* ---- Offscreen rendering (prt render, tests) --------------------------- */
+typedef struct prt_offscreen {
+    prt_gpu_image color;
+    prt_render_target target;
+    prt_gpu_buffer readback;
+} prt_offscreen;
+
+/* Needs params.color_format RGBA32F (the default) and final_layout default. */
+bool prt_offscreen_create(prt_renderer *r, uint32_t width, uint32_t height, prt_offscreen *o, prt_error *err);
+void prt_offscreen_destroy(prt_renderer *r, prt_offscreen *o);
+/* Renders, waits, and fills img (allocated here: RGBA float, alpha = 1 where
+ * the mesh covers the pixel centre, 0 on the background). */
+bool prt_offscreen_render(prt_renderer *r, prt_offscreen *o, const prt_render_view *view,
+                          prt_image *img, prt_error *err);
+
+/* The view of `prt render` without camera flags: prt_camera_frame_bounds of
+ * the scene box, identity rotations. */
+void prt_render_view_default(const prt_renderer *r, int width, int height, prt_render_view *view);
+
+#endif
