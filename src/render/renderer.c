@@ -16,20 +16,6 @@
 
 #define TIMESTAMPS 3
 
-static const prt_transfer *find_transfer(const prt_file *f, prt_policy p)
-{
-    for (uint32_t i = 0; i < f->transfer_count; i++)
-        if (f->transfers[i].policy == p)
-            return &f->transfers[i];
-    return NULL;
-}
-
-static const char *policy_name(prt_policy p)
-{
-    return p == PRT_POLICY_UNSHADOWED ? "unshadowed" : p == PRT_POLICY_SHADOWED ? "shadowed"
-         : p == PRT_POLICY_INTERREFLECTED ? "interreflected" : "unknown";
-}
-
 static uint32_t gcd_u64(uint64_t a, uint64_t b)
 {
     while (b) {
@@ -458,11 +444,10 @@ static bool upload_materials(prt_renderer *r, const prt_scene *s, const prt_tran
         const prt_material *mat = s->material_count ? &s->materials[m] : NULL;
         double f[PRT_GPU_MAX_ORDER];
         prt_render_phong_factors(r->order, mat ? mat->phong_s : 0, f);
-        bool glossy = false;
+        bool glossy = mat && prt_material_is_glossy(mat);
         for (int c = 0; c < 3; c++) {
             gm[m].rho_d[c] = mat ? mat->rho_d[c] : 1.0f;
             gm[m].k_s[c] = mat ? mat->k_s[c] : 0.0f;
-            glossy |= gm[m].k_s[c] > 0;
         }
         for (int l = 0; l < r->order; l++)
             gm[m].phong[l] = (float)f[l];
@@ -491,10 +476,10 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         max_binding = gpu->max_storage_range;
 
     const prt_scene *s = &file->scene;
-    const prt_transfer *t = find_transfer(file, r->params.policy);
+    const prt_transfer *t = prt_file_find(file, r->params.policy);
     if (!t)
         return prt_fail(err, "%s: no %s transfer in this file", file->source[0] ? file->source : "scene",
-                        policy_name(r->params.policy));
+                        prt_policy_name(r->params.policy));
     if (t->order < 1 || t->order > PRT_GPU_MAX_ORDER)
         return prt_fail(err, "transfer order %d: the renderer supports orders 1 to %d", t->order, PRT_GPU_MAX_ORDER);
     if (t->channels != 1 && t->channels != 3)
