@@ -12,28 +12,28 @@
 #define PRT_GPU_MAX_ORDER 8
 #define PRT_GPU_MAX_COEFFS (PRT_GPU_MAX_ORDER * PRT_GPU_MAX_ORDER)
 
+/* Highest order whose glossy coefficients c (3 N^2 floats per vertex) fit
+ * the vertex-to-fragment interface as interpolated varyings (27 vec4 at
+ * order 6, plus 3 more: 120 of the 128 components Vulkan guarantees... and
+ * of the 32 vertex attributes: 27 + 5). Diffuse-only renders go to order 8. */
+#define PRT_GPU_MAX_GLOSSY_ORDER 6
+/* vec4s holding 3 N^2 floats: the per-vertex glossy output stride. */
+#define PRT_GPU_GLOSSY_VEC4(order) ((3 * (order) * (order) + 3) / 4)
+
 /* Relight (compute) descriptor set 0. */
 #define PRT_RELIGHT_BIND_FRAME 0    /* uniform Frame */
-#define PRT_RELIGHT_BIND_TRANSFER 1 /* one chunk of transfer data, SoA (see relight.comp) */
-#define PRT_RELIGHT_BIND_OUT 2      /* per-vertex exit data */
+#define PRT_RELIGHT_BIND_TRANSFER 1 /* one chunk of transfer data: RGBA32F texel buffer, SoA */
+#define PRT_RELIGHT_BIND_OUT 2      /* per-vertex exit data, vec4[] */
+#define PRT_RELIGHT_BIND_GVERT 3    /* glossy item -> vertex, uint[] */
 
-/* Raster descriptor set 0 (shade.vert, shade.frag, background.frag). */
+/* Raster descriptor set 0 (shade.vert, shade.frag, background.frag). The
+ * mesh arrives as vertex attributes (indexed draws, one per material):
+ * 0 position, 1 normal, 2 uv, 3 colour, 4 diffuse exit (relight output),
+ * 5.. the glossy coefficients c = M L (relight output), vec4s. */
 #define PRT_SHADE_BIND_FRAME 0
-#define PRT_SHADE_BIND_INDICES 1    /* uint[3 T], triangles grouped by material */
-#define PRT_SHADE_BIND_POSITIONS 2  /* float[3 V] object space */
-#define PRT_SHADE_BIND_NORMALS 3    /* float[3 V] */
-#define PRT_SHADE_BIND_UVS 4        /* float[2 V] */
-#define PRT_SHADE_BIND_COLORS 5     /* float[4 V] */
-#define PRT_SHADE_BIND_DIFFUSE 6    /* vec4[V]: sum_i T_i L_i (rgb) */
-#define PRT_SHADE_BIND_SLOTS 7      /* int[V]: glossy slot or -1 */
-#define PRT_SHADE_BIND_GLOSSY 8     /* float[G][N^2][3]: c = M L */
-#define PRT_SHADE_BIND_MATERIALS 9  /* prt_gpu_material[] */
-#define PRT_SHADE_BIND_TEXTURES 10  /* sampler2D[max(1, texture count)], sRGB */
-#define PRT_SHADE_BIND_ENV 11       /* sampler2D lat-long environment, RGBA32F */
-
-/* Shade push-constant flags. */
-#define PRT_SHADE_HAS_UVS 1
-#define PRT_SHADE_HAS_COLORS 2
+#define PRT_SHADE_BIND_MATERIALS 1  /* prt_gpu_material[] */
+#define PRT_SHADE_BIND_TEXTURES 2   /* sampler2D[max(1, texture count)], sRGB */
+#define PRT_SHADE_BIND_ENV 3        /* sampler2D lat-long environment, RGBA32F */
 
 #ifdef VULKAN
 /* Per-frame data (std140). model: object to world (rotation about the box
@@ -42,13 +42,15 @@
  * the world camera basis as prt_camera (u.w = tan(fov/2) aspect, v.w =
  * tan(fov/2)), for the background rays. env_inv: world direction to the
  * unrotated map's direction (R_env^-1). viewport: width, height. light:
- * environment coefficients rotated into object space, rgb. */
+ * environment coefficients rotated into object space, one plane per colour
+ * (channel c's coefficient i at light[c N4 + i / 4][i % 4], N4 =
+ * PRT_GPU_MAX_COEFFS / 4), zero beyond N^2, ready for vec4 dot products. */
 #define PRT_FRAME_BLOCK(binding_)                                                   \
     layout(std140, set = 0, binding = binding_) uniform Frame {                     \
         mat4 view; mat4 proj; mat4 model;                                           \
         vec4 cam_pos_obj; vec4 cam_u; vec4 cam_v; vec4 cam_w;                       \
         mat4 env_inv; vec4 viewport;                                                \
-        vec4 light[PRT_GPU_MAX_COEFFS];                                             \
+        vec4 light[3 * PRT_GPU_MAX_COEFFS / 4];                                     \
     } frame;
 
 /* std430: rho_d (rgb), k_s (rgb), phong f_l for l = 0..7, info = (texture or
@@ -68,12 +70,14 @@ typedef struct prt_gpu_frame {
     float cam_pos_obj[4], cam_u[4], cam_v[4], cam_w[4];
     float env_inv[16];
     float viewport[4];
-    float light[4 * PRT_GPU_MAX_COEFFS];
+    float light[3 * PRT_GPU_MAX_COEFFS];
 } prt_gpu_frame;
 _Static_assert(offsetof(prt_gpu_frame, cam_pos_obj) == 192, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, env_inv) == 256, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, light) == 336, "std140 Frame layout");
-_Static_assert(sizeof(prt_gpu_frame) == 336 + 16 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
+_Static_assert(sizeof(prt_gpu_frame) == 336 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
+_Static_assert(PRT_GPU_MAX_COEFFS % 4 == 0, "light planes are whole vec4s");
+_Static_assert(PRT_GPU_GLOSSY_VEC4(PRT_GPU_MAX_GLOSSY_ORDER) + 5 <= 32, "vertex attributes");
 
 typedef struct prt_gpu_material {
     float rho_d[4];
@@ -92,7 +96,6 @@ typedef struct prt_gpu_relight_push {
 
 typedef struct prt_gpu_shade_push {
     uint32_t material;
-    uint32_t flags;
 } prt_gpu_shade_push;
 #endif
 

@@ -1,43 +1,38 @@
 #version 450
-/* Vertex pulling for non-indexed draws: vertex k of the draw is corner k % 3
- * of triangle k / 3 of the material-sorted index list. Each corner also
- * passes the glossy slots of all three corners (flat) and its barycentric
- * unit vector (perspective-correct after interpolation), so shade.frag can
- * interpolate the per-vertex glossy coefficients it fetches itself. */
+/* The mesh, drawn indexed per material, in object space; positions go to
+ * the world through the model matrix (the object rotation). The relight
+ * outputs arrive as vertex attributes: the diffuse exit (times the vertex
+ * colour, which only scales rho_d) and, for glossy variants (PRT_SH_ORDER >
+ * 0, set by the build: one source, one SPIR-V per order), the per-vertex
+ * coefficients c = M L, passed on as varyings so the rasteriser interpolates
+ * them (perspective-correct: the barycentric blend of the corners' c). */
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
-layout(std430, set = 0, binding = PRT_SHADE_BIND_INDICES) readonly buffer Indices { uint idx[]; };
-layout(std430, set = 0, binding = PRT_SHADE_BIND_POSITIONS) readonly buffer Positions { float pos[]; };
-layout(std430, set = 0, binding = PRT_SHADE_BIND_NORMALS) readonly buffer Normals { float nrm[]; };
-layout(std430, set = 0, binding = PRT_SHADE_BIND_UVS) readonly buffer Uvs { float uvs[]; };
-layout(std430, set = 0, binding = PRT_SHADE_BIND_COLORS) readonly buffer Colors { float cols[]; };
-layout(std430, set = 0, binding = PRT_SHADE_BIND_DIFFUSE) readonly buffer Diffuse { vec4 dif[]; };
-layout(std430, set = 0, binding = PRT_SHADE_BIND_SLOTS) readonly buffer Slots { int slot[]; };
-layout(push_constant) uniform Push { uint material; uint flags; } pc;
 
-layout(location = 0) out vec3 o_pos;
-layout(location = 1) out vec3 o_nrm;
-layout(location = 2) out vec2 o_uv;
-layout(location = 3) out vec4 o_col;
-layout(location = 4) out vec3 o_dif;
-layout(location = 5) out vec3 o_bary;
-layout(location = 6) flat out ivec3 o_slots;
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_nrm;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec4 a_col;
+layout(location = 4) in vec4 a_dif;
+#if PRT_SH_ORDER > 0
+layout(location = 5) in vec4 a_gc[PRT_GPU_GLOSSY_VEC4(PRT_SH_ORDER)];
+layout(location = 3) out vec4 o_gc[PRT_GPU_GLOSSY_VEC4(PRT_SH_ORDER)];
+#endif
+
+layout(location = 0) out vec4 o_pos_u;
+layout(location = 1) out vec4 o_nrm_v;
+layout(location = 2) out vec3 o_dif;
 
 void main()
 {
-    uint tri = uint(gl_VertexIndex) / 3u, corner = uint(gl_VertexIndex) % 3u;
-    uint v = idx[gl_VertexIndex];
-    vec3 p = vec3(pos[3u * v], pos[3u * v + 1u], pos[3u * v + 2u]);
-    o_pos = p;
-    o_nrm = vec3(nrm[3u * v], nrm[3u * v + 1u], nrm[3u * v + 2u]);
-    o_uv = (pc.flags & PRT_SHADE_HAS_UVS) != 0u ? vec2(uvs[2u * v], uvs[2u * v + 1u]) : vec2(0.0);
-    o_col = (pc.flags & PRT_SHADE_HAS_COLORS) != 0u
-                ? vec4(cols[4u * v], cols[4u * v + 1u], cols[4u * v + 2u], cols[4u * v + 3u])
-                : vec4(1.0);
-    o_dif = dif[v].rgb;
-    o_bary = vec3(corner == 0u ? 1.0 : 0.0, corner == 1u ? 1.0 : 0.0, corner == 2u ? 1.0 : 0.0);
-    o_slots = ivec3(slot[idx[3u * tri]], slot[idx[3u * tri + 1u]], slot[idx[3u * tri + 2u]]);
-    gl_Position = frame.proj * (frame.view * (frame.model * vec4(p, 1.0)));
+    o_pos_u = vec4(a_pos, a_uv.x);
+    o_nrm_v = vec4(a_nrm, a_uv.y);
+    o_dif = a_dif.rgb * a_col.rgb;
+#if PRT_SH_ORDER > 0
+    for (int q = 0; q < PRT_GPU_GLOSSY_VEC4(PRT_SH_ORDER); q++)
+        o_gc[q] = a_gc[q];
+#endif
+    gl_Position = frame.proj * (frame.view * (frame.model * vec4(a_pos, 1.0)));
 }

@@ -11,10 +11,32 @@
 #include "background.frag.h"
 #include "background.vert.h"
 #include "relight.comp.h"
-#include "shade.frag.h"
-#include "shade.vert.h"
+#include "shade.frag.o0.h"
+#include "shade.frag.o1.h"
+#include "shade.frag.o2.h"
+#include "shade.frag.o3.h"
+#include "shade.frag.o4.h"
+#include "shade.frag.o5.h"
+#include "shade.frag.o6.h"
+#include "shade.vert.o0.h"
+#include "shade.vert.o1.h"
+#include "shade.vert.o2.h"
+#include "shade.vert.o3.h"
+#include "shade.vert.o4.h"
+#include "shade.vert.o5.h"
+#include "shade.vert.o6.h"
 
 #define TIMESTAMPS 3
+
+/* shade.vert / shade.frag, one SPIR-V per glossy order (0 = diffuse only). */
+#define V(n) {prt_spv_shade_vert_o##n, sizeof prt_spv_shade_vert_o##n, prt_spv_shade_frag_o##n, sizeof prt_spv_shade_frag_o##n}
+static const struct {
+    const uint32_t *vert;
+    size_t vert_size;
+    const uint32_t *frag;
+    size_t frag_size;
+} shade_variants[PRT_GPU_MAX_GLOSSY_ORDER + 1] = {V(0), V(1), V(2), V(3), V(4), V(5), V(6)};
+#undef V
 
 static uint32_t gcd_u64(uint64_t a, uint64_t b)
 {
@@ -26,8 +48,8 @@ static uint32_t gcd_u64(uint64_t a, uint64_t b)
     return (uint32_t)a;
 }
 
-/* Splits `items` items of `item_floats` floats into chunks no larger than
- * max_bytes, each starting at an offset aligned for a storage binding. */
+/* Splits `items` items of `item_floats` floats (whole vec4 texels) into
+ * chunks no larger than max_bytes, each at an offset aligned for a binding. */
 static bool plan_chunks(uint32_t items, uint32_t item_floats, uint64_t max_bytes, uint64_t align,
                         prt_render_chunk **out, uint32_t *count, VkDeviceSize *total, const char *what,
                         prt_error *err)
@@ -65,10 +87,13 @@ static bool plan_chunks(uint32_t items, uint32_t item_floats, uint64_t max_bytes
     return true;
 }
 
-/* Uploads transfer data (layout [item][e]) into SoA chunks ([e][item]). */
+/* Uploads transfer data (item = `rows` rows of nc floats, [item][row][k])
+ * into SoA chunks of RGBA32F texels: row r's texel k4 of item i (floats
+ * 4 k4 .. 4 k4 + 3, zero past nc) at texel (r K4 + k4) stride + i. */
 static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_chunk *chunks, uint32_t n,
-                          const float *src, uint32_t item_floats, prt_error *err)
+                          const float *src, uint32_t rows, uint32_t nc, prt_error *err)
 {
+    uint32_t k4n = (nc + 3) / 4;
     size_t max_bytes = 0;
     for (uint32_t q = 0; q < n; q++)
         if (chunks[q].bytes > max_bytes)
@@ -80,9 +105,10 @@ static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_ch
     for (uint32_t q = 0; q < n && ok; q++) {
         const prt_render_chunk *c = &chunks[q];
         for (uint32_t i = 0; i < c->count; i++) {
-            const float *s = src + (size_t)(c->first + i) * item_floats;
-            for (uint32_t e = 0; e < item_floats; e++)
-                tmp[(size_t)e * c->stride + i] = s[e];
+            const float *s = src + (size_t)(c->first + i) * rows * nc;
+            for (uint32_t r = 0; r < rows; r++)
+                for (uint32_t k = 0; k < 4 * k4n; k++)
+                    tmp[(((size_t)r * k4n + k / 4) * c->stride + i) * 4 + k % 4] = k < nc ? s[r * nc + k] : 0.0f;
         }
         ok = prt_gpu_buffer_upload(gpu, buf, c->offset, tmp, c->bytes, err);
     }
@@ -90,19 +116,33 @@ static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_ch
     return ok;
 }
 
+/* Vertex, index and storage buffers: one binding each, within the limit. */
 static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *buf, const char *what,
                            prt_error *err)
 {
     if (size > r->gpu->max_storage_range)
         return prt_fail(err, "%s: %llu bytes exceed the device's storage binding limit (%llu bytes)", what,
                         (unsigned long long)size, (unsigned long long)r->gpu->max_storage_range);
-    return prt_gpu_buffer_create(r->gpu, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, buf, err);
+    return prt_gpu_buffer_create(r->gpu, size,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                 PRT_GPU_DEVICE, buf, err);
 }
 
 static bool upload_storage(prt_renderer *r, prt_gpu_buffer *buf, const void *data, VkDeviceSize size,
                            const char *what, prt_error *err)
 {
     return storage_buffer(r, size, buf, what, err) && prt_gpu_buffer_upload(r->gpu, buf, 0, data, size, err);
+}
+
+/* Zero-fills a buffer once (glossy output of vertices without a matrix). */
+static bool zero_buffer(prt_gpu *gpu, prt_gpu_buffer *buf, prt_error *err)
+{
+    VkCommandBuffer cmd;
+    if (!prt_gpu_cmd_begin(gpu, &cmd, err))
+        return false;
+    vkCmdFillBuffer(cmd, buf->buffer, 0, VK_WHOLE_SIZE, 0);
+    return prt_gpu_cmd_submit_wait(gpu, cmd, err);
 }
 
 static bool create_textures(prt_renderer *r, const prt_scene *scene, prt_error *err)
@@ -160,25 +200,27 @@ static bool create_env_image(prt_renderer *r, const prt_image *env, prt_error *e
 static bool create_layouts(prt_renderer *r, prt_error *err)
 {
     VkDevice dev = r->gpu->device;
-    VkDescriptorSetLayoutBinding rb[3] = {
+    VkDescriptorSetLayoutBinding rb[4] = {
         {PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
-        {PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
-        {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
+        {PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
+        {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
+        {PRT_RELIGHT_BIND_GVERT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
     VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
-                                           .bindingCount = 3, .pBindings = rb};
+                                           .bindingCount = 4, .pBindings = rb};
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->relight_dsl)))
         return false;
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    VkDescriptorSetLayoutBinding sb[12];
-    for (uint32_t b = 0; b < 12; b++)
+    VkDescriptorSetLayoutBinding sb[4];
+    for (uint32_t b = 0; b < 4; b++)
         sb[b] = (VkDescriptorSetLayoutBinding){b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vf, NULL};
     sb[PRT_SHADE_BIND_FRAME].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    sb[PRT_SHADE_BIND_MATERIALS].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
     sb[PRT_SHADE_BIND_TEXTURES].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     sb[PRT_SHADE_BIND_TEXTURES].descriptorCount = r->texture_count;
     sb[PRT_SHADE_BIND_TEXTURES].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
     sb[PRT_SHADE_BIND_ENV].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     sb[PRT_SHADE_BIND_ENV].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    lci.bindingCount = 12;
+    lci.bindingCount = 4;
     lci.pBindings = sb;
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->shade_dsl)))
         return false;
@@ -189,7 +231,7 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
                                        .pushConstantRangeCount = 1, .pPushConstantRanges = &rpc};
     if (!VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->relight_layout)))
         return false;
-    VkPushConstantRange spc = {vf, 0, sizeof(prt_gpu_shade_push)};
+    VkPushConstantRange spc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_shade_push)};
     plci.pSetLayouts = &r->shade_dsl;
     plci.pPushConstantRanges = &spc;
     return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->shade_layout));
@@ -258,18 +300,37 @@ static bool create_graphics(prt_renderer *r, bool background, VkCullModeFlags cu
     bool ok = background
                   ? prt_gpu_shader_create(r->gpu, prt_spv_background_vert, sizeof prt_spv_background_vert, &vs, err) &&
                         prt_gpu_shader_create(r->gpu, prt_spv_background_frag, sizeof prt_spv_background_frag, &fs, err)
-                  : prt_gpu_shader_create(r->gpu, prt_spv_shade_vert, sizeof prt_spv_shade_vert, &vs, err) &&
-                        prt_gpu_shader_create(r->gpu, prt_spv_shade_frag, sizeof prt_spv_shade_frag, &fs, err);
+                  : prt_gpu_shader_create(r->gpu, shade_variants[r->glossy_variant].vert,
+                                          shade_variants[r->glossy_variant].vert_size, &vs, err) &&
+                        prt_gpu_shader_create(r->gpu, shade_variants[r->glossy_variant].frag,
+                                              shade_variants[r->glossy_variant].frag_size, &fs, err);
     if (ok) {
-        int32_t values[2] = {r->order, (int32_t)r->texture_count};
-        VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
-        VkSpecializationInfo spec = {2, entries, sizeof values, values};
+        int32_t values[1] = {(int32_t)r->texture_count};
+        VkSpecializationMapEntry entries[1] = {{0, 0, 4}};
+        VkSpecializationInfo spec = {1, entries, sizeof values, values};
         VkPipelineShaderStageCreateInfo stages[2] = {
             {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
              .module = vs, .pName = "main"},
             {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
              .module = fs, .pName = "main", .pSpecializationInfo = background ? NULL : &spec}};
-        VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+        /* Bindings 0..5: position, normal, uv, colour, diffuse exit, glossy c;
+         * absent uvs / colours read one default element (stride 0). */
+        uint32_t gv4 = r->glossy_variant ? PRT_GPU_GLOSSY_VEC4(r->glossy_variant) : 0;
+        VkVertexInputBindingDescription vb[6] = {
+            {0, 12, VK_VERTEX_INPUT_RATE_VERTEX}, {1, 12, VK_VERTEX_INPUT_RATE_VERTEX},
+            {2, r->has_uvs ? 8 : 0, VK_VERTEX_INPUT_RATE_VERTEX}, {3, r->has_colors ? 16 : 0, VK_VERTEX_INPUT_RATE_VERTEX},
+            {4, 16, VK_VERTEX_INPUT_RATE_VERTEX}, {5, 16 * gv4, VK_VERTEX_INPUT_RATE_VERTEX}};
+        VkVertexInputAttributeDescription va[5 + PRT_GPU_GLOSSY_VEC4(PRT_GPU_MAX_GLOSSY_ORDER)] = {
+            {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}, {1, 1, VK_FORMAT_R32G32B32_SFLOAT, 0},
+            {2, 2, VK_FORMAT_R32G32_SFLOAT, 0}, {3, 3, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
+            {4, 4, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
+        for (uint32_t q = 0; q < gv4; q++)
+            va[5 + q] = (VkVertexInputAttributeDescription){5 + q, 5, VK_FORMAT_R32G32B32A32_SFLOAT, 16 * q};
+        VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
+                                                   .vertexBindingDescriptionCount = background ? 0 : (gv4 ? 6 : 5),
+                                                   .pVertexBindingDescriptions = vb,
+                                                   .vertexAttributeDescriptionCount = background ? 0 : 5 + gv4,
+                                                   .pVertexAttributeDescriptions = va};
         VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
                                                      .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
         VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
@@ -329,12 +390,13 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
 {
     VkDevice dev = r->gpu->device;
     uint32_t relight_sets = r->diffuse_chunk_count + r->glossy_chunk_count;
-    VkDescriptorPoolSize sizes[3] = {
+    VkDescriptorPoolSize sizes[4] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, relight_sets + 1},
-        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets + 9},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets + 1},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets},
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1}};
     VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
-                                      .maxSets = relight_sets + 1, .poolSizeCount = 3, .pPoolSizes = sizes};
+                                      .maxSets = relight_sets + 1, .poolSizeCount = 4, .pPoolSizes = sizes};
     if (!VK_CHECK(vkCreateDescriptorPool(dev, &pci, NULL, &r->pool)))
         return false;
     VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
@@ -342,49 +404,48 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     for (uint32_t k = 0; k < relight_sets; k++) {
         bool glossy = k >= r->diffuse_chunk_count;
         prt_render_chunk *c = glossy ? &r->glossy_chunks[k - r->diffuse_chunk_count] : &r->diffuse_chunks[k];
+        VkBufferViewCreateInfo vci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
+                                      .buffer = glossy ? r->glossy_t.buffer : r->diffuse_t.buffer,
+                                      .format = VK_FORMAT_R32G32B32A32_SFLOAT, .offset = c->offset,
+                                      .range = c->bytes};
+        if (!VK_CHECK(vkCreateBufferView(dev, &vci, NULL, &c->view)))
+            return false;
         ai.pSetLayouts = &r->relight_dsl;
         if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &c->set)))
             return false;
-        VkWriteDescriptorSet w[3];
-        VkDescriptorBufferInfo bi[3];
+        VkWriteDescriptorSet w[4];
+        VkDescriptorBufferInfo bi[4];
         write_buffer(&w[0], &bi[0], c->set, PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                      r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
-        write_buffer(&w[1], &bi[1], c->set, PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                     glossy ? r->glossy_t.buffer : r->diffuse_t.buffer, c->offset, c->bytes);
         prt_gpu_buffer *out = glossy ? &r->glossy_out : &r->diffuse_out;
-        write_buffer(&w[2], &bi[2], c->set, PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+        write_buffer(&w[1], &bi[1], c->set, PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                      out->buffer, 0, VK_WHOLE_SIZE);
-        vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
+        write_buffer(&w[2], &bi[2], c->set, PRT_RELIGHT_BIND_GVERT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                     r->gvert.buffer, 0, VK_WHOLE_SIZE);
+        w[3] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
+                                      .dstBinding = PRT_RELIGHT_BIND_TRANSFER, .descriptorCount = 1,
+                                      .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                      .pTexelBufferView = &c->view};
+        vkUpdateDescriptorSets(dev, 4, w, 0, NULL);
     }
     ai.pSetLayouts = &r->shade_dsl;
     if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &r->shade_set)))
         return false;
-    struct {
-        uint32_t binding;
-        prt_gpu_buffer *buf;
-    } bufs[] = {{PRT_SHADE_BIND_INDICES, &r->indices}, {PRT_SHADE_BIND_POSITIONS, &r->positions},
-                {PRT_SHADE_BIND_NORMALS, &r->normals}, {PRT_SHADE_BIND_UVS, &r->uvs},
-                {PRT_SHADE_BIND_COLORS, &r->colors}, {PRT_SHADE_BIND_DIFFUSE, &r->diffuse_out},
-                {PRT_SHADE_BIND_SLOTS, &r->slots}, {PRT_SHADE_BIND_GLOSSY, &r->glossy_out},
-                {PRT_SHADE_BIND_MATERIALS, &r->materials}};
-    VkWriteDescriptorSet w[11];
-    VkDescriptorBufferInfo bi[10];
-    uint32_t n = 0;
-    write_buffer(&w[n], &bi[n], r->shade_set, PRT_SHADE_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+    VkWriteDescriptorSet w[3];
+    VkDescriptorBufferInfo bi[2];
+    write_buffer(&w[0], &bi[0], r->shade_set, PRT_SHADE_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                  r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
-    n++;
-    for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++, n++)
-        write_buffer(&w[n], &bi[n], r->shade_set, bufs[k].binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                     bufs[k].buf->buffer, 0, VK_WHOLE_SIZE);
+    write_buffer(&w[1], &bi[1], r->shade_set, PRT_SHADE_BIND_MATERIALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                 r->materials.buffer, 0, VK_WHOLE_SIZE);
     VkDescriptorImageInfo *ii = calloc(r->texture_count, sizeof *ii);
     if (!ii)
         return prt_fail(err, "out of memory");
     for (uint32_t t = 0; t < r->texture_count; t++)
         ii[t] = (VkDescriptorImageInfo){r->tex_sampler, r->textures[t].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    w[n++] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
-                                    .dstBinding = PRT_SHADE_BIND_TEXTURES, .descriptorCount = r->texture_count,
-                                    .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = ii};
-    vkUpdateDescriptorSets(dev, n, w, 0, NULL);
+    w[2] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
+                                  .dstBinding = PRT_SHADE_BIND_TEXTURES, .descriptorCount = r->texture_count,
+                                  .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = ii};
+    vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
     free(ii);
     write_env_descriptor(r);
     return true;
@@ -499,13 +560,22 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         r->center[i] = 0.5f * (s->bounds_min[i] + s->bounds_max[i]);
     }
     int nc = r->order * r->order;
-    uint64_t align = gpu->props.limits.minStorageBufferOffsetAlignment;
-    if (align < 4)
-        align = 4;
+    r->glossy_variant = t->glossy_count ? r->order : 0;
+    if (t->glossy_count && r->order > PRT_GPU_MAX_GLOSSY_ORDER)
+        return prt_fail(err, "glossy transfer of order %d: the renderer draws glossy materials up to order %d",
+                        r->order, PRT_GPU_MAX_GLOSSY_ORDER);
+    uint64_t align = gpu->props.limits.minTexelBufferOffsetAlignment;
+    if (align < 16)
+        align = 16;
+    uint64_t texel_limit = (uint64_t)gpu->props.limits.maxTexelBufferElements * 16;
+    if (max_binding > texel_limit)
+        max_binding = texel_limit;
 
-    int32_t *slots = malloc(sizeof *slots * s->vertex_count);
-    uint32_t *corners = NULL;
-    if (!slots) {
+    uint32_t *corners = NULL, *gvert = NULL;
+    r->slots = malloc(sizeof *r->slots * s->vertex_count);
+    if (t->glossy_count)
+        gvert = malloc(sizeof *gvert * t->glossy_count);
+    if (!r->slots || (t->glossy_count && !gvert)) {
         prt_fail(err, "out of memory");
         goto fail;
     }
@@ -515,42 +585,45 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
             prt_fail(err, "vertex %u has glossy slot %d of %u", v, g, t->glossy_count);
             goto fail;
         }
-        slots[v] = g;
+        r->slots[v] = g;
+        if (g >= 0)
+            gvert[g] = v;
     }
 
+    uint32_t k4 = (uint32_t)(nc + 3) / 4;
     VkDeviceSize dbytes, gbytes;
-    if (!plan_chunks(s->vertex_count, (uint32_t)(t->channels * nc), max_binding, align, &r->diffuse_chunks,
+    if (!plan_chunks(s->vertex_count, (uint32_t)t->channels * 4 * k4, max_binding, align, &r->diffuse_chunks,
                      &r->diffuse_chunk_count, &dbytes, "diffuse", err) ||
-        !plan_chunks(t->glossy_count, (uint32_t)(t->channels * nc * nc), max_binding, align, &r->glossy_chunks,
+        !plan_chunks(t->glossy_count, (uint32_t)(t->channels * nc) * 4 * k4, max_binding, align, &r->glossy_chunks,
                      &r->glossy_chunk_count, &gbytes, "glossy", err))
         goto fail;
     r->transfer_bytes = dbytes + gbytes;
-    if (!prt_gpu_buffer_create(gpu, dbytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, &r->diffuse_t, err) ||
+    const VkBufferUsageFlags tb = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    if (!prt_gpu_buffer_create(gpu, dbytes, tb, PRT_GPU_DEVICE, &r->diffuse_t, err) ||
         !upload_chunks(gpu, &r->diffuse_t, r->diffuse_chunks, r->diffuse_chunk_count, t->diffuse,
-                       (uint32_t)(t->channels * nc), err) ||
-        !prt_gpu_buffer_create(gpu, gbytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, &r->glossy_t, err) ||
+                       (uint32_t)t->channels, (uint32_t)nc, err) ||
+        !prt_gpu_buffer_create(gpu, gbytes, tb, PRT_GPU_DEVICE, &r->glossy_t, err) ||
         !upload_chunks(gpu, &r->glossy_t, r->glossy_chunks, r->glossy_chunk_count, t->glossy,
-                       (uint32_t)(t->channels * nc * nc), err))
+                       (uint32_t)(t->channels * nc), (uint32_t)nc, err))
         goto fail;
 
+    VkDeviceSize gstride = 16ull * (r->glossy_variant ? PRT_GPU_GLOSSY_VEC4(r->order) : 1);
     if (!storage_buffer(r, (VkDeviceSize)16 * s->vertex_count, &r->diffuse_out, "per-vertex diffuse output", err) ||
-        !storage_buffer(r, (VkDeviceSize)12 * nc * t->glossy_count, &r->glossy_out, "per-vertex glossy output", err) ||
-        !upload_storage(r, &r->slots, slots, sizeof *slots * s->vertex_count, "glossy slots", err) ||
+        !storage_buffer(r, (t->glossy_count ? s->vertex_count : 1) * gstride, &r->glossy_out,
+                        "per-vertex glossy output", err) ||
+        !zero_buffer(gpu, &r->glossy_out, err) ||
+        !upload_storage(r, &r->gvert, gvert ? (const void *)gvert : (const void *)"\0\0\0", gvert ? 4ull * t->glossy_count : 4,
+                        "glossy vertex map", err) ||
         !upload_storage(r, &r->positions, s->positions, 12ull * s->vertex_count, "positions", err) ||
         !upload_storage(r, &r->normals, s->normals, 12ull * s->vertex_count, "normals", err))
         goto fail;
-    r->flags = 0;
-    if (s->uvs) {
-        r->flags |= PRT_SHADE_HAS_UVS;
-        if (!upload_storage(r, &r->uvs, s->uvs, 8ull * s->vertex_count, "uvs", err))
-            goto fail;
-    } else if (!storage_buffer(r, 16, &r->uvs, "uvs", err))
-        goto fail;
-    if (s->colors) {
-        r->flags |= PRT_SHADE_HAS_COLORS;
-        if (!upload_storage(r, &r->colors, s->colors, 16ull * s->vertex_count, "colours", err))
-            goto fail;
-    } else if (!storage_buffer(r, 16, &r->colors, "colours", err))
+    static const float default_uv[2] = {0, 0}, default_color[4] = {1, 1, 1, 1};
+    r->has_uvs = s->uvs != NULL;
+    r->has_colors = s->colors != NULL;
+    if (!upload_storage(r, &r->uvs, s->uvs ? (const void *)s->uvs : default_uv,
+                        s->uvs ? 8ull * s->vertex_count : sizeof default_uv, "uvs", err) ||
+        !upload_storage(r, &r->colors, s->colors ? (const void *)s->colors : default_color,
+                        s->colors ? 16ull * s->vertex_count : sizeof default_color, "colours", err))
         goto fail;
     if (!build_draws(r, s, &corners, err) ||
         !upload_storage(r, &r->indices, corners, 12ull * s->triangle_count, "indices", err) ||
@@ -571,11 +644,11 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         if (!VK_CHECK(vkCreateQueryPool(gpu->device, &qci, NULL, &r->queries)))
             goto fail;
     }
-    free(slots);
+    free(gvert);
     free(corners);
     return true;
 fail:
-    free(slots);
+    free(gvert);
     free(corners);
     prt_renderer_destroy(r);
     return false;
@@ -589,7 +662,7 @@ void prt_renderer_destroy(prt_renderer *r)
     VkDevice dev = gpu->device;
     vkDeviceWaitIdle(dev);
     prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_t, &r->glossy_t, &r->diffuse_out, &r->glossy_out,
-                              &r->indices, &r->positions, &r->normals, &r->uvs, &r->colors, &r->slots,
+                              &r->indices, &r->positions, &r->normals, &r->uvs, &r->colors, &r->gvert,
                               &r->materials};
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
         prt_gpu_buffer_destroy(gpu, bufs[i]);
@@ -620,8 +693,15 @@ void prt_renderer_destroy(prt_renderer *r)
         vkDestroyDescriptorPool(dev, r->pool, NULL);
     if (r->queries)
         vkDestroyQueryPool(dev, r->queries, NULL);
+    for (uint32_t q = 0; r->diffuse_chunks && q < r->diffuse_chunk_count; q++)
+        if (r->diffuse_chunks[q].view)
+            vkDestroyBufferView(dev, r->diffuse_chunks[q].view, NULL);
+    for (uint32_t q = 0; r->glossy_chunks && q < r->glossy_chunk_count; q++)
+        if (r->glossy_chunks[q].view)
+            vkDestroyBufferView(dev, r->glossy_chunks[q].view, NULL);
     free(r->diffuse_chunks);
     free(r->glossy_chunks);
+    free(r->slots);
     free(r->draws);
     memset(r, 0, sizeof *r);
 }
@@ -746,7 +826,7 @@ static void fill_frame(prt_renderer *r, const prt_render_view *view, const doubl
     f->viewport[1] = (float)cam->height;
     for (int k = 0; k < r->order * r->order; k++)
         for (int ch = 0; ch < 3; ch++)
-            f->light[4 * k + ch] = (float)light[3 * k + ch];
+            f->light[ch * PRT_GPU_MAX_COEFFS + k] = (float)light[3 * k + ch];
 }
 
 static void dispatch_chunks(prt_renderer *r, VkCommandBuffer cmd, VkPipeline pipe, const prt_render_chunk *chunks,
@@ -787,9 +867,10 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
 
     const VkPipelineStageFlags shaders = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
                                          VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
-    /* The previous frame's shaders read the uniform and output buffers this
-     * frame rewrites (write-after-read: an execution dependency). */
-    memory_barrier(cmd, shaders, 0, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0);
+    /* The previous frame's shaders and vertex fetch read the uniform and
+     * output buffers this frame rewrites (write-after-read: execution only). */
+    memory_barrier(cmd, shaders | VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, 0,
+                   VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0);
     vkCmdUpdateBuffer(cmd, r->frame_ubo.buffer, 0, sizeof frame, &frame);
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, shaders,
                    VK_ACCESS_UNIFORM_READ_BIT);
@@ -803,8 +884,7 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     if (r->queries)
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 1);
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
-                   VK_ACCESS_SHADER_READ_BIT);
+                   VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT);
 
     VkClearValue clears[2] = {{.color = {{0, 0, 0, 0}}}, {.depthStencil = {1.0f, 0}}};
     VkRenderPassBeginInfo rbi = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = r->render_pass,
@@ -818,6 +898,11 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->shade_layout, 0, 1, &r->shade_set, 0, NULL);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
     vkCmdDraw(cmd, 3, 1, 0, 0);
+    VkBuffer vbufs[6] = {r->positions.buffer, r->normals.buffer, r->uvs.buffer, r->colors.buffer,
+                         r->diffuse_out.buffer, r->glossy_out.buffer};
+    VkDeviceSize voffs[6] = {0};
+    vkCmdBindVertexBuffers(cmd, 0, r->glossy_variant ? 6 : 5, vbufs, voffs);
+    vkCmdBindIndexBuffer(cmd, r->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     VkPipeline bound = r->background;
     for (uint32_t d = 0; d < r->draw_count; d++) {
         const prt_render_draw *dr = &r->draws[d];
@@ -825,10 +910,9 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
         if (p != bound)
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
         bound = p;
-        prt_gpu_shade_push pc = {dr->material, r->flags};
-        vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                           sizeof pc, &pc);
-        vkCmdDraw(cmd, dr->vertex_count, 1, dr->first_vertex, 0);
+        prt_gpu_shade_push pc = {dr->material};
+        vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc, &pc);
+        vkCmdDrawIndexed(cmd, dr->index_count, 1, dr->first_index, 0, 0);
     }
     vkCmdEndRenderPass(cmd);
     if (r->queries)
@@ -853,9 +937,20 @@ bool prt_renderer_timings(prt_renderer *r, double *compute_ms, double *raster_ms
 bool prt_renderer_read_relight(prt_renderer *r, float *diffuse, float *glossy, prt_error *err)
 {
     int nc = r->order * r->order;
-    return (!diffuse || prt_gpu_buffer_download(r->gpu, &r->diffuse_out, 0, diffuse, 16ull * r->vertex_count, err)) &&
-           (!glossy || !r->glossy_count ||
-            prt_gpu_buffer_download(r->gpu, &r->glossy_out, 0, glossy, 12ull * nc * r->glossy_count, err));
+    if (diffuse && !prt_gpu_buffer_download(r->gpu, &r->diffuse_out, 0, diffuse, 16ull * r->vertex_count, err))
+        return false;
+    if (!glossy || !r->glossy_count)
+        return true;
+    size_t stride = 4 * (size_t)PRT_GPU_GLOSSY_VEC4(r->order);
+    float *all = malloc(sizeof(float) * stride * r->vertex_count);
+    if (!all)
+        return prt_fail(err, "out of memory");
+    bool ok = prt_gpu_buffer_download(r->gpu, &r->glossy_out, 0, all, sizeof(float) * stride * r->vertex_count, err);
+    for (uint32_t v = 0; ok && v < r->vertex_count; v++)
+        if (r->slots[v] >= 0)
+            memcpy(glossy + (size_t)r->slots[v] * 3 * nc, all + v * stride, sizeof(float) * 3 * (size_t)nc);
+    free(all);
+    return ok;
 }
 
 bool prt_offscreen_create(prt_renderer *r, uint32_t width, uint32_t height, prt_offscreen *o, prt_error *err)

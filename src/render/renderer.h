@@ -55,11 +55,12 @@ typedef struct prt_render_view {
 typedef struct prt_render_chunk {
     uint32_t first, count, stride;
     VkDeviceSize offset, bytes;
+    VkBufferView view;
     VkDescriptorSet set;
 } prt_render_chunk;
 
 typedef struct prt_render_draw {
-    uint32_t first_vertex, vertex_count, material;
+    uint32_t first_index, index_count, material;
     bool double_sided;
 } prt_render_draw;
 
@@ -72,13 +73,15 @@ typedef struct prt_renderer {
     float bounds_min[3], bounds_max[3];
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
 
-    prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out;
-    prt_gpu_buffer indices, positions, normals, uvs, colors, slots, materials;
+    int glossy_variant;             /* shader variant: glossy order, 0 = diffuse only */
+    prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
+    prt_gpu_buffer indices, positions, normals, uvs, colors, materials;
+    int32_t *slots;                 /* vertex -> glossy slot (host copy, for read-back) */
     prt_render_chunk *diffuse_chunks, *glossy_chunks;
     uint32_t diffuse_chunk_count, glossy_chunk_count;
     prt_render_draw *draws;
     uint32_t draw_count;
-    uint32_t flags;                 /* PRT_SHADE_HAS_* */
+    bool has_uvs, has_colors;
 
     prt_gpu_image *textures;        /* texture_count (at least one: a white texel) */
     prt_gpu_image env;
@@ -97,7 +100,8 @@ typedef struct prt_renderer {
 } prt_renderer;
 
 /* Creates every GPU resource for file's transfer of params->policy (the
- * file must hold it; orders 1..8). file may be freed afterwards. */
+ * file must hold it; orders 1..8, glossy materials up to order 6). file may
+ * be freed afterwards. */
 bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
                          const prt_render_params *params, prt_error *err);
 /* NULL-safe, accepts a half-built renderer; waits for the device first. */
