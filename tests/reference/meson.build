@@ -4,6 +4,8 @@ foreach t : [
     ['ref_sphere_plane', ['cpu', 'hard']],
     ['ref_env_sampling', ['cpu']],
     ['ref_interreflect', ['cpu', 'hard']],
+    ['ref_env_order', ['cpu']],
+    ['ref_determinism', ['cpu']],
   ]
   test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
     env : test_env, suite : t[1], timeout : 60)
