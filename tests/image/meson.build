@@ -1,2 +1,3 @@
 test('image_envmap', executable('test_envmap', 'test_envmap.c', dependencies : test_dep),
   env : test_env, suite : ['cpu'])
+test('image_compare', executable('test_compare', 'test_compare.c', dependencies : test_dep), env : test_env, suite : ['cpu'])
