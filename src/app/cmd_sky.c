@@ -15,28 +15,30 @@
 #include "image/image.h"
 
 #define PRT_SKY_SUN_RADIUS_DEG 2.0
-#define PRT_SKY_SUN_IRRADIANCE 6.0
+#define PRT_SKY_SUN_IRRADIANCE 2.5
 
 static const char usage[] =
     "usage: prt sky -o OUT.exr [--width W] [--sun-elevation DEG] [--sun-azimuth DEG]\n"
     "\n"
     "Writes the analytic sky-with-sun environment map (lat-long, linear float EXR,\n"
     "W x W/2 pixels, default 512). The sun azimuth is measured from +X towards +Z.\n"
-    "Defaults: elevation 40, azimuth 60 (in front of and to the right of a camera on +Z).\n";
+    "Defaults: elevation 35, azimuth 120 (in front of and to the left of a camera on +Z,\n"
+    "so shadows fall to the right and onto the backdrop). A white Lambertian floor under\n"
+    "it has exit radiance about 0.6.\n";
 
 static void sky_radiance(const double d[3], const double sun[3], double sun_cos, double sun_l,
                          double out[3])
 {
     if (d[1] < 0) {
-        /* Ground: diffuse-looking albedo 0.3 lit by roughly pi units of light. */
-        out[0] = 0.35;
-        out[1] = 0.30;
-        out[2] = 0.25;
+        /* Ground: a dim brownish floor seen below the horizon. */
+        out[0] = 0.20;
+        out[1] = 0.17;
+        out[2] = 0.14;
     } else {
         double t = pow(1.0 - d[1], 3.0); /* 1 at the horizon, 0 at the zenith */
-        out[0] = 0.25 + 0.65 * t;
-        out[1] = 0.45 + 0.50 * t;
-        out[2] = 0.95 + 0.05 * t;
+        out[0] = 0.12 + 0.33 * t;
+        out[1] = 0.22 + 0.25 * t;
+        out[2] = 0.48 + 0.02 * t;
     }
     double c = d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2];
     if (c >= sun_cos)
@@ -48,7 +50,7 @@ int prt_cmd_sky(int argc, char **argv)
 {
     const char *out_path = NULL;
     int width = 512;
-    double elevation = 40, azimuth = 60;
+    double elevation = 35, azimuth = 120;
     prt_cli cli = prt_cli_begin("sky", argc, argv, usage);
     while (prt_cli_next(&cli)) {
         if (prt_cli_string(&cli, "-o", &out_path)) {
