@@ -16,7 +16,7 @@ passed=0; failed=0; skipped=0
 # run_suite DIR [meson test args...]: runs the tests, adds to the totals.
 run_suite() {
     dir=$1; shift
-    meson test -C "$dir" --print-errorlogs --num-processes 2 "$@"
+    meson test -C "$dir" --print-errorlogs --num-processes 2 --timeout-multiplier "${mult:-2}" "$@"
     status=$?
     local log="$dir/meson-logs/testlog.json"
     if [ -f "$log" ]; then
@@ -44,7 +44,8 @@ run_suite build
 
 if [ "${PRT_SKIP_ASAN:-0}" != 1 ]; then
     if sh scripts/build.sh build-asan $werror -Db_sanitize=address,undefined -Db_lundef=false; then
-        ASAN_OPTIONS=detect_leaks=1 run_suite build-asan --suite cpu --suite cli
+        # Sanitised code runs 2-5x slower: give each test proportionally longer.
+        mult=4 ASAN_OPTIONS=detect_leaks=1 run_suite build-asan --suite cpu --suite cli
     else
         echo "sanitizer build failed"; failed=$((failed + 1))
     fi
