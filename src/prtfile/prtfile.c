@@ -677,6 +677,16 @@ static bool parse(in_file *in, prt_file *f)
     return true;
 }
 
+bool prt_file_read_memory(const void *data, size_t size, const char *name, prt_file *f, prt_error *err)
+{
+    memset(f, 0, sizeof *f);
+    in_file in = {.path = name, .data = data, .size = size, .err = err};
+    bool ok = parse(&in, f);
+    if (!ok)
+        prt_file_free(f);
+    return ok;
+}
+
 bool prt_file_read(const char *path, prt_file *f, prt_error *err)
 {
     memset(f, 0, sizeof *f);
@@ -684,11 +694,8 @@ bool prt_file_read(const char *path, prt_file *f, prt_error *err)
     size_t size;
     if (!prt_read_file(path, &data, &size, err))
         return false;
-    in_file in = {.path = path, .data = data, .size = size, .err = err};
-    bool ok = parse(&in, f);
+    bool ok = prt_file_read_memory(data, size, path, f, err);
     free(data);
-    if (!ok)
-        prt_file_free(f);
     return ok;
 }
 

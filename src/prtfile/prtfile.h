@@ -8,6 +8,7 @@
 #define PRT_PRTFILE_PRTFILE_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "bake/transfer.h"
@@ -28,6 +29,8 @@ typedef struct prt_write_options {
 
 bool prt_file_write(const char *path, const prt_file *f, const prt_write_options *opt, prt_error *err);
 bool prt_file_read(const char *path, prt_file *f, prt_error *err);
+/* The same from memory; name is used in messages (the fuzz target's entry). */
+bool prt_file_read_memory(const void *data, size_t size, const char *name, prt_file *f, prt_error *err);
 /* Frees the scene and transfers and zeroes the struct; NULL-safe. */
 void prt_file_free(prt_file *f);
 /* The float16 rounding error the writer would store for t (see
