@@ -26,3 +26,6 @@ subdir('gpu')
 subdir('render')
 subdir('reference')
 subdir('cli')
+if get_option('fuzz')
+  subdir('fuzz')
+endif

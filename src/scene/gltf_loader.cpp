@@ -4,12 +4,15 @@
  * (nlohmann json, stb_image and stb_image_write compiled in, linked against
  * libstb), so this file includes tiny_gltf.h for the declarations only and
  * never defines TINYGLTF_IMPLEMENTATION. Image decoding (PNG, JPEG) is the
- * library's default stb loader.
+ * library's default stb loader, behind a size check (stbi_info_from_memory,
+ * from Debian's libstb, which tinygltf links anyway) so that a small file
+ * declaring a huge image is an error rather than a giant allocation.
  *
  * tinygltf parses JSON and resolves buffers but checks little else: every
  * index (node, mesh, accessor, buffer view, material, texture, image) and
  * every accessor's byte range is checked here before use, with overflow-safe
  * arithmetic, so a malformed file is a one-line error and never a crash. */
+#include <stb_image.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -30,6 +33,10 @@ extern "C" {
 }
 
 namespace {
+
+/* Far beyond what a bake can handle; a bound on memory for hostile files
+ * (a node DAG can instance a mesh exponentially often). */
+#define PRT_MAX_SCENE_VERTICES (1u << 26)
 
 struct load_error {
     std::string message;
@@ -126,6 +133,7 @@ struct loader {
     int default_material = -1;         /* prt index of the appended glTF default material */
     bool warned_mode = false, warned_no_position = false;
     std::vector<int> node_stack;
+    size_t node_visits = 0;
 
     loader(const char *p, const tinygltf::Model &m, prt_scene *s) : path(p), model(m), scene(s) {}
 
@@ -156,6 +164,11 @@ struct loader {
         size_t total;
         if (mul_overflows(count, (size_t)comps, &total))
             fail("%s: %s: accessor %d is too large", path, what, index);
+        size_t stride;
+        if (a.bufferView >= 0)
+            view_range(a.bufferView, a.byteOffset, count, elem, what, index, &stride);
+        else if (count > (1u << 24))
+            fail("%s: %s: accessor %d has %zu elements and no buffer view", path, what, index, count);
         std::vector<double> out(total, 0.0);
         if (a.bufferView >= 0)
             read_view(a.bufferView, a.byteOffset, count, elem, csize, comps, a.componentType, a.normalized,
@@ -171,10 +184,12 @@ struct loader {
         return out;
     }
 
-    /* Reads count elements from a buffer view into out (comps doubles each),
-     * or, with idx_out, integer indices. Checks the byte range. */
-    void read_view(int view, size_t byte_offset, size_t count, size_t elem, int csize, int comps, int ctype,
-                   bool normalized, double *out, std::vector<uint32_t> *idx_out, const char *what, int acc)
+    /* Checks that count elements of elem bytes at byte_offset fit in buffer
+     * view `view` and its buffer; returns the first element and the stride.
+     * Called before anything is allocated for the elements, so a huge count
+     * is an error, not an allocation. */
+    const unsigned char *view_range(int view, size_t byte_offset, size_t count, size_t elem, const char *what,
+                                    int acc, size_t *stride_out)
     {
         if (view < 0 || (size_t)view >= model.bufferViews.size())
             fail("%s: %s: accessor %d: buffer view %d does not exist", path, what, acc, view);
@@ -190,14 +205,26 @@ struct loader {
         if (stride < elem)
             fail("%s: %s: buffer view %d: byteStride %zu is smaller than an element (%zu bytes)", path, what,
                  view, stride, elem);
-        if (count == 0)
-            return;
+        *stride_out = stride;
         size_t start, span, end;
-        if (add_overflows(bv.byteOffset, byte_offset, &start) || mul_overflows(count - 1, stride, &span) ||
-            add_overflows(start, span, &end) || add_overflows(end, elem, &end) || end > view_end)
+        if (add_overflows(bv.byteOffset, byte_offset, &start) || start > view_end)
+            fail("%s: %s: accessor %d starts outside its buffer view %d", path, what, acc, view);
+        if (count == 0)
+            return data.data() + start;
+        if (mul_overflows(count - 1, stride, &span) || add_overflows(start, span, &end) ||
+            add_overflows(end, elem, &end) || end > view_end)
             fail("%s: %s: accessor %d (%zu elements) lies outside its buffer view %d (%zu bytes)", path, what,
                  acc, count, view, bv.byteLength);
-        const unsigned char *base = data.data() + start;
+        return data.data() + start;
+    }
+
+    /* Reads count elements from a buffer view into out (comps doubles each),
+     * or, with idx_out, integer indices. */
+    void read_view(int view, size_t byte_offset, size_t count, size_t elem, int csize, int comps, int ctype,
+                   bool normalized, double *out, std::vector<uint32_t> *idx_out, const char *what, int acc)
+    {
+        size_t stride;
+        const unsigned char *base = view_range(view, byte_offset, count, elem, what, acc, &stride);
         for (size_t i = 0; i < count; i++) {
             const unsigned char *p = base + i * stride;
             if (idx_out)
@@ -220,6 +247,10 @@ struct loader {
             fail("%s: %s: accessor %d: bad sparse index type %d", path, what, index, ictype);
         if (a.sparse.indices.byteOffset < 0 || a.sparse.values.byteOffset < 0)
             fail("%s: %s: accessor %d: negative sparse byteOffset", path, what, index);
+        size_t stride;
+        view_range(a.sparse.indices.bufferView, (size_t)a.sparse.indices.byteOffset, n,
+                   (size_t)component_size(ictype), what, index, &stride);
+        view_range(a.sparse.values.bufferView, (size_t)a.sparse.values.byteOffset, n, elem, what, index, &stride);
         std::vector<uint32_t> sidx(n);
         read_view(a.sparse.indices.bufferView, (size_t)a.sparse.indices.byteOffset, n, (size_t)component_size(ictype),
                   component_size(ictype), 1, ictype, false, nullptr, &sidx, what, index);
@@ -254,9 +285,14 @@ struct loader {
         }
         if (a.count > 0xffffffffu)
             fail("%s: %s: accessor %d count %zu is too large", path, what, index, a.count);
+        int cs = component_size(a.componentType);
+        size_t stride;
+        if (a.bufferView >= 0)
+            view_range(a.bufferView, a.byteOffset, a.count, (size_t)cs, what, index, &stride);
+        else if (a.count > (1u << 24))
+            fail("%s: %s: accessor %d has %zu elements and no buffer view", path, what, index, a.count);
         std::vector<uint32_t> out(a.count, 0);
         if (a.bufferView >= 0) {
-            int cs = component_size(a.componentType);
             read_view(a.bufferView, a.byteOffset, a.count, (size_t)cs, cs, 1, a.componentType, false, nullptr, &out,
                       what, index);
         }
@@ -328,8 +364,9 @@ struct loader {
             return;
 
         size_t base = pos.size() / 3;
-        if (base + nv > 0xfffffff0u || idx.size() + tri.size() > 0xfffffff0u)
-            fail("%s: more than 2^32 vertices or indices", path);
+        if (base + nv > PRT_MAX_SCENE_VERTICES || (idx.size() + tri.size()) / 3 > PRT_MAX_SCENE_VERTICES)
+            fail("%s: the scene has more than %u vertices or triangles (node instancing?)", path,
+                 PRT_MAX_SCENE_VERTICES);
 
         /* Positions to world space. */
         for (size_t v = 0; v < nv; v++) {
@@ -481,6 +518,8 @@ struct loader {
                 fail("%s: node %d is its own ancestor (cycle in the node hierarchy)", path, node_index);
         if (node_stack.size() > 256)
             fail("%s: node hierarchy deeper than 256", path);
+        if (++node_visits > (1u << 22))
+            fail("%s: the node hierarchy instantiates more than 4M nodes", path);
         const tinygltf::Node &node = model.nodes[node_index];
         if (!node.matrix.empty() && node.matrix.size() != 16)
             fail("%s: node %d: matrix must have 16 numbers", path, node_index);
@@ -704,6 +743,23 @@ struct loader {
     }
 };
 
+/* Images larger than this are refused before decoding (64 Mpixel, 256 MiB as RGBA8). */
+#define PRT_MAX_IMAGE_PIXELS (1u << 26)
+
+bool checked_image_loader(tinygltf::Image *image, const int index, std::string *err, std::string *warn, int req_w,
+                          int req_h, const unsigned char *bytes, int size, void *user)
+{
+    int w = 0, h = 0, comp = 0;
+    if (stbi_info_from_memory(bytes, size, &w, &h, &comp) &&
+        (w <= 0 || h <= 0 || (uint64_t)w * (uint64_t)h > PRT_MAX_IMAGE_PIXELS)) {
+        if (err)
+            *err += "image " + std::to_string(index) + " is " + std::to_string(w) + "x" + std::to_string(h) +
+                    ", larger than prt accepts (64 Mpixel)";
+        return false;
+    }
+    return tinygltf::LoadImageData(image, index, err, warn, req_w, req_h, bytes, size, user);
+}
+
 std::string dir_of(const char *path)
 {
     const char *slash = strrchr(path, '/');
@@ -741,6 +797,7 @@ extern "C" bool prt_scene_load_gltf_memory(const void *data, size_t size, const 
         if (glb)
             check_glb(d, size, name);
         tinygltf::TinyGLTF gltf;
+        gltf.SetImageLoader(checked_image_loader, nullptr);
         tinygltf::Model model;
         std::string terr, twarn;
         bool ok = glb ? gltf.LoadBinaryFromMemory(&model, &terr, &twarn, d, (unsigned)size, dir_of(name))

@@ -156,6 +156,27 @@ int main(void)
                  NULL);
         free(g);
     }
+    /* An image that declares 10000 x 10000 pixels (a PNG header only; stb
+     * itself refuses images over 2^30 bytes, this one it would decode):
+     * refused before decoding, not a 400 MB allocation. */
+    {
+        gltf_builder *g = calloc(1, sizeof *g);
+        gb_accessor(g, quad, sizeof quad, GLTF_FLOAT, "VEC3", 4, NULL);
+        static const unsigned char png[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                            0, 0, 0x27, 0x10, 0, 0, 0x27, 0x10, 8, 6, 0, 0, 0, 0, 0, 0, 0};
+        char rest[1024];
+        int n = snprintf(rest, sizeof rest, "%s",
+                         "\"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 0}, \"material\": 0}]}],"
+                         "\"materials\": [{\"pbrMetallicRoughness\": {\"baseColorTexture\": {\"index\": 0}}}],"
+                         "\"textures\": [{\"source\": 0}], \"images\": [{\"uri\": \"data:image/png;base64,");
+        FILE *mem = fmemopen(rest + n, sizeof rest - (size_t)n, "w");
+        gb_base64(png, sizeof png, mem);
+        fclose(mem);
+        strncat(rest, "\"}], \"nodes\": [{\"mesh\": 0}], \"scenes\": [{\"nodes\": [0]}]", sizeof rest - strlen(rest) - 1);
+        gb_write(g, prt_test_tmp("hugeimage.gltf"), rest, NULL);
+        free(g);
+    }
+    expect_error(prt_test_tmp("hugeimage.gltf"), "10000x10000", "huge image");
     expect_error(prt_test_tmp("cycle.gltf"), "cycle", "node cycle");
     expect_error(prt_test_tmp("badnode.gltf"), "node 5 does not exist", "child index out of range");
     expect_error(prt_test_tmp("badmatrix.gltf"), "matrix", "matrix of 3 numbers");
