@@ -27,4 +27,6 @@ subdir('render')
 subdir('reference')
 subdir('view')
 subdir('cli')
-subdir('fuzz')
+if get_option('fuzz')
+  subdir('fuzz')
+endif
