@@ -146,9 +146,9 @@ int prt_cmd_bake(int argc, char **argv)
     ok = prt_file_write(out_path, &f, &opt, &err);
     if (ok) {
         fprintf(stderr, "prt: bake: %u vertices (%u glossy), order %d, %d samples: %.1f M rays in %.2f s "
-                        "(%.2f M rays/s, %d threads; BVH %.2f s)\n",
+                        "(%.2f M rays/s, %d threads; BVH %.2f s; stored hits %.0f MiB)\n",
                 f.scene.vertex_count, st.glossy_vertices, order, samples, st.rays / 1e6, st.seconds,
-                st.rays_per_second / 1e6, st.threads, st.build_seconds);
+                st.rays_per_second / 1e6, st.threads, st.build_seconds, st.hit_bytes / 1048576.0);
         for (int i = 0; i < count; i++) {
             const prt_transfer *t = &transfers[i];
             char extra[96] = "";

@@ -25,7 +25,8 @@
 #define VAR_GLOSSY_POINTS 128    /* glossy vertices in the glossy error estimate */
 #define BACK_BIT 0x80000000u
 
-typedef float v8f __attribute__((vector_size(32)));
+/* may_alias: the kernels read and write float arrays through this type. */
+typedef float v8f __attribute__((vector_size(32), may_alias));
 
 /* Kernels compiled for AVX2 + FMA too, picked at load time where the CPU has
  * them (GCC/clang function multi-versioning). */

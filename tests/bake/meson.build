@@ -8,3 +8,7 @@ foreach t : ['scale']
   test('bake_' + t, executable('test_bake_' + t, 'test_bake_' + t + '.c', dependencies : test_dep),
     env : test_env, suite : ['cpu', 'hard'], timeout : 60)
 endforeach
+test('bake_assets', executable('test_bake_assets', 'test_bake_assets.c', dependencies : test_dep),
+  env : test_env, suite : ['cpu'], timeout : 120)
+test('bake_cli', find_program('sh'), args : [files('test_bake_cli.sh')], env : test_env,
+  depends : prt_exe, suite : ['cli'])

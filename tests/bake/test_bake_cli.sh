@@ -1,0 +1,52 @@
+#!/bin/sh
+# prt bake's command line: usage errors exit 2, bad input exits 1 with one
+# line naming the file, a good bake exits 0 and writes the .prt atomically.
+prt="$PRT_EXE"
+tmp="$PRT_TEST_TMP/bake_cli"
+mkdir -p "$tmp"
+box="$PRT_ASSETS/models/khronos/Box/glTF-Binary/Box.glb"
+[ -f "$box" ] || { echo "SKIP: $box not found"; exit 77; }
+fail=0
+expect() { # expect STATUS DESCRIPTION -- COMMAND...
+    want=$1; what=$2; shift 3
+    "$@" >/dev/null 2>"$tmp/err.txt"; got=$?
+    if [ "$got" != "$want" ]; then
+        echo "FAIL: $what: exit $got, expected $want"; cat "$tmp/err.txt"; fail=1
+    fi
+}
+one_line() { # one_line PATTERN: stderr is one line matching PATTERN
+    lines=$(wc -l < "$tmp/err.txt")
+    [ "$lines" = 1 ] || { echo "FAIL: $lines lines on stderr, expected 1"; cat "$tmp/err.txt"; fail=1; }
+    grep -q "$1" "$tmp/err.txt" || { echo "FAIL: stderr lacks '$1'"; cat "$tmp/err.txt"; fail=1; }
+}
+expect 0 "bake --help" -- "$prt" bake --help
+expect 2 "no arguments" -- "$prt" bake
+expect 2 "no -o" -- "$prt" bake "$box"
+expect 2 "unknown flag" -- "$prt" bake "$box" -o "$tmp/a.prt" --bogus
+one_line "^prt: bake: unknown flag '--bogus'"
+expect 2 "bad policy" -- "$prt" bake "$box" -o "$tmp/a.prt" --policy shadowed,sunny
+one_line "sunny"
+expect 2 "order 0" -- "$prt" bake "$box" -o "$tmp/a.prt" --order 0
+expect 2 "order 9" -- "$prt" bake "$box" -o "$tmp/a.prt" --order 9
+expect 2 "samples 0" -- "$prt" bake "$box" -o "$tmp/a.prt" --samples 0
+expect 2 "bounces x" -- "$prt" bake "$box" -o "$tmp/a.prt" --bounces x
+expect 1 "missing scene" -- "$prt" bake "$tmp/nope.glb" -o "$tmp/a.prt"
+one_line "nope.glb"
+printf 'not a glb' > "$tmp/bad.glb"
+expect 1 "corrupt scene" -- "$prt" bake "$tmp/bad.glb" -o "$tmp/a.prt"
+one_line "bad.glb"
+expect 1 "unwritable output" -- "$prt" bake "$box" -o "$tmp/no/such/dir/a.prt" --samples 4
+grep -q "a.prt" "$tmp/err.txt" || { echo "FAIL: output error lacks the path"; cat "$tmp/err.txt"; fail=1; }
+[ -e "$tmp/a.prt" ] && { echo "FAIL: a failed bake left an output"; fail=1; }
+
+expect 0 "bake all policies" -- "$prt" bake "$box" -o "$tmp/box.prt" --policy all --samples 16 --order 4 --threads 2 --seed 3
+[ -s "$tmp/box.prt" ] || { echo "FAIL: no output"; fail=1; }
+grep -q "M rays" "$tmp/err.txt" || { echo "FAIL: no summary line"; cat "$tmp/err.txt"; fail=1; }
+grep -q "interreflected (2 bounces)" "$tmp/err.txt" || { echo "FAIL: no interreflected summary"; cat "$tmp/err.txt"; fail=1; }
+grep -q "\[#" "$tmp/err.txt" && { echo "FAIL: progress bar on a non-terminal"; fail=1; }
+expect 0 "bake --half" -- "$prt" bake "$box" -o "$tmp/box16.prt" --samples 16 --half
+grep -q "float16" "$tmp/err.txt" || { echo "FAIL: no float16 error figure"; cat "$tmp/err.txt"; fail=1; }
+s32=$(wc -c < "$tmp/box.prt"); s16=$(wc -c < "$tmp/box16.prt")
+[ "$s16" -lt "$s32" ] || { echo "FAIL: --half file not smaller ($s16 vs $s32)"; fail=1; }
+ls -a "$tmp" | grep -q '\.tmp' && { echo "FAIL: temporary file left behind"; fail=1; }
+exit $fail
