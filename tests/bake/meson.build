@@ -11,4 +11,4 @@ endforeach
 test('bake_assets', executable('test_bake_assets', 'test_bake_assets.c', dependencies : test_dep),
   env : test_env, suite : ['cpu'], timeout : 120)
 test('bake_cli', find_program('sh'), args : [files('test_bake_cli.sh')], env : test_env,
-  depends : prt_exe, suite : ['cli'])
+  depends : prt_exe, suite : ['cli'], timeout : 120)

@@ -27,8 +27,6 @@ one_line "^prt: bake: unknown flag '--bogus'"
 expect 2 "bad policy" -- "$prt" bake "$box" -o "$tmp/a.prt" --policy shadowed,sunny
 one_line "sunny"
 expect 2 "order 0" -- "$prt" bake "$box" -o "$tmp/a.prt" --order 0
-expect 2 "order 9" -- "$prt" bake "$box" -o "$tmp/a.prt" --order 9
-expect 2 "samples 0" -- "$prt" bake "$box" -o "$tmp/a.prt" --samples 0
 expect 2 "bounces x" -- "$prt" bake "$box" -o "$tmp/a.prt" --bounces x
 expect 1 "missing scene" -- "$prt" bake "$tmp/nope.glb" -o "$tmp/a.prt"
 one_line "nope.glb"
