@@ -31,9 +31,12 @@
  * 0 position, 1 normal, 2 uv, 3 colour, 4 diffuse exit (relight output),
  * 5.. the glossy coefficients c = M L (relight output), vec4s. */
 #define PRT_SHADE_BIND_FRAME 0
-#define PRT_SHADE_BIND_MATERIALS 1  /* prt_gpu_material[] */
-#define PRT_SHADE_BIND_TEXTURES 2   /* sampler2D[max(1, texture count)], sRGB */
-#define PRT_SHADE_BIND_ENV 3        /* sampler2D lat-long environment, RGBA32F */
+#define PRT_SHADE_BIND_TEXTURES 1   /* sampler2D[max(1, texture count)], sRGB */
+#define PRT_SHADE_BIND_ENV 2        /* sampler2D lat-long environment, RGBA32F */
+#define PRT_SHADE_BINDINGS 3
+/* The draw's material is shade.frag's push-constant block (prt_gpu_material,
+ * 80 bytes): uniform for the draw, and cheap to read on lavapipe, where
+ * storage-buffer loads go lane by lane. */
 
 #ifdef VULKAN
 /* Per-frame data (std140). model: object to world (rotation about the box
@@ -53,8 +56,8 @@
         vec4 light[3 * PRT_GPU_MAX_COEFFS / 4];                                     \
     } frame;
 
-/* std430: rho_d (rgb), k_s (rgb), phong f_l for l = 0..7, info = (texture or
- * -1, double sided, glossy, 0). */
+/* Push-constant layout (std430 rules): rho_d (rgb), k_s (rgb), phong f_l for
+ * l = 0..7, info = (texture or -1, double sided, glossy, 0). */
 struct prt_gpu_material {
     vec4 rho_d;
     vec4 k_s;
@@ -94,9 +97,6 @@ typedef struct prt_gpu_relight_push {
     uint32_t stride; /* the chunk's capacity: SoA stride of its transfer data */
 } prt_gpu_relight_push;
 
-typedef struct prt_gpu_shade_push {
-    uint32_t material;
-} prt_gpu_shade_push;
 #endif
 
 #endif

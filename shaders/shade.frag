@@ -12,9 +12,8 @@
 layout(constant_id = 0) const int TEXTURES = 1;
 
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
-layout(std430, set = 0, binding = PRT_SHADE_BIND_MATERIALS) readonly buffer Materials { prt_gpu_material mats[]; };
 layout(set = 0, binding = PRT_SHADE_BIND_TEXTURES) uniform sampler2D tex[TEXTURES];
-layout(push_constant) uniform Push { uint material; } pc;
+layout(push_constant) uniform Push { prt_gpu_material m; } pc;
 
 layout(location = 0) in vec4 i_pos_u;
 layout(location = 1) in vec4 i_nrm_v;
@@ -34,7 +33,7 @@ layout(location = 0) out vec4 o_color;
 
 void main()
 {
-    prt_gpu_material m = mats[pc.material];
+    prt_gpu_material m = pc.m;
     vec3 rho = m.rho_d.rgb;
     if (m.info.x >= 0)
         rho *= texture(tex[m.info.x], vec2(i_pos_u.w, i_nrm_v.w)).rgb;

@@ -10,6 +10,7 @@
  * dielectric, roughness 0.5: Phong s = 7.5), and renders 512 x 512 frames. */
 #include <math.h>
 #include <stdio.h>
+#include <sys/resource.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -56,41 +57,118 @@ static void gradient_env(prt_image *env)
         }
 }
 
-/* Median GPU milliseconds of a buffer-to-buffer copy of `bytes`. */
-static bool copy_time(prt_gpu *gpu, VkDeviceSize bytes, int runs, double *ms, prt_error *err)
+/* CPU seconds of this process, all threads (lavapipe's included): the work
+ * done, whatever else shares the cores. */
+static double cpu_seconds(void)
+{
+    struct rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return (double)u.ru_utime.tv_sec + (double)u.ru_stime.tv_sec +
+           1e-6 * ((double)u.ru_utime.tv_usec + (double)u.ru_stime.tv_usec);
+}
+
+typedef struct timing {
+    double gpu_ms, cpu_ms, wall_ms; /* timestamps; process CPU time; wall clock */
+} timing;
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double min_of(const double *v, int n)
+{
+    double m = v[0];
+    for (int i = 1; i < n; i++)
+        m = v[i] < m ? v[i] : m;
+    return m;
+}
+
+/* A buffer-to-buffer copy of `bytes` (median of runs): GPU timestamps, and
+ * the fastest wall-clock submit-to-completion minus an empty submission's. */
+static bool copy_time(prt_gpu *gpu, VkDeviceSize bytes, int runs, timing *out, prt_error *err)
 {
     prt_gpu_buffer a = {0}, b = {0};
     VkQueryPool pool = VK_NULL_HANDLE;
-    double t[64];
+    double t[64], w[64], e[64];
     bool ok = prt_gpu_buffer_create(gpu, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, &a, err) &&
               prt_gpu_buffer_create(gpu, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, PRT_GPU_DEVICE, &b, err);
     VkQueryPoolCreateInfo qci = {.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
                                  .queryType = VK_QUERY_TYPE_TIMESTAMP, .queryCount = 2};
     ok = ok && VK_CHECK(vkCreateQueryPool(gpu->device, &qci, NULL, &pool));
+    /* Touch both buffers first: untouched pages of a CPU device all map the
+     * one zero page, and copying from it would measure the cache. */
+    VkCommandBuffer fill;
+    if (ok && (ok = prt_gpu_cmd_begin(gpu, &fill, err))) {
+        vkCmdFillBuffer(fill, a.buffer, 0, VK_WHOLE_SIZE, 0x3f800000u);
+        vkCmdFillBuffer(fill, b.buffer, 0, VK_WHOLE_SIZE, 0);
+        ok = prt_gpu_cmd_submit_wait(gpu, fill, err);
+    }
     if (runs > 64)
         runs = 64;
-    for (int k = 0; ok && k < runs; k++) {
+    for (int k = 0; ok && k < 2 * runs; k++) {
+        bool empty = k % 2;
         VkCommandBuffer cmd;
         if (!(ok = prt_gpu_cmd_begin(gpu, &cmd, err)))
             break;
         vkCmdResetQueryPool(cmd, pool, 0, 2);
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool, 0);
         VkBufferCopy region = {0, 0, bytes};
-        vkCmdCopyBuffer(cmd, a.buffer, b.buffer, 1, &region);
+        if (!empty)
+            vkCmdCopyBuffer(cmd, a.buffer, b.buffer, 1, &region);
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool, 1);
         uint64_t ts[2];
+        double t0 = prt_now_seconds();
         ok = prt_gpu_cmd_submit_wait(gpu, cmd, err) &&
              VK_CHECK(vkGetQueryPoolResults(gpu->device, pool, 0, 2, sizeof ts, ts, sizeof ts[0],
                                             VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-        t[k] = (double)(ts[1] - ts[0]) * gpu->props.limits.timestampPeriod * 1e-6;
+        double dt = 1e3 * (prt_now_seconds() - t0);
+        if (empty)
+            e[k / 2] = dt;
+        else {
+            w[k / 2] = dt;
+            t[k / 2] = (double)(ts[1] - ts[0]) * gpu->props.limits.timestampPeriod * 1e-6;
+        }
     }
-    if (ok)
-        *ms = prt_median(t, runs);
+    if (ok) {
+        out->gpu_ms = prt_median(t, runs);
+        out->wall_ms = min_of(w, runs) - min_of(e, runs);
+        out->cpu_ms = 0;
+    }
     if (pool)
         vkDestroyQueryPool(gpu->device, pool, NULL);
     prt_gpu_buffer_destroy(gpu, &a);
     prt_gpu_buffer_destroy(gpu, &b);
     return ok;
+}
+
+/* Submits one pass of a frame and measures it. */
+static bool run_pass(prt_gpu *gpu, prt_renderer *r, prt_offscreen *off, prt_render_view *view, unsigned pass,
+                     timing *t, prt_error *err)
+{
+    view->passes = pass;
+    VkCommandBuffer cmd;
+    double c0 = cpu_seconds(), t0 = prt_now_seconds();
+    bool ok = prt_gpu_cmd_begin(gpu, &cmd, err) && prt_renderer_record(r, cmd, &off->target, view, err) &&
+              prt_gpu_cmd_submit_wait(gpu, cmd, err);
+    t->wall_ms = 1e3 * (prt_now_seconds() - t0);
+    t->cpu_ms = 1e3 * (cpu_seconds() - c0);
+    double comp, rast;
+    ok = ok && prt_renderer_timings(r, &comp, &rast, err);
+    t->gpu_ms = pass == PRT_RENDER_RELIGHT ? comp : rast;
+    return ok;
+}
+
+static void summarize(const timing *t, int n, timing *out)
+{
+    double g[256], c[256], w[256];
+    for (int i = 0; i < n; i++)
+        g[i] = t[i].gpu_ms, c[i] = t[i].cpu_ms, w[i] = t[i].wall_ms;
+    qsort(w, (size_t)n, sizeof w[0], cmp_double);
+    out->gpu_ms = prt_median(g, n);
+    out->cpu_ms = prt_median(c, n);
+    out->wall_ms = w[0];
 }
 
 static bool bench_file(prt_gpu *gpu, const prt_file *file, const char *label, const bench_opts *o, prt_error *err)
@@ -112,7 +190,7 @@ static bool bench_file(prt_gpu *gpu, const prt_file *file, const char *label, co
     if (ok)
         prt_sh_project_latlong(&env, t->order, coeffs);
     prt_render_view view;
-    double comp[256], rast[256], wall[256];
+    timing comp[256], rast[256], cs, rs, copy = {0};
     int frames = o->frames > 256 ? 256 : o->frames;
     if (ok) {
         prt_render_view_default(&r, o->width, o->height, &view);
@@ -121,31 +199,33 @@ static bool bench_file(prt_gpu *gpu, const prt_file *file, const char *label, co
         for (int k = -3; ok && k < frames; k++) { /* 3 warm-up frames */
             /* A turning environment: the CPU rotation is part of every frame. */
             prt_rot_axis_angle(axis, 5.0 * k, view.env_rotation);
-            VkCommandBuffer cmd;
-            double t0 = prt_now_seconds();
-            ok = prt_gpu_cmd_begin(gpu, &cmd, err) && prt_renderer_record(&r, cmd, &off.target, &view, err) &&
-                 prt_gpu_cmd_submit_wait(gpu, cmd, err);
-            double t1 = prt_now_seconds();
-            if (ok && k >= 0) {
-                ok = prt_renderer_timings(&r, &comp[k], &rast[k], err);
-                wall[k] = 1e3 * (t1 - t0);
-            }
+            timing a, b;
+            ok = run_pass(gpu, &r, &off, &view, PRT_RENDER_RELIGHT, &a, err) &&
+                 run_pass(gpu, &r, &off, &view, PRT_RENDER_RASTER, &b, err);
+            if (k >= 0)
+                comp[k] = a, rast[k] = b;
         }
     }
-    double copy_ms = 0;
     if (ok)
-        ok = copy_time(gpu, r.transfer_bytes, 9, &copy_ms, err);
+        ok = copy_time(gpu, r.transfer_bytes, 9, &copy, err);
     if (ok) {
-        double c = prt_median(comp, frames), ra = prt_median(rast, frames), w = prt_median(wall, frames);
+        summarize(comp, frames, &cs);
+        summarize(rast, frames, &rs);
         double mb = (double)r.transfer_bytes / 1e6;
         /* A copy reads and writes its bytes: bandwidth = 2 bytes / time. The
          * relight pass only needs to read its bytes once: floor = bytes / bw. */
-        double bw = 2.0 * mb / copy_ms; /* MB per ms = GB/s */
+        double bw = 2.0 * mb / copy.wall_ms; /* MB per ms = GB/s */
         double floor_ms = mb / bw;
-        printf("%-24s order %d %-7s %6u verts %6u glossy | compute %7.2f ms  raster %7.2f ms  frame %7.2f ms "
-               "(%5.1f fps; wall %6.2f ms) | transfer %7.1f MB, copy %.1f GB/s, floor %6.2f ms, compute/floor %.2f\n",
-               label, t->order, prt_policy_name(t->policy), r.vertex_count, r.glossy_count, c, ra, c + ra,
-               1e3 / (c + ra), w, mb, bw, floor_ms, c / floor_ms);
+        printf("%s, order %d %s, %u vertices, %u glossy, %.1f MB transfer read per frame\n", label, t->order,
+               prt_policy_name(t->policy), r.vertex_count, r.glossy_count, mb);
+        printf("  compute: timestamps %7.2f ms, CPU %7.2f ms, best wall %7.2f ms | floor %.2f ms "
+               "(copy %.1f GB/s by wall clock; timestamps say %.3f ms) -> best wall / floor %.1f\n",
+               cs.gpu_ms, cs.cpu_ms, cs.wall_ms, floor_ms, bw, copy.gpu_ms, cs.wall_ms / floor_ms);
+        printf("  raster:  timestamps %7.2f ms, CPU %7.2f ms, best wall %7.2f ms\n", rs.gpu_ms, rs.cpu_ms,
+               rs.wall_ms);
+        printf("  frame:   timestamps %7.2f ms (%.1f fps), best wall %7.2f ms (%.1f fps), CPU %.2f ms\n",
+               cs.gpu_ms + rs.gpu_ms, 1e3 / (cs.gpu_ms + rs.gpu_ms), cs.wall_ms + rs.wall_ms,
+               1e3 / (cs.wall_ms + rs.wall_ms), cs.cpu_ms + rs.cpu_ms);
     }
     prt_offscreen_destroy(&r, &off);
     prt_renderer_destroy(&r);

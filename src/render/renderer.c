@@ -210,17 +210,15 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->relight_dsl)))
         return false;
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    VkDescriptorSetLayoutBinding sb[4];
-    for (uint32_t b = 0; b < 4; b++)
-        sb[b] = (VkDescriptorSetLayoutBinding){b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vf, NULL};
-    sb[PRT_SHADE_BIND_FRAME].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    sb[PRT_SHADE_BIND_MATERIALS].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    VkDescriptorSetLayoutBinding sb[PRT_SHADE_BINDINGS];
+    for (uint32_t b = 0; b < PRT_SHADE_BINDINGS; b++)
+        sb[b] = (VkDescriptorSetLayoutBinding){b, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf, NULL};
     sb[PRT_SHADE_BIND_TEXTURES].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     sb[PRT_SHADE_BIND_TEXTURES].descriptorCount = r->texture_count;
     sb[PRT_SHADE_BIND_TEXTURES].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
     sb[PRT_SHADE_BIND_ENV].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     sb[PRT_SHADE_BIND_ENV].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    lci.bindingCount = 4;
+    lci.bindingCount = PRT_SHADE_BINDINGS;
     lci.pBindings = sb;
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->shade_dsl)))
         return false;
@@ -231,7 +229,7 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
                                        .pushConstantRangeCount = 1, .pPushConstantRanges = &rpc};
     if (!VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->relight_layout)))
         return false;
-    VkPushConstantRange spc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_shade_push)};
+    VkPushConstantRange spc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_material)};
     plci.pSetLayouts = &r->shade_dsl;
     plci.pPushConstantRanges = &spc;
     return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->shade_layout));
@@ -392,7 +390,7 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     uint32_t relight_sets = r->diffuse_chunk_count + r->glossy_chunk_count;
     VkDescriptorPoolSize sizes[4] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, relight_sets + 1},
-        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets + 1},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets},
         {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets},
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1}};
     VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
@@ -431,21 +429,19 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     ai.pSetLayouts = &r->shade_dsl;
     if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &r->shade_set)))
         return false;
-    VkWriteDescriptorSet w[3];
-    VkDescriptorBufferInfo bi[2];
+    VkWriteDescriptorSet w[2];
+    VkDescriptorBufferInfo bi[1];
     write_buffer(&w[0], &bi[0], r->shade_set, PRT_SHADE_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                  r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
-    write_buffer(&w[1], &bi[1], r->shade_set, PRT_SHADE_BIND_MATERIALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                 r->materials.buffer, 0, VK_WHOLE_SIZE);
     VkDescriptorImageInfo *ii = calloc(r->texture_count, sizeof *ii);
     if (!ii)
         return prt_fail(err, "out of memory");
     for (uint32_t t = 0; t < r->texture_count; t++)
         ii[t] = (VkDescriptorImageInfo){r->tex_sampler, r->textures[t].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    w[2] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
+    w[1] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
                                   .dstBinding = PRT_SHADE_BIND_TEXTURES, .descriptorCount = r->texture_count,
                                   .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = ii};
-    vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
+    vkUpdateDescriptorSets(dev, 2, w, 0, NULL);
     free(ii);
     write_env_descriptor(r);
     return true;
@@ -516,9 +512,8 @@ static bool upload_materials(prt_renderer *r, const prt_scene *s, const prt_tran
         gm[m].info[1] = mat ? mat->double_sided : 0;
         gm[m].info[2] = glossy && t->glossy_count > 0;
     }
-    bool ok = upload_storage(r, &r->materials, gm, sizeof *gm * nm, "materials", err);
-    free(gm);
-    return ok;
+    r->materials = gm;
+    return true;
 }
 
 bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
@@ -662,8 +657,7 @@ void prt_renderer_destroy(prt_renderer *r)
     VkDevice dev = gpu->device;
     vkDeviceWaitIdle(dev);
     prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_t, &r->glossy_t, &r->diffuse_out, &r->glossy_out,
-                              &r->indices, &r->positions, &r->normals, &r->uvs, &r->colors, &r->gvert,
-                              &r->materials};
+                              &r->indices, &r->positions, &r->normals, &r->uvs, &r->colors, &r->gvert};
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
         prt_gpu_buffer_destroy(gpu, bufs[i]);
     if (r->textures)
@@ -702,6 +696,7 @@ void prt_renderer_destroy(prt_renderer *r)
     free(r->diffuse_chunks);
     free(r->glossy_chunks);
     free(r->slots);
+    free(r->materials);
     free(r->draws);
     memset(r, 0, sizeof *r);
 }
@@ -874,17 +869,25 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     vkCmdUpdateBuffer(cmd, r->frame_ubo.buffer, 0, sizeof frame, &frame);
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, shaders,
                    VK_ACCESS_UNIFORM_READ_BIT);
+    unsigned passes = view->passes ? view->passes : PRT_RENDER_RELIGHT | PRT_RENDER_RASTER;
     if (r->queries) {
         vkCmdResetQueryPool(cmd, r->queries, 0, TIMESTAMPS);
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, r->queries, 0);
     }
-    dispatch_chunks(r, cmd, r->relight_diffuse, r->diffuse_chunks, r->diffuse_chunk_count);
-    if (r->glossy_count)
-        dispatch_chunks(r, cmd, r->relight_glossy, r->glossy_chunks, r->glossy_chunk_count);
+    if (passes & PRT_RENDER_RELIGHT) {
+        dispatch_chunks(r, cmd, r->relight_diffuse, r->diffuse_chunks, r->diffuse_chunk_count);
+        if (r->glossy_count)
+            dispatch_chunks(r, cmd, r->relight_glossy, r->glossy_chunks, r->glossy_chunk_count);
+    }
     if (r->queries)
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 1);
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                    VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT);
+    if (!(passes & PRT_RENDER_RASTER)) {
+        if (r->queries)
+            vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 2);
+        return true;
+    }
 
     VkClearValue clears[2] = {{.color = {{0, 0, 0, 0}}}, {.depthStencil = {1.0f, 0}}};
     VkRenderPassBeginInfo rbi = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = r->render_pass,
@@ -910,8 +913,8 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
         if (p != bound)
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
         bound = p;
-        prt_gpu_shade_push pc = {dr->material};
-        vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc, &pc);
+        vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_material),
+                           &r->materials[dr->material]);
         vkCmdDrawIndexed(cmd, dr->index_count, 1, dr->first_index, 0, 0);
     }
     vkCmdEndRenderPass(cmd);

@@ -41,6 +41,12 @@ typedef struct prt_render_params {
     bool timestamps;                /* GPU timestamps around compute and raster */
 } prt_render_params;
 
+/* Which passes prt_renderer_record records (0: both). The relight outputs
+ * depend only on the light (coefficients and both rotations), so a viewer
+ * may record PRT_RENDER_RASTER alone while only the camera moves. */
+#define PRT_RENDER_RELIGHT 1u
+#define PRT_RENDER_RASTER 2u
+
 /* What one frame shows. camera.width/height must equal the target's size. */
 typedef struct prt_render_view {
     prt_camera camera;
@@ -49,6 +55,7 @@ typedef struct prt_render_view {
     /* World-frame environment coefficients, [3 i + c], at least the
      * renderer's order squared rows; NULL: keep the previous frame's. */
     const double *env_coeffs;
+    unsigned passes;                /* PRT_RENDER_* bits; 0 = both */
 } prt_render_view;
 
 /* A transfer chunk: items [first, first + count), SoA with stride items. */
@@ -75,7 +82,8 @@ typedef struct prt_renderer {
 
     int glossy_variant;             /* shader variant: glossy order, 0 = diffuse only */
     prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
-    prt_gpu_buffer indices, positions, normals, uvs, colors, materials;
+    prt_gpu_buffer indices, positions, normals, uvs, colors;
+    prt_gpu_material *materials;    /* per material, pushed with its draw */
     int32_t *slots;                 /* vertex -> glossy slot (host copy, for read-back) */
     prt_render_chunk *diffuse_chunks, *glossy_chunks;
     uint32_t diffuse_chunk_count, glossy_chunk_count;
