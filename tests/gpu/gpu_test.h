@@ -136,6 +136,14 @@ static inline void prt_test_sphere(prt_file *f, const prt_test_sphere_params *p)
         m->k_s[c] = p->k_s;
     }
     m->phong_s = p->phong_s;
+    /* glTF factors that prt_material_derive maps to the same rho_d / k_s
+     * (files re-derive on read): pure Lambertian, or pure metal for k_s. */
+    m->metallic = p->k_s > 0 && p->rho_d == 0 ? 1.0f : 0.0f;
+    m->specular = p->k_s > 0 ? 1.0f : 0.0f;
+    m->roughness = 1.0f;
+    for (int c = 0; c < 3; c++)
+        m->base_color[c] = p->k_s > 0 && p->rho_d == 0 ? p->k_s : p->rho_d;
+    m->base_color[3] = 1.0f;
     uint32_t v = 0;
     for (int j = 0; j <= nlat; j++) {
         int segs = (j == 0 || j == nlat) ? 1 : nlon;

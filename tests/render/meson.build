@@ -7,3 +7,5 @@ test('render_analytic', executable('test_render_analytic', 'test_render_analytic
   env : render_env, suite : ['gpu'], timeout : 120)
 test('render_rotation', executable('test_render_rotation', 'test_render_rotation.c', dependencies : test_dep),
   env : render_env, suite : ['gpu'], timeout : 120)
+test('render_cli', executable('test_render_cli', 'test_render_cli.c', dependencies : test_dep),
+  env : render_env, suite : ['gpu'], depends : prt_exe, timeout : 120)
