@@ -9,3 +9,8 @@ test('render_rotation', executable('test_render_rotation', 'test_render_rotation
   env : render_env, suite : ['gpu'], timeout : 120)
 test('render_cli', executable('test_render_cli', 'test_render_cli.c', dependencies : test_dep),
   env : render_env, suite : ['gpu'], depends : prt_exe, timeout : 120)
+# Goldens (tests/render/goldens/CASE.exr); scripts/update-goldens.sh rewrites them.
+golden_exe = executable('test_render_golden', 'test_render_golden.c', dependencies : test_dep)
+foreach c : ['teapot_unshadowed', 'teapot_shadowed', 'bunny_shadowed', 'cornell_interreflected', 'spot_glossy']
+  test('render_golden_' + c, golden_exe, args : [c], env : render_env, suite : ['gpu', 'golden'], timeout : 120)
+endforeach

@@ -1,0 +1,187 @@
+/* Golden images: small renders of fixed scenes (shared assets, baked here
+ * with a fixed seed: the bake does not depend on the thread count) under
+ * fixed environments, compared with tests/render/goldens/CASE.exr.
+ *
+ * Metric: relative RMSE over pixels covered in both images,
+ *   sqrt(sum (a - b)^2 / sum b^2) over RGB, <= 2e-3, and alpha (coverage)
+ * differing in at most 0.2% of the pixels. Why these numbers: the renderer
+ * and bake are deterministic, so on one machine the difference is 0; a
+ * different Mesa/LLVM (evaluation order, fused multiply-adds, rasteriser
+ * tie-breaks on silhouettes) moves a float pipeline by ~1e-6 relative per
+ * value and flips a few edge pixels, while any change of the shading model
+ * (a wrong rotation, a lost band, a texture decoded twice) moves the RMSE
+ * by 1e-2 or more. On failure CASE_actual.exr and CASE_diff.exr (|a - b|,
+ * alpha = coverage mismatch) go to the build directory.
+ *
+ * Regenerate after an intended change: scripts/update-goldens.sh (runs this
+ * test with PRT_UPDATE_GOLDENS=1, which writes the goldens instead). */
+#include "bake/bake.h"
+#include "core/rotation.h"
+#include "gpu/gpu_test.h"
+#include "image/envmap.h"
+
+#define SIZE 128
+
+typedef struct golden_case {
+    const char *name, *model, *env;
+    prt_policy policy;
+    int order, samples, bounces;
+    int glossy;                 /* 1: every material a white-ish dielectric, roughness 0.4 */
+    const char *rotate_env, *rotate_object;
+} golden_case;
+
+static const golden_case cases[] = {
+    {"teapot_unshadowed", "models/newell-teapot/teapot.glb", "env/debevec/grace_latlong.hdr",
+     PRT_POLICY_UNSHADOWED, 3, 64, 0, 0, NULL, NULL},
+    {"teapot_shadowed", "models/newell-teapot/teapot.glb", "env/polyhaven-1k/venice_sunset_1k.hdr",
+     PRT_POLICY_SHADOWED, 4, 128, 0, 0, "0,1,0,60", NULL},
+    {"bunny_shadowed", "models/stanford-bunny/bunny.glb", "env/debevec/stpeters_latlong.hdr",
+     PRT_POLICY_SHADOWED, 3, 64, 0, 0, NULL, "1,0,0,-20"},
+    {"cornell_interreflected", "models/cornellbox-suzanne/cornellbox_suzanne.glb",
+     "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL},
+    {"spot_glossy", "models/spot/spot.glb", "env/polyhaven-1k/rooitou_park_1k.hdr", PRT_POLICY_SHADOWED, 5,
+     128, 0, 1, "0,1,0,-90", NULL},
+};
+
+static void make_glossy(prt_scene *s)
+{
+    for (uint32_t m = 0; m < s->material_count; m++) {
+        prt_material *mat = &s->materials[m];
+        mat->metallic = 0;
+        mat->roughness = 0.4f; /* alpha 0.16, Phong s = 19 */
+        mat->specular = 1;
+        prt_material_derive(mat);
+    }
+}
+
+static void compare(const golden_case *c, const prt_image *img)
+{
+    char golden_path[4096];
+    const char *root = getenv("PRT_SOURCE_ROOT");
+    snprintf(golden_path, sizeof golden_path, "%s/tests/render/goldens/%s.exr", root ? root : ".", c->name);
+    prt_error err;
+    const char *update = getenv("PRT_UPDATE_GOLDENS");
+    if (update && *update && strcmp(update, "0") != 0) {
+        CHECK(prt_image_write(golden_path, img, &err), "write golden: %s", err.message);
+        printf("%s: golden written to %s\n", c->name, golden_path);
+        return;
+    }
+    prt_image ref = {0};
+    if (!prt_image_read(golden_path, 4, &ref, &err)) {
+        CHECK(false, "%s: no golden (%s); run scripts/update-goldens.sh", c->name, err.message);
+        return;
+    }
+    CHECK(ref.width == img->width && ref.height == img->height, "golden size %dx%d", ref.width, ref.height);
+    if (ref.width != img->width || ref.height != img->height) {
+        prt_image_free(&ref);
+        return;
+    }
+    prt_image diff;
+    prt_image_create(&diff, img->width, img->height, 4, &err);
+    double num = 0, den = 0, bg_max = 0;
+    long n = (long)img->width * img->height, alpha_off = 0, covered = 0;
+    for (long p = 0; p < n; p++) {
+        const float *a = img->pixels + 4 * p, *b = ref.pixels + 4 * p;
+        bool both = a[3] == 1.0f && b[3] == 1.0f;
+        alpha_off += a[3] != b[3];
+        covered += both;
+        for (int k = 0; k < 3; k++) {
+            double d = (double)a[k] - b[k];
+            diff.pixels[4 * p + k] = (float)fabs(d);
+            if (both) {
+                num += d * d;
+                den += (double)b[k] * b[k];
+            } else if (a[3] == 0.0f && b[3] == 0.0f && fabs(d) > bg_max) {
+                bg_max = fabs(d);
+            }
+        }
+        diff.pixels[4 * p + 3] = a[3] != b[3] ? 1.0f : 0.0f;
+    }
+    double rrmse = den > 0 ? sqrt(num / den) : 0;
+    printf("%s: relative RMSE %.3g over %ld covered pixels, coverage differs in %ld, background max diff %.3g\n",
+           c->name, rrmse, covered, alpha_off, bg_max);
+    bool ok = covered > n / 20 && rrmse <= 2e-3 && alpha_off <= n / 500;
+    CHECK(covered > n / 20, "%s: the model is in view (%ld pixels)", c->name, covered);
+    CHECK(rrmse <= 2e-3, "%s: relative RMSE %.3g > 2e-3", c->name, rrmse);
+    CHECK(alpha_off <= n / 500, "%s: coverage differs in %ld pixels", c->name, alpha_off);
+    if (!ok) {
+        char path[512];
+        snprintf(path, sizeof path, "%s_actual.exr", c->name);
+        prt_image_write(prt_test_tmp(path), img, &err);
+        snprintf(path, sizeof path, "%s_diff.exr", c->name);
+        prt_image_write(prt_test_tmp(path), &diff, &err);
+        printf("%s: wrote %s and the actual image beside it\n", c->name, prt_test_tmp(path));
+    }
+    prt_image_free(&diff);
+    prt_image_free(&ref);
+}
+
+static void run_case(prt_gpu *gpu, const golden_case *c)
+{
+    const char *model = prt_test_asset(c->model), *env_path = prt_test_asset(c->env);
+    prt_error err;
+    prt_file f = {0};
+    prt_image env = {0}, img = {0};
+    prt_renderer r = {0};
+    prt_offscreen off = {0};
+    if (!prt_scene_load_gltf(model, &f.scene, &err)) {
+        CHECK(false, "%s: %s", c->name, err.message);
+        return;
+    }
+    if (c->glossy)
+        make_glossy(&f.scene);
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(c->policy), .order = c->order, .samples = c->samples,
+                          .bounces = c->bounces, .seed = 7};
+    f.transfer_count = 1;
+    f.transfers = calloc(1, sizeof *f.transfers);
+    bool ok = prt_bake(&f.scene, &bp, f.transfers, NULL, &err) && prt_envmap_load(env_path, &env, &err);
+    CHECK(ok, "%s: %s", c->name, err.message);
+    double coeffs[3 * PRT_GPU_MAX_COEFFS];
+    prt_render_params rp = {.policy = c->policy};
+    if (ok) {
+        prt_sh_project_latlong(&env, c->order, coeffs);
+        ok = prt_renderer_create(&r, gpu, &f, &rp, &err) && prt_renderer_set_env_map(&r, &env, &err) &&
+             prt_offscreen_create(&r, SIZE, SIZE, &off, &err);
+        CHECK(ok, "%s: %s", c->name, err.message);
+    }
+    if (ok) {
+        prt_render_view view;
+        prt_render_view_default(&r, SIZE, SIZE, &view);
+        view.env_coeffs = coeffs;
+        if (c->rotate_env)
+            prt_rot_parse(c->rotate_env, "env", view.env_rotation, &err);
+        if (c->rotate_object)
+            prt_rot_parse(c->rotate_object, "object", view.object_rotation, &err);
+        ok = prt_offscreen_render(&r, &off, &view, &img, &err);
+        CHECK(ok, "%s: render: %s", c->name, err.message);
+        if (ok)
+            compare(c, &img);
+    }
+    prt_image_free(&img);
+    prt_offscreen_destroy(&r, &off);
+    prt_renderer_destroy(&r);
+    prt_image_free(&env);
+    prt_file_free(&f);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: test_render_golden CASE\n");
+        return 1;
+    }
+    const golden_case *c = NULL;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        if (strcmp(cases[i].name, argv[1]) == 0)
+            c = &cases[i];
+    if (!c) {
+        fprintf(stderr, "unknown case %s\n", argv[1]);
+        return 1;
+    }
+    prt_test_asset(c->model); /* skip before opening a device when assets are absent */
+    prt_gpu gpu;
+    prt_test_gpu_open(&gpu);
+    run_case(&gpu, c);
+    prt_test_gpu_close(&gpu);
+    return prt_test_end(c->name);
+}
