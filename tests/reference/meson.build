@@ -10,5 +10,7 @@ foreach t : [
   test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
     env : test_env, suite : t[1], timeout : 60)
 endforeach
-test('cli_reference', find_program('sh'), args : [files('test_cli_reference.sh')], env : test_env,
-  depends : prt_exe, suite : ['cli'], timeout : 120)
+foreach t : ['cli_reference', 'cli_compare']
+  test(t, find_program('sh'), args : [files('test_' + t + '.sh')], env : test_env,
+    depends : prt_exe, suite : ['cli'], timeout : 120)
+endforeach

@@ -52,9 +52,12 @@ static inline uint32_t ref_scene_vertex(prt_scene *s, const double p[3], const d
                                         uint32_t material)
 {
     uint32_t v = s->vertex_count++;
-    s->positions = realloc(s->positions, s->vertex_count * 3 * sizeof(float));
-    s->normals = realloc(s->normals, s->vertex_count * 3 * sizeof(float));
-    s->vertex_material = realloc(s->vertex_material, s->vertex_count * sizeof(uint32_t));
+    if ((v & (v - 1)) == 0) { /* capacity doubles at powers of two: linear time */
+        size_t cap = v ? 2 * (size_t)v : 1;
+        s->positions = realloc(s->positions, cap * 3 * sizeof(float));
+        s->normals = realloc(s->normals, cap * 3 * sizeof(float));
+        s->vertex_material = realloc(s->vertex_material, cap * sizeof(uint32_t));
+    }
     for (int i = 0; i < 3; i++) {
         s->positions[3 * v + i] = (float)p[i];
         s->normals[3 * v + i] = (float)n[i];
@@ -66,7 +69,8 @@ static inline uint32_t ref_scene_vertex(prt_scene *s, const double p[3], const d
 static inline void ref_scene_triangle(prt_scene *s, uint32_t a, uint32_t b, uint32_t c)
 {
     uint32_t t = s->triangle_count++;
-    s->indices = realloc(s->indices, s->triangle_count * 3 * sizeof(uint32_t));
+    if ((t & (t - 1)) == 0)
+        s->indices = realloc(s->indices, (t ? 2 * (size_t)t : 1) * 3 * sizeof(uint32_t));
     s->indices[3 * t] = a;
     s->indices[3 * t + 1] = b;
     s->indices[3 * t + 2] = c;

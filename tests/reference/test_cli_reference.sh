@@ -1,7 +1,7 @@
 #!/bin/sh
-# prt reference and prt compare through the executable: usage errors (exit 2),
-# runtime errors (exit 1, one line "prt: FILE: ..."), the JSON report, and a
-# 32x32 render of the Khronos Box (skipped without the shared assets).
+# prt reference through the executable: usage errors (exit 2), runtime errors
+# (exit 1, one line "prt: FILE: ..."), and 32x32 renders of the Khronos Box
+# (skipped without the shared assets) that do not depend on the thread count.
 prt="$PRT_EXE"
 t="$PRT_TEST_TMP/cli_ref"
 mkdir -p "$t"
@@ -19,31 +19,7 @@ one_line() { # one_line PATTERN: stderr is one line matching PATTERN
     grep -q "$1" "$t/err.txt" || { echo "FAIL: stderr lacks '$1'"; cat "$t/err.txt"; fail=1; }
 }
 
-"$prt" sky -o "$t/sky16.exr" --width 16 || fail=1
 "$prt" sky -o "$t/sky32.exr" --width 32 || fail=1
-"$prt" sky -o "$t/sky32b.exr" --width 32 --sun-elevation 20 || fail=1
-
-# compare
-expect 2 "compare with one image" -- "$prt" compare "$t/sky16.exr"
-one_line "^prt: compare: expected two images"
-expect 1 "compare size mismatch" -- "$prt" compare "$t/sky16.exr" "$t/sky32.exr"
-one_line "sky16.exr: 16x8, but .*sky32.exr is 32x16; sizes must match"
-expect 1 "compare missing file" -- "$prt" compare "$t/nope.exr" "$t/sky32.exr"
-one_line "^prt: .*nope.exr"
-expect 2 "compare bad diff extension" -- "$prt" compare "$t/sky32.exr" "$t/sky32.exr" --diff "$t/d.txt"
-expect 0 "compare identical" -- "$prt" compare "$t/sky32.exr" "$t/sky32.exr" --json
-python3 -c '
-import json, sys
-r = json.load(open(sys.argv[1]))
-assert r["rel_rmse"] == 0 and r["psnr"] is None and r["compared"] == 512, r
-' "$t/out.txt" || { echo "FAIL: identical JSON"; cat "$t/out.txt"; fail=1; }
-expect 0 "compare different, diff png" -- "$prt" compare "$t/sky32b.exr" "$t/sky32.exr" --diff "$t/d.png"
-grep -q "^relative RMSE" "$t/out.txt" || { echo "FAIL: text report"; cat "$t/out.txt"; fail=1; }
-[ -s "$t/d.png" ] || { echo "FAIL: no diff png"; fail=1; }
-expect 0 "compare diff exr" -- "$prt" compare "$t/sky32b.exr" "$t/sky32.exr" --diff "$t/d.exr"
-[ -s "$t/d.exr" ] || { echo "FAIL: no diff exr"; fail=1; }
-expect 1 "compare over threshold" -- "$prt" compare "$t/sky32b.exr" "$t/sky32.exr" --threshold 1e-6
-one_line "exceeds --threshold"
 
 # reference usage and input errors
 expect 2 "reference without args" -- "$prt" reference
