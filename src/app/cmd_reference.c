@@ -25,7 +25,7 @@ static const char usage[] =
     "         [--width W --height H] [--camera-pos X,Y,Z --camera-target X,Y,Z --fov DEG]\n"
     "         [--rotate-env AX,AY,AZ,DEG] [--rotate-object AX,AY,AZ,DEG]\n"
     "         [--env-order N] [--pixel-centers] [--seed X] [--threads T]\n"
-    "         [--sampling mis|env|lobe]\n"
+    "         [--sampling mis|env|lobe] [--indirect-texture exact|average]\n"
     "\n"
     "Path-traces the scene with the shading model of `prt render` (diffuse + normalised\n"
     "Phong about the reflection vector, no Fresnel) and the same transfer policy, but\n"
@@ -47,7 +47,9 @@ static const char usage[] =
     "                   without multisampling (default: jittered, antialiased)\n"
     "  --seed X         the image depends only on the seed (not on --threads)\n"
     "  --threads T      worker threads (default: all cores)\n"
-    "  --sampling S     environment light estimator: mis (default), env or lobe only\n";
+    "  --sampling S     environment light estimator: mis (default), env or lobe only\n"
+    "  --indirect-texture average: interreflected light leaves textured surfaces with\n"
+    "                   the texture's average colour, as the bake does (default exact)\n";
 
 typedef struct progress_state {
     double t0, last_draw, last_write;
@@ -105,7 +107,7 @@ int prt_cmd_reference(int argc, char **argv)
 {
     const char *scene_path = NULL, *env_path = NULL, *out_path = NULL;
     const char *policy_name = "shadowed", *rot_env_text = NULL, *rot_obj_text = NULL;
-    const char *sampling_name = "mis";
+    const char *sampling_name = "mis", *indirect_tex = "exact";
     int spp = 64, bounces = -1, width = 512, height = 512, threads = 0, env_order = 0;
     const char *seed_text = NULL;
     unsigned long long seed = 0;
@@ -134,6 +136,7 @@ int prt_cmd_reference(int argc, char **argv)
         } else if (prt_cli_flag(&cli, "--pixel-centers")) {
             pixel_centers = true;
         } else if (prt_cli_string(&cli, "--sampling", &sampling_name)) {
+        } else if (prt_cli_string(&cli, "--indirect-texture", &indirect_tex)) {
         } else if (prt_cli_positional(&cli, &scene_path)) {
         } else
             prt_cli_unknown(&cli);
@@ -174,6 +177,9 @@ int prt_cmd_reference(int argc, char **argv)
         return prt_cli_usage_error(&cli, "unknown --sampling '%s' (mis, env, lobe)", sampling_name);
     if (sampling != PRT_REFERENCE_SAMPLE_MIS && env_order > 0)
         return prt_cli_usage_error(&cli, "--sampling applies to the full map, not --env-order");
+    if (strcmp(indirect_tex, "exact") != 0 && strcmp(indirect_tex, "average") != 0)
+        return prt_cli_usage_error(&cli, "unknown --indirect-texture '%s' (exact, average)",
+                                   indirect_tex);
     prt_error err;
     double rot_env[9], rot_obj[9];
     if (rot_env_text && !prt_rot_parse(rot_env_text, "--rotate-env", rot_env, &err))
@@ -196,6 +202,7 @@ int prt_cmd_reference(int argc, char **argv)
         .rotate_env = rot_env_text ? rot_env : NULL,
         .rotate_object = rot_obj_text ? rot_obj : NULL,
         .sampling = sampling,
+        .indirect_texture_average = strcmp(indirect_tex, "average") == 0,
         .build_threads = threads,
     };
     if (!prt_reference_create(&ref, &scene, &env, &params, &err)) {

@@ -142,7 +142,7 @@ static void texture_sample(const prt_ref_texture *t, double u, double v, double 
 }
 
 bool prt_ref_surface_at(const prt_reference *ref, unsigned prim, double bu, double bv,
-                        const double wo[3], prt_ref_surface *s)
+                        const double wo[3], bool primary, prt_ref_surface *s)
 {
     const uint32_t *tri = ref->idx + 3 * (size_t)prim;
     double b[3] = {1.0 - bu - bv, bu, bv};
@@ -184,7 +184,11 @@ bool prt_ref_surface_at(const prt_reference *ref, unsigned prim, double bu, doub
         for (int k = 0; k < 3; k++)
             for (int i = 0; i < 2; i++)
                 uv[i] += b[k] * ref->uv[2 * (size_t)tri[k] + i];
-        texture_sample(&ref->textures[m->texture], uv[0], uv[1], t);
+        const prt_ref_texture *tex = &ref->textures[m->texture];
+        if (!primary && ref->indirect_texture_average)
+            memcpy(t, tex->average, sizeof t);
+        else
+            texture_sample(tex, uv[0], uv[1], t);
         for (int c = 0; c < 3; c++)
             s->rho[c] *= t[c];
     }
@@ -234,7 +238,7 @@ static int trace(const prt_reference *ref, const prt_ref_surface *s, const doubl
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
         return RAY_ESCAPED;
     double wo[3] = {-w[0], -w[1], -w[2]};
-    return prt_ref_surface_at(ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, q) ? RAY_HIT
+    return prt_ref_surface_at(ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, false, q) ? RAY_HIT
                                                                              : RAY_BLOCKED;
 }
 

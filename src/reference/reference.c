@@ -72,7 +72,8 @@ static bool copy_textures(prt_reference *ref, const prt_scene *scene, prt_error 
         for (size_t k = 0; k < n; k++)
             for (int c = 0; c < 3; c++)
                 rgb[3 * k + c] = lut[src->rgba[4 * k + c]];
-        ref->textures[t] = (prt_ref_texture){src->width, src->height, rgb};
+        ref->textures[t] = (prt_ref_texture){src->width, src->height, rgb,
+                                             {src->average[0], src->average[1], src->average[2]}};
     }
     return true;
 }
@@ -222,6 +223,7 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
     ref->policy = p.policy;
     ref->bounces = p.policy == PRT_POLICY_INTERREFLECTED ? p.bounces : 0;
     ref->sampling = p.sampling;
+    ref->indirect_texture_average = p.indirect_texture_average;
     ref->order = p.env_order;
     if (p.rotate_env)
         memcpy(ref->env_rot, p.rotate_env, sizeof ref->env_rot);
@@ -382,7 +384,7 @@ static void render_pixel(const render_job *job, int x, int y, double acc[4])
         prt_ref_surface s;
         double wo[3] = {-dir[0], -dir[1], -dir[2]};
         if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
-            prt_ref_surface_at(ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, &s)) {
+            prt_ref_surface_at(ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, true, &s)) {
             prt_ref_shade(ref, &s, wo, bounces, &rng, l);
             acc[3] += 1;
         } else {

@@ -67,6 +67,10 @@ typedef struct prt_reference_params {
     const double *rotate_env;
     const double *rotate_object;
     prt_reference_sampling sampling;
+    /* Interreflected light leaving a textured point q uses the texture's
+     * average colour instead of the texel at q's UV: what the bake does
+     * (exact per-pixel texturing stays on camera hits). Default false. */
+    bool indirect_texture_average;
     int build_threads;        /* Embree BVH build threads, 0 = all */
 } prt_reference_params;
 

@@ -13,6 +13,7 @@
 typedef struct prt_ref_texture {
     int width, height;
     float *rgb; /* linear (sRGB-decoded), 3 channels */
+    double average[3]; /* prt_texture.average (linear) */
 } prt_ref_texture;
 
 struct prt_reference {
@@ -43,6 +44,7 @@ struct prt_reference {
     prt_policy policy;
     int bounces;
     prt_reference_sampling sampling;
+    bool indirect_texture_average;
     int order;               /* 0: the full map */
     double sh[3 * PRT_SH_MAX_COEFFS];
 };
@@ -89,10 +91,11 @@ typedef struct prt_ref_camera_context {
 } prt_ref_camera_context;
 
 /* Fills s for a hit on triangle prim at barycentrics (u, v), seen from
- * direction wo (unit, from the hit toward the ray origin). Returns false for
- * a back face of a single-sided material. */
+ * direction wo (unit, from the hit toward the ray origin); primary: a camera
+ * hit (secondary hits may use the texture's average, see params). Returns
+ * false for a back face of a single-sided material. */
 bool prt_ref_surface_at(const prt_reference *ref, unsigned prim, double bu, double bv,
-                        const double wo[3], prt_ref_surface *s);
+                        const double wo[3], bool primary, prt_ref_surface *s);
 /* The environment's radiance toward w (local = world directions). */
 void prt_ref_env(const prt_reference *ref, const double w[3], bool lighting, double out[3]);
 /* Density per solid angle of the environment-sampling strategy at world w. */

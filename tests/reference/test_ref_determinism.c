@@ -89,9 +89,58 @@ static void back_faces(void)
     }
 }
 
+/* Interreflection off a textured floor with indirect_texture_average equals
+ * the same floor untextured with albedo times the texture's average (the
+ * paths are the same: texturing draws no random numbers). */
+static void texture_average(void)
+{
+    double results[2][3];
+    for (int variant = 0; variant < 2; variant++) {
+        prt_scene scene = {0};
+        uint32_t ms = ref_scene_material(&scene, 0.5, 0, 0, 0);
+        uint32_t mf = ref_scene_material(&scene, variant ? 0.8 * 0.25 : 0.8, 0, 0, 0);
+        double c[3] = {0, 1, 0};
+        ref_scene_sphere(&scene, c, 0.5, 12, 6, 0, ms);
+        ref_scene_floor(&scene, 0, 0, 0, 3, mf);
+        if (variant == 0) {
+            scene.textures = calloc(1, sizeof *scene.textures);
+            scene.texture_count = 1;
+            scene.textures[0].width = scene.textures[0].height = 2;
+            scene.textures[0].rgba = calloc(16, 1);
+            for (int k = 0; k < 4; k++) /* one white texel of four: average 0.25 */
+                for (int ch = 0; ch < 4; ch++)
+                    scene.textures[0].rgba[4 * k + ch] = (k == 0 || ch == 3) ? 255 : 0;
+            for (int ch = 0; ch < 3; ch++)
+                scene.textures[0].average[ch] = 0.25f;
+            /* UV at the centre of the white texel: exact lookup would give 1. */
+            scene.uvs = calloc(2 * (size_t)scene.vertex_count, sizeof(float));
+            for (uint32_t k = 0; k < 2 * scene.vertex_count; k++)
+                scene.uvs[k] = 0.25f;
+            scene.materials[mf].texture = 0;
+        }
+        prt_image env = ref_constant_env(8, 4, 1.0);
+        prt_reference *ref = NULL;
+        prt_error err;
+        prt_reference_params p = {.policy = PRT_POLICY_INTERREFLECTED, .bounces = 1,
+                                  .indirect_texture_average = true};
+        CHECK(prt_reference_create(&ref, &scene, &env, &p, &err), "create: %s", err.message);
+        /* The bottom of the sphere faces the floor. */
+        prt_reference_point pt = {.p = {0, 0.5, 0}, .n = {0, -1, 0}, .ng = {0, -1, 0},
+                                  .rho_d = {0.5, 0.5, 0.5}};
+        double v[3] = {0, -1, 0};
+        if (ref)
+            prt_reference_exit_radiance(ref, &pt, v, 500, 4, results[variant], NULL);
+        prt_reference_destroy(&ref);
+        prt_image_free(&env);
+        ref_scene_free(&scene);
+    }
+    CHECK_NEAR(results[0][0], results[1][0], 1e-6 * results[1][0], "texture average indirect");
+}
+
 int main(void)
 {
     determinism();
     back_faces();
+    texture_average();
     return prt_test_end("ref_determinism");
 }
