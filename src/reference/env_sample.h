@@ -1,23 +1,27 @@
 /* Importance sampling of a lat-long environment map (CONVENTIONS.md mapping)
- * by luminance times pixel solid angle: a piecewise-constant 2D distribution,
- * rows by marginal, columns by conditional, then a direction uniform in solid
- * angle inside the chosen pixel (uniform in u and in cos theta). The density
+ * by luminance times pixel solid angle: a piecewise-constant distribution
+ * over the texels drawn in O(1) by Walker's alias method (one table lookup,
+ * so no binary searches through megabytes of CDF), then a direction uniform
+ * in solid angle inside the chosen pixel (uniform in u and in cos theta). The density
  * per solid angle is then constant over a pixel: lum(pixel) / sum(lum dw),
  * which matches the nearest-texel lookup exactly. */
 #ifndef PRT_REFERENCE_ENV_SAMPLE_H
 #define PRT_REFERENCE_ENV_SAMPLE_H
 
 #include <stdbool.h>
+#include <stdint.h>
 
 #include "core/error.h"
 #include "image/image.h"
 
 typedef struct prt_env_dist {
     int width, height;
-    float *rgb;          /* copy of the map, 3 channels */
+    /* Per texel, packed so a sample touches two cache lines: radiance and
+     * density (lum / total), and the alias entry (keep k with probability
+     * prob, else take alias). */
+    struct prt_env_texel { float rgb[3], pdf; } *texel;
+    struct prt_env_alias { float prob; uint32_t alias; } *alias;
     double *lum;         /* width * height luminances (Rec. 709 weights) */
-    double *row_cdf;     /* height + 1 running sums of row weights */
-    double *col_cdf;     /* height * (width + 1) running sums within each row */
     double total;        /* sum of lum * solid angle; 0 = black map, no sampling */
 } prt_env_dist;
 
