@@ -42,13 +42,16 @@
  * the world camera basis as prt_camera (u.w = tan(fov/2) aspect, v.w =
  * tan(fov/2)), for the background rays. env_inv: world direction to the
  * unrotated map's direction (R_env^-1). viewport: width, height. light:
- * environment coefficients rotated into object space, rgb. */
+ * environment coefficients rotated into object space, rgb. weights: the
+ * diffuse and glossy terms' factors (1, 1 unless prt_render_view.weighted;
+ * prt view's D/L/G keys). */
 #define PRT_FRAME_BLOCK(binding_)                                                   \
     layout(std140, set = 0, binding = binding_) uniform Frame {                     \
         mat4 view; mat4 proj; mat4 model;                                           \
         vec4 cam_pos_obj; vec4 cam_u; vec4 cam_v; vec4 cam_w;                       \
         mat4 env_inv; vec4 viewport;                                                \
         vec4 light[PRT_GPU_MAX_COEFFS];                                             \
+        vec4 weights;                                                               \
     } frame;
 
 /* std430: rho_d (rgb), k_s (rgb), phong f_l for l = 0..7, info = (texture or
@@ -69,11 +72,13 @@ typedef struct prt_gpu_frame {
     float env_inv[16];
     float viewport[4];
     float light[4 * PRT_GPU_MAX_COEFFS];
+    float weights[4]; /* diffuse, glossy, 0, 0 */
 } prt_gpu_frame;
 _Static_assert(offsetof(prt_gpu_frame, cam_pos_obj) == 192, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, env_inv) == 256, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, light) == 336, "std140 Frame layout");
-_Static_assert(sizeof(prt_gpu_frame) == 336 + 16 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
+_Static_assert(offsetof(prt_gpu_frame, weights) == 336 + 16 * PRT_GPU_MAX_COEFFS, "std140 Frame layout");
+_Static_assert(sizeof(prt_gpu_frame) == 352 + 16 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
 
 typedef struct prt_gpu_material {
     float rho_d[4];

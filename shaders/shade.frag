@@ -45,7 +45,7 @@ void main()
     vec3 rho = m.rho_d.rgb * i_col.rgb;
     if (m.info.x >= 0)
         rho *= texture(tex[m.info.x], i_uv).rgb;
-    vec3 color = rho * i_dif;
+    vec3 color = frame.weights.x * rho * i_dif;
     if (m.info.z != 0 && min(i_slots.x, min(i_slots.y, i_slots.z)) >= 0) {
         vec3 v = normalize(frame.cam_pos_obj.xyz - i_pos);
         vec3 r = 2.0 * dot(n, v) * n - v;
@@ -60,7 +60,7 @@ void main()
                 acc += (f * prt_sh_y[j]) * c;
             }
         }
-        color += m.k_s.rgb * acc;
+        color += frame.weights.y * m.k_s.rgb * acc;
     }
     o_color = vec4(color, 1.0);
 }

@@ -747,6 +747,8 @@ static void fill_frame(prt_renderer *r, const prt_render_view *view, const doubl
     for (int k = 0; k < r->order * r->order; k++)
         for (int ch = 0; ch < 3; ch++)
             f->light[4 * k + ch] = (float)light[3 * k + ch];
+    f->weights[0] = view->weighted ? view->diffuse_weight : 1.0f;
+    f->weights[1] = view->weighted ? view->glossy_weight : 1.0f;
 }
 
 static void dispatch_chunks(prt_renderer *r, VkCommandBuffer cmd, VkPipeline pipe, const prt_render_chunk *chunks,

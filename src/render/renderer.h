@@ -49,6 +49,10 @@ typedef struct prt_render_view {
     /* World-frame environment coefficients, [3 i + c], at least the
      * renderer's order squared rows; NULL: keep the previous frame's. */
     const double *env_coeffs;
+    /* prt view: factors on the diffuse and glossy terms when weighted is
+     * set (glossy off = glossy_weight 0); unweighted (the default) = 1, 1. */
+    bool weighted;
+    float diffuse_weight, glossy_weight;
 } prt_render_view;
 
 /* A transfer chunk: items [first, first + count), SoA with stride items. */

@@ -47,6 +47,13 @@ void prt_view_state_init(prt_view_state *s, const prt_camera *cam, int env_count
     memcpy(s->home_env_rot, s->env_rot, sizeof s->env_rot);
 }
 
+void prt_view_state_set_policies(prt_view_state *s, unsigned mask, int initial)
+{
+    s->policy_mask = mask;
+    s->policy_count = 3;
+    s->policy_index = initial;
+}
+
 void prt_view_state_camera(const prt_view_state *s, prt_camera *cam)
 {
     double yaw = s->yaw_deg * M_PI / 180, pitch = s->pitch_deg * M_PI / 180;
@@ -87,7 +94,7 @@ void prt_view_key(prt_view_state *s, prt_key key, bool shift)
     case PRT_KEY_2:
     case PRT_KEY_3: {
         int want = key - PRT_KEY_1;
-        if (want < s->policy_count)
+        if (want < s->policy_count && (!s->policy_mask || (s->policy_mask >> want & 1u)))
             s->policy_index = want;
         break;
     }

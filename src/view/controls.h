@@ -41,8 +41,11 @@ typedef struct prt_view_state {
     double object_rot[9];  /* --rotate-object, composed with mouse rotation */
     double env_rot[9];     /* --rotate-env, composed with arrow keys */
     int env_index, env_count;
-    int policy_index;      /* index into the .prt's transfers */
+    int policy_index;      /* index into the .prt's transfers, or the prt_policy
+                            * when policy_mask is set */
     int policy_count;
+    unsigned policy_mask;  /* 0: indices 0 .. policy_count-1 all exist; else bit p
+                            * set when policy p is stored (keys 1 2 3 = p 0 1 2) */
     bool glossy_on;
     double diffuse_weight, glossy_weight;
     double exposure_ev;
@@ -60,6 +63,9 @@ typedef struct prt_view_state {
 
 /* Starts from a camera (e.g. prt_camera_frame_bounds or the camera flags). */
 void prt_view_state_init(prt_view_state *s, const prt_camera *cam, int env_count, int policy_count);
+/* Keys 1 2 3 select the policy of that enum value (unshadowed, shadowed,
+ * interreflected) when its bit is in mask; starts on `initial` (a stored one). */
+void prt_view_state_set_policies(prt_view_state *s, unsigned mask, int initial);
 /* Writes the orbit camera into cam (pos, target, fov; size untouched) and updates it. */
 void prt_view_state_camera(const prt_view_state *s, prt_camera *cam);
 

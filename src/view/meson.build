@@ -1,2 +1,14 @@
-# The windowed demo's interaction state (GLFW-free, testable).
-prt_sources += files('controls.c')
+# The windowed demo: interaction state (GLFW-free, testable), background
+# environment loading, the GLFW window + swapchain, and the frame loop.
+prt_sources += files('controls.c', 'envload.c', 'window.c', 'display.c', 'viewer.c')
+prt_deps += glfw_dep
+# The display pass's shaders live with the others in shaders/ but are built
+# here, so that shaders/meson.build (the renderer's) stays untouched.
+foreach sh : ['view_display.vert', 'view_display.frag']
+  shader_headers += custom_target(sh.underscorify(),
+    input : meson.project_source_root() / 'shaders' / sh,
+    output : sh + '.h',
+    depfile : sh + '.d',
+    command : [glslang, '--target-env', 'vulkan1.2', '--quiet', '-I' + meson.project_source_root() / 'shaders',
+               '--vn', 'prt_spv_' + sh.underscorify(), '--depfile', '@DEPFILE@', '-o', '@OUTPUT@', '@INPUT@'])
+endforeach

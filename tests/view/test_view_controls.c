@@ -49,7 +49,23 @@ int main(void)
     prt_view_key(&s, PRT_KEY_1, false);
     CHECK(s.policy_index == 0, "policy 1 selected");
 
+    /* With a mask, keys name policies: a file holding shadowed and
+     * interreflected only ignores 1. */
+    prt_view_state_set_policies(&s, 6u, 2);
+    prt_view_key(&s, PRT_KEY_1, false);
+    CHECK(s.policy_index == 2, "unstored policy 1 ignored: %d", s.policy_index);
+    prt_view_key(&s, PRT_KEY_2, false);
+    CHECK(s.policy_index == 1, "policy 2 = shadowed: %d", s.policy_index);
+
     prt_view_key(&s, PRT_KEY_E, true);
+    /* With a mask, keys name policies: a file holding shadowed and
+     * interreflected only ignores 1. */
+    prt_view_state_set_policies(&s, 6u, 2);
+    prt_view_key(&s, PRT_KEY_1, false);
+    CHECK(s.policy_index == 2, "unstored policy 1 ignored: %d", s.policy_index);
+    prt_view_key(&s, PRT_KEY_2, false);
+    CHECK(s.policy_index == 1, "policy 2 = shadowed: %d", s.policy_index);
+
     prt_view_key(&s, PRT_KEY_E, true);
     CHECK_NEAR(s.exposure_ev, 1.0, 1e-12, "shift+E raises exposure by 0.5 EV a press");
     prt_view_key(&s, PRT_KEY_G, false);

@@ -1,0 +1,193 @@
+/* The display pass (display.h). */
+#include "view/display.h"
+
+#include <string.h>
+
+#include "view/view_display.frag.h"
+#include "view/view_display.vert.h"
+
+void prt_display_destroy_framebuffers(prt_display *d)
+{
+    for (int i = 0; i < PRT_WINDOW_MAX_IMAGES; i++)
+        if (d->framebuffers[i])
+            vkDestroyFramebuffer(d->gpu->device, d->framebuffers[i], NULL);
+    memset(d->framebuffers, 0, sizeof d->framebuffers);
+}
+
+static void destroy_pipeline(prt_display *d)
+{
+    VkDevice dev = d->gpu->device;
+    prt_display_destroy_framebuffers(d);
+    if (d->pipe)
+        vkDestroyPipeline(dev, d->pipe, NULL);
+    if (d->pass)
+        vkDestroyRenderPass(dev, d->pass, NULL);
+    d->pipe = VK_NULL_HANDLE;
+    d->pass = VK_NULL_HANDLE;
+    d->format = VK_FORMAT_UNDEFINED;
+}
+
+/* The set layout, pipeline layout, sampler and descriptor set do not depend
+ * on the swapchain: made once. */
+static bool create_layouts(prt_display *d, prt_error *err)
+{
+    VkDevice dev = d->gpu->device;
+    VkDescriptorSetLayoutBinding b = {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
+                                      NULL};
+    VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+                                           .bindingCount = 1, .pBindings = &b};
+    VkPushConstantRange pc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(float)};
+    VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+                                       .setLayoutCount = 1, .pSetLayouts = &d->dsl,
+                                       .pushConstantRangeCount = 1, .pPushConstantRanges = &pc};
+    VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+    VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = 1,
+                                      .poolSizeCount = 1, .pPoolSizes = &size};
+    VkSamplerCreateInfo sci = {.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO, .magFilter = VK_FILTER_NEAREST,
+                               .minFilter = VK_FILTER_NEAREST, .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                               .addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                               .addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                               .addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE};
+    if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &d->dsl)) ||
+        !VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &d->layout)) ||
+        !VK_CHECK(vkCreateDescriptorPool(dev, &pci, NULL, &d->pool)) ||
+        !VK_CHECK(vkCreateSampler(dev, &sci, NULL, &d->sampler)))
+        return false;
+    VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
+                                      .descriptorPool = d->pool, .descriptorSetCount = 1,
+                                      .pSetLayouts = &d->dsl};
+    return VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &d->set));
+}
+
+static bool create_pipeline(prt_display *d, VkFormat format, bool hw_srgb, prt_error *err)
+{
+    VkDevice dev = d->gpu->device;
+    VkAttachmentDescription att = {0, format, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_DONT_CARE,
+                                   VK_ATTACHMENT_STORE_OP_STORE, VK_ATTACHMENT_LOAD_OP_DONT_CARE,
+                                   VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_IMAGE_LAYOUT_UNDEFINED,
+                                   VK_IMAGE_LAYOUT_PRESENT_SRC_KHR};
+    VkAttachmentReference ref = {0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub = {.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS, .colorAttachmentCount = 1,
+                                .pColorAttachments = &ref};
+    /* The acquire semaphore is waited at COLOR_ATTACHMENT_OUTPUT; the layout
+     * transition out of UNDEFINED must come after it. */
+    VkSubpassDependency dep = {VK_SUBPASS_EXTERNAL, 0, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+                               VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, 0,
+                               VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, 0};
+    VkRenderPassCreateInfo rci = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO, .attachmentCount = 1,
+                                  .pAttachments = &att, .subpassCount = 1, .pSubpasses = &sub,
+                                  .dependencyCount = 1, .pDependencies = &dep};
+    if (!VK_CHECK(vkCreateRenderPass(dev, &rci, NULL, &d->pass)))
+        return false;
+    VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
+    bool ok = prt_gpu_shader_create(d->gpu, prt_spv_view_display_vert, sizeof prt_spv_view_display_vert, &vs, err) &&
+              prt_gpu_shader_create(d->gpu, prt_spv_view_display_frag, sizeof prt_spv_view_display_frag, &fs, err);
+    if (ok) {
+        VkBool32 encode = !hw_srgb;
+        VkSpecializationMapEntry entry = {0, 0, sizeof encode};
+        VkSpecializationInfo spec = {1, &entry, sizeof encode, &encode};
+        VkPipelineShaderStageCreateInfo stages[2] = {
+            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
+             .module = vs, .pName = "main"},
+            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+             .module = fs, .pName = "main", .pSpecializationInfo = &spec}};
+        VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+        VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+                                                     .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
+        VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                                .viewportCount = 1, .scissorCount = 1};
+        VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+                                                     .polygonMode = VK_POLYGON_MODE_FILL,
+                                                     .cullMode = VK_CULL_MODE_NONE, .lineWidth = 1};
+        VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+                                                   .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
+        VkPipelineColorBlendAttachmentState cba = {.colorWriteMask = 0xf};
+        VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+                                                  .attachmentCount = 1, .pAttachments = &cba};
+        VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+        VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                               .dynamicStateCount = 2, .pDynamicStates = dyn};
+        VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
+                                           .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
+                                           .pInputAssemblyState = &ia, .pViewportState = &vp,
+                                           .pRasterizationState = &rs, .pMultisampleState = &ms,
+                                           .pColorBlendState = &cb, .pDynamicState = &dy,
+                                           .layout = d->layout, .renderPass = d->pass};
+        ok = VK_CHECK(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, NULL, &d->pipe));
+    }
+    if (vs)
+        vkDestroyShaderModule(dev, vs, NULL);
+    if (fs)
+        vkDestroyShaderModule(dev, fs, NULL);
+    d->format = ok ? format : VK_FORMAT_UNDEFINED;
+    return ok;
+}
+
+
+bool prt_display_create(prt_display *d, prt_gpu *gpu, prt_error *err)
+{
+    memset(d, 0, sizeof *d);
+    d->gpu = gpu;
+    if (!create_layouts(d, err)) {
+        prt_display_destroy(d);
+        return false;
+    }
+    return true;
+}
+
+bool prt_display_attach(prt_display *d, const prt_window *w, VkImageView source, prt_error *err)
+{
+    prt_display_destroy_framebuffers(d);
+    if (w->format != d->format) {
+        destroy_pipeline(d);
+        if (!create_pipeline(d, w->format, w->hw_srgb, err))
+            return false;
+    }
+    VkDescriptorImageInfo ii = {d->sampler, source, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet ws = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = d->set, .dstBinding = 0,
+                               .descriptorCount = 1, .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                               .pImageInfo = &ii};
+    vkUpdateDescriptorSets(d->gpu->device, 1, &ws, 0, NULL);
+    for (uint32_t i = 0; i < w->image_count; i++) {
+        VkFramebufferCreateInfo fci = {.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO, .renderPass = d->pass,
+                                       .attachmentCount = 1, .pAttachments = &w->views[i],
+                                       .width = w->extent.width, .height = w->extent.height, .layers = 1};
+        VkResult r = vkCreateFramebuffer(d->gpu->device, &fci, NULL, &d->framebuffers[i]);
+        if (!VK_CHECK(r))
+            return false;
+    }
+    return true;
+}
+
+void prt_display_record(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkExtent2D extent, float scale)
+{
+    VkRenderPassBeginInfo rbi = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = d->pass,
+                                 .framebuffer = d->framebuffers[image], .renderArea = {{0, 0}, extent}};
+    vkCmdBeginRenderPass(cmd, &rbi, VK_SUBPASS_CONTENTS_INLINE);
+    VkViewport vp = {0, 0, (float)extent.width, (float)extent.height, 0, 1};
+    VkRect2D sc = {{0, 0}, extent};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d->pipe);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d->layout, 0, 1, &d->set, 0, NULL);
+    vkCmdPushConstants(cmd, d->layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof scale, &scale);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRenderPass(cmd);
+}
+
+void prt_display_destroy(prt_display *d)
+{
+    if (!d || !d->gpu || !d->gpu->device)
+        return;
+    VkDevice dev = d->gpu->device;
+    destroy_pipeline(d);
+    if (d->pool)
+        vkDestroyDescriptorPool(dev, d->pool, NULL);
+    if (d->layout)
+        vkDestroyPipelineLayout(dev, d->layout, NULL);
+    if (d->dsl)
+        vkDestroyDescriptorSetLayout(dev, d->dsl, NULL);
+    if (d->sampler)
+        vkDestroySampler(dev, d->sampler, NULL);
+    memset(d, 0, sizeof *d);
+}

@@ -1,0 +1,37 @@
+/* prt view's display pass: the offscreen float frame (linear radiance) to a
+ * swapchain image, one texel per pixel, times the exposure 2^EV, sRGB
+ * encoded by the shader for a UNORM swapchain or by the hardware for an
+ * *_SRGB one. A full-screen triangle (shaders/view_display.frag). */
+#ifndef PRT_VIEW_DISPLAY_H
+#define PRT_VIEW_DISPLAY_H
+
+#include <stdbool.h>
+
+#include "core/error.h"
+#include "gpu/gpu.h"
+#include "view/window.h"
+
+typedef struct prt_display {
+    prt_gpu *gpu;
+    VkFormat format;               /* of the current render pass and pipeline */
+    VkRenderPass pass;
+    VkDescriptorSetLayout dsl;
+    VkPipelineLayout layout;
+    VkPipeline pipe;
+    VkDescriptorPool pool;
+    VkDescriptorSet set;
+    VkSampler sampler;
+    VkFramebuffer framebuffers[PRT_WINDOW_MAX_IMAGES];
+} prt_display;
+
+bool prt_display_create(prt_display *d, prt_gpu *gpu, prt_error *err);
+/* For the window's current swapchain (device idle): a new pipeline when the
+ * format changed, framebuffers for every image, and source (the float frame,
+ * sampled in SHADER_READ_ONLY_OPTIMAL) bound. */
+bool prt_display_attach(prt_display *d, const prt_window *w, VkImageView source, prt_error *err);
+void prt_display_destroy_framebuffers(prt_display *d);
+/* Records the pass into swapchain image `image` (left in PRESENT_SRC). */
+void prt_display_record(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkExtent2D extent, float scale);
+void prt_display_destroy(prt_display *d);
+
+#endif

@@ -1,0 +1,34 @@
+/* prt view's frame loop: a .prt lit by environment maps in a window, with
+ * the same shading as `prt render` (the same prt_renderer, into an offscreen
+ * RGBA32F target), then a display pass (exposure, sRGB) into the swapchain.
+ * Screenshots read back the float target: linear scene-referred radiance,
+ * exactly what `prt render` writes for the same view. */
+#ifndef PRT_VIEW_VIEWER_H
+#define PRT_VIEW_VIEWER_H
+
+#include <stdbool.h>
+
+#include "core/error.h"
+
+typedef struct prt_viewer_params {
+    const char *prt_path;
+    const char *const *env_paths;  /* already expanded (directories listed) */
+    int env_count;
+    int width, height;             /* window size */
+    bool have_pos, have_target;    /* camera flags, as prt render */
+    double pos[3], target[3], fov;
+    double env_rotation[9], object_rotation[9];
+    int frames;                    /* 0: until the window is closed */
+    const char *screenshot;        /* written from the last frame; NULL: none */
+    const char *keys;              /* scripted keys, one per frame from the first */
+    bool no_vsync;
+    int policy;                    /* -1: the file's most complete */
+    const char *device;
+} prt_viewer_params;
+
+/* Runs the viewer until the window closes, Q/Escape, or params->frames.
+ * Returns false with err set ("no display: ..." when there is no window
+ * system); validation messages (PRT_VALIDATION=1) also make it fail. */
+bool prt_viewer_run(const prt_viewer_params *params, prt_error *err);
+
+#endif
