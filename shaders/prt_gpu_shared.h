@@ -47,13 +47,16 @@
  * unrotated map's direction (R_env^-1). viewport: width, height. light:
  * environment coefficients rotated into object space, one plane per colour
  * (channel c's coefficient i at light[c N4 + i / 4][i % 4], N4 =
- * PRT_GPU_MAX_COEFFS / 4), zero beyond N^2, ready for vec4 dot products. */
+ * PRT_GPU_MAX_COEFFS / 4), zero beyond N^2, ready for vec4 dot products.
+ * weights: the diffuse and glossy terms' factors (1, 1 unless
+ * prt_render_view.weighted; prt view's D/L/G keys). */
 #define PRT_FRAME_BLOCK(binding_)                                                   \
     layout(std140, set = 0, binding = binding_) uniform Frame {                     \
         mat4 view; mat4 proj; mat4 model;                                           \
         vec4 cam_pos_obj; vec4 cam_u; vec4 cam_v; vec4 cam_w;                       \
         mat4 env_inv; vec4 viewport;                                                \
         vec4 light[3 * PRT_GPU_MAX_COEFFS / 4];                                     \
+        vec4 weights;                                                               \
     } frame;
 
 /* Push-constant layout (std430 rules): rho_d (rgb), k_s (rgb), phong f_l for
@@ -74,11 +77,13 @@ typedef struct prt_gpu_frame {
     float env_inv[16];
     float viewport[4];
     float light[3 * PRT_GPU_MAX_COEFFS];
+    float weights[4]; /* diffuse, glossy, 0, 0 */
 } prt_gpu_frame;
 _Static_assert(offsetof(prt_gpu_frame, cam_pos_obj) == 192, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, env_inv) == 256, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, light) == 336, "std140 Frame layout");
-_Static_assert(sizeof(prt_gpu_frame) == 336 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
+_Static_assert(offsetof(prt_gpu_frame, weights) == 336 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame layout");
+_Static_assert(sizeof(prt_gpu_frame) == 352 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
 _Static_assert(PRT_GPU_MAX_COEFFS % 4 == 0, "light planes are whole vec4s");
 _Static_assert(PRT_GPU_GLOSSY_VEC4(PRT_GPU_MAX_GLOSSY_ORDER) + 5 <= 32, "vertex attributes");
 

@@ -37,7 +37,7 @@ void main()
     vec3 rho = m.rho_d.rgb;
     if (m.info.x >= 0)
         rho *= texture(tex[m.info.x], vec2(i_pos_u.w, i_nrm_v.w)).rgb;
-    vec3 color = rho * i_dif;
+    vec3 color = frame.weights.x * rho * i_dif;
 #if PRT_SH_ORDER > 0
     if (m.info.z != 0) {
         vec3 n = normalize(i_nrm_v.xyz);
@@ -55,7 +55,7 @@ void main()
             }
             acc += m.phong[l / 4][l % 4] * band;
         }
-        color += m.k_s.rgb * acc;
+        color += frame.weights.y * m.k_s.rgb * acc;
     }
 #endif
     o_color = vec4(color, 1.0);
