@@ -50,12 +50,12 @@ int main(void)
                 check_pixel(w, h, i, j, 1.0f, 16);
             }
     }
-    /* Pole rows and the seam (u = 0 and 1, direction -X) of a 2048 x 1024 map,
-     * wider than one column chunk. */
+    /* Pole rows and the seam (u = 0 and 1, direction -X) of a 2048-wide map,
+     * several column chunks (the height only sets the rows' solid angles). */
     const int cols[] = {0, 1, 127, 128, 1023, 1024, 2047};
     for (unsigned k = 0; k < sizeof cols / sizeof cols[0]; k++) {
-        check_pixel(2048, 1024, cols[k], 0, 1.0f, 10);
-        check_pixel(2048, 1024, cols[k], 1023, 1.0f, 10);
+        check_pixel(2048, 16, cols[k], 0, 1.0f, 10);
+        check_pixel(2048, 16, cols[k], 15, 1.0f, 10);
     }
     /* Degenerate sizes and the largest float (sums are in double). */
     check_pixel(1, 1, 0, 0, 3.0e38f, 10);
