@@ -1,1 +1,14 @@
-# tests for src/reference
+# tests for src/reference (scenes built in code: tests/reference/ref_scenes.h)
+foreach t : [
+    ['ref_furnace', ['cpu']],
+    ['ref_sphere_plane', ['cpu', 'hard']],
+    ['ref_env_sampling', ['cpu']],
+    ['ref_interreflect', ['cpu', 'hard']],
+    ['ref_env_order', ['cpu']],
+    ['ref_determinism', ['cpu']],
+  ]
+  test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
+    env : test_env, suite : t[1], timeout : 60)
+endforeach
+test('cli_reference', find_program('sh'), args : [files('test_cli_reference.sh')], env : test_env,
+  depends : prt_exe, suite : ['cli'], timeout : 120)
