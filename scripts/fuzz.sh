@@ -3,7 +3,8 @@
 # corpora, and runs each target for a bounded time:
 #     scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]
 # Targets: fuzz_image (environment maps), fuzz_gltf (glTF adapter), fuzz_prt
-# (.prt reader), fuzz_prt_resealed (.prt reader past the checksum).
+# (.prt reader, checksum re-sealed so mutations reach the parser). Seeds are
+# in tests/fuzz/corpus/<target>/.
 # A crash, leak or timeout fails the run; the reproducer is left in build-fuzz/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,17 +14,12 @@ if [ ! -f build-fuzz/build.ninja ]; then
     CC=clang CXX=clang++ meson setup build-fuzz -Dfuzz=true -Db_lundef=false >/dev/null
 fi
 ninja -C build-fuzz >/dev/null
-[ -d build-fuzz/corpus/prt ] || ASAN_OPTIONS=detect_leaks=0 sh tests/fuzz/make_corpus.sh build-fuzz >/dev/null
 targets=("$@")
-[ ${#targets[@]} = 0 ] && targets=(fuzz_image fuzz_gltf fuzz_prt fuzz_prt_resealed)
+[ ${#targets[@]} = 0 ] && targets=(fuzz_image fuzz_gltf fuzz_prt)
 status=0
 for t in "${targets[@]}"; do
-    case $t in
-        fuzz_image) seeds=tests/fuzz/corpus/fuzz_image ;;
-        fuzz_gltf) seeds=build-fuzz/corpus/gltf ;;
-        fuzz_prt*) seeds=build-fuzz/corpus/prt ;;
-        *) echo "fuzz: unknown target $t"; exit 2 ;;
-    esac
+    seeds=tests/fuzz/corpus/$t
+    [ -x build-fuzz/tests/fuzz/$t ] || { echo "fuzz: unknown target $t"; exit 2; }
     corpus=build-fuzz/corpus-$t
     mkdir -p "$corpus"
     cp -n "$seeds"/* "$corpus"/ 2>/dev/null || true

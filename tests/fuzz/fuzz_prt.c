@@ -1,8 +1,8 @@
-/* libFuzzer target for the .prt reader. Most random inputs stop at the
- * checksum; -use_value_profile=1 or a dictionary helps, but the crafted-file
- * cases in tests/prtfile/test_prtfile_corrupt.c cover what lies behind it.
- * With PRT_FUZZ_RESEAL set at build time the target recomputes the checksum
- * first, so the fuzzer explores the validation after it. */
+/* libFuzzer target for the .prt reader. Random mutations would nearly all
+ * stop at the checksum, so the target recomputes it first (FNV-1a 64 of
+ * bytes 32.. into bytes 24..31) and the fuzzer explores the validation
+ * behind it; the checksum check itself is covered by
+ * tests/prtfile/test_prtfile_corrupt.c. */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -16,7 +16,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     prt_file f;
     prt_error err;
-#ifdef PRT_FUZZ_RESEAL
     uint8_t *copy = malloc(size + 1);
     if (!copy)
         return 0;
@@ -28,11 +27,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         memcpy(copy + 24, &h, 8);
     }
     data = copy;
-#endif
     if (prt_file_read_memory(data, size, "input.prt", &f, &err))
         prt_file_free(&f);
-#ifdef PRT_FUZZ_RESEAL
     free(copy);
-#endif
     return 0;
 }
