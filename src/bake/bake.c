@@ -659,7 +659,8 @@ static void trace_chunk(bake_ctx *c, thread_state *ts, uint32_t chunk)
         return;
     }
     memcpy(ch->mask, ts->tmp_mask, mask_bytes);
-    memcpy(ch->recs, ts->tmp_recs, ts->tmp_n * sizeof(hit_rec));
+    if (ts->tmp_n)
+        memcpy(ch->recs, ts->tmp_recs, ts->tmp_n * sizeof(hit_rec));
     memcpy(ch->start, ts->tmp_start, sizeof ch->start);
 }
 

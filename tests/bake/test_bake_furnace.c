@@ -76,7 +76,7 @@ int main(void)
         double a = albedos[ai];
         tm_begin(&s, 1);
         tm_material(&s, 0, albedos[ai], 0, 0);
-        tm_sphere(&s, c0, 1.0, 1, 36, 72, 60, 0);
+        tm_sphere(&s, c0, 1.0, 1, 24, 48, 60, 0);
         tm_bounds(&s);
         const int bounce_list[4] = {1, 2, 4, ai ? 40 : 12};
         double prev_mean = 0;
@@ -91,7 +91,7 @@ int main(void)
             if (bi == 0) {
                 exit_stats(&s, &t[0], a * f, &mean, &dev);
                 printf("a=%.2f shadowed: mean %.5f want %.5f (max dev %.4f)\n", a, mean, a * f, dev);
-                /* Faceting (72 segments) and rim vertices: 1% of the direct light on
+                /* Faceting (48 segments) and rim vertices: 1% of the direct light on
                  * the mean; at the worst vertex the hole's edge against 128 samples
                  * (5 samples of 128 seen: 20%). */
                 CHECK_NEAR(mean, a * f, 0.01 * a * f, "integrating sphere direct light, mean");

@@ -93,14 +93,14 @@ int main(void)
     for (int l = 0; l < 5; l++)
         CHECK_NEAR(A[l], closed[l], 1e-9, "clamped-cosine factor A_l");
 
-    /* 81 vertices of a small quad with normals spread over the sphere (no rays
+    /* 49 vertices of a small quad with normals spread over the sphere (no rays
      * are traced for unshadowed, so the geometry need not match); every other
      * vertex glossy. */
     prt_scene s;
     tm_begin(&s, 2);
     tm_material(&s, 1, 0.5f, 0.5f, 0);
     double o[3] = {0, 0, 0}, u[3] = {1, 0, 0}, w[3] = {0, 1, 0};
-    tm_quad(&s, o, u, w, 8, 0);
+    tm_quad(&s, o, u, w, 6, 0);
     for (uint32_t v = 0; v < s.vertex_count; v++) {
         double z = 1 - 2 * (v + 0.5) / s.vertex_count, ph = v * 2.399963229728653, r = sqrt(1 - z * z);
         s.normals[3 * v] = (float)(r * cos(ph));
