@@ -145,28 +145,28 @@ int prt_cmd_bake(int argc, char **argv)
     prt_write_options opt = {.half = half};
     ok = prt_file_write(out_path, &f, &opt, &err);
     if (ok) {
-        fprintf(stderr, "prt: bake: %u vertices (%u glossy), order %d, %d samples: %.1f M rays in %.2f s "
-                        "(%.2f M rays/s, %d threads; BVH %.2f s; stored hits %.0f MiB)\n",
-                f.scene.vertex_count, st.glossy_vertices, order, samples, st.rays / 1e6, st.seconds,
-                st.rays_per_second / 1e6, st.threads, st.build_seconds, st.hit_bytes / 1048576.0);
-        for (int i = 0; i < count; i++) {
+        /* One summary line: work, speed, Monte Carlo error (diffuse/glossy) per policy. */
+        char line[1024];
+        int n = snprintf(line, sizeof line,
+                         "prt: bake: wrote %s: %u vertices (%u glossy), order %d, %d samples, %.1f M rays in "
+                         "%.2f s (%.2f M rays/s, %d threads, stored hits %.0f MiB%s); std. error",
+                         out_path, f.scene.vertex_count, st.glossy_vertices, order, samples, st.rays / 1e6,
+                         st.seconds, st.rays_per_second / 1e6, st.threads, st.hit_bytes / 1048576.0,
+                         st.retraced ? ", over budget: bounces re-traced" : "");
+        for (int i = 0; i < count && n > 0 && (size_t)n < sizeof line; i++) {
             const prt_transfer *t = &transfers[i];
-            char extra[96] = "";
-            if (half) {
-                double mx, rms;
-                prt_transfer_half_error(t, &mx, &rms);
-                snprintf(extra, sizeof extra, ", float16 rel. error max %.2g rms %.2g", mx, rms);
-            }
             char bb[32] = "";
             if (t->policy == PRT_POLICY_INTERREFLECTED)
                 snprintf(bb, sizeof bb, " (%d bounces)", t->bounces);
-            fprintf(stderr, "prt: bake: %s%s: Monte Carlo std. error diffuse %.2g, glossy %.2g%s\n",
-                    prt_policy_name(t->policy), bb, t->diffuse_stderr, t->glossy_stderr, extra);
+            n += snprintf(line + n, sizeof line - n, "%s %s%s %.2g/%.2g", i ? "," : "", prt_policy_name(t->policy),
+                          bb, t->diffuse_stderr, t->glossy_stderr);
+            if (half && (size_t)n < sizeof line) {
+                double mx, rms;
+                prt_transfer_half_error(t, &mx, &rms);
+                n += snprintf(line + n, sizeof line - n, " (float16 rel. error max %.2g)", mx);
+            }
         }
-        if (st.retraced)
-            fprintf(stderr, "prt: bake: hits exceeded %zu MiB; bounces traced their rays again\n",
-                    (size_t)(PRT_BAKE_DEFAULT_HIT_MEMORY >> 20));
-        fprintf(stderr, "prt: wrote %s\n", out_path);
+        fprintf(stderr, "%s\n", line);
     }
     f.transfers = NULL;
     f.transfer_count = 0;

@@ -39,7 +39,7 @@ grep -q "a.prt" "$tmp/err.txt" || { echo "FAIL: output error lacks the path"; ca
 
 expect 0 "bake all policies" -- "$prt" bake "$box" -o "$tmp/box.prt" --policy all --samples 16 --order 4 --threads 2 --seed 3
 [ -s "$tmp/box.prt" ] || { echo "FAIL: no output"; fail=1; }
-grep -q "M rays" "$tmp/err.txt" || { echo "FAIL: no summary line"; cat "$tmp/err.txt"; fail=1; }
+one_line "^prt: bake: wrote .*box.prt: 24 vertices.* M rays in .* M rays/s.*std. error unshadowed"
 grep -q "interreflected (2 bounces)" "$tmp/err.txt" || { echo "FAIL: no interreflected summary"; cat "$tmp/err.txt"; fail=1; }
 grep -q "\[#" "$tmp/err.txt" && { echo "FAIL: progress bar on a non-terminal"; fail=1; }
 expect 0 "bake --half" -- "$prt" bake "$box" -o "$tmp/box16.prt" --samples 16 --half
