@@ -18,7 +18,8 @@ add_project_arguments(cc.get_supported_arguments([
 
 if get_option('fuzz')
   # Coverage instrumentation for all of libprt so libFuzzer can steer into it.
-  add_project_arguments('-fsanitize=fuzzer-no-link,address,undefined', language : ['c', 'cpp'])
+  add_project_arguments('-fsanitize=fuzzer-no-link,address,undefined', '-fno-sanitize-recover=undefined',
+    language : ['c', 'cpp'])
   add_project_link_arguments('-fsanitize=address,undefined', language : ['c', 'cpp'])
 endif
 

@@ -1,1 +1,16 @@
-# tests for src/render
+# Renderer tests. GPU ones run with validation (PRT_VALIDATION=1).
+render_env = test_env
+render_env.set('PRT_VALIDATION', '1')
+test('render_camera_matrices', executable('test_camera_matrices', 'test_camera_matrices.c',
+  dependencies : test_dep), env : test_env, suite : ['cpu'])
+test('render_analytic', executable('test_render_analytic', 'test_render_analytic.c', dependencies : test_dep),
+  env : render_env, suite : ['gpu'], timeout : 120)
+test('render_rotation', executable('test_render_rotation', 'test_render_rotation.c', dependencies : test_dep),
+  env : render_env, suite : ['gpu'], timeout : 120)
+test('render_cli', executable('test_render_cli', 'test_render_cli.c', dependencies : test_dep),
+  env : render_env, suite : ['gpu'], depends : prt_exe, timeout : 120)
+# Goldens (tests/render/goldens/CASE.exr); scripts/update-goldens.sh rewrites them.
+golden_exe = executable('test_render_golden', 'test_render_golden.c', dependencies : test_dep)
+foreach c : ['teapot_unshadowed', 'teapot_shadowed', 'bunny_shadowed', 'cornell_interreflected', 'spot_glossy']
+  test('render_golden_' + c, golden_exe, args : [c], env : render_env, suite : ['gpu', 'golden'], timeout : 120)
+endforeach
