@@ -3,9 +3,11 @@
  *
  * Every measurement runs in a child process (fork) so that its peak memory
  * (ru_maxrss from wait4) is its own. Configurations: the bare loop; diffuse
- * order 3 shadowed (materials forced diffuse-only); glossy order 5 shadowed
- * (every vertex glossy); interreflected B = 2 at orders 3 (diffuse) and 5
- * (glossy). Each is run K times; medians are printed. */
+ * order 3 shadowed (materials forced diffuse-only); the bare loop again with
+ * the uniform rays of glossy vertices; glossy order 5 shadowed (every vertex
+ * glossy); interreflected B = 2 at orders 3 (diffuse) and 5 (glossy). Each row
+ * is compared with the bare loop above it. Each is run K times; medians are
+ * printed. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -85,7 +87,7 @@ static bench_result run_child(const prt_scene *scene, const bench_config *cfg, i
             if (!cfg->policies) {
                 uint64_t rays = 0;
                 double secs = 0, cpu = 0;
-                set_glossy(&s, 0);
+                set_glossy(&s, cfg->glossy); /* glossy vertices cast uniform rays */
                 if (prt_bake_bare_occlusion(&s, &p, bare_stride, &rays, &secs, &cpu, &err)) {
                     c.ok = 1;
                     c.seconds = secs;
@@ -165,6 +167,7 @@ int prt_bench_bake(int argc, char **argv)
     const bench_config cfgs[] = {
         {"bare rtcOccluded1 loop", 0, 3, 0},
         {"diffuse order 3 shadowed", sh, 3, 0},
+        {"bare loop, uniform (glossy) rays", 0, 5, 1},
         {"glossy order 5 shadowed", sh, 5, 1},
         {"diffuse order 3 interreflected B=2", ir, 3, 0},
         {"glossy order 5 interreflected B=2", ir, 5, 1},
@@ -197,7 +200,7 @@ int prt_bench_bake(int argc, char **argv)
             continue;
         }
         double t = prt_median(secs, good), rate = prt_median(rates, good), cpurate = prt_median(cpurates, good);
-        if (c == 0) {
+        if (!cfgs[c].policies) { /* later rows compare with the bare loop above them */
             bare_rate = rate;
             bare_cpu_rate = cpurate;
         }
