@@ -165,16 +165,16 @@ int prt_bench_bake(int argc, char **argv)
     uint32_t stride = (uint32_t)(total / (2u << 20) + 1);
     const uint32_t sh = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), ir = PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED);
     const bench_config cfgs[] = {
-        {"bare rtcOccluded1 loop", 0, 3, 0},
+        {"bare rtcOccluded1 loop, cosine rays", 0, 3, 0},
         {"diffuse order 3 shadowed", sh, 3, 0},
+        {"diffuse order 3 interreflected B=2", ir, 3, 0},
         {"bare loop, uniform (glossy) rays", 0, 5, 1},
         {"glossy order 5 shadowed", sh, 5, 1},
-        {"diffuse order 3 interreflected B=2", ir, 3, 0},
         {"glossy order 5 interreflected B=2", ir, 5, 1},
     };
     const int ncfg = (int)(sizeof cfgs / sizeof cfgs[0]);
     double bare_rate = 0, bare_cpu_rate = 0;
-    printf("%-36s %7s %7s %9s %7s %11s %7s %8s %11s\n", "configuration", "time s", "M rays", "M rays/s",
+    printf("%-37s %7s %7s %9s %7s %11s %7s %8s %11s\n", "configuration", "time s", "M rays", "M rays/s",
            "vs bare", "M rays/cpu-s", "vs bare", "peak MiB", "stderr d/g");
     int status = 0;
     for (int c = 0; c < ncfg; c++) {
@@ -195,7 +195,7 @@ int prt_bench_bake(int argc, char **argv)
             peak = rss > peak ? rss : peak;
         }
         if (!good) {
-            printf("%-36s failed\n", cfgs[c].name);
+            printf("%-37s failed\n", cfgs[c].name);
             status = 1;
             continue;
         }
@@ -207,7 +207,7 @@ int prt_bench_bake(int argc, char **argv)
         char se[32] = "";
         if (cfgs[c].policies)
             snprintf(se, sizeof se, "%.2g/%.2g", dse, gse);
-        printf("%-36s %7.2f %7.2f %9.2f %6.0f%% %11.2f %6.0f%% %8.0f %11s\n", cfgs[c].name, t, rays / 1e6,
+        printf("%-37s %7.2f %7.2f %9.2f %6.0f%% %11.2f %6.0f%% %8.0f %11s\n", cfgs[c].name, t, rays / 1e6,
                rate / 1e6, bare_rate > 0 ? 100 * rate / bare_rate : 0, cpurate / 1e6,
                bare_cpu_rate > 0 ? 100 * cpurate / bare_cpu_rate : 0, peak / 1024.0, se);
         fflush(stdout);
