@@ -11,10 +11,17 @@
  *
  * Directions below a vertex's tangent plane carry no light for either policy
  * (the surface itself is there). Ray origins move off the surface by
- * eps = 1e-5 * scene extent (at most 1e-2 of the vertex's shortest edge, at
- * least 1e-6 extent) + 32 float ulps of the re-centred coordinate, along
- * the normal and slightly into the vertex's best-aligned triangle, so that
- * edges and corners of closed rooms do not leak.
+ * eps (n + t), t the unit vector towards the centroid of the adjacent
+ * triangle best aligned with n (so rays from edges and corners of closed
+ * rooms start inside the room), eps = min(1e-5 x scene extent, 1e-2 x the
+ * vertex's shortest edge) + 32 FLT_EPSILON x |re-centred position|.
+ *
+ * Monte Carlo error: diffuse_stderr / glossy_stderr are the iid sample
+ * variance estimate of each entry's standard error, RMS over entries, on an
+ * evenly spaced subset of at most 512 vertices (128 glossy ones) whose rays
+ * are traced again. The stratified samples make the actual error smaller
+ * (by 10x to 80x for smooth integrands in the tests), so it is an upper
+ * estimate.
  *
  * Interreflection is gathered bounce by bounce: the hits of pass 0 are kept
  * (triangle id + back-face bit, 2 x uint16 barycentrics: 8 bytes) within a
