@@ -242,33 +242,76 @@ static int trace(const prt_reference *ref, const prt_ref_surface *s, const doubl
                                                                              : RAY_BLOCKED;
 }
 
-/* Estimator with the SH-reconstructed environment (env_order > 0): signed
- * integrands, so no environment importance sampling. */
+/* sum_l f_l sum_m L_lm Y_lm(E^-1 d): the convolution of the (rotated) L_N with
+ * the zonal kernel of factors f, at direction d (exact: both band-limited). */
+static void sh_convolve(const prt_reference *ref, const double *f, const double d[3],
+                        double out[3])
+{
+    double e[3], y[PRT_SH_MAX_COEFFS];
+    prt_rot_apply(ref->env_rot_inv, d, e);
+    out[0] = out[1] = out[2] = 0;
+    if (!normalize3(e))
+        return;
+    prt_sh_eval_d(ref->order, e, y);
+    for (int l = 0; l < ref->order; l++)
+        for (int i = l * l; i < (l + 1) * (l + 1); i++)
+            for (int c = 0; c < 3; c++)
+                out[c] += f[l] * ref->sh[3 * i + c] * y[i];
+}
+
+/* What a secondary ray from s along w brings minus what the unoccluded L_N
+ * would: 0 where it escapes, -L_N(w) where blocked, L_q - L_N(w) at a hit
+ * that reflects (indirect light). */
+static void sh_deficit(const prt_reference *ref, const prt_ref_surface *s, const double w[3],
+                       bool below, bool indirect, int bounces, prt_ref_rng *rng, double out[3])
+{
+    double ln[3];
+    int hit = below ? RAY_BLOCKED : RAY_ESCAPED;
+    prt_ref_surface q;
+    if (!below)
+        hit = trace(ref, s, w, indirect, &q);
+    if (hit == RAY_ESCAPED) {
+        out[0] = out[1] = out[2] = 0;
+        return;
+    }
+    prt_ref_env(ref, w, true, ln);
+    if (hit == RAY_HIT)
+        prt_ref_shade(ref, &q, NULL, bounces - 1, rng, out);
+    else
+        out[0] = out[1] = out[2] = 0;
+    for (int c = 0; c < 3; c++)
+        out[c] -= ln[c];
+}
+
+/* Estimator with the SH-reconstructed environment (env_order > 0). L_N and K_N
+ * are signed, so there is no importance sampling by the environment; instead
+ * the unoccluded integrals are exact SH convolutions (irradiance:
+ * sum f_l(1) L_lm Y_lm(n); glossy over the whole sphere:
+ * sum f_l(s) L_lm Y_lm(R)), and Monte Carlo estimates only the difference
+ * occlusion, the horizon and indirect light make (a control variate): a
+ * convex object under the unshadowed policy has no noise at all. Diffuse
+ * samples are cosine-weighted; glossy ones a 50/50 mixture of uniform over
+ * the sphere and the Phong lobe about R (K_N is non-zero everywhere). */
 static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const double *v,
                      int bounces, prt_ref_rng *rng, double out[3])
 {
     bool indirect = ref->policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
     out[0] = out[1] = out[2] = 0;
     if (max3(s->rho) > 0) {
-        double w[3], l[3];
+        double w[3], base[3], d[3];
+        sh_convolve(ref, ref->cosine_factors, s->n, base);
         sample_cosine(s->n, rng, w);
-        prt_ref_surface q;
-        int hit = trace(ref, s, w, indirect, &q);
-        if (hit == RAY_ESCAPED)
-            prt_ref_env(ref, w, true, l);
-        else if (hit == RAY_HIT)
-            prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
-        else
-            l[0] = l[1] = l[2] = 0;
+        sh_deficit(ref, s, w, false, indirect, bounces, rng, d);
         for (int c = 0; c < 3; c++)
-            out[c] += s->rho[c] * l[c]; /* (rho / pi) cos / (cos / pi) */
+            out[c] += s->rho[c] * (base[c] + d[c]); /* (rho / pi) cos / (cos / pi) */
     }
     if (v && max3(s->ks) > 0) {
-        double r[3], w[3], sv = fmin(s->s, PRT_REFERENCE_MIRROR_S);
+        double r[3], w[3], base[3], d[3], sv = fmin(s->s, PRT_REFERENCE_MIRROR_S);
         double nv = dot3(s->n, v);
         for (int i = 0; i < 3; i++)
             r[i] = 2 * nv * s->n[i] - v[i];
         normalize3(r);
+        sh_convolve(ref, s->kernel, r, base);
         if (prt_ref_rand(rng) < 0.5) {
             double z = 2 * prt_ref_rand(rng) - 1, phi = 2 * M_PI * prt_ref_rand(rng);
             double rr = sqrt(fmax(0.0, 1 - z * z));
@@ -280,19 +323,10 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
         }
         double rw = dot3(r, w);
         double pdf = 0.5 / (4 * M_PI) + 0.5 * phong(sv, rw);
-        if (dot3(s->n, w) > 0) {
-            double k = zonal_kernel(s->kernel, ref->order, rw) / pdf, l[3];
-            prt_ref_surface q;
-            int hit = trace(ref, s, w, indirect, &q);
-            if (hit == RAY_ESCAPED)
-                prt_ref_env(ref, w, true, l);
-            else if (hit == RAY_HIT)
-                prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
-            else
-                l[0] = l[1] = l[2] = 0;
-            for (int c = 0; c < 3; c++)
-                out[c] += s->ks[c] * k * l[c];
-        }
+        double k = zonal_kernel(s->kernel, ref->order, rw) / pdf;
+        sh_deficit(ref, s, w, !(dot3(s->n, w) > 0), indirect, bounces, rng, d);
+        for (int c = 0; c < 3; c++)
+            out[c] += s->ks[c] * (base[c] + k * d[c]);
     }
 }
 

@@ -282,6 +282,7 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
         ok = prt_env_dist_build(&ref->env, env, err);
     if (ok && ref->order > 0) {
         project_env(env, ref->order, ref->sh);
+        prt_ref_phong_factors(ref->order, 1.0, ref->cosine_factors); /* P_1 = cos / pi */
         ref->kernel = malloc((size_t)(ref->material_count ? ref->material_count : 1) * ref->order *
                              sizeof(double));
         if (!ref->kernel)

@@ -80,13 +80,16 @@ typedef struct prt_reference prt_reference;
  * scene: the loaded scene (materials' derived fields rho_d, k_s, phong_s are
  * used, and the textures); it is copied, the caller may free it afterwards.
  * env: a validated 3-channel lat-long map (prt_envmap_load); copied too.
- * With env_order > 0 the map's order-N coefficients L_i replace the map in
- * lighting (L_N(w) = sum L_i Y_i(w), signed); since a signed function cannot
- * be importance-sampled by its magnitude without care, diffuse light is then
- * estimated by cosine sampling only and the glossy term
- * k_s int L_in(w) K_N(R.w) dw (K_N also signed, non-zero over the whole sphere)
- * by a 50/50 mixture of uniform sphere and Phong-lobe sampling. The
- * background always shows the map itself. */
+ * With env_order > 0 the map's order-N coefficients L_i (computed here, not
+ * by the SH library, so the two check each other) replace the map in
+ * lighting (L_N(w) = sum L_i Y_i(w), signed). A signed function cannot be
+ * importance-sampled by its magnitude, so the unoccluded integrals are taken
+ * exactly as SH convolutions (sum f_l L_lm Y_lm at n for diffuse, at R for
+ * the glossy k_s int L_in(w) K_N(R.w) dw over the whole sphere) and Monte
+ * Carlo only estimates what occlusion, the horizon and indirect light change
+ * (a control variate): cosine samples for diffuse, a 50/50 mixture of uniform
+ * sphere and Phong-lobe samples for glossy (K_N is non-zero everywhere).
+ * The background always shows the map itself. */
 bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt_image *env,
                           const prt_reference_params *params, prt_error *err);
 /* Accepts NULL and *ref == NULL; sets *ref to NULL. */

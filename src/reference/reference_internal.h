@@ -47,6 +47,7 @@ struct prt_reference {
     bool indirect_texture_average;
     int order;               /* 0: the full map */
     double sh[3 * PRT_SH_MAX_COEFFS];
+    double cosine_factors[PRT_SH_MAX_ORDER]; /* zonal factors of max(cos, 0) / pi */
 };
 
 /* A shading point in the local frame. */

@@ -8,7 +8,10 @@
  *    rho / pi * sum_lm A_l L_lm Y_lm(n), A_l = pi f_l(s = 1) (Ramamoorthi and
  *    Hanrahan's irradiance formula).
  * 4. Unshadowed glossy: the Monte Carlo estimate of
- *    k_s int_{n.w > 0} L_N(w) K_N(R.w) dw against a deterministic quadrature. */
+ *    k_s int_{n.w > 0} L_N(w) K_N(R.w) dw against a deterministic quadrature.
+ * 5. Interreflection with the control variate (indirect minus L_N at hits):
+ *    the hemispherical bowl of test_ref_interreflect under a constant sky,
+ *    a F sum_{k <= B} (a (1 - F))^k with F = 1/2, at order 2. */
 #include "image/envmap.h"
 #include "reference/reference_internal.h"
 #include "ref_scenes.h"
@@ -173,9 +176,45 @@ static void nonconstant(void)
     prt_image_free(&env);
 }
 
+static void bowl(void)
+{
+    const double a = 0.8;
+    const int bounces = 2;
+    prt_scene scene = {0};
+    uint32_t m = ref_scene_material(&scene, a, 0, 0, 0);
+    double c[3] = {0, 0, 0};
+    ref_scene_sphere_part(&scene, c, 1.0, 64, 16, M_PI / 2, M_PI, 1, 0, m);
+    prt_image env = ref_constant_env(16, 8, 1.0);
+    prt_reference *ref = NULL;
+    prt_error err;
+    prt_reference_params p = {.policy = PRT_POLICY_INTERREFLECTED, .bounces = bounces,
+                              .env_order = 2};
+    bool ok = prt_reference_create(&ref, &scene, &env, &p, &err);
+    CHECK(ok, "create: %s", err.message);
+    double want = a * 0.5 * (1 + a * 0.5 + a * a * 0.25);
+    for (uint32_t t = 5; ok && t < scene.triangle_count; t += 401) {
+        prt_reference_point pt = {.rho_d = {a, a, a}};
+        const uint32_t *tri = scene.indices + 3 * t;
+        for (int i = 0; i < 3; i++) {
+            pt.p[i] = (scene.positions[3 * tri[0] + i] + scene.positions[3 * tri[1] + i] +
+                       scene.positions[3 * tri[2] + i]) / 3.0;
+            pt.n[i] = pt.ng[i] = scene.normals[3 * tri[0] + i];
+        }
+        double mean[3], se[3];
+        prt_reference_exit_radiance(ref, &pt, pt.n, 20000, t, mean, se);
+        /* 5 standard errors + faceting (as in test_ref_interreflect) + the
+         * order-2 projection of a constant 16 x 8 map (band 1 vanishes). */
+        CHECK_NEAR(mean[0], want, 5 * se[0] + 3e-3, "env-order bowl");
+    }
+    prt_reference_destroy(&ref);
+    prt_image_free(&env);
+    ref_scene_free(&scene);
+}
+
 int main(void)
 {
     constant_env();
+    bowl();
     phong_factors();
     nonconstant();
     return prt_test_end("ref_env_order");
