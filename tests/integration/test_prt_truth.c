@@ -1,0 +1,209 @@
+/* Ground truth: `prt render` (the GPU PRT runtime) against the reference path
+ * tracer lit by the same order-N SH reconstruction of the map with the glossy
+ * lobe truncated to order N (prt_reference_params.env_order). Under that
+ * lighting PRT is exact up to the bake's Monte Carlo noise and vertex
+ * interpolation, so the two must agree closely.
+ *
+ * usage: test_prt_truth MODEL ORDER SPP ENV... (MODEL relative to the shared
+ * assets, or "default" for the bundled scene with its glossy knot)
+ *
+ * For each map, each policy (unshadowed, shadowed, interreflected with one
+ * bounce; one bake at S = 4096 holds all three) it renders the default view of
+ * `prt render` at 96 x 96 on the GPU and two independent references (seeds 1
+ * and 2, SPP samples per pixel each, pixel centres as the rasteriser sees).
+ *
+ * Metric, over pixels covered (alpha > 0.999) in all three images, the object
+ * only: the relative RMSE of PRT against the truth, with the reference's own
+ * noise taken out. With a = PRT, r1, r2 = truth + independent noise of
+ * variance s^2 per pixel channel:
+ *   E |a - r1|^2 = |a - truth|^2 + s^2,  E |r1 - r2|^2 = 2 s^2,
+ * so |a - truth|^2 ~ (|a - r1|^2 + |a - r2|^2) / 2 - |r1 - r2|^2 / 2, divided
+ * by sum |(r1 + r2) / 2|^2. Threshold 1% (issue #6). Without the correction
+ * the reference would need ~40k spp per pixel to push its noise (about 12% at
+ * 256 spp on the teapot under a studio map, measured) below 1%. The reference
+ * noise itself must stay below 5% so that the correction is a correction,
+ * not the whole result. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake/bake.h"
+#include "gpu/gpu.h"
+#include "image/envmap.h"
+#include "image/image.h"
+#include "prtfile/prtfile.h"
+#include "reference/reference.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "sh/sh.h"
+#include "gpu/gpu_test.h"
+#include "image/compare.h"
+#include "test.h"
+
+#define SIZE 96
+#define BAKE_SAMPLES 4096
+#define THRESHOLD 0.01        /* relative RMSE, issue #6 */
+#define MAX_REF_NOISE 0.05    /* relative RMS noise of one reference */
+
+typedef struct truth_stats {
+    double rel_bias;    /* noise-corrected relative RMSE of PRT */
+    double rel_raw;     /* plain relative RMSE against the mean of both references */
+    double rel_noise;   /* relative RMS noise of one reference */
+    long pixels;
+} truth_stats;
+
+static void truth_compare(const prt_image *a, const prt_image *r1, const prt_image *r2, truth_stats *s)
+{
+    double d1 = 0, d2 = 0, d12 = 0, dm = 0, ref = 0;
+    long n = 0;
+    for (int i = 0; i < a->width * a->height; i++) {
+        const float *pa = a->pixels + 4 * i, *p1 = r1->pixels + 4 * i, *p2 = r2->pixels + 4 * i;
+        if (pa[3] <= PRT_COMPARE_COVERED || p1[3] <= PRT_COMPARE_COVERED || p2[3] <= PRT_COMPARE_COVERED)
+            continue;
+        n++;
+        for (int c = 0; c < 3; c++) {
+            double m = 0.5 * ((double)p1[c] + p2[c]);
+            d1 += ((double)pa[c] - p1[c]) * ((double)pa[c] - p1[c]);
+            d2 += ((double)pa[c] - p2[c]) * ((double)pa[c] - p2[c]);
+            d12 += ((double)p1[c] - p2[c]) * ((double)p1[c] - p2[c]);
+            dm += (pa[c] - m) * (pa[c] - m);
+            ref += m * m;
+        }
+    }
+    double bias2 = 0.5 * (d1 + d2) - 0.5 * d12;
+    s->pixels = n;
+    s->rel_bias = ref > 0 ? sqrt(fmax(bias2, 0) / ref) : INFINITY;
+    s->rel_raw = ref > 0 ? sqrt(dm / ref) : INFINITY;
+    s->rel_noise = ref > 0 ? sqrt(0.5 * d12 / ref) : INFINITY;
+}
+
+/* PRT_TRUTH_DUMP=DIR keeps the images (prt_O_M_P_{prt,ref1,ref2}.exr) for a look. */
+static void dump(const prt_image *a, const prt_image *r1, const prt_image *r2, int order, int map, prt_policy p)
+{
+    const char *dir = getenv("PRT_TRUTH_DUMP");
+    if (!dir || !*dir)
+        return;
+    const prt_image *im[3] = {a, r1, r2};
+    const char *tag[3] = {"prt", "ref1", "ref2"};
+    for (int k = 0; k < 3; k++) {
+        char path[4096];
+        prt_error err;
+        snprintf(path, sizeof path, "%s/truth_o%d_m%d_%s_%s.exr", dir, order, map, prt_policy_name(p), tag[k]);
+        if (!prt_image_write(path, im[k], &err))
+            fprintf(stderr, "%s\n", err.message);
+    }
+}
+
+static bool render_prt(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env,
+                       const double *coeffs, prt_image *img, prt_camera *cam, prt_error *err)
+{
+    prt_renderer r = {0};
+    prt_offscreen off = {0};
+    prt_render_params rp = {.policy = policy};
+    bool ok = prt_renderer_create(&r, gpu, f, &rp, err) && prt_renderer_set_env_map(&r, env, err) &&
+              prt_offscreen_create(&r, SIZE, SIZE, &off, err);
+    if (ok) {
+        prt_render_view view;
+        prt_render_view_default(&r, SIZE, SIZE, &view);
+        view.env_coeffs = coeffs;
+        *cam = view.camera;
+        ok = prt_offscreen_render(&r, &off, &view, img, err);
+    }
+    prt_offscreen_destroy(&r, &off);
+    prt_renderer_destroy(&r);
+    return ok;
+}
+
+static bool render_reference(const prt_scene *scene, const prt_image *env, prt_policy policy, int order,
+                             const prt_camera *cam, int spp, uint64_t seed, prt_image *img, prt_error *err)
+{
+    prt_reference *ref = NULL;
+    prt_reference_params p = {
+        .policy = policy,
+        .bounces = policy == PRT_POLICY_INTERREFLECTED ? 1 : 0,
+        .env_order = order,
+    };
+    prt_reference_render_params rp = {.spp = spp, .seed = seed, .pixel_centers = true};
+    bool ok = prt_reference_create(&ref, scene, env, &p, err) && prt_reference_render(ref, cam, &rp, img, err);
+    prt_reference_destroy(&ref);
+    return ok;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 5) {
+        fprintf(stderr, "usage: test_prt_truth MODEL|default ORDER SPP ENV...\n");
+        return 2;
+    }
+    const char *model = argv[1];
+    int order = atoi(argv[2]), spp = atoi(argv[3]);
+    prt_error err;
+    prt_gpu gpu = {0};
+    prt_test_gpu_open(&gpu);
+
+    prt_file f = {0};
+    bool ok = strcmp(model, "default") == 0 ? prt_scene_build_default(&f.scene, &err)
+                                            : prt_scene_load_gltf(prt_test_asset(model), &f.scene, &err);
+    CHECK(ok, "%s", err.message);
+    prt_transfer transfers[3];
+    prt_bake_params bp = {
+        .policies = PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order, .samples = BAKE_SAMPLES,
+    };
+    prt_bake_stats st;
+    ok = ok && prt_bake(&f.scene, &bp, transfers, &st, &err);
+    CHECK(ok, "%s", err.message);
+    if (!ok) {
+        prt_scene_free(&f.scene);
+        prt_test_gpu_close(&gpu);
+        return prt_test_end("prt_truth");
+    }
+    f.transfers = transfers;
+    f.transfer_count = 3;
+    printf("%s: %u vertices (%u glossy), order %d, S = %d: bake %.1f s\n", model, f.scene.vertex_count,
+           st.glossy_vertices, order, BAKE_SAMPLES, st.seconds);
+
+    for (int e = 4; e < argc; e++) {
+        const char *env_path = prt_test_asset(argv[e]);
+        prt_image env = {0};
+        ok = prt_envmap_load(env_path, &env, &err);
+        CHECK(ok, "%s", err.message);
+        if (!ok)
+            continue;
+        double coeffs[3 * PRT_SH_MAX_ORDER * PRT_SH_MAX_ORDER];
+        prt_sh_project_latlong(&env, order, coeffs);
+        for (int p = 0; p < 3; p++) {
+            prt_policy policy = (prt_policy)p;
+            prt_image a = {0}, r1 = {0}, r2 = {0};
+            prt_camera cam;
+            ok = render_prt(&gpu, &f, policy, &env, coeffs, &a, &cam, &err) &&
+                 render_reference(&f.scene, &env, policy, order, &cam, spp, 1, &r1, &err) &&
+                 render_reference(&f.scene, &env, policy, order, &cam, spp, 2, &r2, &err);
+            CHECK(ok, "%s", err.message);
+            if (ok) {
+                truth_stats s;
+                truth_compare(&a, &r1, &r2, &s);
+                dump(&a, &r1, &r2, order, e - 4, policy);
+                printf("%-40s %-8s order %d %-15s rel RMSE %.4f (raw %.4f, reference noise %.4f, %ld px)\n",
+                       model, argv[e] + strlen(argv[e]) - (strlen(argv[e]) > 24 ? 24 : strlen(argv[e])),
+                       order, prt_policy_name(policy), s.rel_bias, s.rel_raw, s.rel_noise, s.pixels);
+                CHECK(s.pixels >= 200, "only %ld object pixels compared", s.pixels);
+                CHECK(s.rel_noise <= MAX_REF_NOISE, "%s %s: reference noise %.4f > %.2f: raise SPP",
+                      argv[e], prt_policy_name(policy), s.rel_noise, MAX_REF_NOISE);
+                CHECK(s.rel_bias <= THRESHOLD, "%s %s order %d: PRT relative RMSE %.4f > %.2f", argv[e],
+                      prt_policy_name(policy), order, s.rel_bias, THRESHOLD);
+            }
+            prt_image_free(&a);
+            prt_image_free(&r1);
+            prt_image_free(&r2);
+        }
+        prt_image_free(&env);
+    }
+    for (int i = 0; i < 3; i++)
+        prt_transfer_free(&transfers[i]);
+    f.transfers = NULL;
+    f.transfer_count = 0;
+    prt_file_free(&f);
+    prt_test_gpu_close(&gpu);
+    return prt_test_end("prt_truth");
+}
