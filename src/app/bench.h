@@ -7,5 +7,6 @@
 int prt_bench_sh(int argc, char **argv);     /* projection and rotation (bench_sh.c) */
 int prt_bench_bake(int argc, char **argv);   /* bake rays/s against bare Embree (bench_bake.c) */
 int prt_bench_render(int argc, char **argv); /* GPU frame time, compute vs memory floor (bench_render.c) */
+int prt_bench_table(int argc, char **argv);  /* speed against error table (bench_table.c) */
 
 #endif

@@ -1,0 +1,34 @@
+#!/bin/bash
+# Builds prt (release-like debugoptimized build/) and runs the benchmarks:
+# the section benchmarks (prt bench sh|bake|render, each with --quick when
+# given) and the speed-against-error table (prt bench table), then plots the
+# table with scripts/plot_bench.sh. Results go to DIR (default bench-out/):
+# bench.csv, bench.md, error_vs_frame_time.png, error_vs_bake_time.png, and
+# the cached references (ref_*.exr; delete them after changing the renderer
+# or the reference).
+# usage: scripts/bench.sh [--quick] [--table-only] [DIR]
+# The full table takes about 15-20 minutes on 2 cores; --quick about 2.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+quick=""; table_only=0; dir=bench-out
+for a in "$@"; do
+    case $a in
+        --quick) quick=--quick ;;
+        --table-only) table_only=1 ;;
+        -*) echo "usage: scripts/bench.sh [--quick] [--table-only] [DIR]" >&2; exit 2 ;;
+        *) dir=$a ;;
+    esac
+done
+sh scripts/setup.sh
+sh scripts/build.sh build
+prt=build/src/app/prt
+mkdir -p "$dir"
+if [ $table_only = 0 ]; then
+    for s in sh bake render; do
+        echo "== prt bench $s $quick"
+        "$prt" bench $s $quick | tee "$dir/bench_$s.txt"
+    done
+fi
+echo "== prt bench table $quick --out $dir"
+"$prt" bench table $quick --out "$dir" | tee "$dir/bench_table.txt"
+sh scripts/plot_bench.sh "$dir"
