@@ -50,12 +50,13 @@ typedef struct truth_stats {
     double rel_bias;    /* noise-corrected relative RMSE of PRT */
     double rel_raw;     /* plain relative RMSE against the mean of both references */
     double rel_noise;   /* relative RMS noise of one reference */
+    double rel_sd;      /* standard deviation of rel_bias from the references' noise (delta method) */
     long pixels;
 } truth_stats;
 
 static void truth_compare(const prt_image *a, const prt_image *r1, const prt_image *r2, truth_stats *s)
 {
-    double d1 = 0, d2 = 0, d12 = 0, dm = 0, ref = 0;
+    double d1 = 0, d2 = 0, d12 = 0, dm = 0, ref = 0, var4 = 0;
     long n = 0;
     for (int i = 0; i < a->width * a->height; i++) {
         const float *pa = a->pixels + 4 * i, *p1 = r1->pixels + 4 * i, *p2 = r2->pixels + 4 * i;
@@ -66,7 +67,9 @@ static void truth_compare(const prt_image *a, const prt_image *r1, const prt_ima
             double m = 0.5 * ((double)p1[c] + p2[c]);
             d1 += ((double)pa[c] - p1[c]) * ((double)pa[c] - p1[c]);
             d2 += ((double)pa[c] - p2[c]) * ((double)pa[c] - p2[c]);
-            d12 += ((double)p1[c] - p2[c]) * ((double)p1[c] - p2[c]);
+            double q = ((double)p1[c] - p2[c]) * ((double)p1[c] - p2[c]);
+            d12 += q;
+            var4 += 0.25 * q * q; /* (s^2)^2 per element, s^2 ~ q / 2 */
             dm += (pa[c] - m) * (pa[c] - m);
             ref += m * m;
         }
@@ -76,6 +79,10 @@ static void truth_compare(const prt_image *a, const prt_image *r1, const prt_ima
     s->rel_bias = ref > 0 ? sqrt(fmax(bias2, 0) / ref) : INFINITY;
     s->rel_raw = ref > 0 ? sqrt(dm / ref) : INFINITY;
     s->rel_noise = ref > 0 ? sqrt(0.5 * d12 / ref) : INFINITY;
+    /* The estimate is |b|^2 + b.(e1 + e2) + e1.e2: its noise is dominated by
+     * e1.e2 (variance sum s^4) when b is small; in relative-RMSE units. */
+    double sd2 = sqrt(var4) / ref;
+    s->rel_sd = sqrt(fmax(bias2, 0) / ref + sd2) - s->rel_bias;
 }
 
 /* PRT_TRUTH_DUMP=DIR keeps the images (prt_O_M_P_{prt,ref1,ref2}.exr) for a look. */
@@ -96,7 +103,8 @@ static void dump(const prt_image *a, const prt_image *r1, const prt_image *r2, i
 }
 
 static bool render_prt(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env,
-                       const double *coeffs, prt_image *img, prt_camera *cam, prt_error *err)
+                       const double *coeffs, prt_image *img, prt_camera *cam, float *vertex_diffuse,
+                       prt_error *err)
 {
     prt_renderer r = {0};
     prt_offscreen off = {0};
@@ -108,26 +116,48 @@ static bool render_prt(prt_gpu *gpu, const prt_file *f, prt_policy policy, const
         prt_render_view_default(&r, SIZE, SIZE, &view);
         view.env_coeffs = coeffs;
         *cam = view.camera;
-        ok = prt_offscreen_render(&r, &off, &view, img, err);
+        ok = prt_offscreen_render(&r, &off, &view, img, err) &&
+             prt_renderer_read_relight(&r, vertex_diffuse, NULL, err);
     }
     prt_offscreen_destroy(&r, &off);
     prt_renderer_destroy(&r);
     return ok;
 }
 
-static bool render_reference(const prt_scene *scene, const prt_image *env, prt_policy policy, int order,
-                             const prt_camera *cam, int spp, uint64_t seed, prt_image *img, prt_error *err)
+static bool render_reference(const prt_reference *ref, const prt_camera *cam, int spp, uint64_t seed,
+                             prt_image *img, prt_error *err)
 {
-    prt_reference *ref = NULL;
-    prt_reference_params p = {
-        .policy = policy,
-        .bounces = policy == PRT_POLICY_INTERREFLECTED ? 1 : 0,
-        .env_order = order,
-    };
     prt_reference_render_params rp = {.spp = spp, .seed = seed, .pixel_centers = true};
-    bool ok = prt_reference_create(&ref, scene, env, &p, err) && prt_reference_render(ref, cam, &rp, img, err);
-    prt_reference_destroy(&ref);
-    return ok;
+    return prt_reference_render(ref, cam, &rp, img, err);
+}
+
+/* Diagnostic without vertex interpolation: the diffuse integral
+ * 1/pi int L_in max(n.w, 0) dw at the vertices themselves (every step-th),
+ * PRT (the relight pass's per-vertex output, before rho_d) against the
+ * reference at the vertex (rho_d = 1, k_s = 0), noise-corrected with the
+ * reference's own standard errors. What is left is the bake's Monte Carlo
+ * noise and any disagreement of the two implementations. */
+static double vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse, int samples)
+{
+    uint32_t step = sc->vertex_count / 400 + 1;
+    double diff = 0, var = 0, sum = 0;
+    for (uint32_t v = 0; v < sc->vertex_count; v += step) {
+        prt_reference_point pt = {.rho_d = {1, 1, 1}};
+        for (int k = 0; k < 3; k++) {
+            pt.p[k] = sc->positions[3 * v + k];
+            pt.n[k] = sc->normals[3 * v + k];
+            pt.ng[k] = pt.n[k];
+        }
+        double mean[3], se[3];
+        prt_reference_exit_radiance(ref, &pt, pt.n, samples, 1000 + v, mean, se);
+        for (int c = 0; c < 3; c++) {
+            double d = prt_diffuse[4 * v + c] - mean[c];
+            diff += d * d;
+            var += se[c] * se[c];
+            sum += mean[c] * mean[c];
+        }
+    }
+    return sum > 0 ? sqrt(fmax(diff - var, 0) / sum) : INFINITY;
 }
 
 int main(int argc, char **argv)
@@ -176,23 +206,35 @@ int main(int argc, char **argv)
             prt_policy policy = (prt_policy)p;
             prt_image a = {0}, r1 = {0}, r2 = {0};
             prt_camera cam;
-            ok = render_prt(&gpu, &f, policy, &env, coeffs, &a, &cam, &err) &&
-                 render_reference(&f.scene, &env, policy, order, &cam, spp, 1, &r1, &err) &&
-                 render_reference(&f.scene, &env, policy, order, &cam, spp, 2, &r2, &err);
+            prt_reference *ref = NULL;
+            prt_reference_params rpar = {
+                .policy = policy,
+                .bounces = policy == PRT_POLICY_INTERREFLECTED ? 1 : 0,
+                .env_order = order,
+            };
+            float *vdiff = malloc(16 * (size_t)f.scene.vertex_count);
+            ok = vdiff && render_prt(&gpu, &f, policy, &env, coeffs, &a, &cam, vdiff, &err) &&
+                 prt_reference_create(&ref, &f.scene, &env, &rpar, &err) &&
+                 render_reference(ref, &cam, spp, 1, &r1, &err) && render_reference(ref, &cam, spp, 2, &r2, &err);
             CHECK(ok, "%s", err.message);
             if (ok) {
+                double verr = vertex_error(ref, &f.scene, vdiff, 4 * spp);
                 truth_stats s;
                 truth_compare(&a, &r1, &r2, &s);
                 dump(&a, &r1, &r2, order, e - 4, policy);
-                printf("%-40s %-8s order %d %-15s rel RMSE %.4f (raw %.4f, reference noise %.4f, %ld px)\n",
-                       model, argv[e] + strlen(argv[e]) - (strlen(argv[e]) > 24 ? 24 : strlen(argv[e])),
-                       order, prt_policy_name(policy), s.rel_bias, s.rel_raw, s.rel_noise, s.pixels);
+                printf("%s %s order %d %-14s rel RMSE %.4f +- %.4f (raw %.4f, reference noise %.4f, %ld px); "
+                       "at vertices, diffuse only: %.4f\n",
+                       model, argv[e], order, prt_policy_name(policy), s.rel_bias, s.rel_sd, s.rel_raw,
+                       s.rel_noise, s.pixels, verr);
+                fflush(stdout);
                 CHECK(s.pixels >= 200, "only %ld object pixels compared", s.pixels);
                 CHECK(s.rel_noise <= MAX_REF_NOISE, "%s %s: reference noise %.4f > %.2f: raise SPP",
                       argv[e], prt_policy_name(policy), s.rel_noise, MAX_REF_NOISE);
                 CHECK(s.rel_bias <= THRESHOLD, "%s %s order %d: PRT relative RMSE %.4f > %.2f", argv[e],
                       prt_policy_name(policy), order, s.rel_bias, THRESHOLD);
             }
+            free(vdiff);
+            prt_reference_destroy(&ref);
             prt_image_free(&a);
             prt_image_free(&r1);
             prt_image_free(&r2);
