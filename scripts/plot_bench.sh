@@ -14,7 +14,13 @@ gnuplot -e "set terminal" 2>/dev/null | grep -q pngcairo && term=pngcairo
 # Columns: 4 policy, 5 order, 6 samples, 7 storage, 8 bake_s, 9 frame_ms, 13 rel_rmse, 15 ref_time_s
 for plot in frame bake; do
     if [ $plot = frame ]; then col=9; xl="GPU frame time (ms, compute + raster)"; out=$dir/error_vs_frame_time.png
-    else col=8; xl="bake time (s, all three policies, one bake)"; out=$dir/error_vs_bake_time.png; fi
+    else col=8; xl="seconds: PRT bake (all three policies, one bake) or reference path tracer"
+        out=$dir/error_vs_bake_time.png; fi
+    extra=""
+    # The bake-time plot also shows the reference path tracer's error against its own time.
+    if [ $plot = bake ] && [ -f "$dir/ref_curve.csv" ]; then
+        extra=", for [i=1:3] '$dir/ref_curve.csv' every ::1 using (strcol(1) eq word(pols, i) ? \$3 : 1/0):4 with linespoints lc i dt 2 pt 1 title 'reference path tracer, '.word(pols, i)"
+    fi
     gnuplot <<GP
 set terminal $term size 900,640 noenhanced
 set output '$out'
@@ -30,7 +36,7 @@ pols = "unshadowed shadowed interreflected"
 plot for [i=1:3] '$csv' every ::1 using (sel(word(pols, i), "float32")):13:(0.6 + 0.25 * column(5)) \\
         with points pt 7 ps variable lc i title word(pols, i).' float32', \\
      for [i=1:3] '$csv' every ::1 using (sel(word(pols, i), "float16")):13:(0.6 + 0.25 * column(5)) \\
-        with points pt 6 ps variable lc i title word(pols, i).' float16'
+        with points pt 6 ps variable lc i title word(pols, i).' float16'$extra
 GP
     echo "wrote $out"
 done

@@ -50,7 +50,8 @@ static const char usage[] =
     "float32 / float16 storage: bake time, GPU frame time, bytes per vertex, relative\n"
     "RMSE against the full reference (no SH) over the object, and the time the\n"
     "reference path tracer needs to reach the same error. Writes DIR/bench.csv and\n"
-    "DIR/bench.md (default DIR: bench-out) and caches the references there.\n"
+    "DIR/bench.md (default DIR: bench-out), the reference's error against its time\n"
+    "in DIR/ref_curve.csv, and caches the references there.\n"
     "\n"
     "  --quick     orders 2 and 4, samples 64 and 1024, 64 x 64, M = 512 (~2 min)\n"
     "  --model     default ../shared/assets/models/newell-teapot/teapot.glb\n"
@@ -213,6 +214,39 @@ typedef struct row_result {
     double frame_ms, compute_ms, raster_ms, rel, rel_raw;
 } row_result;
 
+/* One line of the table, kept for the markdown summary. */
+typedef struct table_row {
+    int policy, order, samples, half;
+    double bake_s, bpv, tref;
+    bool extrap;
+    row_result r;
+} table_row;
+
+static void write_markdown(FILE *md, const table_row *rows, int n, int max_samples)
+{
+    fprintf(md, "Summary at S = %d bake samples (float16: error and size of the same bake stored as "
+                "half):\n\n", max_samples);
+    fprintf(md, "| policy | order | rel. RMSE f32 | rel. RMSE f16 | frame ms | B/vertex f32 / f16 | bake s | "
+                "reference time to same error |\n|---|---|---|---|---|---|---|---|\n");
+    for (int i = 0; i < n; i++) {
+        const table_row *a = &rows[i];
+        if (a->samples != max_samples || a->half)
+            continue;
+        const table_row *h = i + 1 < n && rows[i + 1].half ? &rows[i + 1] : a;
+        fprintf(md, "| %s | %d | %.4f | %.4f | %.3f | %.0f / %.0f | %.2f | %.3g s%s |\n",
+                prt_policy_name((prt_policy)a->policy), a->order, a->r.rel, h->r.rel, a->r.frame_ms, a->bpv,
+                h->bpv, a->bake_s, a->tref, a->extrap ? " (extrap.)" : "");
+    }
+    fprintf(md, "\nAll rows:\n\n| policy | order | samples | storage | bake s | frame ms | B/vertex | rel. RMSE | "
+                "reference time to same error |\n|---|---|---|---|---|---|---|---|---|\n");
+    for (int i = 0; i < n; i++) {
+        const table_row *a = &rows[i];
+        fprintf(md, "| %s | %d | %d | %s | %.2f | %.3f | %.0f | %.4f | %.3g s%s |\n",
+                prt_policy_name((prt_policy)a->policy), a->order, a->samples, a->half ? "float16" : "float32",
+                a->bake_s, a->r.frame_ms, a->bpv, a->r.rel, a->tref, a->extrap ? " (extrap.)" : "");
+    }
+}
+
 static bool render_row(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env,
                        const double *coeffs, const table_opts *o, const ref_curve *c, row_result *res,
                        prt_camera *cam_out, prt_error *err)
@@ -304,6 +338,7 @@ int prt_bench_table(int argc, char **argv)
     ref_curve curves[3];
     memset(curves, 0, sizeof curves);
     FILE *csv = NULL, *md = NULL;
+    table_row *rows = NULL;
     int status = 1;
     char path[4096], tmp_prt[4096];
     prt_gpu_params gp = {.device = o.device};
@@ -369,8 +404,12 @@ int prt_bench_table(int argc, char **argv)
                 "(shared rays; interreflected = 1 bounce).\n\n",
             base_name(o.model), f.scene.vertex_count, base_name(o.env), o.size, o.size, gpu.props.deviceName,
             o.ref_spp);
-    fprintf(md, "| policy | order | samples | storage | bake s | frame ms | B/vertex | rel. RMSE | "
-                "reference time to same error |\n|---|---|---|---|---|---|---|---|---|\n");
+    int n_rows = 0;
+    rows = calloc((size_t)o.n_orders * o.n_samples * 6, sizeof *rows);
+    if (!rows) {
+        fprintf(stderr, "prt: bench table: out of memory\n");
+        goto done;
+    }
     printf("%-14s %5s %7s %7s %8s %9s %9s %9s %12s\n", "policy", "order", "samples", "storage", "bake s",
            "frame ms", "B/vertex", "rel RMSE", "ref time s");
 
@@ -408,9 +447,9 @@ int prt_bench_table(int argc, char **argv)
                             base_name(o.model), base_name(o.env), o.size, pol, order, o.samples[si], stor,
                             st.seconds, rr.frame_ms, rr.compute_ms, rr.raster_ms, bpv, rr.rel, rr.rel_raw,
                             tref, note);
-                    fprintf(md, "| %s | %d | %d | %s | %.2f | %.3f | %.0f | %.4f | %.3g s%s |\n", pol, order,
-                            o.samples[si], stor, st.seconds, rr.frame_ms, bpv, rr.rel, tref,
-                            strcmp(note, "interp") ? " (extrap.)" : "");
+                    rows[n_rows++] = (table_row){.policy = p, .order = order, .samples = o.samples[si], .half = h,
+                                                 .bake_s = st.seconds, .bpv = bpv, .tref = tref,
+                                                 .extrap = strcmp(note, "interp") != 0, .r = rr};
                     printf("%-14s %5d %7d %7s %8.2f %9.3f %9.0f %9.4f %10.3g %s\n", pol, order, o.samples[si],
                            stor, st.seconds, rr.frame_ms, bpv, rr.rel, tref, note);
                     fflush(stdout);
@@ -427,6 +466,22 @@ int prt_bench_table(int argc, char **argv)
             }
         }
     }
+    write_markdown(md, rows, n_rows, o.samples[o.n_samples - 1]);
+    free(rows);
+    rows = NULL;
+    snprintf(path, sizeof path, "%s/ref_curve.csv", o.out);
+    FILE *rc = fopen(path, "w");
+    if (rc) {
+        fprintf(rc, "policy,spp,seconds,rel_rmse\n");
+        for (int p = 0; p < 3; p++)
+            for (int k = 0; k < curves[p].n; k++)
+                fprintf(rc, "%s,%d,%.5f,%.6f\n", prt_policy_name((prt_policy)p), curves[p].spp[k], curves[p].t[k],
+                        curves[p].e[k]);
+    }
+    if (!rc || fclose(rc) != 0) {
+        fprintf(stderr, "prt: %s: cannot write\n", path);
+        goto done;
+    }
     fprintf(md, "\nReference path tracer (progressive, this machine): ");
     for (int p = 0; p < 3; p++) {
         const ref_curve *c = &curves[p];
@@ -437,6 +492,7 @@ int prt_bench_table(int argc, char **argv)
     status = 0;
     printf("wrote %s/bench.csv, %s/bench.md\n", o.out, o.out);
 done:
+    free(rows);
     if (csv && fclose(csv) != 0)
         status = 1;
     if (md && fclose(md) != 0)
