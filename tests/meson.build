@@ -28,6 +28,7 @@ subdir('reference')
 subdir('view')
 subdir('hard')
 subdir('cli')
+subdir('integration')
 if get_option('fuzz')
   subdir('fuzz')
 endif
