@@ -74,6 +74,14 @@ static void rotate_world(double r[9], double ax, double ay, double az, double de
     prt_rot_mul(q, r, r);
 }
 
+/* Weights move in steps of 0.1 on the grid k / 10, so that ten presses
+ * reach exactly 0 and coming back gives exactly 1 (no drift from adding a
+ * binary 0.1). */
+static double weight_step(double w, double sign)
+{
+    return clamp(round(w * 10 + sign) / 10, 0, 4);
+}
+
 static int wrap(int i, int n)
 {
     return n > 0 ? ((i % n) + n) % n : 0;
@@ -99,8 +107,8 @@ void prt_view_key(prt_view_state *s, prt_key key, bool shift)
         break;
     }
     case PRT_KEY_G: s->glossy_on = !s->glossy_on; break;
-    case PRT_KEY_D: s->diffuse_weight = clamp(s->diffuse_weight + 0.1 * sign, 0, 4); break;
-    case PRT_KEY_L: s->glossy_weight = clamp(s->glossy_weight + 0.1 * sign, 0, 4); break;
+    case PRT_KEY_D: s->diffuse_weight = weight_step(s->diffuse_weight, sign); break;
+    case PRT_KEY_L: s->glossy_weight = weight_step(s->glossy_weight, sign); break;
     case PRT_KEY_E: s->exposure_ev = clamp(s->exposure_ev + 0.5 * sign, -16, 16); break;
     case PRT_KEY_V: s->vsync = !s->vsync; break;
     case PRT_KEY_P: s->screenshot_requests++; break;

@@ -62,6 +62,15 @@ typedef struct viewer {
      * slot's fence has signalled): created once, up to the largest count. */
     VkSemaphore rendered[PRT_WINDOW_MAX_IMAGES];
     int screenshot_number;
+    /* What each renderer's relight outputs were last computed for: while
+     * only the camera, weights or exposure change, a frame records the
+     * raster pass alone (PRT_RENDER_RASTER). */
+    struct {
+        bool valid;
+        int env;
+        double env_rot[9], obj_rot[9];
+    } relit[3];
+    long relights;
 } viewer;
 
 /* ---- Swapchain-sized resources ----------------------------------------- */
@@ -308,7 +317,19 @@ static bool record_frame(viewer *v, VkCommandBuffer cmd, uint32_t image, bool re
                          0, 1, &war, 0, NULL, 0, NULL);
     prt_render_view view;
     current_view(v, &view);
-    if (!prt_renderer_record(&v->renderers[v->state.policy_index], cmd, &v->target, &view, err))
+    int pi = v->state.policy_index;
+    if (v->relit[pi].valid && v->relit[pi].env == v->shown_env &&
+        memcmp(v->relit[pi].env_rot, view.env_rotation, sizeof view.env_rotation) == 0 &&
+        memcmp(v->relit[pi].obj_rot, view.object_rotation, sizeof view.object_rotation) == 0) {
+        view.passes = PRT_RENDER_RASTER;
+    } else {
+        v->relit[pi].valid = true;
+        v->relit[pi].env = v->shown_env;
+        memcpy(v->relit[pi].env_rot, view.env_rotation, sizeof view.env_rotation);
+        memcpy(v->relit[pi].obj_rot, view.object_rotation, sizeof view.object_rotation);
+        v->relights++;
+    }
+    if (!prt_renderer_record(&v->renderers[pi], cmd, &v->target, &view, err))
         return false;
     /* The renderer leaves the frame in TRANSFER_SRC_OPTIMAL (its default,
      * the layout prt render reads back from). */
@@ -403,7 +424,7 @@ bool prt_viewer_run(const prt_viewer_params *p, prt_error *err)
     prt_window_gpu_params(&v.win, &gp);
     if (!prt_gpu_create(&v.gpu, &gp, err)) {
         if (v.win.surface_result != VK_SUCCESS)
-            prt_fail(err, "no display: glfwCreateWindowSurface: %s", prt_vk_result_name(v.win.surface_result));
+            prt_fail(err, "view: no display: glfwCreateWindowSurface: %s", prt_vk_result_name(v.win.surface_result));
         goto done;
     }
     if (!create_renderers(&v, err) || !start_camera(&v, &v.home_camera, err) ||
@@ -510,8 +531,9 @@ bool prt_viewer_run(const prt_viewer_params *p, prt_error *err)
             break;
     }
     if (frames > 0)
-        printf("prt view: %ld frames at %ux%u, %.2f ms a frame (%.1f fps), vsync %s\n", frames, v.win.extent.width,
-               v.win.extent.height, total_ms / frames, 1000.0 * frames / total_ms, v.win.vsync ? "on" : "off");
+        printf("prt view: %ld frames (%ld relit) at %ux%u, %.2f ms a frame (%.1f fps), vsync %s\n", frames,
+               v.relights, v.win.extent.width, v.win.extent.height, total_ms / frames, 1000.0 * frames / total_ms,
+               v.win.vsync ? "on" : "off");
     if (p->screenshot && frames < p->frames) /* closed early: the last frame shown */
         fprintf(stderr, "prt: view: closed after %ld of %d frames; no screenshot written\n", frames, p->frames);
     ok = true;

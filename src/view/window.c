@@ -92,10 +92,10 @@ bool prt_window_open(prt_window *w, int width, int height, const char *title, pr
     glfwSetErrorCallback(on_glfw_error);
     glfw_message[0] = '\0';
     if (!glfwInit())
-        return prt_fail(err, "no display: %s", glfw_message[0] ? glfw_message : "glfwInit failed");
+        return prt_fail(err, "view: no display: %s", glfw_message[0] ? glfw_message : "glfwInit failed");
     if (!glfwVulkanSupported()) {
         glfwTerminate();
-        return prt_fail(err, "no display: GLFW finds no Vulkan loader with surface support (%s)",
+        return prt_fail(err, "view: no display: GLFW finds no Vulkan loader with surface support (%s)",
                         glfw_message[0] ? glfw_message : "glfwVulkanSupported");
     }
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
@@ -103,7 +103,7 @@ bool prt_window_open(prt_window *w, int width, int height, const char *title, pr
     w->glfw = glfwCreateWindow(width, height, title, NULL, NULL);
     if (!w->glfw) {
         glfwTerminate();
-        return prt_fail(err, "no display: cannot create a %dx%d window: %s", width, height,
+        return prt_fail(err, "view: no display: cannot create a %dx%d window: %s", width, height,
                         glfw_message[0] ? glfw_message : "glfwCreateWindow failed");
     }
     glfwSetWindowUserPointer(w->glfw, w);
@@ -223,7 +223,7 @@ bool prt_window_swapchain(prt_window *w, prt_gpu *gpu, bool vsync, prt_error *er
     VkSurfaceFormatKHR formats[64];
     uint32_t nf = 64;
     if (vkGetPhysicalDeviceSurfaceFormatsKHR(gpu->physical, gpu->surface, &nf, formats) < 0 || nf == 0)
-        return prt_fail(err, "no display: the window surface offers no formats");
+        return prt_fail(err, "view: no display: the window surface offers no formats");
     VkSurfaceFormatKHR fmt = choose_format(formats, nf, &w->hw_srgb);
     w->present_mode = choose_present_mode(gpu->physical, gpu->surface, vsync);
     w->vsync = w->present_mode == VK_PRESENT_MODE_FIFO_KHR;

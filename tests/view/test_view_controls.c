@@ -73,6 +73,16 @@ int main(void)
     for (int k = 0; k < 20; k++)
         prt_view_key(&s, PRT_KEY_D, false);
     CHECK(s.diffuse_weight == 0, "diffuse weight clamps at 0");
+    for (int k = 0; k < 10; k++)
+        prt_view_key(&s, PRT_KEY_D, true);
+    CHECK(s.diffuse_weight == 1, "ten shift+D from 0 give exactly 1: %.17g", s.diffuse_weight);
+    for (int k = 0; k < 10; k++)
+        prt_view_key(&s, PRT_KEY_L, false);
+    CHECK(s.glossy_weight == 0, "ten L from 1 give exactly 0: %.17g", s.glossy_weight);
+    prt_view_key(&s, PRT_KEY_L, true);
+    prt_view_key(&s, PRT_KEY_L, true);
+    prt_view_key(&s, PRT_KEY_L, true);
+    CHECK(s.glossy_weight == 0.3, "three shift+L: 0.3 (%.17g)", s.glossy_weight);
 
     /* Orbit drag moves the camera; pitch is clamped short of the pole. */
     prt_view_mouse_button(&s, 0, true, false, 100, 100);
