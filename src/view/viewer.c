@@ -447,14 +447,19 @@ bool prt_viewer_run(const prt_viewer_params *p, prt_error *err)
     started = last_title = prt_now_seconds();
     double prev = started;
     uint32_t slot = 0;
+    long keys_applied = 0;
     for (;;) {
         prt_window_poll();
         if (v.state.quit || prt_window_should_close(&v.win))
             break;
         bool last = p->frames > 0 && frames + 1 >= p->frames;
-        if (frames < key_count)
-            prt_view_key(&v.state, keys[frames], shifts[frames]);
+        /* Key k goes with frame k, once (an iteration that draws nothing,
+         * e.g. after OUT_OF_DATE, does not take another key). */
         bool scripted = frames < key_count;
+        if (scripted && keys_applied == frames) {
+            prt_view_key(&v.state, keys[frames], shifts[frames]);
+            keys_applied++;
+        }
         if (!switch_env(&v, scripted, err))
             goto done;
         if (v.win.resized || v.state.vsync != v.win.vsync || !v.win.extent.width) {
@@ -466,8 +471,14 @@ bool prt_viewer_run(const prt_viewer_params *p, prt_error *err)
             v.state.vsync = v.win.vsync;
             if (!v.win.extent.width) { /* minimised: wait, render nothing */
                 prt_window_wait();
+                prev = prt_now_seconds();
                 continue;
             }
+        }
+        if (prt_window_iconified(&v.win)) { /* X11 keeps the size when iconified */
+            prt_window_wait();
+            prev = prt_now_seconds();
+            continue;
         }
         frame_slot *fs = &v.frames[slot];
         if (!VK_CHECK(vkWaitForFences(v.gpu.device, 1, &fs->fence, VK_TRUE, UINT64_MAX)))

@@ -295,6 +295,11 @@ void prt_window_framebuffer_size(prt_window *w, int *width, int *height)
     glfwGetFramebufferSize(w->glfw, width, height);
 }
 
+bool prt_window_iconified(prt_window *w)
+{
+    return glfwGetWindowAttrib(w->glfw, GLFW_ICONIFIED) != 0;
+}
+
 bool prt_window_should_close(prt_window *w)
 {
     return glfwWindowShouldClose(w->glfw);

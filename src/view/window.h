@@ -63,6 +63,7 @@ void prt_window_close(prt_window *w);
 void prt_window_set_title(prt_window *w, const char *title);
 void prt_window_framebuffer_size(prt_window *w, int *width, int *height);
 bool prt_window_should_close(prt_window *w);
+bool prt_window_iconified(prt_window *w);
 void prt_window_poll(void);
 void prt_window_wait(void);   /* blocks until an event (minimised window) */
 
