@@ -12,11 +12,6 @@
 #define PRT_GPU_MAX_ORDER 8
 #define PRT_GPU_MAX_COEFFS (PRT_GPU_MAX_ORDER * PRT_GPU_MAX_ORDER)
 
-/* Highest order whose glossy coefficients c (3 N^2 floats per vertex) fit
- * the vertex-to-fragment interface as interpolated varyings (27 vec4 at
- * order 6, plus 3 more: 120 of the 128 components Vulkan guarantees... and
- * of the 32 vertex attributes: 27 + 5). Diffuse-only renders go to order 8. */
-#define PRT_GPU_MAX_GLOSSY_ORDER 6
 /* vec4s holding 3 N^2 floats: the per-vertex glossy output stride. */
 #define PRT_GPU_GLOSSY_VEC4(order) ((3 * (order) * (order) + 3) / 4)
 
@@ -28,14 +23,20 @@
 
 /* Raster descriptor set 0 (shade.vert, shade.frag, background.frag). The
  * mesh arrives as vertex attributes (indexed draws, one per material):
- * 0 position, 1 normal, 2 uv, 3 colour, 4 diffuse exit (relight output),
- * 5.. the glossy coefficients c = M L (relight output), vec4s. */
+ * 0 position, 1 normal, 2 uv, 3 colour, 4 diffuse exit (relight output).
+ * Glossy fragments fetch their triangle's three corners' c = M L themselves
+ * (texel buffers, by gl_PrimitiveID) and blend them with the barycentrics
+ * of the interpolated position: three varyings instead of 3 N^2 / 4 more,
+ * which lavapipe's per-triangle setup pays for in every triangle. */
 #define PRT_SHADE_BIND_FRAME 0
 #define PRT_SHADE_BIND_TEXTURES 1   /* sampler2D[max(1, texture count)], sRGB */
 #define PRT_SHADE_BIND_ENV 2        /* sampler2D lat-long environment, RGBA32F */
-#define PRT_SHADE_BINDINGS 3
-/* The draw's material is shade.frag's push-constant block (prt_gpu_material,
- * 80 bytes): uniform for the draw, and cheap to read on lavapipe, where
+#define PRT_SHADE_BIND_TRI_INDICES 3 /* usamplerBuffer R32UI: the material-sorted index list */
+#define PRT_SHADE_BIND_POSITIONS 4  /* samplerBuffer RGBA32F: object-space positions */
+#define PRT_SHADE_BIND_GLOSSY 5     /* samplerBuffer RGBA32F: per-vertex c, GLOSSY_VEC4 texels each */
+#define PRT_SHADE_BINDINGS 6
+/* The draw's material and first triangle are shade.frag's push constants
+ * (prt_gpu_shade_push): uniform for the draw, and cheap on lavapipe, where
  * storage-buffer loads go lane by lane. */
 
 #ifdef VULKAN
@@ -80,7 +81,7 @@ _Static_assert(offsetof(prt_gpu_frame, env_inv) == 256, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, light) == 336, "std140 Frame layout");
 _Static_assert(sizeof(prt_gpu_frame) == 336 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
 _Static_assert(PRT_GPU_MAX_COEFFS % 4 == 0, "light planes are whole vec4s");
-_Static_assert(PRT_GPU_GLOSSY_VEC4(PRT_GPU_MAX_GLOSSY_ORDER) + 5 <= 32, "vertex attributes");
+
 
 typedef struct prt_gpu_material {
     float rho_d[4];
@@ -90,6 +91,14 @@ typedef struct prt_gpu_material {
 } prt_gpu_material;
 _Static_assert(sizeof(prt_gpu_material) == 80, "std430 material size");
 _Static_assert(offsetof(prt_gpu_material, info) == 64, "std430 material layout");
+
+typedef struct prt_gpu_shade_push {
+    prt_gpu_material material;
+    uint32_t first_triangle; /* gl_PrimitiveID counts from the draw's first */
+    uint32_t pad[3];
+} prt_gpu_shade_push;
+_Static_assert(offsetof(prt_gpu_shade_push, first_triangle) == 80, "push layout");
+_Static_assert(sizeof(prt_gpu_shade_push) <= 128, "guaranteed push-constant size");
 
 typedef struct prt_gpu_relight_push {
     uint32_t first;  /* global index of the chunk's first item */

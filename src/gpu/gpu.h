@@ -60,6 +60,7 @@ typedef struct prt_gpu {
     VkFence fence;                 /* for prt_gpu_submit_wait */
     bool validation;
     bool swapchain;                /* VK_KHR_swapchain enabled (surface given) */
+    bool primitive_id;             /* geometryShader feature on: gl_PrimitiveID in fragment shaders */
     uint64_t max_storage_range;    /* props.limits.maxStorageBufferRange */
     int validation_messages;       /* warnings + errors seen by the messenger */
     bool no_device;                /* set when create failed for want of any Vulkan device */

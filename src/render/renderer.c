@@ -11,32 +11,12 @@
 #include "background.frag.h"
 #include "background.vert.h"
 #include "relight.comp.h"
-#include "shade.frag.o0.h"
-#include "shade.frag.o1.h"
-#include "shade.frag.o2.h"
-#include "shade.frag.o3.h"
-#include "shade.frag.o4.h"
-#include "shade.frag.o5.h"
-#include "shade.frag.o6.h"
-#include "shade.vert.o0.h"
-#include "shade.vert.o1.h"
-#include "shade.vert.o2.h"
-#include "shade.vert.o3.h"
-#include "shade.vert.o4.h"
-#include "shade.vert.o5.h"
-#include "shade.vert.o6.h"
+#include "shade.frag.h"
+#include "shade.frag_diffuse.h"
+#include "shade.vert.h"
+#include "shade.vert_diffuse.h"
 
 #define TIMESTAMPS 3
-
-/* shade.vert / shade.frag, one SPIR-V per glossy order (0 = diffuse only). */
-#define V(n) {prt_spv_shade_vert_o##n, sizeof prt_spv_shade_vert_o##n, prt_spv_shade_frag_o##n, sizeof prt_spv_shade_frag_o##n}
-static const struct {
-    const uint32_t *vert;
-    size_t vert_size;
-    const uint32_t *frag;
-    size_t frag_size;
-} shade_variants[PRT_GPU_MAX_GLOSSY_ORDER + 1] = {V(0), V(1), V(2), V(3), V(4), V(5), V(6)};
-#undef V
 
 static uint32_t gcd_u64(uint64_t a, uint64_t b)
 {
@@ -125,7 +105,7 @@ static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *b
                         (unsigned long long)size, (unsigned long long)r->gpu->max_storage_range);
     return prt_gpu_buffer_create(r->gpu, size,
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
-                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                  PRT_GPU_DEVICE, buf, err);
 }
 
@@ -218,6 +198,11 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
     sb[PRT_SHADE_BIND_TEXTURES].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
     sb[PRT_SHADE_BIND_ENV].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     sb[PRT_SHADE_BIND_ENV].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    const uint32_t texel_bindings[3] = {PRT_SHADE_BIND_TRI_INDICES, PRT_SHADE_BIND_POSITIONS, PRT_SHADE_BIND_GLOSSY};
+    for (int k = 0; k < 3; k++) {
+        sb[texel_bindings[k]].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+        sb[texel_bindings[k]].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+    }
     lci.bindingCount = PRT_SHADE_BINDINGS;
     lci.pBindings = sb;
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->shade_dsl)))
@@ -229,7 +214,7 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
                                        .pushConstantRangeCount = 1, .pPushConstantRanges = &rpc};
     if (!VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->relight_layout)))
         return false;
-    VkPushConstantRange spc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_material)};
+    VkPushConstantRange spc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_shade_push)};
     plci.pSetLayouts = &r->shade_dsl;
     plci.pPushConstantRanges = &spc;
     return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->shade_layout));
@@ -291,43 +276,40 @@ static bool create_render_pass(prt_renderer *r, prt_error *err)
     return VK_CHECK(vkCreateRenderPass(r->gpu->device, &rci, NULL, &r->render_pass));
 }
 
-static bool create_graphics(prt_renderer *r, bool background, VkCullModeFlags cull, VkPipeline *out,
-                            prt_error *err)
+/* kind: 0 background, 1 diffuse-only mesh, 2 glossy-capable mesh. */
+static bool create_graphics(prt_renderer *r, int kind, VkCullModeFlags cull, VkPipeline *out, prt_error *err)
 {
     VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
-    bool ok = background
-                  ? prt_gpu_shader_create(r->gpu, prt_spv_background_vert, sizeof prt_spv_background_vert, &vs, err) &&
-                        prt_gpu_shader_create(r->gpu, prt_spv_background_frag, sizeof prt_spv_background_frag, &fs, err)
-                  : prt_gpu_shader_create(r->gpu, shade_variants[r->glossy_variant].vert,
-                                          shade_variants[r->glossy_variant].vert_size, &vs, err) &&
-                        prt_gpu_shader_create(r->gpu, shade_variants[r->glossy_variant].frag,
-                                              shade_variants[r->glossy_variant].frag_size, &fs, err);
+    bool background = kind == 0;
+    bool ok = kind == 0   ? prt_gpu_shader_create(r->gpu, prt_spv_background_vert, sizeof prt_spv_background_vert, &vs, err) &&
+                              prt_gpu_shader_create(r->gpu, prt_spv_background_frag, sizeof prt_spv_background_frag, &fs, err)
+              : kind == 1 ? prt_gpu_shader_create(r->gpu, prt_spv_shade_vert_diffuse, sizeof prt_spv_shade_vert_diffuse, &vs, err) &&
+                              prt_gpu_shader_create(r->gpu, prt_spv_shade_frag_diffuse, sizeof prt_spv_shade_frag_diffuse, &fs, err)
+                          : prt_gpu_shader_create(r->gpu, prt_spv_shade_vert, sizeof prt_spv_shade_vert, &vs, err) &&
+                              prt_gpu_shader_create(r->gpu, prt_spv_shade_frag, sizeof prt_spv_shade_frag, &fs, err);
     if (ok) {
-        int32_t values[1] = {(int32_t)r->texture_count};
-        VkSpecializationMapEntry entries[1] = {{0, 0, 4}};
-        VkSpecializationInfo spec = {1, entries, sizeof values, values};
+        int32_t values[2] = {(int32_t)r->texture_count, r->order};
+        VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
+        VkSpecializationInfo spec = {2, entries, sizeof values, values};
         VkPipelineShaderStageCreateInfo stages[2] = {
             {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
              .module = vs, .pName = "main"},
             {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
              .module = fs, .pName = "main", .pSpecializationInfo = background ? NULL : &spec}};
-        /* Bindings 0..5: position, normal, uv, colour, diffuse exit, glossy c;
-         * absent uvs / colours read one default element (stride 0). */
-        uint32_t gv4 = r->glossy_variant ? PRT_GPU_GLOSSY_VEC4(r->glossy_variant) : 0;
-        VkVertexInputBindingDescription vb[6] = {
+        /* Bindings 0..4: position, normal, uv, colour, diffuse exit; absent
+         * uvs / colours read one default element (stride 0). */
+        VkVertexInputBindingDescription vb[5] = {
             {0, 12, VK_VERTEX_INPUT_RATE_VERTEX}, {1, 12, VK_VERTEX_INPUT_RATE_VERTEX},
             {2, r->has_uvs ? 8 : 0, VK_VERTEX_INPUT_RATE_VERTEX}, {3, r->has_colors ? 16 : 0, VK_VERTEX_INPUT_RATE_VERTEX},
-            {4, 16, VK_VERTEX_INPUT_RATE_VERTEX}, {5, 16 * gv4, VK_VERTEX_INPUT_RATE_VERTEX}};
-        VkVertexInputAttributeDescription va[5 + PRT_GPU_GLOSSY_VEC4(PRT_GPU_MAX_GLOSSY_ORDER)] = {
+            {4, 16, VK_VERTEX_INPUT_RATE_VERTEX}};
+        VkVertexInputAttributeDescription va[5] = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}, {1, 1, VK_FORMAT_R32G32B32_SFLOAT, 0},
             {2, 2, VK_FORMAT_R32G32_SFLOAT, 0}, {3, 3, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
             {4, 4, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
-        for (uint32_t q = 0; q < gv4; q++)
-            va[5 + q] = (VkVertexInputAttributeDescription){5 + q, 5, VK_FORMAT_R32G32B32A32_SFLOAT, 16 * q};
         VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
-                                                   .vertexBindingDescriptionCount = background ? 0 : (gv4 ? 6 : 5),
+                                                   .vertexBindingDescriptionCount = background ? 0 : 5,
                                                    .pVertexBindingDescriptions = vb,
-                                                   .vertexAttributeDescriptionCount = background ? 0 : 5 + gv4,
+                                                   .vertexAttributeDescriptionCount = background ? 0 : 5,
                                                    .pVertexAttributeDescriptions = va};
         VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
                                                      .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
@@ -391,7 +373,7 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     VkDescriptorPoolSize sizes[4] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, relight_sets + 1},
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets},
-        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets + 3},
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1}};
     VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
                                       .maxSets = relight_sets + 1, .poolSizeCount = 4, .pPoolSizes = sizes};
@@ -429,7 +411,17 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     ai.pSetLayouts = &r->shade_dsl;
     if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &r->shade_set)))
         return false;
-    VkWriteDescriptorSet w[2];
+    VkBufferViewCreateInfo tvci[3] = {
+        {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO, .buffer = r->indices.buffer,
+         .format = VK_FORMAT_R32_UINT, .range = VK_WHOLE_SIZE},
+        {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO, .buffer = r->positions4.buffer,
+         .format = VK_FORMAT_R32G32B32A32_SFLOAT, .range = VK_WHOLE_SIZE},
+        {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO, .buffer = r->glossy_out.buffer,
+         .format = VK_FORMAT_R32G32B32A32_SFLOAT, .range = VK_WHOLE_SIZE}};
+    for (int k = 0; k < 3; k++)
+        if (!VK_CHECK(vkCreateBufferView(dev, &tvci[k], NULL, &r->shade_views[k])))
+            return false;
+    VkWriteDescriptorSet w[5];
     VkDescriptorBufferInfo bi[1];
     write_buffer(&w[0], &bi[0], r->shade_set, PRT_SHADE_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                  r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
@@ -441,7 +433,13 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     w[1] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
                                   .dstBinding = PRT_SHADE_BIND_TEXTURES, .descriptorCount = r->texture_count,
                                   .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = ii};
-    vkUpdateDescriptorSets(dev, 2, w, 0, NULL);
+    const uint32_t texel_bindings[3] = {PRT_SHADE_BIND_TRI_INDICES, PRT_SHADE_BIND_POSITIONS, PRT_SHADE_BIND_GLOSSY};
+    for (int k = 0; k < 3; k++)
+        w[2 + k] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
+                                          .dstBinding = texel_bindings[k], .descriptorCount = 1,
+                                          .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                          .pTexelBufferView = &r->shade_views[k]};
+    vkUpdateDescriptorSets(dev, 5, w, 0, NULL);
     free(ii);
     write_env_descriptor(r);
     return true;
@@ -555,10 +553,9 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         r->center[i] = 0.5f * (s->bounds_min[i] + s->bounds_max[i]);
     }
     int nc = r->order * r->order;
-    r->glossy_variant = t->glossy_count ? r->order : 0;
-    if (t->glossy_count && r->order > PRT_GPU_MAX_GLOSSY_ORDER)
-        return prt_fail(err, "glossy transfer of order %d: the renderer draws glossy materials up to order %d",
-                        r->order, PRT_GPU_MAX_GLOSSY_ORDER);
+    if (t->glossy_count && !gpu->primitive_id)
+        return prt_fail(err, "%s: glossy shading needs gl_PrimitiveID in fragment shaders (geometryShader feature)",
+                        gpu->props.deviceName);
     uint64_t align = gpu->props.limits.minTexelBufferOffsetAlignment;
     if (align < 16)
         align = 16;
@@ -602,7 +599,7 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
                        (uint32_t)(t->channels * nc), (uint32_t)nc, err))
         goto fail;
 
-    VkDeviceSize gstride = 16ull * (r->glossy_variant ? PRT_GPU_GLOSSY_VEC4(r->order) : 1);
+    VkDeviceSize gstride = 16ull * (t->glossy_count ? PRT_GPU_GLOSSY_VEC4(r->order) : 1);
     if (!storage_buffer(r, (VkDeviceSize)16 * s->vertex_count, &r->diffuse_out, "per-vertex diffuse output", err) ||
         !storage_buffer(r, (t->glossy_count ? s->vertex_count : 1) * gstride, &r->glossy_out,
                         "per-vertex glossy output", err) ||
@@ -612,6 +609,20 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         !upload_storage(r, &r->positions, s->positions, 12ull * s->vertex_count, "positions", err) ||
         !upload_storage(r, &r->normals, s->normals, 12ull * s->vertex_count, "normals", err))
         goto fail;
+    {
+        float *p4 = malloc(16ull * s->vertex_count);
+        if (!p4) {
+            prt_fail(err, "out of memory");
+            goto fail;
+        }
+        for (uint32_t v = 0; v < s->vertex_count; v++)
+            for (int k = 0; k < 4; k++)
+                p4[4 * v + k] = k < 3 ? s->positions[3 * v + k] : 1.0f;
+        bool ok4 = upload_storage(r, &r->positions4, p4, 16ull * s->vertex_count, "positions", err);
+        free(p4);
+        if (!ok4)
+            goto fail;
+    }
     static const float default_uv[2] = {0, 0}, default_color[4] = {1, 1, 1, 1};
     r->has_uvs = s->uvs != NULL;
     r->has_colors = s->colors != NULL;
@@ -629,9 +640,11 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         !create_textures(r, s, err) || !create_env_image(r, NULL, err) || !create_layouts(r, err) ||
         !create_compute(r, 0, &r->relight_diffuse, err) ||
         (t->glossy_count && !create_compute(r, 1, &r->relight_glossy, err)) || !create_render_pass(r, err) ||
-        !create_graphics(r, false, VK_CULL_MODE_BACK_BIT, &r->shade_cull, err) ||
-        !create_graphics(r, false, VK_CULL_MODE_NONE, &r->shade_nocull, err) ||
-        !create_graphics(r, true, VK_CULL_MODE_NONE, &r->background, err) || !create_descriptors(r, err))
+        !create_graphics(r, 1, VK_CULL_MODE_BACK_BIT, &r->shade_cull[0], err) ||
+        !create_graphics(r, 1, VK_CULL_MODE_NONE, &r->shade_nocull[0], err) ||
+        (t->glossy_count && (!create_graphics(r, 2, VK_CULL_MODE_BACK_BIT, &r->shade_cull[1], err) ||
+                             !create_graphics(r, 2, VK_CULL_MODE_NONE, &r->shade_nocull[1], err))) ||
+        !create_graphics(r, 0, VK_CULL_MODE_NONE, &r->background, err) || !create_descriptors(r, err))
         goto fail;
     if (r->params.timestamps) {
         VkQueryPoolCreateInfo qci = {.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
@@ -657,7 +670,11 @@ void prt_renderer_destroy(prt_renderer *r)
     VkDevice dev = gpu->device;
     vkDeviceWaitIdle(dev);
     prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_t, &r->glossy_t, &r->diffuse_out, &r->glossy_out,
-                              &r->indices, &r->positions, &r->normals, &r->uvs, &r->colors, &r->gvert};
+                              &r->indices, &r->positions, &r->positions4, &r->normals, &r->uvs, &r->colors,
+                              &r->gvert};
+    for (int k = 0; k < 3; k++)
+        if (r->shade_views[k])
+            vkDestroyBufferView(dev, r->shade_views[k], NULL);
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
         prt_gpu_buffer_destroy(gpu, bufs[i]);
     if (r->textures)
@@ -669,7 +686,8 @@ void prt_renderer_destroy(prt_renderer *r)
         vkDestroySampler(dev, r->tex_sampler, NULL);
     if (r->env_sampler)
         vkDestroySampler(dev, r->env_sampler, NULL);
-    VkPipeline pipes[] = {r->relight_diffuse, r->relight_glossy, r->shade_cull, r->shade_nocull, r->background};
+    VkPipeline pipes[] = {r->relight_diffuse, r->relight_glossy, r->shade_cull[0], r->shade_nocull[0],
+                          r->shade_cull[1], r->shade_nocull[1], r->background};
     for (size_t i = 0; i < sizeof pipes / sizeof pipes[0]; i++)
         if (pipes[i])
             vkDestroyPipeline(dev, pipes[i], NULL);
@@ -881,8 +899,10 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     }
     if (r->queries)
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 1);
+    /* Diffuse exit: a vertex attribute; glossy c: texel fetches in shade.frag. */
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT);
+                   VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
+                   VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_SHADER_READ_BIT);
     if (!(passes & PRT_RENDER_RASTER)) {
         if (r->queries)
             vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 2);
@@ -901,20 +921,21 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->shade_layout, 0, 1, &r->shade_set, 0, NULL);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
     vkCmdDraw(cmd, 3, 1, 0, 0);
-    VkBuffer vbufs[6] = {r->positions.buffer, r->normals.buffer, r->uvs.buffer, r->colors.buffer,
-                         r->diffuse_out.buffer, r->glossy_out.buffer};
-    VkDeviceSize voffs[6] = {0};
-    vkCmdBindVertexBuffers(cmd, 0, r->glossy_variant ? 6 : 5, vbufs, voffs);
+    VkBuffer vbufs[5] = {r->positions.buffer, r->normals.buffer, r->uvs.buffer, r->colors.buffer,
+                         r->diffuse_out.buffer};
+    VkDeviceSize voffs[5] = {0};
+    vkCmdBindVertexBuffers(cmd, 0, 5, vbufs, voffs);
     vkCmdBindIndexBuffer(cmd, r->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     VkPipeline bound = r->background;
     for (uint32_t d = 0; d < r->draw_count; d++) {
         const prt_render_draw *dr = &r->draws[d];
-        VkPipeline p = dr->double_sided ? r->shade_nocull : r->shade_cull;
+        int glossy = r->materials[dr->material].info[2] != 0;
+        VkPipeline p = dr->double_sided ? r->shade_nocull[glossy] : r->shade_cull[glossy];
         if (p != bound)
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
         bound = p;
-        vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_material),
-                           &r->materials[dr->material]);
+        prt_gpu_shade_push pc = {.material = r->materials[dr->material], .first_triangle = dr->first_index / 3};
+        vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc, &pc);
         vkCmdDrawIndexed(cmd, dr->index_count, 1, dr->first_index, 0, 0);
     }
     vkCmdEndRenderPass(cmd);

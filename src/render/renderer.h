@@ -80,9 +80,9 @@ typedef struct prt_renderer {
     float bounds_min[3], bounds_max[3];
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
 
-    int glossy_variant;             /* shader variant: glossy order, 0 = diffuse only */
     prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
-    prt_gpu_buffer indices, positions, normals, uvs, colors;
+    prt_gpu_buffer indices, positions, positions4, normals, uvs, colors;
+    VkBufferView shade_views[3];    /* indices, positions4, glossy_out as texel buffers */
     prt_gpu_material *materials;    /* per material, pushed with its draw */
     int32_t *slots;                 /* vertex -> glossy slot (host copy, for read-back) */
     prt_render_chunk *diffuse_chunks, *glossy_chunks;
@@ -97,7 +97,8 @@ typedef struct prt_renderer {
 
     VkDescriptorSetLayout relight_dsl, shade_dsl;
     VkPipelineLayout relight_layout, shade_layout;
-    VkPipeline relight_diffuse, relight_glossy, shade_cull, shade_nocull, background;
+    VkPipeline relight_diffuse, relight_glossy, background;
+    VkPipeline shade_cull[2], shade_nocull[2]; /* [0] diffuse-only shaders, [1] glossy */
     VkRenderPass render_pass;
     VkDescriptorPool pool;
     VkDescriptorSet shade_set;
@@ -108,8 +109,8 @@ typedef struct prt_renderer {
 } prt_renderer;
 
 /* Creates every GPU resource for file's transfer of params->policy (the
- * file must hold it; orders 1..8, glossy materials up to order 6). file may
- * be freed afterwards. */
+ * file must hold it; orders 1..8). Glossy materials need gl_PrimitiveID in
+ * fragment shaders (geometryShader feature). file may be freed afterwards. */
 bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
                          const prt_render_params *params, prt_error *err);
 /* NULL-safe, accepts a half-built renderer; waits for the device first. */
