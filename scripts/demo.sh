@@ -23,5 +23,6 @@ if [ ! -f "$baked" ] || [ "$scene" -nt "$baked" ] || [ "$prt" -nt "$baked" ]; th
 fi
 "$prt" info "$baked"
 echo "== rendering out/default.exr and out/default.png"
-"$prt" render "$baked" --env data/sky.exr -o out/default.exr --png out/default.png --width 640 --height 480 "$@"
+"$prt" render "$baked" --env data/sky.exr -o out/default.exr --png out/default.png --width 640 --height 480 \
+    --camera-pos 0,1.1,3.3 --camera-target 0,0.45,0 --fov 38 "$@"
 echo "done: out/default.exr (linear radiance), out/default.png (preview)"
