@@ -43,7 +43,7 @@ void main()
     vec3 rho = m.rho_d.rgb;
     if (m.info.x >= 0)
         rho *= texture(tex[m.info.x], UV).rgb;
-    vec3 color = rho * DIF;
+    vec3 color = frame.weights.x * rho * DIF;
 #if !PRT_DIFFUSE_ONLY
     if (m.info.z != 0) {
         int tri = int(pc.first_triangle) + gl_PrimitiveID;
@@ -92,7 +92,7 @@ void main()
                     acc3.b += t;
             }
         }
-        color += m.k_s.rgb * acc3;
+        color += frame.weights.y * m.k_s.rgb * acc3;
     }
 #endif
     o_color = vec4(color, 1.0);
