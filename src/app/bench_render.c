@@ -34,7 +34,12 @@ static const char usage[] =
     "Without FILE.prt: bakes --model (default ../shared/assets/models/stanford-bunny/\n"
     "bunny.glb, relative to the working directory) at orders 3 and 5, diffuse and\n"
     "glossy (materials overridden: white dielectric, roughness 0.5), shadowed with\n"
-    "S samples (default 64), and renders W x H = 512 x 512.\n";
+    "S samples (default 64), and renders W x H = 512 x 512.\n"
+    "\n"
+    "Beside the timestamps it prints this process's CPU time (all threads, lavapipe's\n"
+    "included: the work done, whatever else shares the cores) and the best wall clock\n"
+    "per pass; on lavapipe (Mesa 22.3) timestamps do not reliably bracket dispatches\n"
+    "and copies, so the floor uses the copy's wall clock (minus an empty submit's).\n";
 
 typedef struct bench_opts {
     int width, height, frames, order_step;
