@@ -561,7 +561,8 @@ static void trace_point(bake_ctx *c, thread_state *ts, uint32_t p, uint32_t li)
     for (int s = 0; s < S; s++) {
         float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
         float w = f.uniform ? 2.0f * z : 1.0f;
-        prt_bake_sh_eval(&c->sh, dir, ts->y);
+        if (c->want_u)
+            prt_bake_sh_eval(&c->sh, dir, ts->y);
         if (c->want_u) {
             for (int i = 0; i < n2; i++)
                 ts->acc_u[i] += w * ts->y[i];
@@ -596,6 +597,8 @@ static void trace_point(bake_ctx *c, thread_state *ts, uint32_t p, uint32_t li)
             blocked = trace_occluded(c, f.origin, dir);
         }
         if (!blocked) {
+            if (!c->want_u) /* blocked rays need no SH values */
+                prt_bake_sh_eval(&c->sh, dir, ts->y);
             for (int i = 0; i < n2; i++)
                 ts->acc_s[i] += w * ts->y[i];
             if (glossy_s)
