@@ -26,6 +26,7 @@ static const char usage[] =
     "         [--rotate-env AX,AY,AZ,DEG] [--rotate-object AX,AY,AZ,DEG]\n"
     "         [--env-order N] [--pixel-centers] [--seed X] [--threads T]\n"
     "         [--sampling mis|env|lobe] [--indirect-texture exact|average]\n"
+    "         [--control-variate N]\n"
     "\n"
     "Path-traces the scene with the shading model of `prt render` (diffuse + normalised\n"
     "Phong about the reflection vector, no Fresnel) and the same transfer policy, but\n"
@@ -49,7 +50,10 @@ static const char usage[] =
     "  --threads T      worker threads (default: all cores)\n"
     "  --sampling S     environment light estimator: mis (default), env or lobe only\n"
     "  --indirect-texture average: interreflected light leaves textured surfaces with\n"
-    "                   the texture's average colour, as the bake does (default exact)\n";
+    "                   the texture's average colour, as the bake does (default exact)\n"
+    "  --control-variate N  subtract the order-N SH projection of the (clamped) map\n"
+    "                   and add its exact integral: 20-30%% less noise for open scenes\n"
+    "                   under skies, more in enclosed ones (default 0: off)\n";
 
 typedef struct progress_state {
     double t0, last_draw, last_write;
@@ -108,6 +112,7 @@ int prt_cmd_reference(int argc, char **argv)
     const char *scene_path = NULL, *env_path = NULL, *out_path = NULL;
     const char *policy_name = "shadowed", *rot_env_text = NULL, *rot_obj_text = NULL;
     const char *sampling_name = "mis", *indirect_tex = "exact";
+    int cv_order = 0;
     int spp = 64, bounces = -1, width = 512, height = 512, threads = 0, env_order = 0;
     const char *seed_text = NULL;
     unsigned long long seed = 0;
@@ -137,6 +142,7 @@ int prt_cmd_reference(int argc, char **argv)
             pixel_centers = true;
         } else if (prt_cli_string(&cli, "--sampling", &sampling_name)) {
         } else if (prt_cli_string(&cli, "--indirect-texture", &indirect_tex)) {
+        } else if (prt_cli_int(&cli, "--control-variate", 0, PRT_SH_MAX_ORDER, &cv_order)) {
         } else if (prt_cli_positional(&cli, &scene_path)) {
         } else
             prt_cli_unknown(&cli);
@@ -175,6 +181,8 @@ int prt_cmd_reference(int argc, char **argv)
         sampling = PRT_REFERENCE_SAMPLE_LOBE;
     else
         return prt_cli_usage_error(&cli, "unknown --sampling '%s' (mis, env, lobe)", sampling_name);
+    if (cv_order > 0 && (env_order > 0 || sampling != PRT_REFERENCE_SAMPLE_MIS))
+        return prt_cli_usage_error(&cli, "--control-variate needs the full map with MIS sampling");
     if (sampling != PRT_REFERENCE_SAMPLE_MIS && env_order > 0)
         return prt_cli_usage_error(&cli, "--sampling applies to the full map, not --env-order");
     if (strcmp(indirect_tex, "exact") != 0 && strcmp(indirect_tex, "average") != 0)
@@ -203,6 +211,7 @@ int prt_cmd_reference(int argc, char **argv)
         .rotate_object = rot_obj_text ? rot_obj : NULL,
         .sampling = sampling,
         .indirect_texture_average = strcmp(indirect_tex, "average") == 0,
+        .control_variate_order = cv_order,
         .build_threads = threads,
     };
     if (!prt_reference_create(&ref, &scene, &env, &params, &err)) {

@@ -194,6 +194,8 @@ bool prt_ref_surface_at(const prt_reference *ref, unsigned prim, double bu, doub
     }
     s->s = m->phong_s;
     s->kernel = ref->kernel ? ref->kernel + (size_t)ref->tri_mat[prim] * ref->order : NULL;
+    s->cv_kernel = ref->cv_kernel ? ref->cv_kernel + (size_t)ref->tri_mat[prim] * ref->cv_order
+                                  : NULL;
     return true;
 }
 
@@ -330,6 +332,41 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
     }
 }
 
+/* The control variate's radiance toward world w: the order-N projection of
+ * the map with its brightest texels clamped (cv_order > 0). */
+static void cv_env(const prt_reference *ref, const double w[3], double out[3])
+{
+    double e[3], y[PRT_SH_MAX_COEFFS];
+    prt_rot_apply(ref->env_rot_inv, w, e);
+    out[0] = out[1] = out[2] = 0;
+    if (!normalize3(e))
+        return;
+    prt_sh_eval_d(ref->cv_order, e, y);
+    for (int i = 0; i < ref->cv_order * ref->cv_order; i++)
+        for (int c = 0; c < 3; c++)
+            out[c] += ref->cv_sh[3 * i + c] * y[i];
+}
+
+static void cv_convolve(const prt_reference *ref, const double *f, const double d[3],
+                        double out[3])
+{
+    double e[3], y[PRT_SH_MAX_COEFFS];
+    prt_rot_apply(ref->env_rot_inv, d, e);
+    out[0] = out[1] = out[2] = 0;
+    if (!normalize3(e))
+        return;
+    prt_sh_eval_d(ref->cv_order, e, y);
+    for (int l = 0; l < ref->cv_order; l++)
+        for (int i = l * l; i < (l + 1) * (l + 1); i++)
+            for (int c = 0; c < 3; c++)
+                out[c] += f[l] * ref->cv_sh[3 * i + c] * y[i];
+}
+
+/* Full-map estimator. With the control variate G (cv_order > 0, MIS only):
+ * L = int f = int G k + int (f - G k), the first an exact SH convolution
+ * (k the cosine or Phong kernel, no horizon, no occlusion), the second
+ * estimated by the same MIS strategies; G follows the smooth part of the
+ * sky, so what is left to sample is mostly the sun and the shadows. */
 void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const double *v,
                    int bounces, prt_ref_rng *rng, double out[3])
 {
@@ -345,6 +382,8 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
     bool env_ok = ref->env.total > 0 && ref->sampling != PRT_REFERENCE_SAMPLE_LOBE;
     bool lobe_env = ref->sampling != PRT_REFERENCE_SAMPLE_ENV || !(ref->env.total > 0);
     bool mirror = !(s->s <= PRT_REFERENCE_MIRROR_S);
+    bool cv = ref->cv_order > 0 && s->cv_kernel; /* only set up for MIS */
+    bool cv_g = cv && glossy && !mirror;
     double r[3] = {0, 0, 0};
     if (glossy) {
         double nv = dot3(s->n, v);
@@ -352,6 +391,20 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
             r[i] = 2 * nv * s->n[i] - v[i];
         normalize3(r);
     }
+    if (cv) {
+        double base[3];
+        if (diffuse) {
+            cv_convolve(ref, ref->cv_cosine, s->n, base);
+            for (int c = 0; c < 3; c++)
+                out[c] += s->rho[c] * base[c];
+        }
+        if (cv_g) {
+            cv_convolve(ref, s->cv_kernel, r, base);
+            for (int c = 0; c < 3; c++)
+                out[c] += s->ks[c] * base[c];
+        }
+    }
+    double g[3] = {0, 0, 0};
 
     /* 1. One environment sample for both terms, MIS-weighted against each lobe. */
     if (env_ok && !(mirror && !diffuse)) {
@@ -361,18 +414,19 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         double pe = prt_env_dist_sample(&ref->env, xi, d);
         prt_rot_apply(ref->env_rot, d, w);
         double cn = dot3(s->n, w);
-        if (cn > 0) {
-            double fd = diffuse ? cn / M_PI : 0;
-            double fg = glossy && !mirror ? phong(s->s, dot3(r, w)) : 0;
-            if ((fd > 0 || fg > 0) && trace(ref, s, w, false, NULL) == RAY_ESCAPED) {
-                double wd = lobe_env ? power_heuristic(pe, cn / M_PI) : 1;
-                double wg = lobe_env ? power_heuristic(pe, fg) : 1;
-                double l[3];
-                prt_ref_env(ref, w, true, l);
-                for (int c = 0; c < 3; c++)
-                    out[c] += l[c] * (s->rho[c] * fd * wd + s->ks[c] * fg * wg) / pe;
-            }
-        }
+        double fd = diffuse && cn > 0 ? cn / M_PI : 0;
+        double pg = glossy && !mirror ? phong(s->s, dot3(r, w)) : 0; /* P_s, no horizon */
+        double fg = cn > 0 ? pg : 0;
+        double l[3] = {0, 0, 0};
+        if ((fd > 0 || fg > 0) && trace(ref, s, w, false, NULL) == RAY_ESCAPED)
+            prt_ref_env(ref, w, true, l);
+        if (cv && (fd > 0 || (cv_g && pg > 0)))
+            cv_env(ref, w, g);
+        double wd = lobe_env ? power_heuristic(pe, cn / M_PI) : 1;
+        double wg = lobe_env ? power_heuristic(pe, pg) : 1;
+        for (int c = 0; c < 3; c++)
+            out[c] += (s->rho[c] * fd * wd * (l[c] - g[c]) +
+                       s->ks[c] * wg * (fg * l[c] - (cv_g ? pg * g[c] : 0))) / pe;
     }
 
     /* 2. A cosine sample: the diffuse term's other strategy, and indirect light. */
@@ -381,13 +435,15 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         double cn = sample_cosine(s->n, rng, w);
         prt_ref_surface q;
         int hit = trace(ref, s, w, indirect, &q);
-        if (hit == RAY_ESCAPED && lobe_env) {
-            double wgt = env_ok ? power_heuristic(cn / M_PI, prt_ref_env_pdf(ref, w)) : 1, l[3];
+        double wgt = lobe_env ? (env_ok ? power_heuristic(cn / M_PI, prt_ref_env_pdf(ref, w)) : 1) : 0;
+        double l[3] = {0, 0, 0};
+        if (hit == RAY_ESCAPED)
             prt_ref_env(ref, w, true, l);
-            for (int c = 0; c < 3; c++)
-                out[c] += s->rho[c] * l[c] * wgt;
-        } else if (hit == RAY_HIT) {
-            double l[3];
+        if (cv)
+            cv_env(ref, w, g);
+        for (int c = 0; c < 3; c++)
+            out[c] += s->rho[c] * wgt * (l[c] - (cv ? g[c] : 0));
+        if (hit == RAY_HIT) {
             prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
             for (int c = 0; c < 3; c++)
                 out[c] += s->rho[c] * l[c];
@@ -402,23 +458,25 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
             memcpy(w, r, sizeof w);
         else
             sample_phong(r, s->s, rng, w);
-        if (dot3(s->n, w) > 0) {
-            prt_ref_surface q;
-            int hit = trace(ref, s, w, indirect, &q);
-            if (hit == RAY_ESCAPED && (lobe_env || mirror)) {
-                double wgt = env_ok && !mirror
-                                 ? power_heuristic(phong(s->s, dot3(r, w)), prt_ref_env_pdf(ref, w))
-                                 : 1,
-                       l[3];
-                prt_ref_env(ref, w, true, l);
-                for (int c = 0; c < 3; c++)
-                    out[c] += s->ks[c] * l[c] * wgt;
-            } else if (hit == RAY_HIT) {
-                double l[3];
-                prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
-                for (int c = 0; c < 3; c++)
-                    out[c] += s->ks[c] * l[c];
-            }
+        bool above = dot3(s->n, w) > 0;
+        double wgt = (lobe_env || mirror)
+                         ? (env_ok && !mirror ? power_heuristic(phong(s->s, dot3(r, w)),
+                                                                prt_ref_env_pdf(ref, w))
+                                              : 1)
+                         : 0;
+        prt_ref_surface q;
+        int hit = above ? trace(ref, s, w, indirect, &q) : RAY_BLOCKED;
+        double l[3] = {0, 0, 0};
+        if (hit == RAY_ESCAPED)
+            prt_ref_env(ref, w, true, l);
+        if (cv_g)
+            cv_env(ref, w, g);
+        for (int c = 0; c < 3; c++)
+            out[c] += s->ks[c] * wgt * (l[c] - (cv_g ? g[c] : 0));
+        if (hit == RAY_HIT) {
+            prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
+            for (int c = 0; c < 3; c++)
+                out[c] += s->ks[c] * l[c];
         }
     }
 }
@@ -443,6 +501,12 @@ void prt_reference_exit_radiance(const prt_reference *ref, const prt_reference_p
     if (ref->order > 0) {
         prt_ref_phong_factors(ref->order, pt->phong_s, kernel);
         s.kernel = kernel;
+    }
+    double cv_kernel[PRT_SH_MAX_ORDER];
+    s.cv_kernel = NULL;
+    if (ref->cv_order > 0) {
+        prt_ref_phong_factors(ref->cv_order, pt->phong_s, cv_kernel);
+        s.cv_kernel = cv_kernel;
     }
     int bounces = ref->policy == PRT_POLICY_INTERREFLECTED ? ref->bounces : 0;
     double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};

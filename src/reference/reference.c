@@ -37,6 +37,7 @@ void prt_reference_destroy(prt_reference **pref)
     free(ref->tri_mat);
     free(ref->materials);
     free(ref->kernel);
+    free(ref->cv_kernel);
     for (uint32_t i = 0; i < ref->texture_count; i++)
         free(ref->textures[i].rgb);
     free(ref->textures);
@@ -98,6 +99,34 @@ static void project_env(const prt_image *env, int order, double *coeffs)
                     coeffs[3 * k + c] += p[c] * y[k] * omega;
         }
     }
+}
+
+/* The control variate: the order-N projection of the map with every texel's
+ * luminance clamped to PRT_REFERENCE_CV_CLAMP times the mean, so that a sun
+ * does not ring through it. */
+static bool setup_control_variate(prt_reference *ref, const prt_image *env, int order,
+                                  prt_error *err)
+{
+    prt_image clamped;
+    if (!prt_image_create(&clamped, env->width, env->height, 3, err))
+        return false;
+    double limit = PRT_REFERENCE_CV_CLAMP * ref->env.total / (4 * M_PI);
+    for (size_t k = 0; k < (size_t)env->width * env->height; k++) {
+        double l = ref->env.lum[k], scale = l > limit ? limit / l : 1;
+        for (int c = 0; c < 3; c++)
+            clamped.pixels[3 * k + c] = (float)(env->pixels[3 * k + c] * scale);
+    }
+    ref->cv_order = order;
+    project_env(&clamped, order, ref->cv_sh);
+    prt_image_free(&clamped);
+    prt_ref_phong_factors(order, 1.0, ref->cv_cosine);
+    ref->cv_kernel = malloc((size_t)(ref->material_count ? ref->material_count : 1) * order *
+                            sizeof(double));
+    if (!ref->cv_kernel)
+        return prt_fail(err, "reference: out of memory");
+    for (uint32_t m = 0; m < ref->material_count; m++)
+        prt_ref_phong_factors(order, ref->materials[m].phong_s, ref->cv_kernel + (size_t)m * order);
+    return true;
 }
 
 static bool build_geometry(prt_reference *ref, const prt_scene *scene, const double *rot,
@@ -214,6 +243,9 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
         return prt_fail(err, "reference: unknown policy %d", (int)p.policy);
     if (p.bounces < 0 || p.bounces > 1000)
         return prt_fail(err, "reference: bounces must be 0 .. 1000, not %d", p.bounces);
+    if (p.control_variate_order < 0 || p.control_variate_order > PRT_SH_MAX_ORDER)
+        return prt_fail(err, "reference: control variate order must be 0 .. %d, not %d",
+                        PRT_SH_MAX_ORDER, p.control_variate_order);
     if (p.env_order < 0 || p.env_order > PRT_SH_MAX_ORDER)
         return prt_fail(err, "reference: env order must be 0 .. %d, not %d", PRT_SH_MAX_ORDER,
                         p.env_order);
@@ -291,6 +323,9 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
             prt_ref_phong_factors(ref->order, ref->materials[m].phong_s,
                                   ref->kernel + (size_t)m * ref->order);
     }
+    if (ok && ref->order == 0 && ref->sampling == PRT_REFERENCE_SAMPLE_MIS && ref->env.total > 0 &&
+        p.control_variate_order > 0)
+        ok = setup_control_variate(ref, env, p.control_variate_order, err);
     if (ok) {
         rtcCommitScene(ref->rtc_scene);
         if (ref->embree_failed)

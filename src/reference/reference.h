@@ -19,7 +19,10 @@
  * by multiple importance sampling (power heuristic, beta = 2) with
  * cosine-weighted hemisphere sampling for the diffuse term and Phong-lobe
  * sampling about R for the glossy term; indirect light is gathered by the
- * lobe samples only. Every sample is seeded from (seed, pixel, sample index)
+ * lobe samples only. Optionally a control variate takes the smooth part of
+ * the sky out of the sampling: the exact SH convolution of a clamped
+ * low-order projection of the map, plus MIS estimates of the difference.
+ * Every sample is seeded from (seed, pixel, sample index)
  * alone, so images do not depend on the thread count or the pass split.
  *
  * Geometry is rebased to the bounding-box centre (in double) before Embree
@@ -38,6 +41,9 @@
 #include "image/image.h"
 #include "scene/scene.h"
 
+/* The full-map estimator's optional control variate: the SH projection of
+ * the map with texel luminance clamped to this many times the mean. */
+#define PRT_REFERENCE_CV_CLAMP 4.0
 /* Ray offset, relative to the scene's bounding radius. */
 #define PRT_REFERENCE_OFFSET 1e-5
 /* Phong exponents above this are treated as a perfect mirror (P_s a delta at R). */
@@ -71,6 +77,11 @@ typedef struct prt_reference_params {
      * average colour instead of the texel at q's UV: what the bake does
      * (exact per-pixel texturing stays on camera hits). Default false. */
     bool indirect_texture_average;
+    /* Full map with MIS: order of the control variate, 0 = none (default).
+     * It takes 20-30% off the noise of open scenes under skies and adds noise
+     * in enclosed ones (where the unoccluded integral it subtracts is mostly
+     * blocked), so it is opt-in. */
+    int control_variate_order;
     int build_threads;        /* Embree BVH build threads, 0 = all */
 } prt_reference_params;
 

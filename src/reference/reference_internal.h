@@ -48,6 +48,11 @@ struct prt_reference {
     int order;               /* 0: the full map */
     double sh[3 * PRT_SH_MAX_COEFFS];
     double cosine_factors[PRT_SH_MAX_ORDER]; /* zonal factors of max(cos, 0) / pi */
+    /* Control variate of the full-map estimator (0: none). */
+    int cv_order;
+    double cv_sh[3 * PRT_SH_MAX_COEFFS];
+    double cv_cosine[PRT_SH_MAX_ORDER];
+    double *cv_kernel;       /* material_count * cv_order Phong factors */
 };
 
 /* A shading point in the local frame. */
@@ -56,6 +61,7 @@ typedef struct prt_ref_surface {
     double rho[3], ks[3];
     double s;
     const double *kernel;    /* env_order > 0: the material's zonal factors */
+    const double *cv_kernel; /* cv_order > 0: the same at the control variate's order */
 } prt_ref_surface;
 
 /* Counter-based RNG: splitmix64 stepping, seeded from (seed, pixel, sample). */

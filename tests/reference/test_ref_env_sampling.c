@@ -99,6 +99,17 @@ static void sun(void)
                                   .rho_d = {rho, rho, rho}};
         double mean[3], se[3];
         prt_reference_exit_radiance(ref, &pt, n, mode == 2 ? 200000 : 20000, 5, mean, se);
+        if (mode == 0) { /* MIS with the control variate: unbiased too */
+            prt_reference *cvref = NULL;
+            prt_reference_params pc = {.control_variate_order = 4};
+            double cm[3], cse[3];
+            CHECK(prt_reference_create(&cvref, &scene, &env, &pc, &err), "create: %s", err.message);
+            if (cvref)
+                prt_reference_exit_radiance(cvref, &pt, n, 20000, 6, cm, cse);
+            CHECK(cvref && fabs(cm[0] - exact) <= 5 * cse[0], "control variate: %g +- %g vs %g",
+                  cm[0], cse[0], exact);
+            prt_reference_destroy(&cvref);
+        }
         se_mode[mode] = se[0] / sqrt(mode == 2 ? 10.0 : 1.0); /* per 20000 samples */
         char what[64];
         snprintf(what, sizeof what, "sun irradiance, %s", names[mode]);

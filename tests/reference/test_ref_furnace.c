@@ -136,8 +136,12 @@ static void furnace_glossy(void)
     prt_scene scene = {0};
     prt_image env = ref_constant_env(32, 16, 1.0);
     prt_error err;
+    /* Also with the control variate (its glossy part: P_s over the whole
+     * sphere minus the Monte Carlo of what the horizon removes). */
+    for (int cv = 0; cv <= 3; cv += 3) {
     prt_reference *ref = NULL;
-    bool ok = prt_reference_create(&ref, &scene, &env, &(prt_reference_params){0}, &err);
+    bool ok = prt_reference_create(&ref, &scene, &env,
+                                   &(prt_reference_params){.control_variate_order = cv}, &err);
     CHECK(ok, "create: %s", err.message);
     const double exps[3] = {0, 10, 300};
     for (int e = 0; ok && e < 3; e++)
@@ -154,6 +158,7 @@ static void furnace_glossy(void)
                 CHECK_NEAR(mean[0], 1, 5 * se[0] + 1e-9, "glossy at normal incidence");
         }
     prt_reference_destroy(&ref);
+    }
     prt_image_free(&env);
 }
 

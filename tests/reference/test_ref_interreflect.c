@@ -12,7 +12,7 @@
 #include "ref_scenes.h"
 #include "test.h"
 
-static void bowl(double a, int bounces, int samples, double extra_tol)
+static void bowl(double a, int bounces, int samples, double extra_tol, int cv)
 {
     prt_scene scene = {0};
     uint32_t m = ref_scene_material(&scene, a, 0, 0, 0);
@@ -21,7 +21,8 @@ static void bowl(double a, int bounces, int samples, double extra_tol)
     prt_image env = ref_constant_env(16, 8, 1.0);
     prt_reference *ref = NULL;
     prt_error err;
-    prt_reference_params p = {.policy = PRT_POLICY_INTERREFLECTED, .bounces = bounces};
+    prt_reference_params p = {.policy = PRT_POLICY_INTERREFLECTED, .bounces = bounces,
+                              .control_variate_order = cv};
     bool ok = prt_reference_create(&ref, &scene, &env, &p, &err);
     CHECK(ok, "create: %s", err.message);
     const double F = 0.5;
@@ -101,11 +102,12 @@ static void closed_box(void)
 
 int main(void)
 {
-    bowl(0.8, 0, 30000, 3e-3);
-    bowl(0.8, 1, 30000, 3e-3);
-    bowl(0.8, 2, 30000, 3e-3);
-    bowl(0.8, 5, 30000, 3e-3);
-    bowl(0.99, 50, 2000, 1e-2);
+    bowl(0.8, 0, 30000, 3e-3, 0);
+    bowl(0.8, 1, 30000, 3e-3, 0);
+    bowl(0.8, 2, 30000, 3e-3, 0);
+    bowl(0.8, 5, 30000, 3e-3, 0);
+    bowl(0.99, 50, 2000, 1e-2, 0);
+    bowl(0.8, 2, 30000, 3e-3, 4); /* with the control variate: still unbiased */
     closed_box();
     return prt_test_end("ref_interreflect");
 }

@@ -7,11 +7,12 @@
  *
  * The same scene at scales 1e-3 and 1e4 and translated by 1e5 (scale 10) must
  * give the same numbers: ray offsets are relative to the scene size and the
- * geometry is rebased before Embree sees it in float. */
+ * geometry is rebased before Embree sees it in float. The control variate
+ * (an exact SH integral minus its Monte Carlo estimate) must not bias it. */
 #include "ref_scenes.h"
 #include "test.h"
 
-static void run(double scale, double shift, const char *label)
+static void run(double scale, double shift, int cv, const char *label)
 {
     const double a = 0.6, r = 1.0, h = 1.5;
     prt_scene scene = {0};
@@ -27,7 +28,7 @@ static void run(double scale, double shift, const char *label)
     prt_image env = ref_constant_env(32, 16, 1.0);
     prt_reference *ref = NULL;
     prt_error err;
-    prt_reference_params p = {.policy = PRT_POLICY_SHADOWED};
+    prt_reference_params p = {.policy = PRT_POLICY_SHADOWED, .control_variate_order = cv};
     bool ok = prt_reference_create(&ref, &scene, &env, &p, &err);
     CHECK(ok, "%s: create: %s", label, err.message);
     const double ds[5] = {0, 0.5, 1.0, 2.0, 3.5};
@@ -50,9 +51,10 @@ static void run(double scale, double shift, const char *label)
 
 int main(void)
 {
-    run(1, 0, "unit");
-    run(1e-3, 0, "scale 1e-3");
-    run(1e4, 0, "scale 1e4");
-    run(10, 1e5, "scale 10 at 1e5");
+    run(1, 0, 0, "unit");
+    run(1, 0, 5, "unit, control variate order 5");
+    run(1e-3, 0, 0, "scale 1e-3");
+    run(1e4, 0, 0, "scale 1e4");
+    run(10, 1e5, 0, "scale 10 at 1e5");
     return prt_test_end("ref_sphere_plane");
 }
