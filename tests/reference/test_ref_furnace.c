@@ -139,25 +139,25 @@ static void furnace_glossy(void)
     /* Also with the control variate (its glossy part: P_s over the whole
      * sphere minus the Monte Carlo of what the horizon removes). */
     for (int cv = 0; cv <= 3; cv += 3) {
-    prt_reference *ref = NULL;
-    bool ok = prt_reference_create(&ref, &scene, &env,
-                                   &(prt_reference_params){.control_variate_order = cv}, &err);
-    CHECK(ok, "create: %s", err.message);
-    const double exps[3] = {0, 10, 300};
-    for (int e = 0; ok && e < 3; e++)
-        for (double gamma = 0; gamma < 1.5; gamma += 0.3) {
-            prt_reference_point pt = {.p = {0, 0, 0}, .n = {0, 1, 0}, .ng = {0, 1, 0},
-                                      .k_s = {1, 1, 1}, .phong_s = exps[e]};
-            double v[3] = {sin(gamma), cos(gamma), 0}, mean[3], se[3];
-            prt_reference_exit_radiance(ref, &pt, v, 4000, 11 + e, mean, se);
-            double want = glossy_hemisphere_integral(exps[e], gamma);
-            char what[64];
-            snprintf(what, sizeof what, "glossy furnace s=%g gamma=%.1f", exps[e], gamma);
-            CHECK_NEAR(mean[0], want, 5 * se[0] + 1e-9, what);
-            if (gamma == 0)
-                CHECK_NEAR(mean[0], 1, 5 * se[0] + 1e-9, "glossy at normal incidence");
-        }
-    prt_reference_destroy(&ref);
+        prt_reference *ref = NULL;
+        bool ok = prt_reference_create(&ref, &scene, &env,
+                                       &(prt_reference_params){.control_variate_order = cv}, &err);
+        CHECK(ok, "create: %s", err.message);
+        const double exps[3] = {0, 10, 300};
+        for (int e = 0; ok && e < 3; e++)
+            for (double gamma = 0; gamma < 1.5; gamma += 0.3) {
+                prt_reference_point pt = {.p = {0, 0, 0}, .n = {0, 1, 0}, .ng = {0, 1, 0},
+                                          .k_s = {1, 1, 1}, .phong_s = exps[e]};
+                double v[3] = {sin(gamma), cos(gamma), 0}, mean[3], se[3];
+                prt_reference_exit_radiance(ref, &pt, v, 4000, 11 + e, mean, se);
+                double want = glossy_hemisphere_integral(exps[e], gamma);
+                char what[64];
+                snprintf(what, sizeof what, "glossy furnace s=%g gamma=%.1f", exps[e], gamma);
+                CHECK_NEAR(mean[0], want, 5 * se[0] + 1e-9, what);
+                if (gamma == 0)
+                    CHECK_NEAR(mean[0], 1, 5 * se[0] + 1e-9, "glossy at normal incidence");
+            }
+        prt_reference_destroy(&ref);
     }
     prt_image_free(&env);
 }
