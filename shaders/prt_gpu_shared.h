@@ -12,11 +12,6 @@
 #define PRT_GPU_MAX_ORDER 8
 #define PRT_GPU_MAX_COEFFS (PRT_GPU_MAX_ORDER * PRT_GPU_MAX_ORDER)
 
-/* Highest order whose glossy coefficients c (3 N^2 floats per vertex) fit
- * the vertex-to-fragment interface as interpolated varyings (27 vec4 at
- * order 6, plus 3 more: 120 of the 128 components Vulkan guarantees... and
- * of the 32 vertex attributes: 27 + 5). Diffuse-only renders go to order 8. */
-#define PRT_GPU_MAX_GLOSSY_ORDER 6
 /* vec4s holding 3 N^2 floats: the per-vertex glossy output stride. */
 #define PRT_GPU_GLOSSY_VEC4(order) ((3 * (order) * (order) + 3) / 4)
 
@@ -28,12 +23,21 @@
 
 /* Raster descriptor set 0 (shade.vert, shade.frag, background.frag). The
  * mesh arrives as vertex attributes (indexed draws, one per material):
- * 0 position, 1 normal, 2 uv, 3 colour, 4 diffuse exit (relight output),
- * 5.. the glossy coefficients c = M L (relight output), vec4s. */
+ * 0 position, 1 normal, 2 uv, 3 colour, 4 diffuse exit (relight output).
+ * Glossy fragments fetch their triangle's three corners' c = M L themselves
+ * (texel buffers, by gl_PrimitiveID) and blend them with the barycentrics
+ * of the interpolated position: three varyings instead of 3 N^2 / 4 more,
+ * which lavapipe's per-triangle setup pays for in every triangle. */
 #define PRT_SHADE_BIND_FRAME 0
-#define PRT_SHADE_BIND_MATERIALS 1  /* prt_gpu_material[] */
-#define PRT_SHADE_BIND_TEXTURES 2   /* sampler2D[max(1, texture count)], sRGB */
-#define PRT_SHADE_BIND_ENV 3        /* sampler2D lat-long environment, RGBA32F */
+#define PRT_SHADE_BIND_TEXTURES 1   /* sampler2D[max(1, texture count)], sRGB */
+#define PRT_SHADE_BIND_ENV 2        /* sampler2D lat-long environment, RGBA32F */
+#define PRT_SHADE_BIND_TRI_INDICES 3 /* usamplerBuffer R32UI: the material-sorted index list */
+#define PRT_SHADE_BIND_POSITIONS 4  /* samplerBuffer RGBA32F: object-space positions */
+#define PRT_SHADE_BIND_GLOSSY 5     /* samplerBuffer RGBA32F: per-vertex c, GLOSSY_VEC4 texels each */
+#define PRT_SHADE_BINDINGS 6
+/* The draw's material and first triangle are shade.frag's push constants
+ * (prt_gpu_shade_push): uniform for the draw, and cheap on lavapipe, where
+ * storage-buffer loads go lane by lane. */
 
 #ifdef VULKAN
 /* Per-frame data (std140). model: object to world (rotation about the box
@@ -44,17 +48,20 @@
  * unrotated map's direction (R_env^-1). viewport: width, height. light:
  * environment coefficients rotated into object space, one plane per colour
  * (channel c's coefficient i at light[c N4 + i / 4][i % 4], N4 =
- * PRT_GPU_MAX_COEFFS / 4), zero beyond N^2, ready for vec4 dot products. */
+ * PRT_GPU_MAX_COEFFS / 4), zero beyond N^2, ready for vec4 dot products.
+ * weights: the diffuse and glossy terms' factors (1, 1 unless
+ * prt_render_view.weighted; prt view's D/L/G keys). */
 #define PRT_FRAME_BLOCK(binding_)                                                   \
     layout(std140, set = 0, binding = binding_) uniform Frame {                     \
         mat4 view; mat4 proj; mat4 model;                                           \
         vec4 cam_pos_obj; vec4 cam_u; vec4 cam_v; vec4 cam_w;                       \
         mat4 env_inv; vec4 viewport;                                                \
         vec4 light[3 * PRT_GPU_MAX_COEFFS / 4];                                     \
+        vec4 weights;                                                               \
     } frame;
 
-/* std430: rho_d (rgb), k_s (rgb), phong f_l for l = 0..7, info = (texture or
- * -1, double sided, glossy, 0). */
+/* Push-constant layout (std430 rules): rho_d (rgb), k_s (rgb), phong f_l for
+ * l = 0..7, info = (texture or -1, double sided, glossy, 0). */
 struct prt_gpu_material {
     vec4 rho_d;
     vec4 k_s;
@@ -71,13 +78,15 @@ typedef struct prt_gpu_frame {
     float env_inv[16];
     float viewport[4];
     float light[3 * PRT_GPU_MAX_COEFFS];
+    float weights[4]; /* diffuse, glossy, 0, 0 */
 } prt_gpu_frame;
 _Static_assert(offsetof(prt_gpu_frame, cam_pos_obj) == 192, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, env_inv) == 256, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, light) == 336, "std140 Frame layout");
-_Static_assert(sizeof(prt_gpu_frame) == 336 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
+_Static_assert(offsetof(prt_gpu_frame, weights) == 336 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame layout");
+_Static_assert(sizeof(prt_gpu_frame) == 352 + 12 * PRT_GPU_MAX_COEFFS, "std140 Frame size");
 _Static_assert(PRT_GPU_MAX_COEFFS % 4 == 0, "light planes are whole vec4s");
-_Static_assert(PRT_GPU_GLOSSY_VEC4(PRT_GPU_MAX_GLOSSY_ORDER) + 5 <= 32, "vertex attributes");
+
 
 typedef struct prt_gpu_material {
     float rho_d[4];
@@ -88,15 +97,20 @@ typedef struct prt_gpu_material {
 _Static_assert(sizeof(prt_gpu_material) == 80, "std430 material size");
 _Static_assert(offsetof(prt_gpu_material, info) == 64, "std430 material layout");
 
+typedef struct prt_gpu_shade_push {
+    prt_gpu_material material;
+    uint32_t first_triangle; /* gl_PrimitiveID counts from the draw's first */
+    uint32_t pad[3];
+} prt_gpu_shade_push;
+_Static_assert(offsetof(prt_gpu_shade_push, first_triangle) == 80, "push layout");
+_Static_assert(sizeof(prt_gpu_shade_push) <= 128, "guaranteed push-constant size");
+
 typedef struct prt_gpu_relight_push {
     uint32_t first;  /* global index of the chunk's first item */
     uint32_t count;  /* items in this chunk */
     uint32_t stride; /* the chunk's capacity: SoA stride of its transfer data */
 } prt_gpu_relight_push;
 
-typedef struct prt_gpu_shade_push {
-    uint32_t material;
-} prt_gpu_shade_push;
 #endif
 
 #endif

@@ -41,6 +41,12 @@ typedef struct prt_render_params {
     bool timestamps;                /* GPU timestamps around compute and raster */
 } prt_render_params;
 
+/* Which passes prt_renderer_record records (0: both). The relight outputs
+ * depend only on the light (coefficients and both rotations), so a viewer
+ * may record PRT_RENDER_RASTER alone while only the camera moves. */
+#define PRT_RENDER_RELIGHT 1u
+#define PRT_RENDER_RASTER 2u
+
 /* What one frame shows. camera.width/height must equal the target's size. */
 typedef struct prt_render_view {
     prt_camera camera;
@@ -49,6 +55,11 @@ typedef struct prt_render_view {
     /* World-frame environment coefficients, [3 i + c], at least the
      * renderer's order squared rows; NULL: keep the previous frame's. */
     const double *env_coeffs;
+    unsigned passes;                /* PRT_RENDER_* bits; 0 = both */
+    /* prt view: factors on the diffuse and glossy terms when weighted is
+     * set (glossy off = glossy_weight 0); unweighted (the default) = 1, 1. */
+    bool weighted;
+    float diffuse_weight, glossy_weight;
 } prt_render_view;
 
 /* A transfer chunk: items [first, first + count), SoA with stride items. */
@@ -73,9 +84,10 @@ typedef struct prt_renderer {
     float bounds_min[3], bounds_max[3];
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
 
-    int glossy_variant;             /* shader variant: glossy order, 0 = diffuse only */
     prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
-    prt_gpu_buffer indices, positions, normals, uvs, colors, materials;
+    prt_gpu_buffer indices, positions, positions4, normals, uvs, colors;
+    VkBufferView shade_views[3];    /* indices, positions4, glossy_out as texel buffers */
+    prt_gpu_material *materials;    /* per material, pushed with its draw */
     int32_t *slots;                 /* vertex -> glossy slot (host copy, for read-back) */
     prt_render_chunk *diffuse_chunks, *glossy_chunks;
     uint32_t diffuse_chunk_count, glossy_chunk_count;
@@ -89,7 +101,8 @@ typedef struct prt_renderer {
 
     VkDescriptorSetLayout relight_dsl, shade_dsl;
     VkPipelineLayout relight_layout, shade_layout;
-    VkPipeline relight_diffuse, relight_glossy, shade_cull, shade_nocull, background;
+    VkPipeline relight_diffuse, relight_glossy, background;
+    VkPipeline shade_cull[2], shade_nocull[2]; /* [0] diffuse-only shaders, [1] glossy */
     VkRenderPass render_pass;
     VkDescriptorPool pool;
     VkDescriptorSet shade_set;
@@ -100,8 +113,8 @@ typedef struct prt_renderer {
 } prt_renderer;
 
 /* Creates every GPU resource for file's transfer of params->policy (the
- * file must hold it; orders 1..8, glossy materials up to order 6). file may
- * be freed afterwards. */
+ * file must hold it; orders 1..8). Glossy materials need gl_PrimitiveID in
+ * fragment shaders (geometryShader feature). file may be freed afterwards. */
 bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
                          const prt_render_params *params, prt_error *err);
 /* NULL-safe, accepts a half-built renderer; waits for the device first. */

@@ -47,6 +47,13 @@ void prt_view_state_init(prt_view_state *s, const prt_camera *cam, int env_count
     memcpy(s->home_env_rot, s->env_rot, sizeof s->env_rot);
 }
 
+void prt_view_state_set_policies(prt_view_state *s, unsigned mask, int initial)
+{
+    s->policy_mask = mask;
+    s->policy_count = 3;
+    s->policy_index = initial;
+}
+
 void prt_view_state_camera(const prt_view_state *s, prt_camera *cam)
 {
     double yaw = s->yaw_deg * M_PI / 180, pitch = s->pitch_deg * M_PI / 180;
@@ -65,6 +72,14 @@ static void rotate_world(double r[9], double ax, double ay, double az, double de
     double axis[3] = {ax, ay, az}, q[9];
     prt_rot_axis_angle(axis, deg, q);
     prt_rot_mul(q, r, r);
+}
+
+/* Weights move in steps of 0.1 on the grid k / 10, so that ten presses
+ * reach exactly 0 and coming back gives exactly 1 (no drift from adding a
+ * binary 0.1). */
+static double weight_step(double w, double sign)
+{
+    return clamp(round(w * 10 + sign) / 10, 0, 4);
 }
 
 static int wrap(int i, int n)
@@ -87,13 +102,13 @@ void prt_view_key(prt_view_state *s, prt_key key, bool shift)
     case PRT_KEY_2:
     case PRT_KEY_3: {
         int want = key - PRT_KEY_1;
-        if (want < s->policy_count)
+        if (want < s->policy_count && (!s->policy_mask || (s->policy_mask >> want & 1u)))
             s->policy_index = want;
         break;
     }
     case PRT_KEY_G: s->glossy_on = !s->glossy_on; break;
-    case PRT_KEY_D: s->diffuse_weight = clamp(s->diffuse_weight + 0.1 * sign, 0, 4); break;
-    case PRT_KEY_L: s->glossy_weight = clamp(s->glossy_weight + 0.1 * sign, 0, 4); break;
+    case PRT_KEY_D: s->diffuse_weight = weight_step(s->diffuse_weight, sign); break;
+    case PRT_KEY_L: s->glossy_weight = weight_step(s->glossy_weight, sign); break;
     case PRT_KEY_E: s->exposure_ev = clamp(s->exposure_ev + 0.5 * sign, -16, 16); break;
     case PRT_KEY_V: s->vsync = !s->vsync; break;
     case PRT_KEY_P: s->screenshot_requests++; break;

@@ -49,7 +49,23 @@ int main(void)
     prt_view_key(&s, PRT_KEY_1, false);
     CHECK(s.policy_index == 0, "policy 1 selected");
 
+    /* With a mask, keys name policies: a file holding shadowed and
+     * interreflected only ignores 1. */
+    prt_view_state_set_policies(&s, 6u, 2);
+    prt_view_key(&s, PRT_KEY_1, false);
+    CHECK(s.policy_index == 2, "unstored policy 1 ignored: %d", s.policy_index);
+    prt_view_key(&s, PRT_KEY_2, false);
+    CHECK(s.policy_index == 1, "policy 2 = shadowed: %d", s.policy_index);
+
     prt_view_key(&s, PRT_KEY_E, true);
+    /* With a mask, keys name policies: a file holding shadowed and
+     * interreflected only ignores 1. */
+    prt_view_state_set_policies(&s, 6u, 2);
+    prt_view_key(&s, PRT_KEY_1, false);
+    CHECK(s.policy_index == 2, "unstored policy 1 ignored: %d", s.policy_index);
+    prt_view_key(&s, PRT_KEY_2, false);
+    CHECK(s.policy_index == 1, "policy 2 = shadowed: %d", s.policy_index);
+
     prt_view_key(&s, PRT_KEY_E, true);
     CHECK_NEAR(s.exposure_ev, 1.0, 1e-12, "shift+E raises exposure by 0.5 EV a press");
     prt_view_key(&s, PRT_KEY_G, false);
@@ -57,6 +73,16 @@ int main(void)
     for (int k = 0; k < 20; k++)
         prt_view_key(&s, PRT_KEY_D, false);
     CHECK(s.diffuse_weight == 0, "diffuse weight clamps at 0");
+    for (int k = 0; k < 10; k++)
+        prt_view_key(&s, PRT_KEY_D, true);
+    CHECK(s.diffuse_weight == 1, "ten shift+D from 0 give exactly 1: %.17g", s.diffuse_weight);
+    for (int k = 0; k < 10; k++)
+        prt_view_key(&s, PRT_KEY_L, false);
+    CHECK(s.glossy_weight == 0, "ten L from 1 give exactly 0: %.17g", s.glossy_weight);
+    prt_view_key(&s, PRT_KEY_L, true);
+    prt_view_key(&s, PRT_KEY_L, true);
+    prt_view_key(&s, PRT_KEY_L, true);
+    CHECK(s.glossy_weight == 0.3, "three shift+L: 0.3 (%.17g)", s.glossy_weight);
 
     /* Orbit drag moves the camera; pitch is clamped short of the pole. */
     prt_view_mouse_button(&s, 0, true, false, 100, 100);
