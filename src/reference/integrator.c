@@ -302,10 +302,49 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
     if (max3(s->rho) > 0) {
         double w[3], base[3], d[3];
         sh_convolve(ref, ref->cosine_factors, s->n, base);
-        sample_cosine(s->n, rng, w);
-        sh_deficit(ref, s, w, false, indirect, bounces, rng, d);
         for (int c = 0; c < 3; c++)
-            out[c] += s->rho[c] * (base[c] + d[c]); /* (rho / pi) cos / (cos / pi) */
+            out[c] += s->rho[c] * base[c];
+        /* Where |L_N| is large (a sun's lobe), occlusion is sampled by |L_N|
+         * too: MIS of that table and cosine samples for the blocked part;
+         * indirect light from the cosine sample alone. */
+        bool table = ref->sh_dist.total > 0;
+        if (table) {
+            double xi[4] = {prt_ref_rand(rng), prt_ref_rand(rng), prt_ref_rand(rng),
+                            prt_ref_rand(rng)};
+            double e[3];
+            double pe = prt_env_dist_sample(&ref->sh_dist, xi, e);
+            prt_rot_apply(ref->env_rot, e, w);
+            double cn = dot3(s->n, w);
+            if (cn > 0 && trace(ref, s, w, false, NULL) != RAY_ESCAPED) {
+                double ln[3], wgt = power_heuristic(pe, cn / M_PI);
+                prt_ref_env(ref, w, true, ln);
+                for (int c = 0; c < 3; c++)
+                    out[c] -= s->rho[c] * ln[c] * cn / M_PI * wgt / pe;
+            }
+        }
+        double cn = sample_cosine(s->n, rng, w);
+        double wgt = 1;
+        if (table) {
+            double e[3];
+            prt_rot_apply(ref->env_rot_inv, w, e);
+            wgt = power_heuristic(cn / M_PI, prt_env_dist_pdf(&ref->sh_dist, e));
+        }
+        prt_ref_surface q;
+        int hit = trace(ref, s, w, indirect, &q);
+        if (hit != RAY_ESCAPED) {
+            double ln[3];
+            prt_ref_env(ref, w, true, ln);
+            for (int c = 0; c < 3; c++)
+                d[c] = -ln[c] * wgt;
+            if (hit == RAY_HIT) {
+                double lq[3];
+                prt_ref_shade(ref, &q, NULL, bounces - 1, rng, lq);
+                for (int c = 0; c < 3; c++)
+                    d[c] += lq[c];
+            }
+            for (int c = 0; c < 3; c++)
+                out[c] += s->rho[c] * d[c]; /* (rho / pi) cos / (cos / pi) */
+        }
     }
     if (v && max3(s->ks) > 0) {
         double r[3], w[3], base[3], d[3], sv = fmin(s->s, PRT_REFERENCE_MIRROR_S);

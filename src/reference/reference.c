@@ -42,6 +42,7 @@ void prt_reference_destroy(prt_reference **pref)
         free(ref->textures[i].rgb);
     free(ref->textures);
     prt_env_dist_free(&ref->env);
+    prt_env_dist_free(&ref->sh_dist);
     free(ref);
     *pref = NULL;
 }
@@ -99,6 +100,36 @@ static void project_env(const prt_image *env, int order, double *coeffs)
                     coeffs[3 * k + c] += p[c] * y[k] * omega;
         }
     }
+}
+
+/* A sampling table of |L_N| (the largest channel magnitude) on a lat-long
+ * grid fine enough for order N: 8N x 4N texels, at least 64 x 32. */
+static bool build_sh_table(prt_reference *ref, prt_error *err)
+{
+    int h = 4 * ref->order < 32 ? 32 : 4 * ref->order, w = 2 * h;
+    prt_image mag;
+    if (!prt_image_create(&mag, w, h, 3, err))
+        return false;
+    int n = prt_sh_count(ref->order);
+    double y[PRT_SH_MAX_COEFFS];
+    for (int j = 0; j < h; j++)
+        for (int i = 0; i < w; i++) {
+            double d[3];
+            prt_latlong_to_dir((i + 0.5) / w, (j + 0.5) / h, d);
+            prt_sh_eval_d(ref->order, d, y);
+            double m = 0;
+            for (int c = 0; c < 3; c++) {
+                double v = 0;
+                for (int k = 0; k < n; k++)
+                    v += ref->sh[3 * k + c] * y[k];
+                m = fmax(m, fabs(v));
+            }
+            float *p = prt_image_pixel(&mag, i, j);
+            p[0] = p[1] = p[2] = (float)m; /* luminance weights sum to 1 */
+        }
+    bool ok = prt_env_dist_build(&ref->sh_dist, &mag, err);
+    prt_image_free(&mag);
+    return ok;
 }
 
 /* The control variate: the order-N projection of the map with every texel's
@@ -315,6 +346,7 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
     if (ok && ref->order > 0) {
         project_env(env, ref->order, ref->sh);
         prt_ref_phong_factors(ref->order, 1.0, ref->cosine_factors); /* P_1 = cos / pi */
+        ok = build_sh_table(ref, err);
         ref->kernel = malloc((size_t)(ref->material_count ? ref->material_count : 1) * ref->order *
                              sizeof(double));
         if (!ref->kernel)

@@ -48,6 +48,7 @@ struct prt_reference {
     int order;               /* 0: the full map */
     double sh[3 * PRT_SH_MAX_COEFFS];
     double cosine_factors[PRT_SH_MAX_ORDER]; /* zonal factors of max(cos, 0) / pi */
+    prt_env_dist sh_dist;    /* env_order > 0: sampling table of |L_N| (map frame) */
     /* Control variate of the full-map estimator (0: none). */
     int cv_order;
     double cv_sh[3 * PRT_SH_MAX_COEFFS];
