@@ -13,6 +13,7 @@
 #include "bake/transfer.h"
 #include "core/camera.h"
 #include "core/rotation.h"
+#include "view/controls.h"
 #include "view/viewer.h"
 
 #define MAX_ENV_ARGS 256
@@ -171,6 +172,17 @@ int prt_cmd_view(int argc, char **argv)
     if (vp.screenshot && !vp.frames)
         return prt_cli_usage_error(&cli, "--screenshot needs --frames N (it saves the last frame; press P "
                                          "for screenshots in an interactive run)");
+    if (vp.keys) { /* usage errors before any window opens */
+        static prt_key keys[PRT_VIEW_MAX_KEYS];
+        static bool shifts[PRT_VIEW_MAX_KEYS];
+        int n = 0;
+        prt_error kerr;
+        if (!prt_view_parse_keys(vp.keys, keys, shifts, PRT_VIEW_MAX_KEYS, &n, &kerr))
+            return prt_cli_usage_error(&cli, "%s", kerr.message);
+        if (vp.frames && n > vp.frames)
+            return prt_cli_usage_error(&cli, "--keys has %d keys but --frames is %d (one key a frame)", n,
+                                       vp.frames);
+    }
     if (policy_name && (vp.policy = prt_policy_parse(policy_name)) < 0)
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, interreflected)",
                                    policy_name);

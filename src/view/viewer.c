@@ -30,7 +30,6 @@
 
 #define FRAMES_IN_FLIGHT 2
 #define TITLE_SECONDS 0.25
-#define MAX_KEYS 4096
 
 typedef struct frame_slot {
     VkCommandBuffer cmd;
@@ -254,11 +253,11 @@ static bool switch_env(viewer *v, bool scripted, prt_error *err)
     if (st == PRT_ENV_PENDING)
         return true;
     if (st == PRT_ENV_FAILED) {
+        if (scripted)
+            return prt_fail(err, "%s", slot->err.message);
         if (!slot->reported)
             fprintf(stderr, "prt: view: %s (keeping %s)\n", slot->err.message, v->envs.slots[v->shown_env].name);
         slot->reported = true;
-        if (scripted)
-            return prt_fail(err, "%s", slot->err.message);
         return true;
     }
     for (int p = 0; p < 3; p++)
@@ -377,13 +376,13 @@ static int default_policy(unsigned stored)
 
 bool prt_viewer_run(const prt_viewer_params *p, prt_error *err)
 {
-    static prt_key keys[MAX_KEYS];
-    static bool shifts[MAX_KEYS];
+    static prt_key keys[PRT_VIEW_MAX_KEYS];
+    static bool shifts[PRT_VIEW_MAX_KEYS];
     int key_count = 0;
-    if (p->keys && !prt_view_parse_keys(p->keys, keys, shifts, MAX_KEYS, &key_count, err))
+    if (p->keys && !prt_view_parse_keys(p->keys, keys, shifts, PRT_VIEW_MAX_KEYS, &key_count, err))
         return false;
     if (p->frames > 0 && key_count > p->frames)
-        return prt_fail(err, "--keys has %d keys but --frames is %d (one key a frame)", key_count, p->frames);
+        return prt_fail(err, "view: --keys has %d keys but --frames is %d (one key a frame)", key_count, p->frames);
     viewer v;
     memset(&v, 0, sizeof v);
     v.p = p;

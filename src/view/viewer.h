@@ -10,6 +10,9 @@
 
 #include "core/error.h"
 
+/* Most scripted keys (--keys) one run takes. */
+#define PRT_VIEW_MAX_KEYS 4096
+
 typedef struct prt_viewer_params {
     const char *prt_path;
     const char *const *env_paths;  /* already expanded (directories listed) */
