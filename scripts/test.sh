@@ -54,7 +54,7 @@ fi
 fuzz_seconds=${PRT_FUZZ_SECONDS:-0}
 [ "${CI:-}" = true ] && fuzz_seconds=${PRT_FUZZ_SECONDS:-60}
 if [ "$fuzz_seconds" -gt 0 ]; then
-    for t in $(cd tests/fuzz && ls fuzz_*.c | sed 's/\.c$//'); do
+    for t in fuzz_image fuzz_gltf fuzz_prt; do
         if bash scripts/fuzz.sh "$fuzz_seconds" "$t"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
     done
 fi

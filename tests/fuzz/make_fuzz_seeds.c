@@ -1,0 +1,36 @@
+/* Writes the generated fuzz seeds: small valid .prt files (float32 and
+ * float16) and the same synthetic scene as .glb and .gltf (with an embedded
+ * PNG texture, uvs and vertex colours):  make_fuzz_seeds PRT_DIR GLTF_DIR */
+#include <stdio.h>
+
+#include "../prtfile/synthetic.h"
+
+int main(int argc, char **argv)
+{
+    if (argc != 3) {
+        fprintf(stderr, "usage: make_fuzz_seeds PRT_DIR GLTF_DIR\n");
+        return 2;
+    }
+    char path[4096];
+    prt_file f;
+    prt_error err;
+    synth_file(&f, 2, 2);
+    for (int half = 0; half < 2; half++) {
+        snprintf(path, sizeof path, "%s/seed_%s.prt", argv[1], half ? "f16" : "f32");
+        prt_write_options o = {.half = half != 0};
+        if (!prt_file_write(path, &f, &o, &err)) {
+            fprintf(stderr, "%s\n", err.message);
+            return 1;
+        }
+    }
+    const char *ext[] = {"glb", "gltf"};
+    for (int k = 0; k < 2; k++) {
+        snprintf(path, sizeof path, "%s/grid.%s", argv[2], ext[k]);
+        if (!prt_scene_write_gltf(path, &f.scene, &err)) {
+            fprintf(stderr, "%s\n", err.message);
+            return 1;
+        }
+    }
+    prt_file_free(&f);
+    return 0;
+}
