@@ -4,8 +4,11 @@
  * lighting PRT is exact up to the bake's Monte Carlo noise and vertex
  * interpolation, so the two must agree closely.
  *
- * usage: test_prt_truth MODEL ORDER SPP ENV... (MODEL relative to the shared
- * assets, or "default" for the bundled scene with its glossy knot)
+ * usage: test_prt_truth MODEL ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED
+ *        LIMIT_VERTEX ENV... (MODEL relative to the shared assets, or "default"
+ * for the bundled scene with its glossy knot; limits are relative RMSE, their
+ * measured reasons in meson.build; PRT_TRUTH_SAMPLES=S overrides the bake's
+ * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images)
  *
  * For each map, each policy (unshadowed, shadowed, interreflected with one
  * bounce; one bake at S = 4096 holds all three) it renders the default view of
@@ -18,11 +21,14 @@
  * variance s^2 per pixel channel:
  *   E |a - r1|^2 = |a - truth|^2 + s^2,  E |r1 - r2|^2 = 2 s^2,
  * so |a - truth|^2 ~ (|a - r1|^2 + |a - r2|^2) / 2 - |r1 - r2|^2 / 2, divided
- * by sum |(r1 + r2) / 2|^2. Threshold 1% (issue #6). Without the correction
- * the reference would need ~40k spp per pixel to push its noise (about 12% at
- * 256 spp on the teapot under a studio map, measured) below 1%. The reference
- * noise itself must stay below 5% so that the correction is a correction,
- * not the whole result. */
+ * by sum |(r1 + r2) / 2|^2 (the reference's variance cancels exactly; what
+ * is left, e1.e2, is printed as +-). Without the correction the reference
+ * would need ~40k spp per pixel to push its noise (about 12% at 256 spp on
+ * the teapot under a studio map, measured) below 1%.
+ *
+ * A second check needs no image: the diffuse integral at the vertices
+ * (vertex_error), which separates vertex interpolation from the bake's noise
+ * and from any disagreement of the two implementations. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
