@@ -48,6 +48,10 @@
 #include "test.h"
 
 #define SIZE 96
+/* Samples per vertex of the vertex-level check: its noise (printed) must be
+ * well below the limit, since subtracting the variance is only as good as the
+ * variance estimate (2048 left +-2% at order 5 under the studio map). */
+#define VERTEX_SAMPLES 16384
 #define BAKE_SAMPLES 4096
 /* Relative RMS noise of one reference at most: measured 4-12% at 512 spp;
  * the estimate's own uncertainty (printed as +-) grows with its square. */
@@ -144,7 +148,8 @@ static bool render_reference(const prt_reference *ref, const prt_camera *cam, in
  * reference at the vertex (rho_d = 1, k_s = 0), noise-corrected with the
  * reference's own standard errors. What is left is the bake's Monte Carlo
  * noise and any disagreement of the two implementations. */
-static double vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse, int samples)
+static double vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse, int samples,
+                           double *rel_noise)
 {
     uint32_t step = sc->vertex_count / 400 + 1;
     double diff = 0, var = 0, sum = 0;
@@ -164,6 +169,7 @@ static double vertex_error(const prt_reference *ref, const prt_scene *sc, const 
             sum += mean[c] * mean[c];
         }
     }
+    *rel_noise = sum > 0 ? sqrt(var / sum) : INFINITY;
     return sum > 0 ? sqrt(fmax(diff - var, 0) / sum) : INFINITY;
 }
 
@@ -233,14 +239,15 @@ int main(int argc, char **argv)
                  render_reference(ref, &cam, spp, 1, &r1, &err) && render_reference(ref, &cam, spp, 2, &r2, &err);
             CHECK(ok, "%s", err.message);
             if (ok) {
-                double verr = vertex_error(ref, &f.scene, vdiff, 4 * spp);
+                double vnoise;
+                double verr = vertex_error(ref, &f.scene, vdiff, VERTEX_SAMPLES, &vnoise);
                 truth_stats s;
                 truth_compare(&a, &r1, &r2, &s);
                 dump(&a, &r1, &r2, order, e - 7, policy);
                 printf("%s %s order %d %-14s rel RMSE %.4f +- %.4f (raw %.4f, reference noise %.4f, %ld px); "
-                       "at vertices, diffuse only: %.4f\n",
+                       "at vertices, diffuse only: %.4f (reference noise %.4f)\n",
                        model, argv[e], order, prt_policy_name(policy), s.rel_bias, s.rel_sd, s.rel_raw,
-                       s.rel_noise, s.pixels, verr);
+                       s.rel_noise, s.pixels, verr, vnoise);
                 fflush(stdout);
                 CHECK(s.pixels >= 200, "only %ld object pixels compared", s.pixels);
                 CHECK(s.rel_noise <= MAX_REF_NOISE, "%s %s: reference noise %.4f > %.2f: raise SPP",
