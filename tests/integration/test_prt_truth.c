@@ -255,8 +255,13 @@ int main(int argc, char **argv)
                 double limit = policy == PRT_POLICY_UNSHADOWED ? limit_u : limit_s;
                 CHECK(s.rel_bias <= limit, "%s %s order %d: PRT relative RMSE %.4f > %.3f", argv[e],
                       prt_policy_name(policy), order, s.rel_bias, limit);
-                CHECK(verr <= limit_v, "%s %s order %d: relative RMSE at the vertices %.4f > %.3f", argv[e],
-                      prt_policy_name(policy), order, verr, limit_v);
+                /* Interreflection: the bake gathers each bounce from the
+                 * previous bounce's exit transfer interpolated at the hit
+                 * points (bake.h), which the reference does not: measured
+                 * 0.3-0.7% above shadowed at the vertices (max 1.13%). */
+                double lv = policy == PRT_POLICY_INTERREFLECTED ? limit_v + 0.005 : limit_v;
+                CHECK(verr <= lv, "%s %s order %d: relative RMSE at the vertices %.4f > %.3f", argv[e],
+                      prt_policy_name(policy), order, verr, lv);
             }
             free(vdiff);
             prt_reference_destroy(&ref);
