@@ -15,6 +15,11 @@
 # backdrop's large triangles) and of the glossy coefficients (default scene's
 # knot, Phong s = 61). Not the bake's noise: baking at S = 16384 instead of
 # 4096 gives the same image errors to three digits (teapot, order 5, studio).
+# And the dense Stanford bunny (36k vertices) meets 1% in the image for every
+# policy at order 3 under both maps (max 0.44%; not registered: its bake
+# alone takes 3 minutes here; run it by hand with
+#   build/tests/integration/test_prt_truth models/stanford-bunny/bunny.glb 3 512 0.01 0.01 0.01 MAPS...
+# with PRT_ASSETS=../shared/assets).
 truth_exe = executable('test_prt_truth', 'test_prt_truth.c', dependencies : test_dep)
 truth_env = test_env
 truth_env.set('PRT_VALIDATION', '1')
