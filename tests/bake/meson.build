@@ -12,3 +12,5 @@ test('bake_assets', executable('test_bake_assets', 'test_bake_assets.c', depende
   env : test_env, suite : ['cpu'], timeout : 120)
 test('bake_cli', find_program('sh'), args : [files('test_bake_cli.sh')], env : test_env,
   depends : prt_exe, suite : ['cli'], timeout : 120)
+test('bake_large', executable('test_bake_large', 'test_bake_large.c', dependencies : test_dep),
+  env : test_env, suite : ['hard'], timeout : 180)
