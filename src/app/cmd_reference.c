@@ -220,18 +220,13 @@ int prt_cmd_reference(int argc, char **argv)
     }
 
     /* The camera frames the unrotated bounds, as `prt render` does. */
-    prt_camera cam = {.width = width, .height = height, .fov_deg = fov};
+    prt_camera cam;
     prt_scene_update_bounds(&scene);
-    prt_camera_frame_bounds(&cam, scene.bounds_min, scene.bounds_max);
-    if (has_pos)
-        memcpy(cam.pos, cam_pos, sizeof cam.pos);
-    if (has_target)
-        memcpy(cam.target, cam_target, sizeof cam.target);
-    if (cam.pos[0] == cam.target[0] && cam.pos[1] == cam.target[1] && cam.pos[2] == cam.target[2]) {
-        status = prt_cli_usage_error(&cli, "--camera-pos and --camera-target coincide");
+    if (!prt_camera_from_flags(&cam, width, height, fov, has_pos ? cam_pos : NULL,
+                               has_target ? cam_target : NULL, scene.bounds_min, scene.bounds_max, &err)) {
+        status = prt_cli_usage_error(&cli, "%s", err.message);
         goto done;
     }
-    prt_camera_update(&cam);
 
     progress_state ps = {.t0 = prt_now_seconds(), .tty = isatty(2), .out_path = out_path};
     ps.last_write = ps.t0;

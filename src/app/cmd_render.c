@@ -147,25 +147,9 @@ int prt_cmd_render(int argc, char **argv)
         goto done;
     prt_render_view view;
     prt_render_view_default(&r, width, height, &view);
-    if (have_pos || have_target || fov != PRT_CAMERA_DEFAULT_FOV) {
-        if (have_pos)
-            memcpy(view.camera.pos, pos, sizeof pos);
-        if (have_target)
-            memcpy(view.camera.target, target, sizeof target);
-        view.camera.fov_deg = fov;
-        if (!have_pos) /* keep the framing distance for the new field of view */
-            prt_camera_frame_bounds(&view.camera, r.bounds_min, r.bounds_max);
-        if (have_target)
-            memcpy(view.camera.target, target, sizeof target);
-        double d = 0;
-        for (int i = 0; i < 3; i++)
-            d += (view.camera.pos[i] - view.camera.target[i]) * (view.camera.pos[i] - view.camera.target[i]);
-        if (!(d > 0)) {
-            prt_fail(&err, "--camera-pos and --camera-target must differ");
-            goto done;
-        }
-        prt_camera_update(&view.camera);
-    }
+    if (!prt_camera_from_flags(&view.camera, width, height, fov, have_pos ? pos : NULL,
+                               have_target ? target : NULL, r.bounds_min, r.bounds_max, &err))
+        goto done;
     memcpy(view.env_rotation, r_env, sizeof r_env);
     memcpy(view.object_rotation, r_obj, sizeof r_obj);
     view.env_coeffs = coeffs;

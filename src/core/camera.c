@@ -58,6 +58,26 @@ void prt_camera_frame_bounds(prt_camera *cam, const float bmin[3], const float b
     prt_camera_update(cam);
 }
 
+bool prt_camera_from_flags(prt_camera *cam, int width, int height, double fov, const double *pos,
+                           const double *target, const float bmin[3], const float bmax[3], prt_error *err)
+{
+    *cam = (prt_camera){.width = width, .height = height, .fov_deg = fov > 0 ? fov : PRT_CAMERA_DEFAULT_FOV};
+    prt_camera_frame_bounds(cam, bmin, bmax);
+    for (int i = 0; i < 3; i++) {
+        if (pos)
+            cam->pos[i] = pos[i];
+        if (target)
+            cam->target[i] = target[i];
+    }
+    double d = 0;
+    for (int i = 0; i < 3; i++)
+        d += (cam->pos[i] - cam->target[i]) * (cam->pos[i] - cam->target[i]);
+    if (!(d > 0))
+        return prt_fail(err, "--camera-pos and --camera-target must differ");
+    prt_camera_update(cam);
+    return true;
+}
+
 void prt_camera_ray(const prt_camera *cam, double px, double py, double dir[3])
 {
     double aspect = (double)cam->width / cam->height;

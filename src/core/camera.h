@@ -9,6 +9,10 @@
 #ifndef PRT_CORE_CAMERA_H
 #define PRT_CORE_CAMERA_H
 
+#include <stdbool.h>
+
+#include "core/error.h"
+
 typedef struct prt_camera {
     double pos[3], target[3];
     double fov_deg;     /* vertical field of view */
@@ -24,6 +28,12 @@ typedef struct prt_camera {
  * sphere fills 90% of the smaller image extent; fov keeps its value (or the
  * default when 0). Calls prt_camera_update. */
 void prt_camera_frame_bounds(prt_camera *cam, const float bmin[3], const float bmax[3]);
+/* The camera of the command-line flags shared by render, view and reference:
+ * frames the box (prt_camera_frame_bounds) at width x height with fov (0 =
+ * default), then pos and target, where not NULL, replace the framed ones.
+ * Fails (naming the flags) when they coincide. */
+bool prt_camera_from_flags(prt_camera *cam, int width, int height, double fov, const double *pos,
+                           const double *target, const float bmin[3], const float bmax[3], prt_error *err);
 /* Recomputes the basis after pos, target, fov or size changed. */
 void prt_camera_update(prt_camera *cam);
 /* Primary ray through image position (px, py) in pixels (pixel centres at

@@ -143,28 +143,8 @@ static bool start_camera(viewer *v, prt_camera *cam, prt_error *err)
 {
     const prt_viewer_params *p = v->p;
     const prt_renderer *r = &v->renderers[v->first];
-    prt_render_view view;
-    prt_render_view_default(r, p->width, p->height, &view);
-    *cam = view.camera;
-    double fov = p->fov > 0 ? p->fov : PRT_CAMERA_DEFAULT_FOV;
-    if (p->have_pos || p->have_target || fov != PRT_CAMERA_DEFAULT_FOV) {
-        if (p->have_pos)
-            memcpy(cam->pos, p->pos, sizeof p->pos);
-        if (p->have_target)
-            memcpy(cam->target, p->target, sizeof p->target);
-        cam->fov_deg = fov;
-        if (!p->have_pos) /* keep the framing distance for the new field of view */
-            prt_camera_frame_bounds(cam, r->bounds_min, r->bounds_max);
-        if (p->have_target)
-            memcpy(cam->target, p->target, sizeof p->target);
-        double d = 0;
-        for (int i = 0; i < 3; i++)
-            d += (cam->pos[i] - cam->target[i]) * (cam->pos[i] - cam->target[i]);
-        if (!(d > 0))
-            return prt_fail(err, "--camera-pos and --camera-target must differ");
-        prt_camera_update(cam);
-    }
-    return true;
+    return prt_camera_from_flags(cam, p->width, p->height, p->fov, p->have_pos ? p->pos : NULL,
+                                 p->have_target ? p->target : NULL, r->bounds_min, r->bounds_max, err);
 }
 
 static bool create_frames(viewer *v, prt_error *err)
