@@ -8,7 +8,7 @@
 # the vertices the issue's 1% holds for every policy, order and map (PRT's
 # per-vertex diffuse against the reference at the vertex, 16384 samples:
 # measured 0.0-0.9%). In the image it holds for unshadowed diffuse at order
-# 3; elsewhere the measured error (2026-12-14; seeds fixed, so results are
+# 3 under grace (0.4%) but not under studio (1.3%); elsewhere the measured error (2026-12-14; seeds fixed, so results are
 # reproducible) is dominated by vertex interpolation: of visibility (teapot:
 # darkness interpolated from handle and spout vertices inside the body,
 # whose patches interpenetrate; default scene: the knot's shadow across the
@@ -27,7 +27,8 @@ truth_maps = ['env/debevec/grace_latlong.hdr', 'env/polyhaven-1k/studio_small_03
 foreach c : [
     # name, model, order, limits (measured maxima in the comment)
     ['teapot_order3', 'models/newell-teapot/teapot.glb', '3',
-     '0.01', '0.04', '0.01'],    # U 0.4%, S/I 3.5%
+     '0.02', '0.04', '0.01'],    # U 1.3% (studio: its small bright lights vary within
+                                 # triangles; 0.02% at the vertices), S/I 3.6%
     ['teapot_order5', 'models/newell-teapot/teapot.glb', '5',
      '0.035', '0.06', '0.01'],   # U 2.7% (+-0.9), S/I 5.3%, vertices 0.9%
     ['default_order3', 'default', '3',
