@@ -96,25 +96,33 @@ static double zonal_kernel(const double *f, int order, double t)
     return sum;
 }
 
+/* sum_l f_l sum_m c_lm Y_lm(E^-1 d) for order-N coefficients c ([3 i + ch],
+ * world frame of the map; E the env rotation): the map's SH reconstruction
+ * (f = NULL) or its convolution with a zonal kernel of factors f, at world
+ * direction d. Exact, both being band-limited. */
+static void sh_expand(const prt_reference *ref, int order, const double *coeffs, const double *f,
+                      const double d[3], double out[3])
+{
+    double e[3], y[PRT_SH_MAX_COEFFS];
+    prt_rot_apply(ref->env_rot_inv, d, e);
+    out[0] = out[1] = out[2] = 0;
+    if (!normalize3(e))
+        return;
+    prt_sh_eval_d(order, e, y);
+    for (int l = 0; l < order; l++)
+        for (int i = l * l; i < (l + 1) * (l + 1); i++)
+            for (int c = 0; c < 3; c++)
+                out[c] += (f ? f[l] : 1.0) * coeffs[3 * i + c] * y[i];
+}
+
 void prt_ref_env(const prt_reference *ref, const double w[3], bool lighting, double out[3])
 {
-    double d[3];
-    prt_rot_apply(ref->env_rot_inv, w, d);
     if (lighting && ref->order > 0) {
-        double y[PRT_SH_MAX_COEFFS];
-        int n = prt_sh_count(ref->order);
-        if (!normalize3(d)) {
-            out[0] = out[1] = out[2] = 0;
-            return;
-        }
-        prt_sh_eval_d(ref->order, d, y);
-        double acc[3] = {0, 0, 0};
-        for (int i = 0; i < n; i++)
-            for (int c = 0; c < 3; c++)
-                acc[c] += ref->sh[3 * i + c] * y[i];
-        memcpy(out, acc, sizeof acc);
+        sh_expand(ref, ref->order, ref->sh, NULL, w, out);
         return;
     }
+    double d[3];
+    prt_rot_apply(ref->env_rot_inv, w, d);
     prt_env_dist_radiance(&ref->env, d, out);
 }
 
@@ -244,23 +252,6 @@ static int trace(const prt_reference *ref, const prt_ref_surface *s, const doubl
                                                                              : RAY_BLOCKED;
 }
 
-/* sum_l f_l sum_m L_lm Y_lm(E^-1 d): the convolution of the (rotated) L_N with
- * the zonal kernel of factors f, at direction d (exact: both band-limited). */
-static void sh_convolve(const prt_reference *ref, const double *f, const double d[3],
-                        double out[3])
-{
-    double e[3], y[PRT_SH_MAX_COEFFS];
-    prt_rot_apply(ref->env_rot_inv, d, e);
-    out[0] = out[1] = out[2] = 0;
-    if (!normalize3(e))
-        return;
-    prt_sh_eval_d(ref->order, e, y);
-    for (int l = 0; l < ref->order; l++)
-        for (int i = l * l; i < (l + 1) * (l + 1); i++)
-            for (int c = 0; c < 3; c++)
-                out[c] += f[l] * ref->sh[3 * i + c] * y[i];
-}
-
 /* What a secondary ray from s along w brings minus what the unoccluded L_N
  * would: 0 where it escapes, -L_N(w) where blocked, L_q - L_N(w) at a hit
  * that reflects (indirect light). */
@@ -301,7 +292,7 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
     out[0] = out[1] = out[2] = 0;
     if (max3(s->rho) > 0) {
         double w[3], base[3], d[3];
-        sh_convolve(ref, ref->cosine_factors, s->n, base);
+        sh_expand(ref, ref->order, ref->sh, ref->cosine_factors, s->n, base);
         for (int c = 0; c < 3; c++)
             out[c] += s->rho[c] * base[c];
         /* Where |L_N| is large (a sun's lobe), occlusion is sampled by |L_N|
@@ -352,7 +343,7 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
         for (int i = 0; i < 3; i++)
             r[i] = 2 * nv * s->n[i] - v[i];
         normalize3(r);
-        sh_convolve(ref, s->kernel, r, base);
+        sh_expand(ref, ref->order, ref->sh, s->kernel, r, base);
         if (prt_ref_rand(rng) < 0.5) {
             double z = 2 * prt_ref_rand(rng) - 1, phi = 2 * M_PI * prt_ref_rand(rng);
             double rr = sqrt(fmax(0.0, 1 - z * z));
@@ -375,30 +366,7 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
  * the map with its brightest texels clamped (cv_order > 0). */
 static void cv_env(const prt_reference *ref, const double w[3], double out[3])
 {
-    double e[3], y[PRT_SH_MAX_COEFFS];
-    prt_rot_apply(ref->env_rot_inv, w, e);
-    out[0] = out[1] = out[2] = 0;
-    if (!normalize3(e))
-        return;
-    prt_sh_eval_d(ref->cv_order, e, y);
-    for (int i = 0; i < ref->cv_order * ref->cv_order; i++)
-        for (int c = 0; c < 3; c++)
-            out[c] += ref->cv_sh[3 * i + c] * y[i];
-}
-
-static void cv_convolve(const prt_reference *ref, const double *f, const double d[3],
-                        double out[3])
-{
-    double e[3], y[PRT_SH_MAX_COEFFS];
-    prt_rot_apply(ref->env_rot_inv, d, e);
-    out[0] = out[1] = out[2] = 0;
-    if (!normalize3(e))
-        return;
-    prt_sh_eval_d(ref->cv_order, e, y);
-    for (int l = 0; l < ref->cv_order; l++)
-        for (int i = l * l; i < (l + 1) * (l + 1); i++)
-            for (int c = 0; c < 3; c++)
-                out[c] += f[l] * ref->cv_sh[3 * i + c] * y[i];
+    sh_expand(ref, ref->cv_order, ref->cv_sh, NULL, w, out);
 }
 
 /* Full-map estimator. With the control variate G (cv_order > 0, MIS only):
@@ -433,12 +401,12 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
     if (cv) {
         double base[3];
         if (diffuse) {
-            cv_convolve(ref, ref->cv_cosine, s->n, base);
+            sh_expand(ref, ref->cv_order, ref->cv_sh, ref->cv_cosine, s->n, base);
             for (int c = 0; c < 3; c++)
                 out[c] += s->rho[c] * base[c];
         }
         if (cv_g) {
-            cv_convolve(ref, s->cv_kernel, r, base);
+            sh_expand(ref, ref->cv_order, ref->cv_sh, s->cv_kernel, r, base);
             for (int c = 0; c < 3; c++)
                 out[c] += s->ks[c] * base[c];
         }
