@@ -98,10 +98,8 @@ bool prt_cli_string(prt_cli *cli, const char *name, const char **out)
 
 bool prt_cli_int(prt_cli *cli, const char *name, int lo, int hi, int *out)
 {
-    if (!match_name(cli, name))
-        return false;
-    const char *v = take_value(cli, name);
-    if (!v)
+    const char *v;
+    if (!prt_cli_string(cli, name, &v))
         return false;
     char *end;
     errno = 0;
@@ -116,10 +114,8 @@ bool prt_cli_int(prt_cli *cli, const char *name, int lo, int hi, int *out)
 
 bool prt_cli_double(prt_cli *cli, const char *name, double lo, double hi, double *out)
 {
-    if (!match_name(cli, name))
-        return false;
-    const char *v = take_value(cli, name);
-    if (!v)
+    const char *v;
+    if (!prt_cli_string(cli, name, &v))
         return false;
     char *end;
     double x = strtod(v, &end);
@@ -133,10 +129,8 @@ bool prt_cli_double(prt_cli *cli, const char *name, double lo, double hi, double
 
 bool prt_cli_vec3(prt_cli *cli, const char *name, double out[3])
 {
-    if (!match_name(cli, name))
-        return false;
-    const char *v = take_value(cli, name);
-    if (!v)
+    const char *v;
+    if (!prt_cli_string(cli, name, &v))
         return false;
     const char *p = v;
     for (int i = 0; i < 3; i++) {

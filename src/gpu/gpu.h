@@ -124,6 +124,24 @@ bool prt_gpu_image_upload(prt_gpu *gpu, prt_gpu_image *img, const void *texels,
 bool prt_gpu_shader_create(prt_gpu *gpu, const uint32_t *code, size_t size_bytes,
                            VkShaderModule *module, prt_error *err);
 
+/* A graphics pipeline with the state every prt raster pass shares: triangle
+ * lists, one dynamic viewport and scissor, one sample, one colour attachment
+ * written without blending, counter-clockwise front faces. A pass chooses its
+ * shaders (the fragment stage may be specialized), vertex input (NULL: none),
+ * culling and depth (test LESS + write, or neither). */
+typedef struct prt_gpu_raster_desc {
+    VkShaderModule vs, fs;
+    const VkSpecializationInfo *fs_spec;
+    const VkPipelineVertexInputStateCreateInfo *vertex_input;
+    VkCullModeFlags cull;
+    bool depth;
+    VkPipelineLayout layout;
+    VkRenderPass render_pass;
+} prt_gpu_raster_desc;
+
+bool prt_gpu_raster_pipeline_create(prt_gpu *gpu, const prt_gpu_raster_desc *d, VkPipeline *out,
+                                    prt_error *err);
+
 /* Allocates a primary command buffer from gpu->pool. */
 bool prt_gpu_cmd_begin(prt_gpu *gpu, VkCommandBuffer *cmd, prt_error *err);
 /* Ends, submits cmd on the queue, waits for it, frees it. */

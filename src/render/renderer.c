@@ -291,11 +291,6 @@ static bool create_graphics(prt_renderer *r, int kind, VkCullModeFlags cull, VkP
         int32_t values[2] = {(int32_t)r->texture_count, r->order};
         VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
         VkSpecializationInfo spec = {2, entries, sizeof values, values};
-        VkPipelineShaderStageCreateInfo stages[2] = {
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
-             .module = vs, .pName = "main"},
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-             .module = fs, .pName = "main", .pSpecializationInfo = background ? NULL : &spec}};
         /* Bindings 0..4: position, normal, uv, colour, diffuse exit; absent
          * uvs / colours read one default element (stride 0). */
         VkVertexInputBindingDescription vb[5] = {
@@ -311,34 +306,12 @@ static bool create_graphics(prt_renderer *r, int kind, VkCullModeFlags cull, VkP
                                                    .pVertexBindingDescriptions = vb,
                                                    .vertexAttributeDescriptionCount = background ? 0 : 5,
                                                    .pVertexAttributeDescriptions = va};
-        VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
-                                                     .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
-        VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
-                                                .viewportCount = 1, .scissorCount = 1};
         /* The projection flips y (Vulkan clip space), which keeps glTF's
          * counter-clockwise front faces counter-clockwise here. */
-        VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
-                                                     .polygonMode = VK_POLYGON_MODE_FILL, .cullMode = cull,
-                                                     .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE, .lineWidth = 1};
-        VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
-                                                   .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
-        VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
-                                                    .depthTestEnable = !background, .depthWriteEnable = !background,
-                                                    .depthCompareOp = VK_COMPARE_OP_LESS};
-        VkPipelineColorBlendAttachmentState cba = {.colorWriteMask = 0xf};
-        VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-                                                  .attachmentCount = 1, .pAttachments = &cba};
-        VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-        VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
-                                               .dynamicStateCount = 2, .pDynamicStates = dyn};
-        VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
-                                           .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
-                                           .pInputAssemblyState = &ia, .pViewportState = &vp,
-                                           .pRasterizationState = &rs, .pMultisampleState = &ms,
-                                           .pDepthStencilState = &ds, .pColorBlendState = &cb,
-                                           .pDynamicState = &dy, .layout = r->shade_layout,
-                                           .renderPass = r->render_pass};
-        ok = VK_CHECK(vkCreateGraphicsPipelines(r->gpu->device, VK_NULL_HANDLE, 1, &ci, NULL, out));
+        prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .fs_spec = background ? NULL : &spec,
+                                  .vertex_input = &vi, .cull = cull, .depth = !background,
+                                  .layout = r->shade_layout, .render_pass = r->render_pass};
+        ok = prt_gpu_raster_pipeline_create(r->gpu, &rd, out, err);
     }
     if (vs)
         vkDestroyShaderModule(r->gpu->device, vs, NULL);

@@ -86,34 +86,9 @@ static bool create_pipeline(prt_display *d, VkFormat format, bool hw_srgb, prt_e
         VkBool32 encode = !hw_srgb;
         VkSpecializationMapEntry entry = {0, 0, sizeof encode};
         VkSpecializationInfo spec = {1, &entry, sizeof encode, &encode};
-        VkPipelineShaderStageCreateInfo stages[2] = {
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
-             .module = vs, .pName = "main"},
-            {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-             .module = fs, .pName = "main", .pSpecializationInfo = &spec}};
-        VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-        VkPipelineInputAssemblyStateCreateInfo ia = {.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
-                                                     .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST};
-        VkPipelineViewportStateCreateInfo vp = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
-                                                .viewportCount = 1, .scissorCount = 1};
-        VkPipelineRasterizationStateCreateInfo rs = {.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
-                                                     .polygonMode = VK_POLYGON_MODE_FILL,
-                                                     .cullMode = VK_CULL_MODE_NONE, .lineWidth = 1};
-        VkPipelineMultisampleStateCreateInfo ms = {.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
-                                                   .rasterizationSamples = VK_SAMPLE_COUNT_1_BIT};
-        VkPipelineColorBlendAttachmentState cba = {.colorWriteMask = 0xf};
-        VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-                                                  .attachmentCount = 1, .pAttachments = &cba};
-        VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-        VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
-                                               .dynamicStateCount = 2, .pDynamicStates = dyn};
-        VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
-                                           .stageCount = 2, .pStages = stages, .pVertexInputState = &vi,
-                                           .pInputAssemblyState = &ia, .pViewportState = &vp,
-                                           .pRasterizationState = &rs, .pMultisampleState = &ms,
-                                           .pColorBlendState = &cb, .pDynamicState = &dy,
-                                           .layout = d->layout, .renderPass = d->pass};
-        ok = VK_CHECK(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, NULL, &d->pipe));
+        prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .fs_spec = &spec, .cull = VK_CULL_MODE_NONE,
+                                  .layout = d->layout, .render_pass = d->pass};
+        ok = prt_gpu_raster_pipeline_create(d->gpu, &rd, &d->pipe, err);
     }
     if (vs)
         vkDestroyShaderModule(dev, vs, NULL);
