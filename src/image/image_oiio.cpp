@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cstdio>
+#include <sys/stat.h>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -40,6 +41,17 @@ extern "C" bool prt_image_read(const char *path, int want_channels, prt_image *i
     if (w <= 0 || h <= 0 || nc <= 0 || (long long)w * h > (1LL << 28)) {
         in->close();
         return prt_fail(err, "%s: unsupported image size %dx%d with %d channels", path, w, h, nc);
+    }
+    /* A header can claim any size; allocating for it before a pixel is read
+     * lets a 70-byte file take gigabytes (found by fuzz_image). No real
+     * encoding stores a pixel in under 1/1024 byte (zlib's ratio is at most
+     * ~1032:1; RLE .hdr needs ~1/16 byte), so beyond one megapixel a larger
+     * claim than 1024 pixels per byte of file is corrupt. */
+    struct stat st;
+    if (stat(path, &st) == 0 && (long long)w * h > (1LL << 20) + 1024LL * (long long)st.st_size) {
+        in->close();
+        return prt_fail(err, "%s: header claims %dx%d pixels, far more than its %lld bytes can hold (truncated or corrupt)",
+                        path, w, h, (long long)st.st_size);
     }
     std::vector<float> raw((size_t)w * h * nc);
     if (!in->read_image(0, 0, 0, nc, TypeDesc::FLOAT, raw.data())) {

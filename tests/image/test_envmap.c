@@ -55,6 +55,20 @@ int main(void)
     CHECK(img.pixels[0] == 0 && img.pixels[1] == 2, "negative clamped to 0, others kept");
     prt_image_free(&img);
 
+    /* Regression (fuzz_image, out of memory): a 60-byte .hdr whose header
+     * claims 5555555 x 2 pixels must be refused before anything is allocated
+     * for it, not decoded into hundreds of megabytes. */
+    const char *huge = prt_test_tmp("huge_header.hdr");
+    FILE *hf = fopen(huge, "wb");
+    CHECK(hf != NULL, "create %s", huge);
+    if (hf) {
+        fputs("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 5555555\n", hf);
+        fwrite("\x80\x81\x80\x80\x80\x80\x80\x80", 1, 8, hf);
+        fclose(hf);
+    }
+    CHECK(!prt_envmap_load(huge, &img, &err), "huge header claim rejected");
+    CHECK(strstr(err.message, "huge_header.hdr") && strstr(err.message, "5555555x2"), "message: %s", err.message);
+
     CHECK(!prt_envmap_load(prt_test_tmp("does_not_exist.hdr"), &img, &err), "missing file");
     CHECK(strstr(err.message, "does_not_exist.hdr") != NULL, "message: %s", err.message);
     return prt_test_end("test_envmap");
