@@ -21,23 +21,36 @@
 #define PRT_RELIGHT_BIND_OUT 2      /* per-vertex exit data, vec4[] */
 #define PRT_RELIGHT_BIND_GVERT 3    /* glossy item -> vertex, uint[] */
 
-/* Raster descriptor set 0 (shade.vert, shade.frag, background.frag). The
- * mesh arrives as vertex attributes (indexed draws, one per material):
- * 0 position, 1 normal, 2 uv, 3 colour, 4 diffuse exit (relight output).
- * Glossy fragments fetch their triangle's three corners' c = M L themselves
- * (texel buffers, by gl_PrimitiveID) and blend them with the barycentrics
- * of the interpolated position: three varyings instead of 3 N^2 / 4 more,
- * which lavapipe's per-triangle setup pays for in every triangle. */
+/* Raster descriptor set 0 (shade.vert, shade.frag, background.frag,
+ * glossy.frag). There are no vertex attributes: shade.vert pulls each
+ * corner of each triangle from texel buffers (draws without an index
+ * buffer, one per material), so every fragment knows its triangle (flat)
+ * without gl_PrimitiveID. */
 #define PRT_SHADE_BIND_FRAME 0
 #define PRT_SHADE_BIND_TEXTURES 1   /* sampler2D[max(1, texture count)], sRGB */
 #define PRT_SHADE_BIND_ENV 2        /* sampler2D lat-long environment, RGBA32F */
-#define PRT_SHADE_BIND_TRI_INDICES 3 /* usamplerBuffer R32UI: the material-sorted index list */
+#define PRT_SHADE_BIND_TRIANGLES 3  /* usamplerBuffer RGBA32UI: corners i0 i1 i2, material; sorted by material */
 #define PRT_SHADE_BIND_POSITIONS 4  /* samplerBuffer RGBA32F: object-space positions */
-#define PRT_SHADE_BIND_GLOSSY 5     /* samplerBuffer RGBA32F: per-vertex c, GLOSSY_VEC4 texels each */
-#define PRT_SHADE_BINDINGS 6
-/* The draw's material and first triangle are shade.frag's push constants
- * (prt_gpu_shade_push): uniform for the draw, and cheap on lavapipe, where
- * storage-buffer loads go lane by lane. */
+#define PRT_SHADE_BIND_NORMALS 5    /* samplerBuffer RGBA32F: object-space normals (glossy scenes) */
+#define PRT_SHADE_BIND_UVS 6        /* samplerBuffer RG32F: texture coordinates (one 0 if none) */
+#define PRT_SHADE_BIND_COLORS 7     /* samplerBuffer RGBA32F: vertex colours (one white if none) */
+#define PRT_SHADE_BIND_DIFFUSE 8    /* samplerBuffer RGBA32F: per-vertex diffuse exit (relight output) */
+#define PRT_SHADE_BIND_GLOSSY 9     /* samplerBuffer RGBA32F: per-vertex c, GLOSSY_VEC4 texels each */
+#define PRT_SHADE_BIND_MATERIALS 10 /* readonly buffer prt_gpu_material[] (glossy.frag) */
+#define PRT_SHADE_BINDINGS 11
+/* Raster descriptor set 1, per render target, in scenes with glossy
+ * materials only: the visibility attachment, read by glossy.frag. Its
+ * texel is PRT_VIS_NONE where no surface is seen, PRT_VIS_OTHER where a
+ * material without a glossy term is, else (glossy triangle + 1), with
+ * PRT_VIS_BACK_FACE set when the triangle shows its back face. */
+#define PRT_TARGET_BIND_VIS 0
+#define PRT_VIS_NONE 0u
+#define PRT_VIS_OTHER 0xffffffffu
+#define PRT_VIS_BACK_FACE 0x80000000u
+#define PRT_VIS_MAX_TRIANGLES 0x7ffffffeu
+/* The draw's material is shade.frag's push constant (prt_gpu_shade_push):
+ * uniform for the draw, and cheap on lavapipe, where storage-buffer loads
+ * go lane by lane. */
 
 #ifdef VULKAN
 /* Per-frame data (std140). model: object to world (rotation about the box
@@ -99,10 +112,7 @@ _Static_assert(offsetof(prt_gpu_material, info) == 64, "std430 material layout")
 
 typedef struct prt_gpu_shade_push {
     prt_gpu_material material;
-    uint32_t first_triangle; /* gl_PrimitiveID counts from the draw's first */
-    uint32_t pad[3];
 } prt_gpu_shade_push;
-_Static_assert(offsetof(prt_gpu_shade_push, first_triangle) == 80, "push layout");
 _Static_assert(sizeof(prt_gpu_shade_push) <= 128, "guaranteed push-constant size");
 
 typedef struct prt_gpu_relight_push {

@@ -1,39 +1,44 @@
 #version 450
-/* The mesh, drawn indexed per material, in object space; positions go to
- * the world through the model matrix (the object rotation). The relight
- * output arrives as a vertex attribute: the diffuse exit (times the vertex
- * colour, which only scales rho_d). PRT_DIFFUSE_ONLY (a second compilation
- * of this source) passes only what diffuse shading reads: lavapipe's
- * per-triangle setup cost grows with every interpolated component. */
+/* The mesh, drawn per material without an index buffer: vertex k of a draw
+ * is corner k % 3 of triangle k / 3 (firstVertex = 3 x the draw's first
+ * triangle), pulled from the triangle records; its position, uv, colour and
+ * diffuse exit (the relight output) come from texel buffers. On lavapipe
+ * this costs no more than indexed vertex attributes, and it hands each
+ * fragment its triangle as a flat varying: gl_PrimitiveID would need the
+ * geometryShader feature and costs lavapipe ~4 ms a frame on the bunny.
+ * Positions go to the world through the model matrix (object rotation).
+ * PRT_VISIBILITY (the second compilation, for scenes with glossy
+ * materials) adds the triangle for shade.frag's visibility output. */
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
+layout(constant_id = 2) const bool HAS_UVS = false;
+layout(constant_id = 3) const bool HAS_COLORS = false;
+
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
+layout(set = 0, binding = PRT_SHADE_BIND_TRIANGLES) uniform usamplerBuffer triangles;
+layout(set = 0, binding = PRT_SHADE_BIND_POSITIONS) uniform samplerBuffer positions;
+layout(set = 0, binding = PRT_SHADE_BIND_UVS) uniform samplerBuffer uvs;
+layout(set = 0, binding = PRT_SHADE_BIND_COLORS) uniform samplerBuffer colors;
+layout(set = 0, binding = PRT_SHADE_BIND_DIFFUSE) uniform samplerBuffer diffuse;
 
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_nrm;
-layout(location = 2) in vec2 a_uv;
-layout(location = 3) in vec4 a_col;
-layout(location = 4) in vec4 a_dif;
-
-#if PRT_DIFFUSE_ONLY
+/* Diffuse exit times vertex colour (which only scales rho_d), and the uv. */
 layout(location = 0) out vec4 o_dif_u;
 layout(location = 1) out float o_v;
-#else
-layout(location = 0) out vec4 o_pos_u;
-layout(location = 1) out vec4 o_nrm_v;
-layout(location = 2) out vec3 o_dif;
+#if PRT_VISIBILITY
+layout(location = 2) flat out uint o_tri;
 #endif
 
 void main()
 {
-#if PRT_DIFFUSE_ONLY
-    o_dif_u = vec4(a_dif.rgb * a_col.rgb, a_uv.x);
-    o_v = a_uv.y;
-#else
-    o_pos_u = vec4(a_pos, a_uv.x);
-    o_nrm_v = vec4(a_nrm, a_uv.y);
-    o_dif = a_dif.rgb * a_col.rgb;
+    uint tri = uint(gl_VertexIndex) / 3u;
+    int v = int(texelFetch(triangles, int(tri))[gl_VertexIndex % 3]);
+    vec3 col = HAS_COLORS ? texelFetch(colors, v).rgb : vec3(1.0);
+    vec2 uv = HAS_UVS ? texelFetch(uvs, v).xy : vec2(0.0);
+    o_dif_u = vec4(texelFetch(diffuse, v).rgb * col, uv.x);
+    o_v = uv.y;
+#if PRT_VISIBILITY
+    o_tri = tri;
 #endif
-    gl_Position = frame.proj * (frame.view * (frame.model * vec4(a_pos, 1.0)));
+    gl_Position = frame.proj * (frame.view * (frame.model * vec4(texelFetch(positions, v).xyz, 1.0)));
 }

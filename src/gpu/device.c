@@ -313,12 +313,7 @@ bool prt_gpu_create(prt_gpu *gpu, const prt_gpu_params *params, prt_error *err)
         dev_exts[dev_ext_count++] = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
         gpu->swapchain = true;
     }
-    /* geometryShader only for gl_PrimitiveID in fragment shaders (glossy). */
-    VkPhysicalDeviceFeatures have, want = {0};
-    vkGetPhysicalDeviceFeatures(gpu->physical, &have);
-    want.geometryShader = have.geometryShader;
-    gpu->primitive_id = have.geometryShader == VK_TRUE;
-    VkDeviceCreateInfo dci = {.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, .pEnabledFeatures = &want,
+    VkDeviceCreateInfo dci = {.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO,
                               .queueCreateInfoCount = 1, .pQueueCreateInfos = &qci,
                               .enabledExtensionCount = dev_ext_count, .ppEnabledExtensionNames = dev_exts};
     if (!VK_CHECK(vkCreateDevice(gpu->physical, &dci, NULL, &gpu->device)))

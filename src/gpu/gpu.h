@@ -60,7 +60,6 @@ typedef struct prt_gpu {
     VkFence fence;                 /* for prt_gpu_submit_wait */
     bool validation;
     bool swapchain;                /* VK_KHR_swapchain enabled (surface given) */
-    bool primitive_id;             /* geometryShader feature on: gl_PrimitiveID in fragment shaders */
     uint64_t max_storage_range;    /* props.limits.maxStorageBufferRange */
     int validation_messages;       /* warnings + errors seen by the messenger */
     bool no_device;                /* set when create failed for want of any Vulkan device */
@@ -125,18 +124,21 @@ bool prt_gpu_shader_create(prt_gpu *gpu, const uint32_t *code, size_t size_bytes
                            VkShaderModule *module, prt_error *err);
 
 /* A graphics pipeline with the state every prt raster pass shares: triangle
- * lists, one dynamic viewport and scissor, one sample, one colour attachment
- * written without blending, counter-clockwise front faces. A pass chooses its
- * shaders (the fragment stage may be specialized), vertex input (NULL: none),
- * culling and depth (test LESS + write, or neither). */
+ * lists without vertex attributes (shaders pull their data), one dynamic
+ * viewport and scissor, one sample, counter-clockwise front faces. A pass
+ * chooses its shaders (either stage may be specialized), subpass, culling,
+ * depth (test LESS + write, or neither) and colour blending. */
 typedef struct prt_gpu_raster_desc {
     VkShaderModule vs, fs;
-    const VkSpecializationInfo *fs_spec;
-    const VkPipelineVertexInputStateCreateInfo *vertex_input;
+    const VkSpecializationInfo *vs_spec, *fs_spec;
     VkCullModeFlags cull;
     bool depth;
     VkPipelineLayout layout;
     VkRenderPass render_pass;
+    uint32_t subpass;
+    /* One per colour attachment of the subpass; NULL: one, written as is. */
+    const VkPipelineColorBlendAttachmentState *blend;
+    uint32_t blend_count;
 } prt_gpu_raster_desc;
 
 bool prt_gpu_raster_pipeline_create(prt_gpu *gpu, const prt_gpu_raster_desc *d, VkPipeline *out,

@@ -10,11 +10,12 @@
 
 #include "background.frag.h"
 #include "background.vert.h"
+#include "glossy.frag.h"
 #include "relight.comp.h"
 #include "shade.frag.h"
-#include "shade.frag_diffuse.h"
+#include "shade.frag_vis.h"
 #include "shade.vert.h"
-#include "shade.vert_diffuse.h"
+#include "shade.vert_vis.h"
 
 #define TIMESTAMPS 3
 
@@ -96,7 +97,7 @@ static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_ch
     return ok;
 }
 
-/* Vertex, index and storage buffers: one binding each, within the limit. */
+/* Mesh, output and storage buffers: one binding each, within the limit. */
 static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *buf, const char *what,
                            prt_error *err)
 {
@@ -104,8 +105,7 @@ static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *b
         return prt_fail(err, "%s: %llu bytes exceed the device's storage binding limit (%llu bytes)", what,
                         (unsigned long long)size, (unsigned long long)r->gpu->max_storage_range);
     return prt_gpu_buffer_create(r->gpu, size,
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
-                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                  PRT_GPU_DEVICE, buf, err);
 }
 
@@ -192,20 +192,21 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     VkDescriptorSetLayoutBinding sb[PRT_SHADE_BINDINGS];
     for (uint32_t b = 0; b < PRT_SHADE_BINDINGS; b++)
-        sb[b] = (VkDescriptorSetLayoutBinding){b, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf, NULL};
+        sb[b] = (VkDescriptorSetLayoutBinding){b, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, vf, NULL};
+    sb[PRT_SHADE_BIND_FRAME].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     sb[PRT_SHADE_BIND_TEXTURES].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     sb[PRT_SHADE_BIND_TEXTURES].descriptorCount = r->texture_count;
-    sb[PRT_SHADE_BIND_TEXTURES].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
     sb[PRT_SHADE_BIND_ENV].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    sb[PRT_SHADE_BIND_ENV].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    const uint32_t texel_bindings[3] = {PRT_SHADE_BIND_TRI_INDICES, PRT_SHADE_BIND_POSITIONS, PRT_SHADE_BIND_GLOSSY};
-    for (int k = 0; k < 3; k++) {
-        sb[texel_bindings[k]].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
-        sb[texel_bindings[k]].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
-    }
+    sb[PRT_SHADE_BIND_MATERIALS].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     lci.bindingCount = PRT_SHADE_BINDINGS;
     lci.pBindings = sb;
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->shade_dsl)))
+        return false;
+    VkDescriptorSetLayoutBinding tb = {PRT_TARGET_BIND_VIS, VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT, 1,
+                                       VK_SHADER_STAGE_FRAGMENT_BIT, NULL};
+    lci.bindingCount = 1;
+    lci.pBindings = &tb;
+    if (r->visibility && !VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->target_dsl)))
         return false;
 
     VkPushConstantRange rpc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(prt_gpu_relight_push)};
@@ -215,7 +216,9 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
     if (!VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->relight_layout)))
         return false;
     VkPushConstantRange spc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(prt_gpu_shade_push)};
-    plci.pSetLayouts = &r->shade_dsl;
+    VkDescriptorSetLayout sets[2] = {r->shade_dsl, r->target_dsl};
+    plci.setLayoutCount = r->visibility ? 2 : 1;
+    plci.pSetLayouts = sets;
     plci.pPushConstantRanges = &spc;
     return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->shade_layout));
 }
@@ -239,78 +242,100 @@ static bool create_compute(prt_renderer *r, int glossy, VkPipeline *out, prt_err
     return ok;
 }
 
+/* Attachments: 0 colour, 1 depth, 2 visibility (glossy scenes). Subpass 0
+ * draws the background and the mesh (colour, visibility, depth); subpass 1,
+ * in glossy scenes, adds the glossy term (reads visibility, blends colour). */
 static bool create_render_pass(prt_renderer *r, prt_error *err)
 {
     VkImageLayout final = r->params.final_layout;
-    VkAttachmentDescription att[2] = {
+    VkAttachmentDescription att[3] = {
         {0, r->params.color_format, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
          VK_ATTACHMENT_STORE_OP_STORE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
          VK_IMAGE_LAYOUT_UNDEFINED, final},
         {0, VK_FORMAT_D32_SFLOAT, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
          VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
-         VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL}};
-    VkAttachmentReference cref = {0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+         VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL},
+        {0, VK_FORMAT_R32_UINT, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
+         VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
+         VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+    VkAttachmentReference cref[2] = {{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL},
+                                     {2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}};
     VkAttachmentReference dref = {1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-    VkSubpassDescription sub = {.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS,
-                                .colorAttachmentCount = 1, .pColorAttachments = &cref,
-                                .pDepthStencilAttachment = &dref};
+    VkAttachmentReference vref = {2, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkSubpassDescription sub[2] = {
+        {.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS, .colorAttachmentCount = r->visibility ? 2 : 1,
+         .pColorAttachments = cref, .pDepthStencilAttachment = &dref},
+        {.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS, .inputAttachmentCount = 1,
+         .pInputAttachments = &vref, .colorAttachmentCount = 1, .pColorAttachments = cref}};
+    uint32_t last = r->visibility ? 1 : 0;
     const VkPipelineStageFlags frag_tests = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
                                             VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    const VkAccessFlags color_rw = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_READ_BIT;
     bool to_transfer = final == VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    VkSubpassDependency deps[2] = {
-        /* Previous use of the colour and depth images (earlier frames, the
-         * presentation engine through the caller's semaphore). */
+    VkSubpassDependency deps[3] = {
+        /* Previous use of the images (earlier frames, the presentation
+         * engine through the caller's semaphore, the glossy subpass's
+         * reads of the visibility attachment). */
         {VK_SUBPASS_EXTERNAL, 0,
-         VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | frag_tests | VK_PIPELINE_STAGE_TRANSFER_BIT,
+         VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | frag_tests | VK_PIPELINE_STAGE_TRANSFER_BIT |
+             VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
          VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | frag_tests,
          VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_READ_BIT |
-             VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-         0},
-        {0, VK_SUBPASS_EXTERNAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+         color_rw | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, 0},
+        {last, VK_SUBPASS_EXTERNAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
          to_transfer ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
-         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, to_transfer ? VK_ACCESS_TRANSFER_READ_BIT : 0, 0}};
+         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, to_transfer ? VK_ACCESS_TRANSFER_READ_BIT : 0, 0},
+        /* The glossy subpass reads the visibility its pixel was given and
+         * blends onto the colour written there. */
+        {0, 1, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+         VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_INPUT_ATTACHMENT_READ_BIT | color_rw,
+         VK_DEPENDENCY_BY_REGION_BIT}};
     VkRenderPassCreateInfo rci = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO,
-                                  .attachmentCount = 2, .pAttachments = att, .subpassCount = 1,
-                                  .pSubpasses = &sub, .dependencyCount = 2, .pDependencies = deps};
+                                  .attachmentCount = r->visibility ? 3 : 2, .pAttachments = att,
+                                  .subpassCount = last + 1, .pSubpasses = sub,
+                                  .dependencyCount = r->visibility ? 3 : 2, .pDependencies = deps};
     return VK_CHECK(vkCreateRenderPass(r->gpu->device, &rci, NULL, &r->render_pass));
 }
 
-/* kind: 0 background, 1 diffuse-only mesh, 2 glossy-capable mesh. */
-static bool create_graphics(prt_renderer *r, int kind, VkCullModeFlags cull, VkPipeline *out, prt_error *err)
+typedef enum pipeline_kind { PIPE_BACKGROUND, PIPE_MESH, PIPE_GLOSSY } pipeline_kind;
+
+static bool create_graphics(prt_renderer *r, pipeline_kind kind, VkCullModeFlags cull, VkPipeline *out,
+                            prt_error *err)
 {
     VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
-    bool background = kind == 0;
-    bool ok = kind == 0   ? prt_gpu_shader_create(r->gpu, prt_spv_background_vert, sizeof prt_spv_background_vert, &vs, err) &&
-                              prt_gpu_shader_create(r->gpu, prt_spv_background_frag, sizeof prt_spv_background_frag, &fs, err)
-              : kind == 1 ? prt_gpu_shader_create(r->gpu, prt_spv_shade_vert_diffuse, sizeof prt_spv_shade_vert_diffuse, &vs, err) &&
-                              prt_gpu_shader_create(r->gpu, prt_spv_shade_frag_diffuse, sizeof prt_spv_shade_frag_diffuse, &fs, err)
-                          : prt_gpu_shader_create(r->gpu, prt_spv_shade_vert, sizeof prt_spv_shade_vert, &vs, err) &&
-                              prt_gpu_shader_create(r->gpu, prt_spv_shade_frag, sizeof prt_spv_shade_frag, &fs, err);
+    bool vis = r->visibility, ok;
+    if (kind == PIPE_MESH)
+        ok = prt_gpu_shader_create(r->gpu, vis ? prt_spv_shade_vert_vis : prt_spv_shade_vert,
+                                   vis ? sizeof prt_spv_shade_vert_vis : sizeof prt_spv_shade_vert, &vs, err) &&
+             prt_gpu_shader_create(r->gpu, vis ? prt_spv_shade_frag_vis : prt_spv_shade_frag,
+                                   vis ? sizeof prt_spv_shade_frag_vis : sizeof prt_spv_shade_frag, &fs, err);
+    else
+        ok = prt_gpu_shader_create(r->gpu, prt_spv_background_vert, sizeof prt_spv_background_vert, &vs, err) &&
+             (kind == PIPE_GLOSSY
+                  ? prt_gpu_shader_create(r->gpu, prt_spv_glossy_frag, sizeof prt_spv_glossy_frag, &fs, err)
+                  : prt_gpu_shader_create(r->gpu, prt_spv_background_frag, sizeof prt_spv_background_frag, &fs,
+                                          err));
     if (ok) {
-        int32_t values[2] = {(int32_t)r->texture_count, r->order};
-        VkSpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
-        VkSpecializationInfo spec = {2, entries, sizeof values, values};
-        /* Bindings 0..4: position, normal, uv, colour, diffuse exit; absent
-         * uvs / colours read one default element (stride 0). */
-        VkVertexInputBindingDescription vb[5] = {
-            {0, 12, VK_VERTEX_INPUT_RATE_VERTEX}, {1, 12, VK_VERTEX_INPUT_RATE_VERTEX},
-            {2, r->has_uvs ? 8 : 0, VK_VERTEX_INPUT_RATE_VERTEX}, {3, r->has_colors ? 16 : 0, VK_VERTEX_INPUT_RATE_VERTEX},
-            {4, 16, VK_VERTEX_INPUT_RATE_VERTEX}};
-        VkVertexInputAttributeDescription va[5] = {
-            {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}, {1, 1, VK_FORMAT_R32G32B32_SFLOAT, 0},
-            {2, 2, VK_FORMAT_R32G32_SFLOAT, 0}, {3, 3, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
-            {4, 4, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
-        VkPipelineVertexInputStateCreateInfo vi = {.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO,
-                                                   .vertexBindingDescriptionCount = background ? 0 : 5,
-                                                   .pVertexBindingDescriptions = vb,
-                                                   .vertexAttributeDescriptionCount = background ? 0 : 5,
-                                                   .pVertexAttributeDescriptions = va};
+        int32_t values[4] = {(int32_t)r->texture_count, r->order, r->has_uvs, r->has_colors};
+        VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
+        VkSpecializationInfo spec = {4, entries, sizeof values, values};
+        /* Subpass 0 of a glossy scene also writes the visibility attachment.
+         * Subpass 1 adds the glossy term (or the background) onto the
+         * colour, alpha kept. */
+        VkPipelineColorBlendAttachmentState blend[2] = {{.colorWriteMask = 0xf}, {.colorWriteMask = 0xf}};
+        if (kind == PIPE_GLOSSY)
+            blend[0] = (VkPipelineColorBlendAttachmentState){
+                .blendEnable = VK_TRUE, .srcColorBlendFactor = VK_BLEND_FACTOR_ONE,
+                .dstColorBlendFactor = VK_BLEND_FACTOR_ONE, .colorBlendOp = VK_BLEND_OP_ADD,
+                .srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO, .dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE,
+                .alphaBlendOp = VK_BLEND_OP_ADD, .colorWriteMask = 0xf};
         /* The projection flips y (Vulkan clip space), which keeps glTF's
          * counter-clockwise front faces counter-clockwise here. */
-        prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .fs_spec = background ? NULL : &spec,
-                                  .vertex_input = &vi, .cull = cull, .depth = !background,
-                                  .layout = r->shade_layout, .render_pass = r->render_pass};
+        prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .vs_spec = &spec, .fs_spec = &spec, .cull = cull,
+                                  .depth = kind == PIPE_MESH, .layout = r->shade_layout,
+                                  .render_pass = r->render_pass, .subpass = kind == PIPE_GLOSSY ? 1 : 0,
+                                  .blend = blend, .blend_count = (vis && kind != PIPE_GLOSSY) ? 2 : 1};
         ok = prt_gpu_raster_pipeline_create(r->gpu, &rd, out, err);
     }
     if (vs)
@@ -345,8 +370,8 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     uint32_t relight_sets = r->diffuse_chunk_count + r->glossy_chunk_count;
     VkDescriptorPoolSize sizes[4] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, relight_sets + 1},
-        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets},
-        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets + 3},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets + 1},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets + 7},
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1}};
     VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
                                       .maxSets = relight_sets + 1, .poolSizeCount = 4, .pPoolSizes = sizes};
@@ -384,46 +409,55 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     ai.pSetLayouts = &r->shade_dsl;
     if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &r->shade_set)))
         return false;
-    VkBufferViewCreateInfo tvci[3] = {
-        {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO, .buffer = r->indices.buffer,
-         .format = VK_FORMAT_R32_UINT, .range = VK_WHOLE_SIZE},
-        {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO, .buffer = r->positions4.buffer,
-         .format = VK_FORMAT_R32G32B32A32_SFLOAT, .range = VK_WHOLE_SIZE},
-        {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO, .buffer = r->glossy_out.buffer,
-         .format = VK_FORMAT_R32G32B32A32_SFLOAT, .range = VK_WHOLE_SIZE}};
-    for (int k = 0; k < 3; k++)
-        if (!VK_CHECK(vkCreateBufferView(dev, &tvci[k], NULL, &r->shade_views[k])))
+    /* Texel views, in the order of renderer.h's shade_views. */
+    const struct {
+        prt_gpu_buffer *buf;
+        VkFormat format;
+        uint32_t binding;
+    } tv[7] = {{&r->triangles, VK_FORMAT_R32G32B32A32_UINT, PRT_SHADE_BIND_TRIANGLES},
+               {&r->positions4, VK_FORMAT_R32G32B32A32_SFLOAT, PRT_SHADE_BIND_POSITIONS},
+               {&r->normals4, VK_FORMAT_R32G32B32A32_SFLOAT, PRT_SHADE_BIND_NORMALS},
+               {&r->uvs, VK_FORMAT_R32G32_SFLOAT, PRT_SHADE_BIND_UVS},
+               {&r->colors, VK_FORMAT_R32G32B32A32_SFLOAT, PRT_SHADE_BIND_COLORS},
+               {&r->diffuse_out, VK_FORMAT_R32G32B32A32_SFLOAT, PRT_SHADE_BIND_DIFFUSE},
+               {&r->glossy_out, VK_FORMAT_R32G32B32A32_SFLOAT, PRT_SHADE_BIND_GLOSSY}};
+    VkWriteDescriptorSet w[10];
+    VkDescriptorBufferInfo bi[2];
+    for (int k = 0; k < 7; k++) {
+        VkBufferViewCreateInfo vci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
+                                      .buffer = tv[k].buf->buffer, .format = tv[k].format, .range = VK_WHOLE_SIZE};
+        if (!VK_CHECK(vkCreateBufferView(dev, &vci, NULL, &r->shade_views[k])))
             return false;
-    VkWriteDescriptorSet w[5];
-    VkDescriptorBufferInfo bi[1];
+        w[3 + k] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
+                                          .dstBinding = tv[k].binding, .descriptorCount = 1,
+                                          .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                          .pTexelBufferView = &r->shade_views[k]};
+    }
     write_buffer(&w[0], &bi[0], r->shade_set, PRT_SHADE_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                  r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
+    write_buffer(&w[1], &bi[1], r->shade_set, PRT_SHADE_BIND_MATERIALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                 r->material_buf.buffer, 0, VK_WHOLE_SIZE);
     VkDescriptorImageInfo *ii = calloc(r->texture_count, sizeof *ii);
     if (!ii)
         return prt_fail(err, "out of memory");
     for (uint32_t t = 0; t < r->texture_count; t++)
         ii[t] = (VkDescriptorImageInfo){r->tex_sampler, r->textures[t].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    w[1] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
+    w[2] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
                                   .dstBinding = PRT_SHADE_BIND_TEXTURES, .descriptorCount = r->texture_count,
                                   .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, .pImageInfo = ii};
-    const uint32_t texel_bindings[3] = {PRT_SHADE_BIND_TRI_INDICES, PRT_SHADE_BIND_POSITIONS, PRT_SHADE_BIND_GLOSSY};
-    for (int k = 0; k < 3; k++)
-        w[2 + k] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = r->shade_set,
-                                          .dstBinding = texel_bindings[k], .descriptorCount = 1,
-                                          .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                                          .pTexelBufferView = &r->shade_views[k]};
-    vkUpdateDescriptorSets(dev, 5, w, 0, NULL);
+    vkUpdateDescriptorSets(dev, 10, w, 0, NULL);
     free(ii);
     write_env_descriptor(r);
     return true;
 }
 
-/* Triangles grouped by material (one draw each), as a flat corner list. */
-static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_corners, prt_error *err)
+/* Triangles grouped by material (one draw each), as records of 4 uints:
+ * the corners' vertex indices and the material. */
+static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_records, prt_error *err)
 {
     uint32_t nm = s->material_count ? s->material_count : 1;
     uint32_t *counts = calloc(nm + 1, sizeof *counts);
-    uint32_t *corners = malloc(sizeof *corners * 3 * (size_t)(s->triangle_count ? s->triangle_count : 1));
+    uint32_t *corners = malloc(sizeof *corners * 4 * (size_t)(s->triangle_count ? s->triangle_count : 1));
     r->draws = calloc(nm, sizeof *r->draws);
     if (!counts || !corners || !r->draws) {
         free(counts);
@@ -445,8 +479,10 @@ static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_corn
     memcpy(next, counts, sizeof *next * nm);
     for (uint32_t t = 0; t < s->triangle_count; t++) {
         uint32_t m = s->vertex_material ? s->vertex_material[s->indices[3 * t]] : 0;
-        uint32_t d = next[m < nm ? m : 0]++;
-        memcpy(&corners[3 * d], &s->indices[3 * t], 3 * sizeof *corners);
+        m = m < nm ? m : 0;
+        uint32_t d = next[m]++;
+        memcpy(&corners[4 * d], &s->indices[3 * t], 3 * sizeof *corners);
+        corners[4 * d + 3] = m;
     }
     r->draw_count = 0;
     for (uint32_t m = 0; m < nm; m++) {
@@ -458,7 +494,7 @@ static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_corn
     }
     free(next);
     free(counts);
-    *out_corners = corners;
+    *out_records = corners;
     return true;
 }
 
@@ -519,6 +555,10 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     r->channels = t->channels;
     r->vertex_count = s->vertex_count;
     r->glossy_count = t->glossy_count;
+    r->visibility = t->glossy_count > 0; /* glossy matrices exist only for glossy materials */
+    if (r->visibility && s->triangle_count > PRT_VIS_MAX_TRIANGLES)
+        return prt_fail(err, "%u triangles: glossy scenes are limited to %u", s->triangle_count,
+                        PRT_VIS_MAX_TRIANGLES);
     r->material_count = s->material_count;
     for (int i = 0; i < 3; i++) {
         r->bounds_min[i] = s->bounds_min[i];
@@ -526,9 +566,6 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         r->center[i] = 0.5f * (s->bounds_min[i] + s->bounds_max[i]);
     }
     int nc = r->order * r->order;
-    if (t->glossy_count && !gpu->primitive_id)
-        return prt_fail(err, "%s: glossy shading needs gl_PrimitiveID in fragment shaders (geometryShader feature)",
-                        gpu->props.deviceName);
     uint64_t align = gpu->props.limits.minTexelBufferOffsetAlignment;
     if (align < 16)
         align = 16;
@@ -536,7 +573,7 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     if (max_binding > texel_limit)
         max_binding = texel_limit;
 
-    uint32_t *corners = NULL, *gvert = NULL;
+    uint32_t *records = NULL, *gvert = NULL;
     r->slots = malloc(sizeof *r->slots * s->vertex_count);
     if (t->glossy_count)
         gvert = malloc(sizeof *gvert * t->glossy_count);
@@ -578,20 +615,23 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
                         "per-vertex glossy output", err) ||
         !zero_buffer(gpu, &r->glossy_out, err) ||
         !upload_storage(r, &r->gvert, gvert ? (const void *)gvert : (const void *)"\0\0\0", gvert ? 4ull * t->glossy_count : 4,
-                        "glossy vertex map", err) ||
-        !upload_storage(r, &r->positions, s->positions, 12ull * s->vertex_count, "positions", err) ||
-        !upload_storage(r, &r->normals, s->normals, 12ull * s->vertex_count, "normals", err))
+                        "glossy vertex map", err))
         goto fail;
-    {
-        float *p4 = malloc(16ull * s->vertex_count);
+    /* Positions (and normals, read only by glossy.frag) padded to RGBA32F:
+     * texel buffers need no RGB32F support. */
+    for (int k = 0; k < 2; k++) {
+        const float *src = k ? s->normals : s->positions;
+        uint32_t n = (k == 0 || r->visibility) ? s->vertex_count : 1;
+        float *p4 = calloc(n, 16);
         if (!p4) {
             prt_fail(err, "out of memory");
             goto fail;
         }
-        for (uint32_t v = 0; v < s->vertex_count; v++)
-            for (int k = 0; k < 4; k++)
-                p4[4 * v + k] = k < 3 ? s->positions[3 * v + k] : 1.0f;
-        bool ok4 = upload_storage(r, &r->positions4, p4, 16ull * s->vertex_count, "positions", err);
+        for (uint32_t v = 0; n > 1 && v < n; v++)
+            for (int c = 0; c < 4; c++)
+                p4[4 * v + c] = c < 3 ? src[3 * v + c] : 0.0f;
+        bool ok4 = upload_storage(r, k ? &r->normals4 : &r->positions4, p4, 16ull * n, k ? "normals" : "positions",
+                                  err);
         free(p4);
         if (!ok4)
             goto fail;
@@ -604,20 +644,22 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         !upload_storage(r, &r->colors, s->colors ? (const void *)s->colors : default_color,
                         s->colors ? 16ull * s->vertex_count : sizeof default_color, "colours", err))
         goto fail;
-    if (!build_draws(r, s, &corners, err) ||
-        !upload_storage(r, &r->indices, corners, 12ull * s->triangle_count, "indices", err) ||
-        !upload_materials(r, s, t, err))
+    uint32_t nm = s->material_count ? s->material_count : 1;
+    if (!build_draws(r, s, &records, err) ||
+        !upload_storage(r, &r->triangles, records, 16ull * s->triangle_count, "triangles", err) ||
+        !upload_materials(r, s, t, err) ||
+        !upload_storage(r, &r->material_buf, r->materials, sizeof *r->materials * nm, "materials", err))
         goto fail;
     if (!prt_gpu_buffer_create(gpu, sizeof(prt_gpu_frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, PRT_GPU_DEVICE,
                                &r->frame_ubo, err) ||
         !create_textures(r, s, err) || !create_env_image(r, NULL, err) || !create_layouts(r, err) ||
         !create_compute(r, 0, &r->relight_diffuse, err) ||
         (t->glossy_count && !create_compute(r, 1, &r->relight_glossy, err)) || !create_render_pass(r, err) ||
-        !create_graphics(r, 1, VK_CULL_MODE_BACK_BIT, &r->shade_cull[0], err) ||
-        !create_graphics(r, 1, VK_CULL_MODE_NONE, &r->shade_nocull[0], err) ||
-        (t->glossy_count && (!create_graphics(r, 2, VK_CULL_MODE_BACK_BIT, &r->shade_cull[1], err) ||
-                             !create_graphics(r, 2, VK_CULL_MODE_NONE, &r->shade_nocull[1], err))) ||
-        !create_graphics(r, 0, VK_CULL_MODE_NONE, &r->background, err) || !create_descriptors(r, err))
+        !create_graphics(r, PIPE_MESH, VK_CULL_MODE_BACK_BIT, &r->shade_cull, err) ||
+        !create_graphics(r, PIPE_MESH, VK_CULL_MODE_NONE, &r->shade_nocull, err) ||
+        (r->visibility ? !create_graphics(r, PIPE_GLOSSY, VK_CULL_MODE_NONE, &r->glossy, err)
+                       : !create_graphics(r, PIPE_BACKGROUND, VK_CULL_MODE_NONE, &r->background, err)) ||
+        !create_descriptors(r, err))
         goto fail;
     if (r->params.timestamps) {
         VkQueryPoolCreateInfo qci = {.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
@@ -626,11 +668,11 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
             goto fail;
     }
     free(gvert);
-    free(corners);
+    free(records);
     return true;
 fail:
     free(gvert);
-    free(corners);
+    free(records);
     prt_renderer_destroy(r);
     return false;
 }
@@ -643,9 +685,9 @@ void prt_renderer_destroy(prt_renderer *r)
     VkDevice dev = gpu->device;
     vkDeviceWaitIdle(dev);
     prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_t, &r->glossy_t, &r->diffuse_out, &r->glossy_out,
-                              &r->indices, &r->positions, &r->positions4, &r->normals, &r->uvs, &r->colors,
-                              &r->gvert};
-    for (int k = 0; k < 3; k++)
+                              &r->triangles, &r->positions4, &r->normals4, &r->uvs, &r->colors,
+                              &r->material_buf, &r->gvert};
+    for (int k = 0; k < 7; k++)
         if (r->shade_views[k])
             vkDestroyBufferView(dev, r->shade_views[k], NULL);
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
@@ -659,8 +701,8 @@ void prt_renderer_destroy(prt_renderer *r)
         vkDestroySampler(dev, r->tex_sampler, NULL);
     if (r->env_sampler)
         vkDestroySampler(dev, r->env_sampler, NULL);
-    VkPipeline pipes[] = {r->relight_diffuse, r->relight_glossy, r->shade_cull[0], r->shade_nocull[0],
-                          r->shade_cull[1], r->shade_nocull[1], r->background};
+    VkPipeline pipes[] = {r->relight_diffuse, r->relight_glossy, r->shade_cull, r->shade_nocull, r->glossy,
+                          r->background};
     for (size_t i = 0; i < sizeof pipes / sizeof pipes[0]; i++)
         if (pipes[i])
             vkDestroyPipeline(dev, pipes[i], NULL);
@@ -672,6 +714,8 @@ void prt_renderer_destroy(prt_renderer *r)
         vkDestroyDescriptorSetLayout(dev, r->relight_dsl, NULL);
     if (r->shade_dsl)
         vkDestroyDescriptorSetLayout(dev, r->shade_dsl, NULL);
+    if (r->target_dsl)
+        vkDestroyDescriptorSetLayout(dev, r->target_dsl, NULL);
     if (r->render_pass)
         vkDestroyRenderPass(dev, r->render_pass, NULL);
     if (r->pool)
@@ -708,15 +752,35 @@ bool prt_render_target_create(prt_renderer *r, VkImage color, VkImageView color_
     t->color_view = color_view;
     t->width = width;
     t->height = height;
-    if (!prt_gpu_image_create(r->gpu, width, height, VK_FORMAT_D32_SFLOAT,
-                              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT,
-                              &t->depth, err))
-        return false;
-    VkImageView views[2] = {color_view, t->depth.view};
+    VkDevice dev = r->gpu->device;
+    bool ok = prt_gpu_image_create(r->gpu, width, height, VK_FORMAT_D32_SFLOAT,
+                                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, &t->depth,
+                                   err);
+    if (ok && r->visibility) {
+        VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT, 1};
+        VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = 1,
+                                          .poolSizeCount = 1, .pPoolSizes = &size};
+        VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
+                                          .descriptorSetCount = 1, .pSetLayouts = &r->target_dsl};
+        ok = prt_gpu_image_create(r->gpu, width, height, VK_FORMAT_R32_UINT,
+                                  VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_INPUT_ATTACHMENT_BIT,
+                                  VK_IMAGE_ASPECT_COLOR_BIT, &t->vis, err) &&
+             VK_CHECK(vkCreateDescriptorPool(dev, &pci, NULL, &t->pool));
+        ai.descriptorPool = t->pool;
+        ok = ok && VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &t->set));
+        if (ok) {
+            VkDescriptorImageInfo ii = {VK_NULL_HANDLE, t->vis.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+            VkWriteDescriptorSet w = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = t->set,
+                                      .dstBinding = PRT_TARGET_BIND_VIS, .descriptorCount = 1,
+                                      .descriptorType = VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT, .pImageInfo = &ii};
+            vkUpdateDescriptorSets(dev, 1, &w, 0, NULL);
+        }
+    }
+    VkImageView views[3] = {color_view, t->depth.view, t->vis.view};
     VkFramebufferCreateInfo fci = {.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO,
-                                   .renderPass = r->render_pass, .attachmentCount = 2, .pAttachments = views,
-                                   .width = width, .height = height, .layers = 1};
-    if (!VK_CHECK(vkCreateFramebuffer(r->gpu->device, &fci, NULL, &t->framebuffer))) {
+                                   .renderPass = r->render_pass, .attachmentCount = r->visibility ? 3 : 2,
+                                   .pAttachments = views, .width = width, .height = height, .layers = 1};
+    if (!ok || !VK_CHECK(vkCreateFramebuffer(dev, &fci, NULL, &t->framebuffer))) {
         prt_render_target_destroy(r, t);
         return false;
     }
@@ -729,7 +793,10 @@ void prt_render_target_destroy(prt_renderer *r, prt_render_target *t)
         return;
     if (t->framebuffer)
         vkDestroyFramebuffer(r->gpu->device, t->framebuffer, NULL);
+    if (t->pool)
+        vkDestroyDescriptorPool(r->gpu->device, t->pool, NULL);
     prt_gpu_image_destroy(r->gpu, &t->depth);
+    prt_gpu_image_destroy(r->gpu, &t->vis);
     memset(t, 0, sizeof *t);
 }
 
@@ -857,7 +924,7 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
                                          VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
     /* The previous frame's shaders and vertex fetch read the uniform and
      * output buffers this frame rewrites (write-after-read: execution only). */
-    memory_barrier(cmd, shaders | VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, 0,
+    memory_barrier(cmd, shaders, 0,
                    VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0);
     vkCmdUpdateBuffer(cmd, r->frame_ubo.buffer, 0, sizeof frame, &frame);
     memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, shaders,
@@ -874,44 +941,48 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     }
     if (r->queries)
         vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 1);
-    /* Diffuse exit: a vertex attribute; glossy c: texel fetches in shade.frag. */
+    /* Diffuse exit: texel fetches in shade.vert; glossy c: in glossy.frag. */
     memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
-                   VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_SHADER_READ_BIT);
+                   VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
+                   VK_ACCESS_SHADER_READ_BIT);
     if (!(passes & PRT_RENDER_RASTER)) {
         if (r->queries)
             vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, r->queries, 2);
         return true;
     }
 
-    VkClearValue clears[2] = {{.color = {{0, 0, 0, 0}}}, {.depthStencil = {1.0f, 0}}};
+    VkClearValue clears[3] = {{.color = {{0, 0, 0, 0}}}, {.depthStencil = {1.0f, 0}}, {.color = {.uint32 = {0}}}};
     VkRenderPassBeginInfo rbi = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = r->render_pass,
                                  .framebuffer = t->framebuffer, .renderArea = {{0, 0}, {t->width, t->height}},
-                                 .clearValueCount = 2, .pClearValues = clears};
+                                 .clearValueCount = r->visibility ? 3 : 2, .pClearValues = clears};
     vkCmdBeginRenderPass(cmd, &rbi, VK_SUBPASS_CONTENTS_INLINE);
     VkViewport vp = {0, 0, (float)t->width, (float)t->height, 0, 1};
     VkRect2D sc = {{0, 0}, {t->width, t->height}};
     vkCmdSetViewport(cmd, 0, 1, &vp);
     vkCmdSetScissor(cmd, 0, 1, &sc);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->shade_layout, 0, 1, &r->shade_set, 0, NULL);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-    VkBuffer vbufs[5] = {r->positions.buffer, r->normals.buffer, r->uvs.buffer, r->colors.buffer,
-                         r->diffuse_out.buffer};
-    VkDeviceSize voffs[5] = {0};
-    vkCmdBindVertexBuffers(cmd, 0, 5, vbufs, voffs);
-    vkCmdBindIndexBuffer(cmd, r->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-    VkPipeline bound = r->background;
+    VkDescriptorSet sets[2] = {r->shade_set, t->set};
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->shade_layout, 0, r->visibility ? 2 : 1, sets,
+                            0, NULL);
+    VkPipeline bound = VK_NULL_HANDLE;
+    if (!r->visibility) { /* else glossy.frag fills the background */
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+        bound = r->background;
+    }
     for (uint32_t d = 0; d < r->draw_count; d++) {
         const prt_render_draw *dr = &r->draws[d];
-        int glossy = r->materials[dr->material].info[2] != 0;
-        VkPipeline p = dr->double_sided ? r->shade_nocull[glossy] : r->shade_cull[glossy];
+        VkPipeline p = dr->double_sided ? r->shade_nocull : r->shade_cull;
         if (p != bound)
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
         bound = p;
-        prt_gpu_shade_push pc = {.material = r->materials[dr->material], .first_triangle = dr->first_index / 3};
+        prt_gpu_shade_push pc = {.material = r->materials[dr->material]};
         vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc, &pc);
-        vkCmdDrawIndexed(cmd, dr->index_count, 1, dr->first_index, 0, 0);
+        vkCmdDraw(cmd, dr->vertex_count, 1, dr->first_vertex, 0);
+    }
+    if (r->visibility) {
+        vkCmdNextSubpass(cmd, VK_SUBPASS_CONTENTS_INLINE);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->glossy);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
     }
     vkCmdEndRenderPass(cmd);
     if (r->queries)

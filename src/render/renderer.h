@@ -6,7 +6,10 @@
  *      vertex c = M L, into two storage buffers;
  *   3. raster: the background (the environment map, rotated), then the mesh,
  *      drawn per material (single-sided culled, double-sided not), shading
- *      rho_d(p) x diffuse + k_s sum_lm f_l c_lm Y_lm(R) per pixel.
+ *      the diffuse term rho_d(p) x diffuse exit per pixel; in scenes with
+ *      glossy materials it also writes which glossy triangle each pixel
+ *      shows (a visibility attachment), and a second subpass adds the
+ *      glossy term k_s sum_lm f_l c_lm Y_lm(R) once per such pixel.
  *
  * All buffers are sized once from the .prt at creation; a frame allocates
  * nothing. Transfer data larger than one storage binding may address
@@ -71,7 +74,7 @@ typedef struct prt_render_chunk {
 } prt_render_chunk;
 
 typedef struct prt_render_draw {
-    uint32_t first_index, index_count, material;
+    uint32_t first_vertex, vertex_count, material; /* 3 per triangle; shade.vert */
     bool double_sided;
 } prt_render_draw;
 
@@ -85,24 +88,26 @@ typedef struct prt_renderer {
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
 
     prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
-    prt_gpu_buffer indices, positions, positions4, normals, uvs, colors;
-    VkBufferView shade_views[3];    /* indices, positions4, glossy_out as texel buffers */
-    prt_gpu_material *materials;    /* per material, pushed with its draw */
+    prt_gpu_buffer triangles, positions4, normals4, uvs, colors, material_buf;
+    /* triangles, positions4, normals4, uvs, colors, diffuse_out, glossy_out */
+    VkBufferView shade_views[7];
+    prt_gpu_material *materials;    /* per material, pushed with its draw (and material_buf) */
     int32_t *slots;                 /* vertex -> glossy slot (host copy, for read-back) */
     prt_render_chunk *diffuse_chunks, *glossy_chunks;
     uint32_t diffuse_chunk_count, glossy_chunk_count;
     prt_render_draw *draws;
     uint32_t draw_count;
     bool has_uvs, has_colors;
+    bool visibility;                /* glossy materials: visibility attachment + glossy subpass */
 
     prt_gpu_image *textures;        /* texture_count (at least one: a white texel) */
     prt_gpu_image env;
     VkSampler tex_sampler, env_sampler;
 
-    VkDescriptorSetLayout relight_dsl, shade_dsl;
+    VkDescriptorSetLayout relight_dsl, shade_dsl, target_dsl;
     VkPipelineLayout relight_layout, shade_layout;
     VkPipeline relight_diffuse, relight_glossy, background;
-    VkPipeline shade_cull[2], shade_nocull[2]; /* [0] diffuse-only shaders, [1] glossy */
+    VkPipeline shade_cull, shade_nocull, glossy;
     VkRenderPass render_pass;
     VkDescriptorPool pool;
     VkDescriptorSet shade_set;
@@ -113,8 +118,7 @@ typedef struct prt_renderer {
 } prt_renderer;
 
 /* Creates every GPU resource for file's transfer of params->policy (the
- * file must hold it; orders 1..8). Glossy materials need gl_PrimitiveID in
- * fragment shaders (geometryShader feature). file may be freed afterwards. */
+ * file must hold it; orders 1..8). file may be freed afterwards. */
 bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
                          const prt_render_params *params, prt_error *err);
 /* NULL-safe, accepts a half-built renderer; waits for the device first. */
@@ -125,12 +129,16 @@ void prt_renderer_destroy(prt_renderer *r);
 bool prt_renderer_set_env_map(prt_renderer *r, const prt_image *env, prt_error *err);
 
 /* A framebuffer around a colour image (format = params.color_format, usage
- * COLOR_ATTACHMENT) with its own depth buffer. */
+ * COLOR_ATTACHMENT) with its own depth buffer and, in scenes with glossy
+ * materials, its visibility attachment and the descriptor set (set 1) that
+ * lets the glossy subpass read it. Serves every renderer of the same file. */
 typedef struct prt_render_target {
     VkImage color;
     VkImageView color_view;
     uint32_t width, height;
-    prt_gpu_image depth;
+    prt_gpu_image depth, vis;
+    VkDescriptorPool pool;
+    VkDescriptorSet set;
     VkFramebuffer framebuffer;
 } prt_render_target;
 
