@@ -13,16 +13,18 @@
  * once, in whole 4x4 blocks of a full-screen triangle, instead of once per
  * covering tiny triangle (lavapipe shades every touched block whole) and
  * per overdrawn layer, and the mesh pass carries no 3 N^2 varyings.
- * Pixels no surface covers get the environment (as background.frag, which
- * glossy scenes skip: a full-screen pass costs lavapipe ~3 ms at 512^2);
- * those of other materials keep shade.frag's colour. */
+ * The stencil test (PRT_STENCIL_GLOSSY: a glossy surface is seen) keeps the
+ * pass to glossy pixels: lavapipe runs a shader for every lane of a 4x4
+ * block it does not reject before the shader, so returning early inside
+ * would save nothing, and it tests late unless told otherwise here
+ * (input attachments; measured: ~12 ms a frame on the bunny at 512^2). */
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
+layout(early_fragment_tests) in;
 layout(constant_id = 1) const int SH_ORDER = 3;
 
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
-layout(set = 0, binding = PRT_SHADE_BIND_ENV) uniform sampler2D env;
 layout(set = 0, binding = PRT_SHADE_BIND_TRIANGLES) uniform usamplerBuffer triangles;
 layout(set = 0, binding = PRT_SHADE_BIND_POSITIONS) uniform samplerBuffer positions;
 layout(set = 0, binding = PRT_SHADE_BIND_NORMALS) uniform samplerBuffer normals;
@@ -40,12 +42,6 @@ layout(location = 0) out vec4 o_color;
 void main()
 {
     uint id = subpassLoad(vis).x;
-    if (id == PRT_VIS_OTHER)
-        discard;
-    if (id == PRT_VIS_NONE) {
-        o_color = vec4(prt_env_radiance(prt_camera_dir(gl_FragCoord.xy)), 0.0);
-        return;
-    }
     uvec4 t = texelFetch(triangles, int((id & ~PRT_VIS_BACK_FACE) - 1u));
     ivec3 v = ivec3(t.xyz);
     vec3 p0 = texelFetch(positions, v.x).xyz, p1 = texelFetch(positions, v.y).xyz;

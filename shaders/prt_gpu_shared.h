@@ -40,14 +40,15 @@
 #define PRT_SHADE_BINDINGS 11
 /* Raster descriptor set 1, per render target, in scenes with glossy
  * materials only: the visibility attachment, read by glossy.frag. Its
- * texel is PRT_VIS_NONE where no surface is seen, PRT_VIS_OTHER where a
- * material without a glossy term is, else (glossy triangle + 1), with
- * PRT_VIS_BACK_FACE set when the triangle shows its back face. */
+ * texel is (triangle + 1) where a glossy surface is seen, with
+ * PRT_VIS_BACK_FACE set when the triangle shows its back face, else 0. The
+ * stencil says what the pixel shows: PRT_STENCIL_* (set by the mesh pass). */
 #define PRT_TARGET_BIND_VIS 0
-#define PRT_VIS_NONE 0u
-#define PRT_VIS_OTHER 0xffffffffu
 #define PRT_VIS_BACK_FACE 0x80000000u
-#define PRT_VIS_MAX_TRIANGLES 0x7ffffffeu
+#define PRT_VIS_MAX_TRIANGLES 0x7fffffffu
+#define PRT_STENCIL_NOTHING 0u
+#define PRT_STENCIL_GLOSSY 1u
+#define PRT_STENCIL_OTHER 2u
 /* The draw's material is shade.frag's push constant (prt_gpu_shade_push):
  * uniform for the draw, and cheap on lavapipe, where storage-buffer loads
  * go lane by lane. */

@@ -127,12 +127,16 @@ bool prt_gpu_shader_create(prt_gpu *gpu, const uint32_t *code, size_t size_bytes
  * lists without vertex attributes (shaders pull their data), one dynamic
  * viewport and scissor, one sample, counter-clockwise front faces. A pass
  * chooses its shaders (either stage may be specialized), subpass, culling,
- * depth (test LESS + write, or neither) and colour blending. */
+ * depth (test LESS + write, or neither), stencil and colour blending. */
 typedef struct prt_gpu_raster_desc {
     VkShaderModule vs, fs;
     const VkSpecializationInfo *vs_spec, *fs_spec;
     VkCullModeFlags cull;
     bool depth;
+    /* Stencil test and writes for both faces (NULL: off); the reference is
+     * dynamic state (vkCmdSetStencilReference) when stencil_ref_dynamic. */
+    const VkStencilOpState *stencil;
+    bool stencil_ref_dynamic;
     VkPipelineLayout layout;
     VkRenderPass render_pass;
     uint32_t subpass;

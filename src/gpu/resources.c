@@ -269,14 +269,19 @@ bool prt_gpu_raster_pipeline_create(prt_gpu *gpu, const prt_gpu_raster_desc *d, 
     /* Ignored by passes without a depth attachment. */
     VkPipelineDepthStencilStateCreateInfo ds = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
                                                 .depthTestEnable = d->depth, .depthWriteEnable = d->depth,
-                                                .depthCompareOp = VK_COMPARE_OP_LESS};
+                                                .depthCompareOp = VK_COMPARE_OP_LESS,
+                                                .stencilTestEnable = d->stencil != NULL};
+    if (d->stencil)
+        ds.front = ds.back = *d->stencil;
     VkPipelineColorBlendAttachmentState cba = {.colorWriteMask = 0xf};
     VkPipelineColorBlendStateCreateInfo cb = {.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
                                               .attachmentCount = d->blend ? d->blend_count : 1,
                                               .pAttachments = d->blend ? d->blend : &cba};
-    VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkDynamicState dyn[3] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                             VK_DYNAMIC_STATE_STENCIL_REFERENCE};
     VkPipelineDynamicStateCreateInfo dy = {.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
-                                           .dynamicStateCount = 2, .pDynamicStates = dyn};
+                                           .dynamicStateCount = d->stencil_ref_dynamic ? 3 : 2,
+                                           .pDynamicStates = dyn};
     VkGraphicsPipelineCreateInfo ci = {.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
                                        .stageCount = 2, .pStages = stages,
                                        .pVertexInputState = &no_input, /* shaders pull their data */

@@ -242,9 +242,12 @@ static bool create_compute(prt_renderer *r, int glossy, VkPipeline *out, prt_err
     return ok;
 }
 
-/* Attachments: 0 colour, 1 depth, 2 visibility (glossy scenes). Subpass 0
- * draws the background and the mesh (colour, visibility, depth); subpass 1,
- * in glossy scenes, adds the glossy term (reads visibility, blends colour). */
+/* Attachments: 0 colour, 1 depth (+ stencil in glossy scenes), 2 visibility
+ * (glossy scenes). Without glossy materials one subpass draws the background
+ * and the mesh. With them, subpass 0 draws the mesh (colour, visibility,
+ * depth, stencil = what each pixel shows) and subpass 1 adds the glossy term
+ * where the stencil says glossy (reads visibility, blends colour) and the
+ * background where it says nothing. */
 static bool create_render_pass(prt_renderer *r, prt_error *err)
 {
     VkImageLayout final = r->params.final_layout;
@@ -252,9 +255,9 @@ static bool create_render_pass(prt_renderer *r, prt_error *err)
         {0, r->params.color_format, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
          VK_ATTACHMENT_STORE_OP_STORE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
          VK_IMAGE_LAYOUT_UNDEFINED, final},
-        {0, VK_FORMAT_D32_SFLOAT, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
-         VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
-         VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL},
+        {0, r->depth_format, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_DONT_CARE,
+         r->visibility ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE,
+         VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL},
         {0, VK_FORMAT_R32_UINT, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_LOAD_OP_CLEAR,
          VK_ATTACHMENT_STORE_OP_DONT_CARE, VK_ATTACHMENT_LOAD_OP_DONT_CARE, VK_ATTACHMENT_STORE_OP_DONT_CARE,
          VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
@@ -266,7 +269,8 @@ static bool create_render_pass(prt_renderer *r, prt_error *err)
         {.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS, .colorAttachmentCount = r->visibility ? 2 : 1,
          .pColorAttachments = cref, .pDepthStencilAttachment = &dref},
         {.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS, .inputAttachmentCount = 1,
-         .pInputAttachments = &vref, .colorAttachmentCount = 1, .pColorAttachments = cref}};
+         .pInputAttachments = &vref, .colorAttachmentCount = 1, .pColorAttachments = cref,
+         .pDepthStencilAttachment = &dref}};
     uint32_t last = r->visibility ? 1 : 0;
     const VkPipelineStageFlags frag_tests = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
                                             VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
@@ -285,11 +289,12 @@ static bool create_render_pass(prt_renderer *r, prt_error *err)
         {last, VK_SUBPASS_EXTERNAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
          to_transfer ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
          VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, to_transfer ? VK_ACCESS_TRANSFER_READ_BIT : 0, 0},
-        /* The glossy subpass reads the visibility its pixel was given and
-         * blends onto the colour written there. */
-        {0, 1, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-         VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_INPUT_ATTACHMENT_READ_BIT | color_rw,
+        /* Subpass 1 tests the stencil, reads the visibility its pixel was
+         * given and blends onto the colour written there. */
+        {0, 1, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | frag_tests,
+         VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | frag_tests,
+         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+         VK_ACCESS_INPUT_ATTACHMENT_READ_BIT | color_rw | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
          VK_DEPENDENCY_BY_REGION_BIT}};
     VkRenderPassCreateInfo rci = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO,
                                   .attachmentCount = r->visibility ? 3 : 2, .pAttachments = att,
@@ -321,8 +326,7 @@ static bool create_graphics(prt_renderer *r, pipeline_kind kind, VkCullModeFlags
         VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
         VkSpecializationInfo spec = {4, entries, sizeof values, values};
         /* Subpass 0 of a glossy scene also writes the visibility attachment.
-         * Subpass 1 adds the glossy term (or the background) onto the
-         * colour, alpha kept. */
+         * Subpass 1 adds the glossy term onto the colour, alpha kept. */
         VkPipelineColorBlendAttachmentState blend[2] = {{.colorWriteMask = 0xf}, {.colorWriteMask = 0xf}};
         if (kind == PIPE_GLOSSY)
             blend[0] = (VkPipelineColorBlendAttachmentState){
@@ -330,12 +334,28 @@ static bool create_graphics(prt_renderer *r, pipeline_kind kind, VkCullModeFlags
                 .dstColorBlendFactor = VK_BLEND_FACTOR_ONE, .colorBlendOp = VK_BLEND_OP_ADD,
                 .srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO, .dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE,
                 .alphaBlendOp = VK_BLEND_OP_ADD, .colorWriteMask = 0xf};
+        /* Glossy scenes: the mesh stamps each pixel it covers with its
+         * draw's PRT_STENCIL_* (dynamic reference); subpass 1 shades only
+         * the pixels stamped glossy (glossy.frag) or never stamped
+         * (background), which lavapipe rejects block by block before the
+         * shader runs. */
+        VkStencilOpState stencil = {.failOp = VK_STENCIL_OP_KEEP, .passOp = VK_STENCIL_OP_KEEP,
+                                    .depthFailOp = VK_STENCIL_OP_KEEP, .compareOp = VK_COMPARE_OP_EQUAL,
+                                    .compareMask = 0xff, .writeMask = 0,
+                                    .reference = kind == PIPE_GLOSSY ? PRT_STENCIL_GLOSSY : PRT_STENCIL_NOTHING};
+        if (kind == PIPE_MESH) {
+            stencil.passOp = VK_STENCIL_OP_REPLACE;
+            stencil.compareOp = VK_COMPARE_OP_ALWAYS;
+            stencil.writeMask = 0xff;
+        }
+        bool subpass1 = vis && kind != PIPE_MESH;
         /* The projection flips y (Vulkan clip space), which keeps glTF's
          * counter-clockwise front faces counter-clockwise here. */
         prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .vs_spec = &spec, .fs_spec = &spec, .cull = cull,
-                                  .depth = kind == PIPE_MESH, .layout = r->shade_layout,
-                                  .render_pass = r->render_pass, .subpass = kind == PIPE_GLOSSY ? 1 : 0,
-                                  .blend = blend, .blend_count = (vis && kind != PIPE_GLOSSY) ? 2 : 1};
+                                  .depth = kind == PIPE_MESH, .stencil = vis ? &stencil : NULL,
+                                  .stencil_ref_dynamic = vis && kind == PIPE_MESH, .layout = r->shade_layout,
+                                  .render_pass = r->render_pass, .subpass = subpass1 ? 1 : 0,
+                                  .blend = blend, .blend_count = (vis && !subpass1) ? 2 : 1};
         ok = prt_gpu_raster_pipeline_create(r->gpu, &rd, out, err);
     }
     if (vs)
@@ -559,6 +579,20 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     if (r->visibility && s->triangle_count > PRT_VIS_MAX_TRIANGLES)
         return prt_fail(err, "%u triangles: glossy scenes are limited to %u", s->triangle_count,
                         PRT_VIS_MAX_TRIANGLES);
+    r->depth_format = VK_FORMAT_D32_SFLOAT;
+    if (r->visibility) { /* a stencil too; D32S8 or D24S8, whichever the device has */
+        const VkFormat candidates[2] = {VK_FORMAT_D32_SFLOAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT};
+        r->depth_format = VK_FORMAT_UNDEFINED;
+        for (int k = 1; k >= 0; k--) {
+            VkFormatProperties fp;
+            vkGetPhysicalDeviceFormatProperties(gpu->physical, candidates[k], &fp);
+            if (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT)
+                r->depth_format = candidates[k];
+        }
+        if (r->depth_format == VK_FORMAT_UNDEFINED)
+            return prt_fail(err, "%s: no depth-stencil attachment format (D32S8 or D24S8) for glossy shading",
+                            gpu->props.deviceName);
+    }
     r->material_count = s->material_count;
     for (int i = 0; i < 3; i++) {
         r->bounds_min[i] = s->bounds_min[i];
@@ -657,9 +691,8 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         (t->glossy_count && !create_compute(r, 1, &r->relight_glossy, err)) || !create_render_pass(r, err) ||
         !create_graphics(r, PIPE_MESH, VK_CULL_MODE_BACK_BIT, &r->shade_cull, err) ||
         !create_graphics(r, PIPE_MESH, VK_CULL_MODE_NONE, &r->shade_nocull, err) ||
-        (r->visibility ? !create_graphics(r, PIPE_GLOSSY, VK_CULL_MODE_NONE, &r->glossy, err)
-                       : !create_graphics(r, PIPE_BACKGROUND, VK_CULL_MODE_NONE, &r->background, err)) ||
-        !create_descriptors(r, err))
+        (r->visibility && !create_graphics(r, PIPE_GLOSSY, VK_CULL_MODE_NONE, &r->glossy, err)) ||
+        !create_graphics(r, PIPE_BACKGROUND, VK_CULL_MODE_NONE, &r->background, err) || !create_descriptors(r, err))
         goto fail;
     if (r->params.timestamps) {
         VkQueryPoolCreateInfo qci = {.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
@@ -753,9 +786,9 @@ bool prt_render_target_create(prt_renderer *r, VkImage color, VkImageView color_
     t->width = width;
     t->height = height;
     VkDevice dev = r->gpu->device;
-    bool ok = prt_gpu_image_create(r->gpu, width, height, VK_FORMAT_D32_SFLOAT,
-                                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, &t->depth,
-                                   err);
+    VkImageAspectFlags zs = VK_IMAGE_ASPECT_DEPTH_BIT | (r->visibility ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
+    bool ok = prt_gpu_image_create(r->gpu, width, height, r->depth_format,
+                                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, zs, &t->depth, err);
     if (ok && r->visibility) {
         VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT, 1};
         VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = 1,
@@ -964,7 +997,7 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->shade_layout, 0, r->visibility ? 2 : 1, sets,
                             0, NULL);
     VkPipeline bound = VK_NULL_HANDLE;
-    if (!r->visibility) { /* else glossy.frag fills the background */
+    if (!r->visibility) { /* else after the mesh, where the stencil says uncovered */
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
         vkCmdDraw(cmd, 3, 1, 0, 0);
         bound = r->background;
@@ -977,11 +1010,16 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
         bound = p;
         prt_gpu_shade_push pc = {.material = r->materials[dr->material]};
         vkCmdPushConstants(cmd, r->shade_layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof pc, &pc);
+        if (r->visibility)
+            vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK,
+                                     pc.material.info[2] ? PRT_STENCIL_GLOSSY : PRT_STENCIL_OTHER);
         vkCmdDraw(cmd, dr->vertex_count, 1, dr->first_vertex, 0);
     }
     if (r->visibility) {
         vkCmdNextSubpass(cmd, VK_SUBPASS_CONTENTS_INLINE);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->glossy);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
         vkCmdDraw(cmd, 3, 1, 0, 0);
     }
     vkCmdEndRenderPass(cmd);

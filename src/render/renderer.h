@@ -99,6 +99,7 @@ typedef struct prt_renderer {
     uint32_t draw_count;
     bool has_uvs, has_colors;
     bool visibility;                /* glossy materials: visibility attachment + glossy subpass */
+    VkFormat depth_format;          /* D32, or with a stencil in glossy scenes */
 
     prt_gpu_image *textures;        /* texture_count (at least one: a white texel) */
     prt_gpu_image env;

@@ -158,11 +158,13 @@ weights)
 resize)
     # The window is resized from outside (tests/view/xresize.c, once frames
     # run: the title starts "prt view |"): swapchain and offscreen target are
-    # recreated, and the last frame is prt render's at the new size.
+    # recreated, and the last frame is prt render's at the new size. 400
+    # frames: the helper polls every 10 ms, and at ~200 frames/s 40 frames
+    # were over before it saw the window.
     run render "$W/scene.prt" --env "$GRACE" --width 200 --height 150 $EYE -o "$W/render-200.exr"
     "${PRT_XRESIZE:?}" "prt view |" 200 150 120 &
     helper=$!
-    run view "$W/scene.prt" --env "$GRACE" $CAM --frames 40 --screenshot "$W/view-resized.exr"
+    run view "$W/scene.prt" --env "$GRACE" $CAM --frames 400 --screenshot "$W/view-resized.exr"
     check "the resize helper found the window" wait $helper
     check "after a resize to 200x150: prt render at 200x150" exact "$W/view-resized.exr" "$W/render-200.exr"
     ;;
