@@ -31,8 +31,12 @@ layout(location = 2) flat out uint o_tri;
 
 void main()
 {
+#if PRT_VISIBILITY
     uint tri = uint(gl_VertexIndex) / 3u;
     int v = int(texelFetch(triangles, int(tri))[gl_VertexIndex % 3]);
+#else
+    int v = gl_VertexIndex; /* indexed draw: the vertex cache shades shared vertices once */
+#endif
     vec3 col = HAS_COLORS ? texelFetch(colors, v).rgb : vec3(1.0);
     vec2 uv = HAS_UVS ? texelFetch(uvs, v).xy : vec2(0.0);
     o_dif_u = vec4(texelFetch(diffuse, v).rgb * col, uv.x);

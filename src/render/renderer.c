@@ -105,7 +105,8 @@ static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *b
         return prt_fail(err, "%s: %llu bytes exceed the device's storage binding limit (%llu bytes)", what,
                         (unsigned long long)size, (unsigned long long)r->gpu->max_storage_range);
     return prt_gpu_buffer_create(r->gpu, size,
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                                  PRT_GPU_DEVICE, buf, err);
 }
 
@@ -518,6 +519,22 @@ static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_reco
     return true;
 }
 
+/* Scenes without glossy materials draw indexed (the corners of the triangle
+ * records): lavapipe's vertex cache then shades each shared vertex once. */
+static bool upload_indices(prt_renderer *r, const uint32_t *records, uint32_t triangles, prt_error *err)
+{
+    if (r->visibility)
+        return true;
+    uint32_t *idx = malloc(12ull * triangles);
+    if (!idx)
+        return prt_fail(err, "out of memory");
+    for (uint32_t t = 0; t < triangles; t++)
+        memcpy(&idx[3 * t], &records[4 * t], 12);
+    bool ok = upload_storage(r, &r->indices, idx, 12ull * triangles, "indices", err);
+    free(idx);
+    return ok;
+}
+
 static bool upload_materials(prt_renderer *r, const prt_scene *s, const prt_transfer *t, prt_error *err)
 {
     uint32_t nm = s->material_count ? s->material_count : 1;
@@ -681,6 +698,7 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     uint32_t nm = s->material_count ? s->material_count : 1;
     if (!build_draws(r, s, &records, err) ||
         !upload_storage(r, &r->triangles, records, 16ull * s->triangle_count, "triangles", err) ||
+        !upload_indices(r, records, s->triangle_count, err) ||
         !upload_materials(r, s, t, err) ||
         !upload_storage(r, &r->material_buf, r->materials, sizeof *r->materials * nm, "materials", err))
         goto fail;
@@ -718,7 +736,7 @@ void prt_renderer_destroy(prt_renderer *r)
     VkDevice dev = gpu->device;
     vkDeviceWaitIdle(dev);
     prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_t, &r->glossy_t, &r->diffuse_out, &r->glossy_out,
-                              &r->triangles, &r->positions4, &r->normals4, &r->uvs, &r->colors,
+                              &r->triangles, &r->indices, &r->positions4, &r->normals4, &r->uvs, &r->colors,
                               &r->material_buf, &r->gvert};
     for (int k = 0; k < 7; k++)
         if (r->shade_views[k])
@@ -998,6 +1016,7 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
                             0, NULL);
     VkPipeline bound = VK_NULL_HANDLE;
     if (!r->visibility) { /* else after the mesh, where the stencil says uncovered */
+        vkCmdBindIndexBuffer(cmd, r->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r->background);
         vkCmdDraw(cmd, 3, 1, 0, 0);
         bound = r->background;
@@ -1013,7 +1032,10 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
         if (r->visibility)
             vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK,
                                      pc.material.info[2] ? PRT_STENCIL_GLOSSY : PRT_STENCIL_OTHER);
-        vkCmdDraw(cmd, dr->vertex_count, 1, dr->first_vertex, 0);
+        if (r->visibility)
+            vkCmdDraw(cmd, dr->vertex_count, 1, dr->first_vertex, 0);
+        else
+            vkCmdDrawIndexed(cmd, dr->vertex_count, 1, dr->first_vertex, 0, 0);
     }
     if (r->visibility) {
         vkCmdNextSubpass(cmd, VK_SUBPASS_CONTENTS_INLINE);

@@ -88,7 +88,7 @@ typedef struct prt_renderer {
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
 
     prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
-    prt_gpu_buffer triangles, positions4, normals4, uvs, colors, material_buf;
+    prt_gpu_buffer triangles, indices, positions4, normals4, uvs, colors, material_buf;
     /* triangles, positions4, normals4, uvs, colors, diffuse_out, glossy_out */
     VkBufferView shade_views[7];
     prt_gpu_material *materials;    /* per material, pushed with its draw (and material_buf) */
