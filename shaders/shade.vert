@@ -1,14 +1,14 @@
 #version 450
-/* The mesh, drawn per material without an index buffer: vertex k of a draw
- * is corner k % 3 of triangle k / 3 (firstVertex = 3 x the draw's first
- * triangle), pulled from the triangle records; its position, uv, colour and
- * diffuse exit (the relight output) come from texel buffers. On lavapipe
- * this costs no more than indexed vertex attributes, and it hands each
- * fragment its triangle as a flat varying: gl_PrimitiveID would need the
- * geometryShader feature and costs lavapipe ~4 ms a frame on the bunny.
- * Positions go to the world through the model matrix (object rotation).
- * PRT_VISIBILITY (the second compilation, for scenes with glossy
- * materials) adds the triangle for shade.frag's visibility output. */
+/* The mesh, one draw per material, its data pulled from texel buffers
+ * (position, uv, colour, diffuse exit = the relight output) by vertex.
+ * PRT_VISIBILITY (the compilation for scenes with glossy materials) draws
+ * without an index buffer: vertex k of a draw is corner k % 3 of triangle
+ * k / 3 (firstVertex = 3 x the draw's first triangle) from the triangle
+ * records, and the triangle goes to shade.frag's visibility output as a flat
+ * varying; gl_PrimitiveID would need the geometryShader feature and costs
+ * lavapipe ~4 ms a frame on the bunny. Otherwise the draw is indexed, so
+ * that lavapipe's vertex cache shades each shared vertex once. Positions go
+ * to the world through the model matrix (object rotation). */
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
