@@ -42,7 +42,7 @@ layout(location = 0) out vec4 o_color;
 void main()
 {
     uint id = subpassLoad(vis).x;
-    uvec4 t = texelFetch(triangles, int((id & ~PRT_VIS_BACK_FACE) - 1u));
+    uvec4 t = texelFetch(triangles, int(id - 1u));
     ivec3 v = ivec3(t.xyz);
     vec3 p0 = texelFetch(positions, v.x).xyz, p1 = texelFetch(positions, v.y).xyz;
     vec3 p2 = texelFetch(positions, v.z).xyz;
@@ -59,8 +59,7 @@ void main()
 
     vec3 n = normalize(b.x * texelFetch(normals, v.x).xyz + b.y * texelFetch(normals, v.y).xyz +
                        b.z * texelFetch(normals, v.z).xyz);
-    if ((id & PRT_VIS_BACK_FACE) != 0u)
-        n = -n;
+    /* A back face (double-sided materials) would flip n: R stays. */
     vec3 view = normalize(o - p);
     prt_sh_eval(normalize(2.0 * dot(n, view) * n - view));
 

@@ -40,12 +40,12 @@
 #define PRT_SHADE_BINDINGS 11
 /* Raster descriptor set 1, per render target, in scenes with glossy
  * materials only: the visibility attachment, read by glossy.frag. Its
- * texel is (triangle + 1) where a glossy surface is seen, with
- * PRT_VIS_BACK_FACE set when the triangle shows its back face, else 0. The
- * stencil says what the pixel shows: PRT_STENCIL_* (set by the mesh pass). */
+ * texel is (triangle + 1) where a glossy surface is seen, else 0. (Which
+ * face does not matter: the reflection direction R = 2 (n.v) n - v is the
+ * same for n and -n.) The stencil says what the pixel shows: PRT_STENCIL_*
+ * (set by the mesh pass). */
 #define PRT_TARGET_BIND_VIS 0
-#define PRT_VIS_BACK_FACE 0x80000000u
-#define PRT_VIS_MAX_TRIANGLES 0x7fffffffu
+#define PRT_VIS_MAX_TRIANGLES 0xfffffffeu
 #define PRT_STENCIL_NOTHING 0u
 #define PRT_STENCIL_GLOSSY 1u
 #define PRT_STENCIL_OTHER 2u

@@ -4,7 +4,7 @@
  * rho_d = material x base-colour texture (sRGB decoded by the image format).
  * The glossy term is glossy.frag's, in the next subpass: PRT_VISIBILITY (the
  * compilation for scenes with glossy materials) also writes which glossy
- * triangle, and which of its faces, this pixel shows (prt_gpu_shared.h);
+ * triangle this pixel shows (prt_gpu_shared.h);
  * the draw's stencil reference marks the pixel glossy or not.
  * Back faces reach here only for double-sided materials. */
 #extension GL_GOOGLE_include_directive : require
@@ -32,6 +32,6 @@ void main()
         rho *= texture(tex[m.info.x], vec2(i_dif_u.w, i_v)).rgb;
     o_color = vec4(frame.weights.x * rho * i_dif_u.rgb, 1.0);
 #if PRT_VISIBILITY
-    o_vis = m.info.z != 0 ? (i_tri + 1u) | (gl_FrontFacing ? 0u : PRT_VIS_BACK_FACE) : 0u;
+    o_vis = m.info.z != 0 ? i_tri + 1u : 0u;
 #endif
 }

@@ -5,6 +5,8 @@ test('render_camera_matrices', executable('test_camera_matrices', 'test_camera_m
   dependencies : test_dep), env : test_env, suite : ['cpu'])
 test('render_analytic', executable('test_render_analytic', 'test_render_analytic.c', dependencies : test_dep),
   env : render_env, suite : ['gpu'], timeout : 120)
+test('render_pixels', executable('test_render_pixels', 'test_render_pixels.c', dependencies : test_dep),
+  env : render_env, suite : ['gpu'], timeout : 120)
 test('render_rotation', executable('test_render_rotation', 'test_render_rotation.c', dependencies : test_dep),
   env : render_env, suite : ['gpu'], timeout : 120)
 test('render_cli', executable('test_render_cli', 'test_render_cli.c', dependencies : test_dep),
