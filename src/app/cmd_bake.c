@@ -15,6 +15,7 @@
 static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
+    "                [--subdivide L]\n"
     "\n"
     "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
     "  --policy    unshadowed, shadowed, interreflected, a comma list, or all\n"
@@ -25,6 +26,9 @@ static const char usage[] =
     "  --threads   worker threads (default: every core); results do not depend on it\n"
     "  --seed      sample pattern seed (default 0)\n"
     "  --half      store the transfer as float16 (half the size; error reported)\n"
+    "  --subdivide split every triangle into 4 at its edge midpoints, L times\n"
+    "              (0..4, default 0): the surface is unchanged, the vertices 4^L\n"
+    "              times denser where transfer varies within a triangle\n"
     "Glossy matrices are baked only for vertices of glossy materials.\n";
 
 typedef struct bar_state {
@@ -86,7 +90,7 @@ int prt_cmd_bake(int argc, char **argv)
 {
     const char *in_path = NULL, *out_path = NULL, *policy_text = "shadowed";
     int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
-    int seed = 0;
+    int seed = 0, subdivide = 0;
     bool half = false, bounces_set = false;
     prt_cli cli = prt_cli_begin("bake", argc, argv, usage);
     while (prt_cli_next(&cli)) {
@@ -98,6 +102,7 @@ int prt_cmd_bake(int argc, char **argv)
         } else if (prt_cli_int(&cli, "--samples", 1, PRT_BAKE_MAX_SAMPLES, &samples)) {
         } else if (prt_cli_int(&cli, "--threads", 1, 256, &threads)) {
         } else if (prt_cli_int(&cli, "--seed", 0, INT_MAX, &seed)) {
+        } else if (prt_cli_int(&cli, "--subdivide", 0, 4, &subdivide)) {
         } else if (prt_cli_flag(&cli, "--half")) {
             half = true;
         } else if (prt_cli_positional(&cli, &in_path)) {
@@ -123,6 +128,10 @@ int prt_cmd_bake(int argc, char **argv)
     prt_error err;
     if (!prt_scene_load_gltf(in_path, &f.scene, &err))
         return prt_report(&err);
+    if (!prt_scene_subdivide(&f.scene, subdivide, &err)) {
+        prt_file_free(&f);
+        return prt_report(&err);
+    }
     snprintf(f.source, sizeof f.source, "%s", in_path);
 
     bar_state bar = {.tty = isatty(STDERR_FILENO) != 0};

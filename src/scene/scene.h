@@ -90,6 +90,14 @@ bool prt_material_is_glossy(const prt_material *m);
 /* Recomputes bounds_min / bounds_max from the positions. */
 void prt_scene_update_bounds(prt_scene *scene);
 
+/* Splits every triangle into four at its edge midpoints, `levels` times
+ * (triangles x 4^levels): finer vertices for per-vertex transfer, where
+ * shadows and glossy light vary within the original triangles. The surface
+ * is unchanged (flat midpoints); a midpoint's attributes are the averages of
+ * its edge's ends, its normal renormalised (the direction the renderer
+ * interpolates there); shared edges share their midpoint. */
+bool prt_scene_subdivide(prt_scene *scene, int levels, prt_error *err);
+
 /* Frees everything and zeroes the struct; accepts a zeroed or half-built scene. */
 void prt_scene_free(prt_scene *scene);
 

@@ -46,5 +46,10 @@ expect 0 "bake --half" -- "$prt" bake "$box" -o "$tmp/box16.prt" --samples 16 --
 grep -q "float16" "$tmp/err.txt" || { echo "FAIL: no float16 error figure"; cat "$tmp/err.txt"; fail=1; }
 s32=$(wc -c < "$tmp/box.prt"); s16=$(wc -c < "$tmp/box16.prt")
 [ "$s16" -lt "$s32" ] || { echo "FAIL: --half file not smaller ($s16 vs $s32)"; fail=1; }
+# --subdivide 1: each face of the box (2 triangles, 4 vertices) gains its
+# 5 edge midpoints: 6 x 9 = 54 vertices, 48 triangles.
+expect 0 "bake --subdivide 1" -- "$prt" bake "$box" -o "$tmp/box4.prt" --samples 16 --subdivide 1
+one_line "wrote .*box4.prt: 54 vertices"
+expect 2 "subdivide 5" -- "$prt" bake "$box" -o "$tmp/a.prt" --subdivide 5
 ls -a "$tmp" | grep -q '\.tmp' && { echo "FAIL: temporary file left behind"; fail=1; }
 exit $fail

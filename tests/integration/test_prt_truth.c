@@ -4,9 +4,10 @@
  * lighting PRT is exact up to the bake's Monte Carlo noise and vertex
  * interpolation, so the two must agree closely.
  *
- * usage: test_prt_truth MODEL ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED
+ * usage: test_prt_truth MODEL[@L] ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED
  *        LIMIT_VERTEX ENV... (MODEL relative to the shared assets, or "default"
- * for the bundled scene with its glossy knot; limits are relative RMSE, their
+ * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
+ * prt bake --subdivide L; limits are relative RMSE, their
  * measured reasons in meson.build; PRT_TRUTH_SAMPLES=S overrides the bake's
  * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images)
  *
@@ -176,11 +177,16 @@ static double vertex_error(const prt_reference *ref, const prt_scene *sc, const 
 int main(int argc, char **argv)
 {
     if (argc < 8) {
-        fprintf(stderr, "usage: test_prt_truth MODEL|default ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED "
+        fprintf(stderr, "usage: test_prt_truth MODEL|default[@L] ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED "
                         "LIMIT_VERTEX ENV...\n");
         return 2;
     }
-    const char *model = argv[1];
+    char model[512];
+    snprintf(model, sizeof model, "%s", argv[1]);
+    char *at = strchr(model, '@');
+    int levels = at ? atoi(at + 1) : 0;
+    if (at)
+        *at = 0;
     int order = atoi(argv[2]), spp = atoi(argv[3]);
     /* Relative RMSE limits, image (unshadowed; shadowed and interreflected)
      * and at the vertices; tests/integration/meson.build gives each its
@@ -193,6 +199,7 @@ int main(int argc, char **argv)
     prt_file f = {0};
     bool ok = strcmp(model, "default") == 0 ? prt_scene_build_default(&f.scene, &err)
                                             : prt_scene_load_gltf(prt_test_asset(model), &f.scene, &err);
+    ok = ok && prt_scene_subdivide(&f.scene, levels, &err);
     CHECK(ok, "%s", err.message);
     /* PRT_TRUTH_SAMPLES overrides S, for the noise diagnosis (README of the test). */
     const char *s_env = getenv("PRT_TRUTH_SAMPLES");
