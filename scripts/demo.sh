@@ -19,7 +19,11 @@ scene=data/default.glb
 baked=build/default.prt
 if [ ! -f "$baked" ] || [ "$scene" -nt "$baked" ] || [ "$prt" -nt "$baked" ]; then
     echo "== baking $scene"
-    "$prt" bake "$scene" -o "$baked" --policy unshadowed,shadowed,interreflected --bounces 2 --order 3 --samples 512
+    # --subdivide 1: the backdrop's large triangles under the knot's shadow
+    # (image error against the reference 3.1% -> 0.55%, tests/integration);
+    # 4 s instead of 1.4 s here.
+    "$prt" bake "$scene" -o "$baked" --policy unshadowed,shadowed,interreflected --bounces 2 --order 3 --samples 512 \
+        --subdivide 1
 fi
 "$prt" info "$baked"
 echo "== rendering out/default.exr and out/default.png"
