@@ -22,10 +22,9 @@
 #define PRT_RELIGHT_BIND_GVERT 3    /* glossy item -> vertex, uint[] */
 
 /* Raster descriptor set 0 (shade.vert, shade.frag, background.frag,
- * glossy.frag). There are no vertex attributes: shade.vert pulls each
- * corner of each triangle from texel buffers (draws without an index
- * buffer, one per material), so every fragment knows its triangle (flat)
- * without gl_PrimitiveID. */
+ * glossy.frag). There are no vertex attributes: shade.vert pulls its
+ * vertex's data from texel buffers (one draw per material; in glossy
+ * scenes without an index buffer, so every fragment knows its triangle). */
 #define PRT_SHADE_BIND_FRAME 0
 #define PRT_SHADE_BIND_TEXTURES 1   /* sampler2D[max(1, texture count)], sRGB */
 #define PRT_SHADE_BIND_ENV 2        /* sampler2D lat-long environment, RGBA32F */
