@@ -803,6 +803,8 @@ bool prt_render_target_create(prt_renderer *r, VkImage color, VkImageView color_
     t->color_view = color_view;
     t->width = width;
     t->height = height;
+    t->visibility = r->visibility;
+    t->depth_format = r->depth_format;
     VkDevice dev = r->gpu->device;
     VkImageAspectFlags zs = VK_IMAGE_ASPECT_DEPTH_BIT | (r->visibility ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
     bool ok = prt_gpu_image_create(r->gpu, width, height, r->depth_format,
@@ -961,6 +963,9 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     if ((uint32_t)view->camera.width != t->width || (uint32_t)view->camera.height != t->height)
         return prt_fail(err, "camera is %dx%d but the target is %ux%u", view->camera.width, view->camera.height,
                         t->width, t->height);
+    if (t->visibility != r->visibility || t->depth_format != r->depth_format)
+        return prt_fail(err, "internal: the render target was made for a renderer %s glossy materials",
+                        t->visibility ? "with" : "without");
     if (view->env_coeffs) {
         memcpy(r->light, view->env_coeffs, sizeof(double) * 3 * (size_t)(r->order * r->order));
         r->have_light = true;
