@@ -623,6 +623,15 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     uint64_t texel_limit = (uint64_t)gpu->props.limits.maxTexelBufferElements * 16;
     if (max_binding > texel_limit)
         max_binding = texel_limit;
+    /* The mesh and the relight outputs are one texel view each (the
+     * transfer is chunked above): their element counts must fit. */
+    uint64_t max_texels = gpu->props.limits.maxTexelBufferElements;
+    uint64_t glossy_texels = t->glossy_count ? (uint64_t)s->vertex_count * PRT_GPU_GLOSSY_VEC4(t->order) : 0;
+    if (s->vertex_count > max_texels || s->triangle_count > max_texels || glossy_texels > max_texels)
+        return prt_fail(err, "%s: %u vertices, %u triangles (%llu glossy output texels) exceed the device's %llu "
+                             "texel-buffer elements",
+                        gpu->props.deviceName, s->vertex_count, s->triangle_count,
+                        (unsigned long long)glossy_texels, (unsigned long long)max_texels);
 
     uint32_t *records = NULL, *gvert = NULL;
     r->slots = malloc(sizeof *r->slots * s->vertex_count);
