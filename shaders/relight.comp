@@ -8,31 +8,59 @@
  *             applied per pixel in shade.frag, after interpolation).
  * With CHANNELS = 1 the one transfer channel multiplies each colour's light.
  *
- * The transfer arrives in chunks of `stride` items, each its own RGBA32F
+ * The transfer arrives in chunks of `stride` items, each its own RGBA32UI
  * texel buffer (so no binding exceeds the device's limits), laid out
- * structure-of-arrays by vec4: texel e of item i at e * stride + i, rows of
- * N^2 padded with zeros to K4 = ceil(N^2 / 4) texels. Diffuse e = c K4 + k4;
- * glossy e = (c N^2 + j) K4 + k4. Texel fetches are one vector gather per
- * lane on lavapipe, where storage-buffer loads are per component. */
+ * structure-of-arrays by texel: texel e of item i at e * stride + i, rows of
+ * N^2 values padded with zeros to KT texels: 4 float32 bit patterns each
+ * (KT = ceil(N^2 / 4)), or with HALF (files that store float16) 8 float16
+ * values packed in pairs, low half first (KT = ceil(N^2 / 8)): half the
+ * memory and half the fetches. Diffuse e = c KT + q; glossy e = (c N^2 + j)
+ * KT + q. Texel fetches are one vector gather per lane on lavapipe, where
+ * storage-buffer loads are per component. */
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
 layout(constant_id = 0) const int ORDER = 3;
 layout(constant_id = 1) const int CHANNELS = 1;
 layout(constant_id = 2) const int GLOSSY = 0;
+layout(constant_id = 3) const int HALF = 0;
 
 layout(local_size_x = PRT_RELIGHT_WG) in;
 
 PRT_FRAME_BLOCK(PRT_RELIGHT_BIND_FRAME)
-layout(set = 0, binding = PRT_RELIGHT_BIND_TRANSFER) uniform samplerBuffer T;
+layout(set = 0, binding = PRT_RELIGHT_BIND_TRANSFER) uniform usamplerBuffer T;
 layout(std430, set = 0, binding = PRT_RELIGHT_BIND_OUT) writeonly buffer Out { vec4 o[]; };
 layout(std430, set = 0, binding = PRT_RELIGHT_BIND_GVERT) readonly buffer GVert { uint gvert[]; };
 layout(push_constant) uniform Push { uint first; uint count; uint stride; } pc;
 
 const int NC = ORDER * ORDER;
-const int K4 = (NC + 3) / 4;
+const int KT = HALF != 0 ? (NC + 7) / 8 : (NC + 3) / 4;
 const int P4 = PRT_GPU_MAX_COEFFS / 4; /* light plane stride */
 const int GV4 = (3 * NC + 3) / 4;
+
+/* Texel q of a row (at texel index e) dotted with colour plane c's light. */
+float row_dot(int e, int q, int c)
+{
+    uvec4 u = texelFetch(T, e);
+    if (HALF != 0)
+        return dot(vec4(unpackHalf2x16(u.x), unpackHalf2x16(u.y)), frame.light[c * P4 + 2 * q]) +
+               dot(vec4(unpackHalf2x16(u.z), unpackHalf2x16(u.w)), frame.light[c * P4 + 2 * q + 1]);
+    return dot(uintBitsToFloat(u), frame.light[c * P4 + q]);
+}
+
+/* The same texel dotted with all three planes (one channel lights r, g, b). */
+vec3 row_dot3(int e, int q)
+{
+    uvec4 u = texelFetch(T, e);
+    if (HALF != 0) {
+        vec4 a = vec4(unpackHalf2x16(u.x), unpackHalf2x16(u.y)), b = vec4(unpackHalf2x16(u.z), unpackHalf2x16(u.w));
+        return vec3(dot(a, frame.light[2 * q]) + dot(b, frame.light[2 * q + 1]),
+                    dot(a, frame.light[P4 + 2 * q]) + dot(b, frame.light[P4 + 2 * q + 1]),
+                    dot(a, frame.light[2 * P4 + 2 * q]) + dot(b, frame.light[2 * P4 + 2 * q + 1]));
+    }
+    vec4 t = uintBitsToFloat(u);
+    return vec3(dot(t, frame.light[q]), dot(t, frame.light[P4 + q]), dot(t, frame.light[2 * P4 + q]));
+}
 
 void main()
 {
@@ -44,13 +72,12 @@ void main()
     if (GLOSSY == 0) {
         vec3 acc = vec3(0.0);
         for (int c = 0; c < CHANNELS; c++)
-            for (int k4 = 0; k4 < K4; k4++) {
-                vec4 t = texelFetch(T, (c * K4 + k4) * S + ii);
+            for (int q = 0; q < KT; q++) {
+                int e = (c * KT + q) * S + ii;
                 if (CHANNELS == 1)
-                    acc += vec3(dot(t, frame.light[k4]), dot(t, frame.light[P4 + k4]),
-                                dot(t, frame.light[2 * P4 + k4]));
+                    acc += row_dot3(e, q);
                 else
-                    acc[c] += dot(t, frame.light[c * P4 + k4]);
+                    acc[c] += row_dot(e, q, c);
             }
         o[g] = vec4(acc, 0.0);
     } else {
@@ -60,13 +87,12 @@ void main()
         for (int j = 0; j < NC; j++) {
             vec3 acc = vec3(0.0);
             for (int c = 0; c < CHANNELS; c++)
-                for (int k4 = 0; k4 < K4; k4++) {
-                    vec4 t = texelFetch(T, ((c * NC + j) * K4 + k4) * S + ii);
+                for (int q = 0; q < KT; q++) {
+                    int e = ((c * NC + j) * KT + q) * S + ii;
                     if (CHANNELS == 1)
-                        acc += vec3(dot(t, frame.light[k4]), dot(t, frame.light[P4 + k4]),
-                                    dot(t, frame.light[2 * P4 + k4]));
+                        acc += row_dot3(e, q);
                     else
-                        acc[c] += dot(t, frame.light[c * P4 + k4]);
+                        acc[c] += row_dot(e, q, c);
                 }
             outc[3 * j] = acc.r;
             outc[3 * j + 1] = acc.g;

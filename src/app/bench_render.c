@@ -26,7 +26,7 @@
 
 static const char usage[] =
     "usage: prt bench render [FILE.prt] [--model GLTF] [--width W] [--height H] [--frames N]\n"
-    "                        [--samples S] [--device N|NAME] [--quick]\n"
+    "                        [--samples S] [--device N|NAME] [--quick] [--half]\n"
     "\n"
     "GPU milliseconds per frame (timestamp queries; medians of N frames, default 20),\n"
     "compute (relight) and raster separately, and the compute pass against its memory\n"
@@ -34,7 +34,8 @@ static const char usage[] =
     "Without FILE.prt: bakes --model (default ../shared/assets/models/stanford-bunny/\n"
     "bunny.glb, relative to the working directory) at orders 3 and 5, diffuse and\n"
     "glossy (materials overridden: white dielectric, roughness 0.5), shadowed with\n"
-    "S samples (default 64), and renders W x H = 512 x 512.\n"
+    "S samples (default 64), and renders W x H = 512 x 512. --half: the bake's transfer\n"
+    "rounded to float16, as `prt bake --half` stores it (the GPU then keeps float16).\n"
     "\n"
     "Beside the timestamps it prints this process's CPU time (all threads, lavapipe's\n"
     "included: the work done, whatever else shares the cores) and the best wall clock\n"
@@ -43,6 +44,7 @@ static const char usage[] =
 
 typedef struct bench_opts {
     int width, height, frames, order_step;
+    bool half;
     const char *device;
 } bench_opts;
 
@@ -266,6 +268,8 @@ int prt_bench_render(int argc, char **argv)
         } else if (prt_cli_int(&cli, "--samples", 1, 1 << 16, &samples)) {
         } else if (prt_cli_string(&cli, "--model", &model)) {
         } else if (prt_cli_string(&cli, "--device", &o.device)) {
+        } else if (prt_cli_flag(&cli, "--half")) {
+            o.half = true;
         } else if (prt_cli_flag(&cli, "--quick")) {
             o.order_step = 99; /* order 3 only */
         } else if (prt_cli_positional(&cli, &path)) {
@@ -303,6 +307,10 @@ int prt_bench_render(int argc, char **argv)
                     fprintf(stderr, "(baked order %d %s in %.1f s)\n", order, glossy ? "glossy" : "diffuse",
                             prt_now_seconds() - t0);
                     f.scene = scene; /* borrowed: not freed with f */
+                    if (o.half) { /* as a --half file reads back: the GPU keeps float16 */
+                        prt_transfer_round_half(f.transfers);
+                        f.stored_half = 1;
+                    }
                     ok = bench_file(&gpu, &f, glossy ? "bunny glossy" : "bunny diffuse", &o, &err);
                 }
                 if (f.transfers)

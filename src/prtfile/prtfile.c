@@ -130,6 +130,20 @@ void prt_transfer_half_error(const prt_transfer *t, double *max_rel, double *rms
     *rms_rel = nd + ng ? sqrt(sq / (double)(nd + ng)) : 0;
 }
 
+static void round_half(float *v, uint64_t n)
+{
+    for (uint64_t i = 0; i < n; i++)
+        v[i] = prt_half_to_float(prt_float_to_half(v[i]));
+}
+
+void prt_transfer_round_half(prt_transfer *t)
+{
+    if (t->diffuse)
+        round_half(t->diffuse, diffuse_count(t));
+    if (t->glossy)
+        round_half(t->glossy, glossy_count(t));
+}
+
 static bool all_finite(const float *v, uint64_t n)
 {
     for (uint64_t i = 0; i < n; i++)

@@ -36,6 +36,9 @@ void prt_file_free(prt_file *f);
 /* The float16 rounding error the writer would store for t (see
  * prt_transfer.half_max_rel_error); for the bake's report. */
 void prt_transfer_half_error(const prt_transfer *t, double *max_rel, double *rms_rel);
+/* Rounds every transfer value to float16 in place: what a --half file
+ * holds when read back (its prt_file.stored_half set). */
+void prt_transfer_round_half(prt_transfer *t);
 /* The transfer of a policy, or NULL. */
 const prt_transfer *prt_file_find(const prt_file *f, prt_policy policy);
 

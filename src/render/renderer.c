@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "prtfile/half.h"
 #include "render/light.h"
 
 #include "background.frag.h"
@@ -68,28 +69,43 @@ static bool plan_chunks(uint32_t items, uint32_t item_floats, uint64_t max_bytes
     return true;
 }
 
-/* Uploads transfer data (item = `rows` rows of nc floats, [item][row][k])
- * into SoA chunks of RGBA32F texels: row r's texel k4 of item i (floats
- * 4 k4 .. 4 k4 + 3, zero past nc) at texel (r K4 + k4) stride + i. */
-static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_chunk *chunks, uint32_t n,
-                          const float *src, uint32_t rows, uint32_t nc, prt_error *err)
+/* Values per transfer texel: 4 float32, or 8 float16 packed in pairs. */
+static uint32_t texel_values(bool half)
 {
-    uint32_t k4n = (nc + 3) / 4;
+    return half ? 8 : 4;
+}
+
+/* Uploads transfer data (item = `rows` rows of nc floats, [item][row][k])
+ * into SoA chunks of 16-byte texels (relight.comp): row r's texel q of item
+ * i (values V q .. V q + V - 1, V = texel_values, zero past nc) at texel
+ * (r KT + q) stride + i; float32 bit patterns, or float16 pairs, the even
+ * value in the low 16 bits. The halves of a float16 file are exact. */
+static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_chunk *chunks, uint32_t n,
+                          const float *src, uint32_t rows, uint32_t nc, bool half, prt_error *err)
+{
+    uint32_t tv = texel_values(half), kt = (nc + tv - 1) / tv;
     size_t max_bytes = 0;
     for (uint32_t q = 0; q < n; q++)
         if (chunks[q].bytes > max_bytes)
             max_bytes = chunks[q].bytes;
-    float *tmp = malloc(max_bytes ? max_bytes : 4);
+    uint32_t *tmp = malloc(max_bytes ? max_bytes : 4);
     if (!tmp)
         return prt_fail(err, "out of memory staging %zu bytes of transfer data", max_bytes);
     bool ok = true;
     for (uint32_t q = 0; q < n && ok; q++) {
         const prt_render_chunk *c = &chunks[q];
+        memset(tmp, 0, c->bytes); /* float16 pairs are OR-ed in */
         for (uint32_t i = 0; i < c->count; i++) {
             const float *s = src + (size_t)(c->first + i) * rows * nc;
             for (uint32_t r = 0; r < rows; r++)
-                for (uint32_t k = 0; k < 4 * k4n; k++)
-                    tmp[(((size_t)r * k4n + k / 4) * c->stride + i) * 4 + k % 4] = k < nc ? s[r * nc + k] : 0.0f;
+                for (uint32_t k = 0; k < tv * kt; k++) {
+                    float x = k < nc ? s[r * nc + k] : 0.0f;
+                    size_t word = (((size_t)r * kt + k / tv) * c->stride + i) * 4 + (k % tv) / (tv / 4);
+                    if (half)
+                        tmp[word] |= (uint32_t)prt_float_to_half(x) << (16 * (k % 2));
+                    else
+                        memcpy(&tmp[word], &x, 4);
+                }
         }
         ok = prt_gpu_buffer_upload(gpu, buf, c->offset, tmp, c->bytes, err);
     }
@@ -229,9 +245,9 @@ static bool create_compute(prt_renderer *r, int glossy, VkPipeline *out, prt_err
     VkShaderModule mod;
     if (!prt_gpu_shader_create(r->gpu, prt_spv_relight_comp, sizeof prt_spv_relight_comp, &mod, err))
         return false;
-    int32_t values[3] = {r->order, r->channels, glossy};
-    VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
-    VkSpecializationInfo spec = {3, entries, sizeof values, values};
+    int32_t values[4] = {r->order, r->channels, glossy, r->half};
+    VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
+    VkSpecializationInfo spec = {4, entries, sizeof values, values};
     VkComputePipelineCreateInfo ci = {
         .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
         .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
@@ -405,7 +421,7 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
         prt_render_chunk *c = glossy ? &r->glossy_chunks[k - r->diffuse_chunk_count] : &r->diffuse_chunks[k];
         VkBufferViewCreateInfo vci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
                                       .buffer = glossy ? r->glossy_t.buffer : r->diffuse_t.buffer,
-                                      .format = VK_FORMAT_R32G32B32A32_SFLOAT, .offset = c->offset,
+                                      .format = VK_FORMAT_R32G32B32A32_UINT, .offset = c->offset,
                                       .range = c->bytes};
         if (!VK_CHECK(vkCreateBufferView(dev, &vci, NULL, &c->view)))
             return false;
@@ -652,21 +668,23 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
             gvert[g] = v;
     }
 
-    uint32_t k4 = (uint32_t)(nc + 3) / 4;
+    /* Float16 files stay float16 here: half the memory and fetches. */
+    r->half = file->stored_half != 0;
+    uint32_t kt = ((uint32_t)nc + texel_values(r->half) - 1) / texel_values(r->half);
     VkDeviceSize dbytes, gbytes;
-    if (!plan_chunks(s->vertex_count, (uint32_t)t->channels * 4 * k4, max_binding, align, &r->diffuse_chunks,
+    if (!plan_chunks(s->vertex_count, (uint32_t)t->channels * 4 * kt, max_binding, align, &r->diffuse_chunks,
                      &r->diffuse_chunk_count, &dbytes, "diffuse", err) ||
-        !plan_chunks(t->glossy_count, (uint32_t)(t->channels * nc) * 4 * k4, max_binding, align, &r->glossy_chunks,
+        !plan_chunks(t->glossy_count, (uint32_t)(t->channels * nc) * 4 * kt, max_binding, align, &r->glossy_chunks,
                      &r->glossy_chunk_count, &gbytes, "glossy", err))
         goto fail;
     r->transfer_bytes = dbytes + gbytes;
     const VkBufferUsageFlags tb = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     if (!prt_gpu_buffer_create(gpu, dbytes, tb, PRT_GPU_DEVICE, &r->diffuse_t, err) ||
         !upload_chunks(gpu, &r->diffuse_t, r->diffuse_chunks, r->diffuse_chunk_count, t->diffuse,
-                       (uint32_t)t->channels, (uint32_t)nc, err) ||
+                       (uint32_t)t->channels, (uint32_t)nc, r->half, err) ||
         !prt_gpu_buffer_create(gpu, gbytes, tb, PRT_GPU_DEVICE, &r->glossy_t, err) ||
         !upload_chunks(gpu, &r->glossy_t, r->glossy_chunks, r->glossy_chunk_count, t->glossy,
-                       (uint32_t)(t->channels * nc), (uint32_t)nc, err))
+                       (uint32_t)(t->channels * nc), (uint32_t)nc, r->half, err))
         goto fail;
 
     VkDeviceSize gstride = 16ull * (t->glossy_count ? PRT_GPU_GLOSSY_VEC4(r->order) : 1);

@@ -86,6 +86,7 @@ typedef struct prt_renderer {
     float center[3];                /* object rotation pivot: box centre */
     float bounds_min[3], bounds_max[3];
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
+    bool half;                      /* transfer kept as float16 (the file stores it so) */
 
     prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
     prt_gpu_buffer triangles, indices, positions4, normals4, uvs, colors, material_buf;

@@ -1,14 +1,23 @@
 /* The relight compute shader's per-vertex output equals a CPU evaluation of
  * the same formulas: diffuse sum_i T_ci L_ci and glossy c_j = sum_k M_cjk L_ck,
  * orders 2 to 6, one and three transfer channels, with the transfer split
- * into many storage-binding chunks by an artificially small limit.
+ * into many storage-binding chunks by an artificially small limit, and
+ * float16 files (kept as packed halves on the GPU: the values are those
+ * halves, so the same bound holds).
  *
  * Metric: |gpu - cpu| <= 1e-5 * sum_k |T_k L_k| per output (the error scale of
  * a float dot product: relative to the magnitudes summed, so cancellation
  * does not make the bound meaningless); random T, M, L in [-1, 1]. */
 #include "gpu/gpu_test.h"
 
-static void check_config(prt_gpu *gpu, int order, int channels, uint64_t limit)
+/* What a float16 file holds when read: every value a half. */
+static void make_half(prt_file *f)
+{
+    prt_transfer_round_half(&f->transfers[0]);
+    f->stored_half = 1;
+}
+
+static void check_config(prt_gpu *gpu, int order, int channels, uint64_t limit, bool half)
 {
     prt_error err;
     prt_file f;
@@ -16,17 +25,24 @@ static void check_config(prt_gpu *gpu, int order, int channels, uint64_t limit)
                                  .glossy = PRT_TEST_GLOSSY_RANDOM, .rho_d = 0.5f, .k_s = 0.5f,
                                  .phong_s = 10, .random_diffuse = true};
     prt_test_sphere(&f, &sp);
+    if (half)
+        make_half(&f);
     const prt_transfer *t = &f.transfers[0];
     prt_renderer r;
     prt_render_params rp = {.policy = PRT_POLICY_UNSHADOWED, .max_binding_bytes = limit};
     char what[128];
-    snprintf(what, sizeof what, "order %d, %d channel(s), binding limit %llu", order, channels,
-             (unsigned long long)limit);
+    snprintf(what, sizeof what, "order %d, %d channel(s), binding limit %llu%s", order, channels,
+             (unsigned long long)limit, half ? ", float16" : "");
     if (!prt_renderer_create(&r, gpu, &f, &rp, &err)) {
         CHECK(false, "%s: create: %s", what, err.message);
         prt_test_file_free(&f);
         return;
     }
+    int nc8 = (order * order + 7) / 8 * 8, nc4 = (order * order + 3) / 4 * 4;
+    uint64_t expect = (uint64_t)(half ? 2 * nc8 : 4 * nc4) * channels *
+                      ((uint64_t)t->vertex_count + (uint64_t)t->glossy_count * order * order);
+    CHECK(r.half == half && (limit || r.transfer_bytes == expect), "%s: %llu transfer bytes on the GPU, expected %llu",
+          what, (unsigned long long)r.transfer_bytes, (unsigned long long)expect);
     if (limit)
         CHECK((limit > 8192 || r.diffuse_chunk_count > 1) && r.glossy_chunk_count > 1,
               "%s: expected several chunks, got %u diffuse, %u glossy", what, r.diffuse_chunk_count,
@@ -92,11 +108,13 @@ int main(void)
     printf("device: %s\n", gpu.props.deviceName);
     for (int order = 2; order <= 6; order++)
         for (int ch = 1; ch <= 3; ch += 2)
-            check_config(&gpu, order, ch, 0);
+            for (int half = 0; half < 2; half++)
+                check_config(&gpu, order, ch, 0, half);
     /* Small bindings: a few KiB, so both transfers split into many chunks
      * (the last one partial) and misplaced offsets or strides would show. */
-    check_config(&gpu, 3, 1, 4096);
-    check_config(&gpu, 5, 3, 64 * 1024);
+    check_config(&gpu, 3, 1, 4096, false);
+    check_config(&gpu, 5, 3, 64 * 1024, false);
+    check_config(&gpu, 5, 3, 64 * 1024, true);
     /* A limit below one vertex's data is an error, not a truncation. */
     {
         prt_error err;
