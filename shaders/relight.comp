@@ -38,28 +38,28 @@ const int KT = HALF != 0 ? (NC + 7) / 8 : (NC + 3) / 4;
 const int P4 = PRT_GPU_MAX_COEFFS / 4; /* light plane stride */
 const int GV4 = (3 * NC + 3) / 4;
 
-/* Texel q of a row (at texel index e) dotted with colour plane c's light. */
-float row_dot(int e, int q, int c)
+/* Texel q of a row, fetched (u), dotted with colour plane c's light. */
+float texel_dot(uvec4 u, int q, int c)
 {
-    uvec4 u = texelFetch(T, e);
     if (HALF != 0)
         return dot(vec4(unpackHalf2x16(u.x), unpackHalf2x16(u.y)), frame.light[c * P4 + 2 * q]) +
                dot(vec4(unpackHalf2x16(u.z), unpackHalf2x16(u.w)), frame.light[c * P4 + 2 * q + 1]);
     return dot(uintBitsToFloat(u), frame.light[c * P4 + q]);
 }
 
-/* The same texel dotted with all three planes (one channel lights r, g, b). */
-vec3 row_dot3(int e, int q)
+/* Row `row` of item ii (transfer channel c) applied to the light: with one
+ * channel it lights r, g and b; with three only its own colour. */
+vec3 row_light(int row, int c, int S, int ii)
 {
-    uvec4 u = texelFetch(T, e);
-    if (HALF != 0) {
-        vec4 a = vec4(unpackHalf2x16(u.x), unpackHalf2x16(u.y)), b = vec4(unpackHalf2x16(u.z), unpackHalf2x16(u.w));
-        return vec3(dot(a, frame.light[2 * q]) + dot(b, frame.light[2 * q + 1]),
-                    dot(a, frame.light[P4 + 2 * q]) + dot(b, frame.light[P4 + 2 * q + 1]),
-                    dot(a, frame.light[2 * P4 + 2 * q]) + dot(b, frame.light[2 * P4 + 2 * q + 1]));
+    vec3 acc = vec3(0.0);
+    for (int q = 0; q < KT; q++) {
+        uvec4 u = texelFetch(T, (row * KT + q) * S + ii);
+        if (CHANNELS == 1)
+            acc += vec3(texel_dot(u, q, 0), texel_dot(u, q, 1), texel_dot(u, q, 2));
+        else
+            acc[c] += texel_dot(u, q, c);
     }
-    vec4 t = uintBitsToFloat(u);
-    return vec3(dot(t, frame.light[q]), dot(t, frame.light[P4 + q]), dot(t, frame.light[2 * P4 + q]));
+    return acc;
 }
 
 void main()
@@ -72,13 +72,7 @@ void main()
     if (GLOSSY == 0) {
         vec3 acc = vec3(0.0);
         for (int c = 0; c < CHANNELS; c++)
-            for (int q = 0; q < KT; q++) {
-                int e = (c * KT + q) * S + ii;
-                if (CHANNELS == 1)
-                    acc += row_dot3(e, q);
-                else
-                    acc[c] += row_dot(e, q, c);
-            }
+            acc += row_light(c, c, S, ii);
         o[g] = vec4(acc, 0.0);
     } else {
         float outc[4 * GV4];
@@ -87,13 +81,7 @@ void main()
         for (int j = 0; j < NC; j++) {
             vec3 acc = vec3(0.0);
             for (int c = 0; c < CHANNELS; c++)
-                for (int q = 0; q < KT; q++) {
-                    int e = ((c * NC + j) * KT + q) * S + ii;
-                    if (CHANNELS == 1)
-                        acc += row_dot3(e, q);
-                    else
-                        acc[c] += row_dot(e, q, c);
-                }
+                acc += row_light(c * NC + j, c, S, ii);
             outc[3 * j] = acc.r;
             outc[3 * j + 1] = acc.g;
             outc[3 * j + 2] = acc.b;

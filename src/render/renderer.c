@@ -494,11 +494,11 @@ static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_reco
 {
     uint32_t nm = s->material_count ? s->material_count : 1;
     uint32_t *counts = calloc(nm + 1, sizeof *counts);
-    uint32_t *corners = malloc(sizeof *corners * 4 * (size_t)(s->triangle_count ? s->triangle_count : 1));
+    uint32_t *records = malloc(sizeof *records * 4 * (size_t)(s->triangle_count ? s->triangle_count : 1));
     r->draws = calloc(nm, sizeof *r->draws);
-    if (!counts || !corners || !r->draws) {
+    if (!counts || !records || !r->draws) {
         free(counts);
-        free(corners);
+        free(records);
         return prt_fail(err, "out of memory");
     }
     for (uint32_t t = 0; t < s->triangle_count; t++) {
@@ -510,7 +510,7 @@ static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_reco
     uint32_t *next = calloc(nm, sizeof *next);
     if (!next) {
         free(counts);
-        free(corners);
+        free(records);
         return prt_fail(err, "out of memory");
     }
     memcpy(next, counts, sizeof *next * nm);
@@ -518,8 +518,8 @@ static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_reco
         uint32_t m = s->vertex_material ? s->vertex_material[s->indices[3 * t]] : 0;
         m = m < nm ? m : 0;
         uint32_t d = next[m]++;
-        memcpy(&corners[4 * d], &s->indices[3 * t], 3 * sizeof *corners);
-        corners[4 * d + 3] = m;
+        memcpy(&records[4 * d], &s->indices[3 * t], 3 * sizeof *records);
+        records[4 * d + 3] = m;
     }
     r->draw_count = 0;
     for (uint32_t m = 0; m < nm; m++) {
@@ -531,11 +531,11 @@ static bool build_draws(prt_renderer *r, const prt_scene *s, uint32_t **out_reco
     }
     free(next);
     free(counts);
-    *out_records = corners;
+    *out_records = records;
     return true;
 }
 
-/* Scenes without glossy materials draw indexed (the corners of the triangle
+/* Scenes without glossy materials draw indexed (the records of the triangle
  * records): lavapipe's vertex cache then shades each shared vertex once. */
 static bool upload_indices(prt_renderer *r, const uint32_t *records, uint32_t triangles, prt_error *err)
 {
@@ -699,15 +699,16 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
      * texel buffers need no RGB32F support. */
     for (int k = 0; k < 2; k++) {
         const float *src = k ? s->normals : s->positions;
-        uint32_t n = (k == 0 || r->visibility) ? s->vertex_count : 1;
+        bool used = k == 0 || r->visibility; /* else one zero texel */
+        uint32_t n = used ? s->vertex_count : 1;
         float *p4 = calloc(n, 16);
         if (!p4) {
             prt_fail(err, "out of memory");
             goto fail;
         }
-        for (uint32_t v = 0; n > 1 && v < n; v++)
-            for (int c = 0; c < 4; c++)
-                p4[4 * v + c] = c < 3 ? src[3 * v + c] : 0.0f;
+        for (uint32_t v = 0; used && v < n; v++)
+            for (int c = 0; c < 3; c++)
+                p4[4 * v + c] = src[3 * v + c];
         bool ok4 = upload_storage(r, k ? &r->normals4 : &r->positions4, p4, 16ull * n, k ? "normals" : "positions",
                                   err);
         free(p4);
@@ -831,7 +832,6 @@ bool prt_render_target_create(prt_renderer *r, VkImage color, VkImageView color_
     t->width = width;
     t->height = height;
     t->visibility = r->visibility;
-    t->depth_format = r->depth_format;
     VkDevice dev = r->gpu->device;
     VkImageAspectFlags zs = VK_IMAGE_ASPECT_DEPTH_BIT | (r->visibility ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
     bool ok = prt_gpu_image_create(r->gpu, width, height, r->depth_format,
@@ -990,7 +990,7 @@ bool prt_renderer_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_
     if ((uint32_t)view->camera.width != t->width || (uint32_t)view->camera.height != t->height)
         return prt_fail(err, "camera is %dx%d but the target is %ux%u", view->camera.width, view->camera.height,
                         t->width, t->height);
-    if (t->visibility != r->visibility || t->depth_format != r->depth_format)
+    if (t->visibility != r->visibility)
         return prt_fail(err, "internal: the render target was made for a renderer %s glossy materials",
                         t->visibility ? "with" : "without");
     if (view->env_coeffs) {

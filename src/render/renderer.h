@@ -133,8 +133,8 @@ bool prt_renderer_set_env_map(prt_renderer *r, const prt_image *env, prt_error *
 /* A framebuffer around a colour image (format = params.color_format, usage
  * COLOR_ATTACHMENT) with its own depth buffer and, in scenes with glossy
  * materials, its visibility attachment and the descriptor set (set 1) that
- * lets the glossy subpass read it. Serves every renderer with the same
- * visibility and depth format (prt view: one per policy of one file). */
+ * lets the glossy subpass read it. Serves every renderer of the device with
+ * the same visibility (prt view: one per policy of one file). */
 typedef struct prt_render_target {
     VkImage color;
     VkImageView color_view;
@@ -143,8 +143,7 @@ typedef struct prt_render_target {
     VkDescriptorPool pool;
     VkDescriptorSet set;
     VkFramebuffer framebuffer;
-    bool visibility;                /* the renderer's render pass it fits */
-    VkFormat depth_format;
+    bool visibility;                /* the kind of render pass it fits (the depth format follows) */
 } prt_render_target;
 
 bool prt_render_target_create(prt_renderer *r, VkImage color, VkImageView color_view, uint32_t width,
