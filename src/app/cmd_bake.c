@@ -175,6 +175,10 @@ int prt_cmd_bake(int argc, char **argv)
                 n += snprintf(line + n, sizeof line - n, " (float16 rel. error max %.2g)", mx);
             }
         }
+        if (st.buried_points && n > 0 && (size_t)n < sizeof line)
+            snprintf(line + n, sizeof line - n, "; %u bake points inside closed geometry (%u baked just outside, "
+                     "%u filled from neighbours)", st.buried_points, st.buried_moved,
+                     st.buried_points - st.buried_moved);
         fprintf(stderr, "%s\n", line);
     }
     f.transfers = NULL;

@@ -50,7 +50,7 @@ typedef struct chunk_hits {
     uint32_t start[CHUNK + 1];
 } chunk_hits;
 
-enum { PASS_TRACE, PASS_BOUNCE, PASS_VARIANCE, PASS_BARE };
+enum { PASS_PROBE, PASS_MOVE, PASS_TRACE, PASS_BOUNCE, PASS_VARIANCE, PASS_BARE };
 
 typedef struct thread_state {
     float *y;                 /* n2p SH values (zero padded) */
@@ -86,6 +86,13 @@ typedef struct bake_ctx {
     int32_t *back_point;        /* V: -1 or the back-side point */
     int32_t *glossy_slot;       /* V */
     uint8_t *tri_double;        /* per triangle: material double-sided */
+    uint8_t *buried;            /* P: inside closed geometry (bake_buried.c) */
+    uint32_t buried_count, moved_count;
+    uint32_t *buried_list;      /* the buried points, in order */
+    float *moved;               /* per buried point: origin, normal, moved flag (7 floats) */
+    prt_bake_samples probe_few; /* PRT_BAKE_PROBE_FEW directions */
+    prt_bake_samples probe;     /* PRT_BAKE_PROBE_RAYS directions */
+    prt_bake_rings rings;       /* vertex one-rings, when tracing */
     float *albedo;              /* 3 per vertex */
     prt_transfer *out_u, *out_s, *out_i;
     float *tsh;                 /* P * n2, interreflected only */
@@ -199,6 +206,12 @@ static void ctx_free(bake_ctx *c)
     }
     prt_bake_device_destroy(&c->dev);
     prt_bake_samples_free(&c->tab);
+    prt_bake_samples_free(&c->probe_few);
+    prt_bake_samples_free(&c->probe);
+    prt_bake_rings_free(&c->rings);
+    free(c->buried);
+    free(c->buried_list);
+    free(c->moved);
     free(c->origin);
     free(c->normal);
     free(c->active);
@@ -303,19 +316,25 @@ static bool ctx_init(bake_ctx *c, const prt_scene *scene, const prt_bake_params 
         return false;
     if (!prt_bake_samples_init(&c->tab, c->S, err))
         return false;
+    if (c->trace && (!prt_bake_samples_init(&c->probe_few, PRT_BAKE_PROBE_FEW, err) ||
+                     !prt_bake_samples_init(&c->probe, PRT_BAKE_PROBE_RAYS, err)))
+        return false;
+    if (c->trace && !prt_bake_rings_build(&c->rings, scene))
+        return prt_fail(err, "bake: out of memory for the vertex rings of %u triangles", scene->triangle_count);
 
     /* Bake points: normal, best-aligned adjacent triangle, shortest edge. */
     const uint32_t P = c->P;
     c->origin = malloc(sizeof(float) * 3 * P);
     c->normal = malloc(sizeof(float) * 3 * P);
     c->active = calloc(P, 1);
+    c->buried = calloc(P, 1);
     c->point_vertex = malloc(sizeof(uint32_t) * P);
     float *best = malloc(sizeof(float) * V);
     float *towards = calloc(3 * (size_t)V, sizeof(float));
     float *edge = malloc(sizeof(float) * V);
     float *fallback = calloc(3 * (size_t)V, sizeof(float));
-    if (!c->origin || !c->normal || !c->active || !c->point_vertex || !best || !towards || !edge ||
-        !fallback) {
+    if (!c->origin || !c->normal || !c->active || !c->buried || !c->point_vertex || !best || !towards ||
+        !edge || !fallback) {
         free(best);
         free(towards);
         free(edge);
@@ -524,6 +543,113 @@ static void point_frame(const bake_ctx *c, uint32_t p, prt_bake_frame *f)
     prt_bake_frame_init(f, c->origin + 3 * (size_t)p, c->normal + 3 * (size_t)p, c->seed, p, uniform);
 }
 
+/* ---- Buried points: probe and move (bake_buried.c) ---------------------------- */
+
+/* Back faces of single-sided materials hit by the rays of table `tab` from f. */
+static int probe_backs(bake_ctx *c, const prt_bake_frame *f, const prt_bake_samples *tab)
+{
+    int backs = 0;
+    float dir[3];
+    for (int k = 0; k < tab->count; k++) {
+        prt_bake_frame_dir(f, tab, k, dir);
+        hit_rec rec;
+        backs += trace_hit(c, f->origin, dir, &rec) == 2;
+    }
+    atomic_fetch_add_explicit(&c->rays, (uint64_t)tab->count, memory_order_relaxed);
+    return backs;
+}
+
+/* Whether (origin, unit normal) lies inside closed geometry: a few rays
+ * first, all PRT_BAKE_PROBE_RAYS where a third of those end on back faces
+ * (`full`; the bisection of move_point, deciding only near a junction where
+ * the answer flips from all to none, takes the few). */
+static bool probe_buried(bake_ctx *c, const float origin[3], const float n[3], uint32_t point, bool full)
+{
+    prt_bake_frame f;
+    prt_bake_frame_init(&f, origin, n, c->seed ^ 0x9E3779B9u, point, 1);
+    int few = probe_backs(c, &f, &c->probe_few);
+    if (!full)
+        return 2 * few > PRT_BAKE_PROBE_FEW;
+    if (3 * few < PRT_BAKE_PROBE_FEW)
+        return false;
+    return 2 * probe_backs(c, &f, &c->probe) > PRT_BAKE_PROBE_RAYS;
+}
+
+static void probe_chunk(bake_ctx *c, thread_state *ts, uint32_t chunk)
+{
+    (void)ts;
+    uint32_t first = chunk * CHUNK, end = first + CHUNK < c->P ? first + CHUNK : c->P;
+    for (uint32_t p = first; p < end; p++) {
+        uint32_t v = c->point_vertex[p];
+        bool surface = c->rings.start[v + 1] > c->rings.start[v]; /* part of some triangle */
+        c->buried[p] = c->active[p] && surface &&
+                       probe_buried(c, c->origin + 3 * (size_t)p, c->normal + 3 * (size_t)p, p, true);
+    }
+}
+
+/* Searches the edges from buried point p to its visible neighbours for the
+ * nearest point outside (bisection on the probe test, origins and normals
+ * interpolated like the surface); out: origin, normal, 1 if found. */
+static void move_point(bake_ctx *c, uint32_t p, float out[7])
+{
+    const uint32_t v = c->point_vertex[p];
+    const bool back = p >= c->V;
+    const float *o0 = c->origin + 3 * (size_t)p, *n0 = c->normal + 3 * (size_t)p;
+    float best = INFINITY;
+    out[6] = 0;
+    for (uint32_t e = c->rings.start[v]; e < c->rings.start[v + 1]; e++) {
+        uint32_t u = c->rings.next[e];
+        bool seen = false;
+        for (uint32_t e2 = c->rings.start[v]; e2 < e && !seen; e2++)
+            seen = c->rings.next[e2] == u;
+        int32_t q = back ? c->back_point[u] : (int32_t)u;
+        if (seen || q < 0 || c->buried[q] || !c->active[q])
+            continue;
+        const float *o1 = c->origin + 3 * (size_t)q, *n1 = c->normal + 3 * (size_t)q;
+        float lo = 0, hi = 1, o[3], n[3], ho[3], hn[3];
+        memcpy(ho, o1, sizeof ho);
+        memcpy(hn, n1, sizeof hn);
+        for (int it = 0; it < PRT_BAKE_MOVE_STEPS; it++) {
+            float t = 0.5f * (lo + hi);
+            for (int k = 0; k < 3; k++) {
+                o[k] = o0[k] + t * (o1[k] - o0[k]);
+                n[k] = n0[k] + t * (n1[k] - n0[k]);
+            }
+            float l = len3(n);
+            if (!(l > 1e-3f)) { /* opposite normals: no surface direction here */
+                hi = t;
+                continue;
+            }
+            for (int k = 0; k < 3; k++)
+                n[k] /= l;
+            if (probe_buried(c, o, n, p, false)) {
+                lo = t;
+            } else {
+                hi = t;
+                memcpy(ho, o, sizeof ho);
+                memcpy(hn, n, sizeof hn);
+            }
+        }
+        float d[3] = {ho[0] - o0[0], ho[1] - o0[1], ho[2] - o0[2]};
+        float dist = len3(d);
+        if (dist < best) {
+            best = dist;
+            memcpy(out, ho, sizeof ho);
+            memcpy(out + 3, hn, sizeof hn);
+            out[6] = 1;
+        }
+    }
+}
+
+static void move_chunk(bake_ctx *c, thread_state *ts, uint32_t chunk)
+{
+    (void)ts;
+    uint32_t first = chunk * c->per_chunk;
+    uint32_t end = first + c->per_chunk < c->buried_count ? first + c->per_chunk : c->buried_count;
+    for (uint32_t i = first; i < end; i++)
+        move_point(c, c->buried_list[i], c->moved + 7 * (size_t)i);
+}
+
 /* ---- Pass 0: trace --------------------------------------------------------- */
 
 static void store_glossy(const bake_ctx *c, const float *acc, float scale, float *out)
@@ -532,6 +658,37 @@ static void store_glossy(const bake_ctx *c, const float *acc, float scale, float
     for (int j = 0; j < n2; j++)
         for (int k = 0; k < n2; k++)
             out[j * n2 + k] = scale * (k >= j ? acc[j * n2p + k] : acc[k * n2p + j]);
+}
+
+static void accumulate_unshadowed(const bake_ctx *c, thread_state *ts, float w, bool glossy)
+{
+    for (int i = 0; i < c->n2; i++)
+        ts->acc_u[i] += w * ts->y[i];
+    if (glossy)
+        rank1_upper(ts->gm_u, c->n2, c->n2p, ts->y);
+}
+
+static int by_point(const void *a, const void *b)
+{
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* The unshadowed sums of moved point p from its vertex's own origin and
+ * normal (kept in c->moved by find_buried). */
+static void unshadowed_at_vertex(bake_ctx *c, thread_state *ts, uint32_t p, bool glossy)
+{
+    const uint32_t *at = bsearch(&p, c->buried_list, c->buried_count, sizeof p, by_point);
+    const float *home = c->moved + 7 * (size_t)(at - c->buried_list);
+    prt_bake_frame f;
+    int uniform = p < c->V && c->glossy_slot[p] >= 0;
+    prt_bake_frame_init(&f, home, home + 3, c->seed, p, uniform);
+    float dir[3];
+    for (int s = 0; s < c->S; s++) {
+        float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
+        prt_bake_sh_eval(&c->sh, dir, ts->y);
+        accumulate_unshadowed(c, ts, f.uniform ? 2.0f * z : 1.0f, glossy);
+    }
 }
 
 static void trace_point(bake_ctx *c, thread_state *ts, uint32_t p, uint32_t li)
@@ -554,20 +711,21 @@ static void trace_point(bake_ctx *c, thread_state *ts, uint32_t p, uint32_t li)
         memset(ts->gm_u, 0, sizeof(float) * n2 * n2p);
         memset(ts->gm_s, 0, sizeof(float) * n2 * n2p);
     }
+    /* A moved buried point keeps its unshadowed transfer at the vertex
+     * (it ignores geometry, and an unshadowed-only bake moves nothing). */
+    const bool moved = c->buried[p] == 2, want_u = c->want_u && !moved;
     const bool glossy_u = g >= 0 && c->want_u;
     const bool glossy_s = g >= 0 && (c->want_s || c->want_i);
+    if (moved && c->want_u)
+        unshadowed_at_vertex(c, ts, p, glossy_u);
     uint64_t rays = 0;
     float dir[3];
     for (int s = 0; s < S; s++) {
         float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
         float w = f.uniform ? 2.0f * z : 1.0f;
-        if (c->want_u)
+        if (want_u) {
             prt_bake_sh_eval(&c->sh, dir, ts->y);
-        if (c->want_u) {
-            for (int i = 0; i < n2; i++)
-                ts->acc_u[i] += w * ts->y[i];
-            if (glossy_u)
-                rank1_upper(ts->gm_u, n2, n2p, ts->y);
+            accumulate_unshadowed(c, ts, w, glossy_u);
         }
         if (!c->trace)
             continue;
@@ -597,7 +755,7 @@ static void trace_point(bake_ctx *c, thread_state *ts, uint32_t p, uint32_t li)
             blocked = trace_occluded(c, f.origin, dir);
         }
         if (!blocked) {
-            if (!c->want_u) /* blocked rays need no SH values */
+            if (!want_u) /* blocked rays need no SH values */
                 prt_bake_sh_eval(&c->sh, dir, ts->y);
             for (int i = 0; i < n2; i++)
                 ts->acc_s[i] += w * ts->y[i];
@@ -890,6 +1048,8 @@ static void *worker(void *arg)
         if (chunk >= c->items)
             break;
         switch (c->pass) {
+        case PASS_PROBE: probe_chunk(c, a->ts, chunk); break;
+        case PASS_MOVE: move_chunk(c, a->ts, chunk); break;
         case PASS_TRACE: trace_chunk(c, a->ts, chunk); break;
         case PASS_BOUNCE: bounce_chunk(c, a->ts, chunk); break;
         case PASS_VARIANCE: variance_chunk(c, a->ts, chunk); break;
@@ -951,6 +1111,66 @@ static void run_pass(bake_ctx *c, int pass, uint32_t items, double *base_units, 
         pthread_join(tid[i], NULL);
     *base_units += unit_weight * items;
     report_progress(c, *base_units, 0);
+}
+
+/* ---- Buried points ------------------------------------------------------------- */
+
+/* Fills the rows of buried points in one array (bake_buried.c): rows of len
+ * floats per point (row NULL) or per glossy slot; both_sides for arrays that
+ * hold back-side points too. */
+static bool fill_buried(bake_ctx *c, float *data, size_t len, const int32_t *row, bool both_sides)
+{
+    if (c->buried_count == c->moved_count || !data)
+        return true;
+    if (!prt_bake_fill_buried(&c->rings, c->buried, NULL, row, data, len))
+        return false;
+    return !both_sides || c->P == c->V ||
+           prt_bake_fill_buried(&c->rings, c->buried, c->back_point, row, data, len);
+}
+
+/* Before pass 0: finds the buried points and moves each to the nearest
+ * visible point of its edges (bake_buried.c); what stays buried is filled
+ * after each pass. */
+static bool find_buried(bake_ctx *c, double *units)
+{
+    if (!c->trace)
+        return true;
+    const char *stage = c->stage;
+    c->stage = "probe";
+    run_pass(c, PASS_PROBE, (c->P + CHUNK - 1) / CHUNK, units, 0);
+    for (uint32_t p = 0; p < c->P; p++)
+        c->buried_count += c->buried[p];
+    if (!c->buried_count) {
+        c->stage = stage;
+        return true;
+    }
+    c->buried_list = malloc(sizeof(uint32_t) * c->buried_count);
+    c->moved = malloc(sizeof(float) * 7 * c->buried_count);
+    if (!c->buried_list || !c->moved)
+        return false;
+    for (uint32_t p = 0, i = 0; p < c->P; p++)
+        if (c->buried[p])
+            c->buried_list[i++] = p;
+    c->stage = "move buried";
+    c->per_chunk = 1;
+    run_pass(c, PASS_MOVE, c->buried_count, units, 0);
+    for (uint32_t i = 0; i < c->buried_count; i++) {
+        float *m = c->moved + 7 * (size_t)i;
+        uint32_t p = c->buried_list[i];
+        if (!(m[6] > 0))
+            continue;
+        for (int k = 0; k < 3; k++) { /* swap: c->moved keeps the vertex's own */
+            float o = c->origin[3 * (size_t)p + k], n = c->normal[3 * (size_t)p + k];
+            c->origin[3 * (size_t)p + k] = m[k];
+            c->normal[3 * (size_t)p + k] = m[3 + k];
+            m[k] = o;
+            m[3 + k] = n;
+        }
+        c->buried[p] = 2; /* moved: baked where it is seen from now on */
+        c->moved_count++;
+    }
+    c->stage = stage;
+    return true;
 }
 
 /* ---- Outputs -------------------------------------------------------------------- */
@@ -1048,7 +1268,16 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
     double units = 0, bounce_w = 0.25;
     c->units_total = (double)c->P * (1 + (c->want_i ? bounce_w * c->bounces : 0)) + c->nvar;
     c->stage = "trace";
+    if (!find_buried(c, &units))
+        goto oom;
     run_pass(c, PASS_TRACE, chunks, &units, CHUNK);
+    {
+        const size_t n2 = (size_t)c->n2;
+        bool filled = !c->out_s || (fill_buried(c, c->out_s->diffuse, n2, NULL, false) &&
+                                    fill_buried(c, c->out_s->glossy, n2 * n2, c->glossy_slot, false));
+        if (!filled || !fill_buried(c, c->tsh, n2, NULL, true))
+            goto oom;
+    }
 
     if (c->want_i) {
         const size_t n2 = (size_t)c->n2;
@@ -1065,8 +1294,13 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
             c->stage = stage;
             c->final_bounce = b == c->bounces;
             run_pass(c, PASS_BOUNCE, chunks, &units, bounce_w * CHUNK);
-            if (c->final_bounce)
+            if (!fill_buried(c, c->t_cur, 3 * n2, NULL, true))
+                goto oom;
+            if (c->final_bounce) {
+                if (!fill_buried(c, c->out_i->glossy, 3 * n2 * n2, c->glossy_slot, false))
+                    goto oom;
                 break; /* e_prev stays bounce B-1 for the error estimate */
+            }
             for (uint32_t p = 0; p < c->P; p++) {
                 const float *a = c->albedo + 3 * (size_t)c->point_vertex[p];
                 for (int ch = 0; ch < 3; ch++)
@@ -1110,7 +1344,11 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         stats->hit_bytes = atomic_load(&c->hit_bytes);
         stats->retraced = atomic_load(&c->retraced);
         stats->threads = c->threads;
+        stats->buried_points = c->buried_count;
+        stats->buried_moved = c->moved_count;
     }
+    if (params->buried)
+        memcpy(params->buried, c->buried, c->V); /* 0, 1 filled, 2 moved */
     ok = true;
     goto done;
 oom:

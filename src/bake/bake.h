@@ -33,7 +33,24 @@
  * surface is the boundary of a closed object whose inside is unlit). Beyond
  * the hit budget, a bounce traces the rays again (same rays, same result).
  *
- * Memory bound (bytes): Embree BVH (about 100 per triangle) + transfers out
+ * Buried points (bake_buried.c): interpenetrating parts (a spout pushed into
+ * a body) leave vertices inside another closed object, whose dark transfer
+ * would bleed over the visible parts of their triangles. Before tracing,
+ * every point casts 8 probe rays (uniform, closest hit), and 32 where 3 of
+ * those end on back faces of single-sided materials: with more than half of
+ * the 32 on such back faces the point is buried. A buried point is then
+ * baked at the nearest point outside along its edges to visible neighbours
+ * (bisection to 1/256 of the edge on 8 probe rays a step, origin and normal
+ * interpolated like the surface), so its vertex carries the light just
+ * outside the junction. A buried point with no visible neighbour takes,
+ * after each pass, the mean of its one-ring's rows, ring by ring outwards; a
+ * closed part wholly inside another keeps its own rows, but what it gathers
+ * in a bounce from filled surfaces inside is not zero (invisible either way).
+ * Other points gather from the moved and filled rows like any others.
+ * Unshadowed transfer ignores geometry and is kept.
+ *
+ * Memory bound (bytes): Embree BVH (about 100 per triangle) + vertex rings
+ * (24 per triangle + 4 per vertex, when tracing) + transfers out
  * + per bake point 4 N^2 (1 + 2 x 3 for interreflection) + S / 8 (hit mask)
  * + stored hits min(8 x hits, hit_memory). */
 #ifndef PRT_BAKE_BAKE_H
@@ -80,6 +97,8 @@ typedef struct prt_bake_params {
     size_t hit_memory;      /* bytes of stored hits; 0 = PRT_BAKE_DEFAULT_HIT_MEMORY */
     void (*progress)(void *user, const prt_bake_progress *p); /* may be NULL */
     void *progress_user;
+    uint8_t *buried;        /* optional output, vertex_count entries: 0, or the front
+                               side was buried: 1 filled from neighbours, 2 moved */
 } prt_bake_params;
 
 typedef struct prt_bake_stats {
@@ -92,6 +111,8 @@ typedef struct prt_bake_stats {
     size_t hit_bytes;       /* stored hits and masks */
     bool retraced;          /* the hit budget was too small: some bounces re-traced */
     int threads;
+    uint32_t buried_points; /* bake points found inside closed geometry */
+    uint32_t buried_moved;  /* of those, baked at the nearest visible point of an edge instead */
 } prt_bake_stats;
 
 /* Number of transfers prt_bake fills for these params (bits set, >= 1). */

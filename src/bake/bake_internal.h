@@ -80,6 +80,39 @@ static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_s
     return z;
 }
 
+/* ---- Buried points (bake_buried.c) ---------------------------------------- */
+
+/* A bake point is buried (inside closed geometry) when more than half of
+ * PRT_BAKE_PROBE_RAYS probe rays end on back faces of single-sided materials,
+ * the inside of a closed object; only points with a third of
+ * PRT_BAKE_PROBE_FEW such rays are probed in full. A buried point moves to
+ * the nearest point outside along its edges, found to 2^-PRT_BAKE_MOVE_STEPS
+ * of the edge by bisection on the few probes (visibility rises steeply away
+ * from a junction: 4% within 1/2000 of a sphere's radius, test_bake_buried). */
+#define PRT_BAKE_PROBE_FEW 8
+#define PRT_BAKE_PROBE_RAYS 32
+#define PRT_BAKE_MOVE_STEPS 8
+
+/* Vertex one-rings: the neighbours of v are next[start[v] .. start[v + 1]). */
+typedef struct prt_bake_rings {
+    uint32_t vertex_count;
+    uint32_t *start;        /* vertex_count + 1 */
+    uint32_t *next;         /* two per triangle corner */
+} prt_bake_rings;
+
+bool prt_bake_rings_build(prt_bake_rings *r, const prt_scene *scene);
+void prt_bake_rings_free(prt_bake_rings *r);
+
+/* Replaces the row of every buried point (buried[p] == 1; 2 is a buried
+ * point baked elsewhere, trusted) on one side of the surface by the
+ * mean of its trusted neighbours' rows, ring by ring outwards from the
+ * visible ones. side: the point of each vertex on that side (-1: none), NULL
+ * for the front (point v); row: the data row of each point (-1: none), NULL
+ * for row p; rows are `len` floats. Returns false when out of memory (data
+ * untouched). */
+bool prt_bake_fill_buried(const prt_bake_rings *r, const uint8_t *buried, const int32_t *side,
+                          const int32_t *row, float *data, size_t len);
+
 /* ---- Fast SH evaluation (bake_samples.c) ---------------------------------- */
 
 /* The recurrence of sh_eval.c with its constants precomputed (no square roots

@@ -1,2 +1,3 @@
-prt_sources += files('transfer.c', 'bake.c', 'bake_embree.c', 'bake_samples.c')
+prt_sources += files('transfer.c', 'bake.c', 'bake_embree.c', 'bake_samples.c',
+  'bake_buried.c')
 prt_deps += embree_dep

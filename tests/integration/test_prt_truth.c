@@ -29,7 +29,10 @@
  *
  * A second check needs no image: the diffuse integral at the vertices
  * (vertex_error), which separates vertex interpolation from the bake's noise
- * and from any disagreement of the two implementations. */
+ * and from any disagreement of the two implementations. Vertices the bake
+ * found inside closed geometry (bake.h, "Buried points") carry the light
+ * just outside instead, by design: the shadowed and interreflected checks
+ * leave them out (the unshadowed one keeps them: it is baked at the vertex). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -149,12 +152,14 @@ static bool render_reference(const prt_reference *ref, const prt_camera *cam, in
  * reference at the vertex (rho_d = 1, k_s = 0), noise-corrected with the
  * reference's own standard errors. What is left is the bake's Monte Carlo
  * noise and any disagreement of the two implementations. */
-static double vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse, int samples,
-                           double *rel_noise)
+static double vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse,
+                           const uint8_t *skip, int samples, double *rel_noise)
 {
     uint32_t step = sc->vertex_count / 400 + 1;
     double diff = 0, var = 0, sum = 0;
     for (uint32_t v = 0; v < sc->vertex_count; v += step) {
+        if (skip && skip[v])
+            continue;
         prt_reference_point pt = {.rho_d = {1, 1, 1}};
         for (int k = 0; k < 3; k++) {
             pt.p[k] = sc->positions[3 * v + k];
@@ -205,21 +210,24 @@ int main(int argc, char **argv)
     const char *s_env = getenv("PRT_TRUTH_SAMPLES");
     int samples = s_env && atoi(s_env) > 0 ? atoi(s_env) : BAKE_SAMPLES;
     prt_transfer transfers[3];
+    uint8_t *buried = calloc(f.scene.vertex_count + 1, 1);
     prt_bake_params bp = {
-        .policies = PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order, .samples = samples,
+        .policies = PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order, .samples = samples, .buried = buried,
     };
     prt_bake_stats st;
     ok = ok && prt_bake(&f.scene, &bp, transfers, &st, &err);
     CHECK(ok, "%s", err.message);
     if (!ok) {
+        free(buried);
         prt_scene_free(&f.scene);
         prt_test_gpu_close(&gpu);
         return prt_test_end("prt_truth");
     }
     f.transfers = transfers;
     f.transfer_count = 3;
-    printf("%s: %u vertices (%u glossy), order %d, S = %d: bake %.1f s\n", model, f.scene.vertex_count,
-           st.glossy_vertices, order, samples, st.seconds);
+    printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
+           "bake %.1f s\n", model, f.scene.vertex_count, st.glossy_vertices, st.buried_points, st.buried_moved, order,
+           samples, st.seconds);
 
     for (int e = 7; e < argc; e++) {
         const char *env_path = prt_test_asset(argv[e]);
@@ -247,7 +255,8 @@ int main(int argc, char **argv)
             CHECK(ok, "%s", err.message);
             if (ok) {
                 double vnoise;
-                double verr = vertex_error(ref, &f.scene, vdiff, VERTEX_SAMPLES, &vnoise);
+                const uint8_t *skip = policy == PRT_POLICY_UNSHADOWED ? NULL : buried;
+                double verr = vertex_error(ref, &f.scene, vdiff, skip, VERTEX_SAMPLES, &vnoise);
                 truth_stats s;
                 truth_compare(&a, &r1, &r2, &s);
                 dump(&a, &r1, &r2, order, e - 7, policy);
@@ -280,6 +289,7 @@ int main(int argc, char **argv)
     }
     for (int i = 0; i < 3; i++)
         prt_transfer_free(&transfers[i]);
+    free(buried);
     f.transfers = NULL;
     f.transfer_count = 0;
     prt_file_free(&f);
