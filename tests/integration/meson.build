@@ -1,7 +1,7 @@
 # Integration: the whole pipeline (bake at S = 4096, GPU render) against the
 # reference path tracer under the same band-limited lighting
 # (test_prt_truth.c). Each case is one model at one SH order under two maps,
-# all three policies from one bake; 1 to 2 minutes each on 2 busy cores.
+# all three policies from one bake; 1 to 5 minutes each on 2 cores.
 #
 # Cases bake their model subdivided (MODEL@L, prt bake --subdivide L: 4^L
 # times the triangles on the same surface), since per-vertex transfer is
@@ -25,11 +25,12 @@
 # - default@1: unshadowed 0.0%, shadowed/interreflected at most 0.55% (+-1.1%
 #   from the reference's noise under studio; limit 1.5% for that
 #   uncertainty), vertices <= 0.9%.
-# The dense Stanford bunny (36k vertices) meets 1% in the image for every
-# policy at orders 3 and 5 under both maps without subdivision (not
-# registered: its bake alone takes minutes here; run it by hand with
-#   build/tests/integration/test_prt_truth models/stanford-bunny/bunny.glb 5 512 0.01 0.01 0.01 MAPS...
-# with PRT_ASSETS=../shared/assets).
+# - bunny@1: the dense Stanford scan (36k vertices) still needs one level:
+#   its normals vary so much from vertex to vertex that interpolating the
+#   per-vertex transfer across its triangles left 0.6-1.4% at order 3 and
+#   0.6-1.6% at order 5 unsubdivided (studio worst); subdivided once (140k
+#   vertices, 2-3 minute bakes, 3.5 GB here): U <= 0.29%, S/I <= 0.63% at
+#   order 3 and <= 0.94% +-0.2 at order 5.
 truth_exe = executable('test_prt_truth', 'test_prt_truth.c', dependencies : test_dep)
 truth_env = test_env
 truth_env.set('PRT_VALIDATION', '1')
@@ -40,10 +41,14 @@ foreach c : [
      '0.01', '0.01', '0.01'],    # U 0.13%, S/I 0.70%, vertices 0.11%
     ['teapot_order5', 'models/newell-teapot/teapot.glb@2', '5',
      '0.01', '0.012', '0.01'],   # U 0.18%, S/I 0.98% +- 0.2, vertices 0.20%
+    ['bunny_order3', 'models/stanford-bunny/bunny.glb@1', '3',
+     '0.01', '0.01', '0.01'],    # U 0.26%, S/I 0.63%, vertices 0.22%
+    ['bunny_order5', 'models/stanford-bunny/bunny.glb@1', '5',
+     '0.01', '0.012', '0.01'],   # U 0.29%, S/I 0.94% +- 0.2, vertices 0.26%
     ['default_order3', 'default@1', '3',
      '0.01', '0.015', '0.01'],   # U 0.0%, S/I 0.55% (+-1.1%), vertices 0.9%
   ]
   test('prt_truth_' + c[0], truth_exe,
     args : [c[1], c[2], '512', c[3], c[4], c[5]] + truth_maps,
-    env : truth_env, suite : ['gpu', 'integration'], timeout : 600)
+    env : truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 endforeach
