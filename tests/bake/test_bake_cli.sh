@@ -51,5 +51,13 @@ s32=$(wc -c < "$tmp/box.prt"); s16=$(wc -c < "$tmp/box16.prt")
 expect 0 "bake --subdivide 1" -- "$prt" bake "$box" -o "$tmp/box4.prt" --samples 16 --subdivide 1
 one_line "wrote .*box4.prt: 54 vertices"
 expect 2 "subdivide 5" -- "$prt" bake "$box" -o "$tmp/a.prt" --subdivide 5
+# The Newell teapot's spout and handle enter its body: the summary counts the
+# vertices found inside it (147 of 3644 at any sample count: the probes do
+# not depend on S); the closed box has none and says nothing.
+teapot="$PRT_ASSETS/models/newell-teapot/teapot.glb"
+expect 0 "bake the teapot" -- "$prt" bake "$teapot" -o "$tmp/teapot.prt" --samples 16
+one_line "; 147 bake points inside closed geometry (136 baked just outside, 11 filled from neighbours)$"
+expect 0 "bake the box again" -- "$prt" bake "$box" -o "$tmp/box.prt" --samples 16
+grep -q "inside closed geometry" "$tmp/err.txt" && { echo "FAIL: the box reports buried points"; fail=1; }
 ls -a "$tmp" | grep -q '\.tmp' && { echo "FAIL: temporary file left behind"; fail=1; }
 exit $fail
