@@ -6,16 +6,21 @@
 # bench.csv, bench.md, error_vs_frame_time.png, error_vs_bake_time.png, and
 # the cached references (ref_*.exr; delete them after changing the renderer
 # or the reference).
-# usage: scripts/bench.sh [--quick] [--table-only] [DIR]
-# The full table takes about 15-20 minutes on 2 cores; --quick about 2.
+# With --truth it also runs the accuracy cases of tests/integration (PRT
+# against the band-limited reference) at full size, 256 x 256 instead of the
+# tests' 96 x 96 (PRT_TRUTH_SIZE), into DIR/truth.txt.
+# usage: scripts/bench.sh [--quick] [--table-only] [--truth] [DIR]
+# The full table takes about 12-20 minutes on 2 cores; --quick about 2;
+# --truth adds one to two hours.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-quick=""; table_only=0; dir=bench-out
+quick=""; table_only=0; truth=0; dir=bench-out
 for a in "$@"; do
     case $a in
         --quick) quick=--quick ;;
         --table-only) table_only=1 ;;
-        -*) echo "usage: scripts/bench.sh [--quick] [--table-only] [DIR]" >&2; exit 2 ;;
+        --truth) truth=1 ;;
+        -*) echo "usage: scripts/bench.sh [--quick] [--table-only] [--truth] [DIR]" >&2; exit 2 ;;
         *) dir=$a ;;
     esac
 done
@@ -32,3 +37,8 @@ fi
 echo "== prt bench table $quick --out $dir"
 "$prt" bench table $quick --out "$dir" | tee "$dir/bench_table.txt"
 sh scripts/plot_bench.sh "$dir"
+if [ $truth = 1 ]; then
+    echo "== accuracy at 256 x 256 (tests/integration, PRT_TRUTH_SIZE=256)"
+    PRT_TRUTH_SIZE=256 meson test -C build --suite integration --timeout-multiplier 10 --verbose \
+        | grep -E "rel RMSE|vertices \(|checks|OK|FAIL" | tee "$dir/truth.txt"
+fi

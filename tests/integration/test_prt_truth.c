@@ -9,7 +9,8 @@
  * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
  * prt bake --subdivide L; limits are relative RMSE, their
  * measured reasons in meson.build; PRT_TRUTH_SAMPLES=S overrides the bake's
- * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images)
+ * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images, PRT_TRUTH_SIZE=W renders
+ * W x W instead of 96 x 96)
  *
  * For each map, each policy (unshadowed, shadowed, interreflected with one
  * bounce; one bake at S = 4096 holds all three) it renders the default view of
@@ -51,7 +52,14 @@
 #include "image/compare.h"
 #include "test.h"
 
-#define SIZE 96
+/* Image side: 96 in the tests; PRT_TRUTH_SIZE=W renders W x W (the
+ * full-size run of scripts/bench.sh --truth). */
+static int image_size(void)
+{
+    const char *e = getenv("PRT_TRUTH_SIZE");
+    int w = e ? atoi(e) : 0;
+    return w >= 16 && w <= 4096 ? w : 96;
+}
 /* Samples per vertex of the vertex-level check: its noise (printed) must be
  * well below the limit, since subtracting the variance is only as good as the
  * variance estimate (2048 left +-2% at order 5 under the studio map). */
@@ -125,10 +133,10 @@ static bool render_prt(prt_gpu *gpu, const prt_file *f, prt_policy policy, const
     prt_offscreen off = {0};
     prt_render_params rp = {.policy = policy};
     bool ok = prt_renderer_create(&r, gpu, f, &rp, err) && prt_renderer_set_env_map(&r, env, err) &&
-              prt_offscreen_create(&r, SIZE, SIZE, &off, err);
+              prt_offscreen_create(&r, image_size(), image_size(), &off, err);
     if (ok) {
         prt_render_view view;
-        prt_render_view_default(&r, SIZE, SIZE, &view);
+        prt_render_view_default(&r, image_size(), image_size(), &view);
         view.env_coeffs = coeffs;
         *cam = view.camera;
         ok = prt_offscreen_render(&r, &off, &view, img, err) &&
