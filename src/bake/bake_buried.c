@@ -1,13 +1,15 @@
-/* Bake points buried inside closed geometry (bake_internal.h).
+/* Bake points buried inside closed geometry: the mesh side (bake_internal.h,
+ * bake.h "Buried points").
  *
  * Interpenetrating parts (a spout pushed into a body, a handle's ends) leave
  * vertices inside another closed object: their rays all end on its inside,
  * so their transfer is dark, and every triangle that crosses the other
- * object's surface interpolates that darkness over its visible part. The
- * values at such vertices are never seen directly, so the bake replaces
- * them by what their visible neighbours carry: ring by ring, each buried
- * point takes the mean of the neighbours already known (the dilation
- * lightmap bakers apply to texels inside geometry). */
+ * object's surface interpolates that darkness over its visible part. bake.c
+ * finds them with probe rays and bakes each at the nearest visible point of
+ * its edges, walking this file's one-rings. What has no visible neighbour to
+ * move towards is filled here: ring by ring, each such point takes the mean
+ * of the neighbours already trusted (the dilation lightmap bakers apply to
+ * texels inside geometry). */
 #include <stdlib.h>
 #include <string.h>
 
