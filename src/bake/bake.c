@@ -92,7 +92,7 @@ typedef struct bake_ctx {
     float *moved;               /* per buried point: origin, normal, moved flag (7 floats) */
     prt_bake_samples probe_few; /* PRT_BAKE_PROBE_FEW directions */
     prt_bake_samples probe;     /* PRT_BAKE_PROBE_RAYS directions */
-    prt_bake_rings rings;       /* vertex one-rings, when tracing */
+    prt_bake_rings rings;       /* vertex one-rings, once some point is buried */
     float *albedo;              /* 3 per vertex */
     prt_transfer *out_u, *out_s, *out_i;
     float *tsh;                 /* P * n2, interreflected only */
@@ -319,8 +319,6 @@ static bool ctx_init(bake_ctx *c, const prt_scene *scene, const prt_bake_params 
     if (c->trace && (!prt_bake_samples_init(&c->probe_few, PRT_BAKE_PROBE_FEW, err) ||
                      !prt_bake_samples_init(&c->probe, PRT_BAKE_PROBE_RAYS, err)))
         return false;
-    if (c->trace && !prt_bake_rings_build(&c->rings, scene))
-        return prt_fail(err, "bake: out of memory for the vertex rings of %u triangles", scene->triangle_count);
 
     /* Bake points: normal, best-aligned adjacent triangle, shortest edge. */
     const uint32_t P = c->P;
@@ -579,12 +577,9 @@ static void probe_chunk(bake_ctx *c, thread_state *ts, uint32_t chunk)
 {
     (void)ts;
     uint32_t first = chunk * CHUNK, end = first + CHUNK < c->P ? first + CHUNK : c->P;
-    for (uint32_t p = first; p < end; p++) {
-        uint32_t v = c->point_vertex[p];
-        bool surface = c->rings.start[v + 1] > c->rings.start[v]; /* part of some triangle */
-        c->buried[p] = c->active[p] && surface &&
+    for (uint32_t p = first; p < end; p++)
+        c->buried[p] = c->active[p] &&
                        probe_buried(c, c->origin + 3 * (size_t)p, c->normal + 3 * (size_t)p, p, true);
-    }
 }
 
 /* Searches the edges from buried point p to its visible neighbours for the
@@ -1138,12 +1133,22 @@ static bool find_buried(bake_ctx *c, double *units)
     const char *stage = c->stage;
     c->stage = "probe";
     run_pass(c, PASS_PROBE, (c->P + CHUNK - 1) / CHUNK, units, 0);
-    for (uint32_t p = 0; p < c->P; p++)
+    bool any = false;
+    for (uint32_t p = 0; p < c->P && !any; p++)
+        any = c->buried[p];
+    c->stage = stage;
+    if (!any)
+        return true; /* the usual case: no rings needed */
+    if (!prt_bake_rings_build(&c->rings, c->scene))
+        return false;
+    /* A vertex of no triangle is no part of any surface: nothing to move or fill. */
+    for (uint32_t p = 0; p < c->P; p++) {
+        uint32_t v = c->point_vertex[p];
+        c->buried[p] &= c->rings.start[v + 1] > c->rings.start[v];
         c->buried_count += c->buried[p];
-    if (!c->buried_count) {
-        c->stage = stage;
-        return true;
     }
+    if (!c->buried_count)
+        return true;
     c->buried_list = malloc(sizeof(uint32_t) * c->buried_count);
     c->moved = malloc(sizeof(float) * 7 * c->buried_count);
     if (!c->buried_list || !c->moved)
@@ -1154,6 +1159,7 @@ static bool find_buried(bake_ctx *c, double *units)
     c->stage = "move buried";
     c->per_chunk = 1;
     run_pass(c, PASS_MOVE, c->buried_count, units, 0);
+    c->stage = stage;
     for (uint32_t i = 0; i < c->buried_count; i++) {
         float *m = c->moved + 7 * (size_t)i;
         uint32_t p = c->buried_list[i];
@@ -1169,7 +1175,6 @@ static bool find_buried(bake_ctx *c, double *units)
         c->buried[p] = 2; /* moved: baked where it is seen from now on */
         c->moved_count++;
     }
-    c->stage = stage;
     return true;
 }
 

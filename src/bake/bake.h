@@ -50,7 +50,7 @@
  * Unshadowed transfer ignores geometry and is kept.
  *
  * Memory bound (bytes): Embree BVH (about 100 per triangle) + vertex rings
- * (24 per triangle + 4 per vertex, when tracing) + transfers out
+ * (24 per triangle + 4 per vertex, only when some point is buried) + transfers out
  * + per bake point 4 N^2 (1 + 2 x 3 for interreflection) + S / 8 (hit mask)
  * + stored hits min(8 x hits, hit_memory). */
 #ifndef PRT_BAKE_BAKE_H
