@@ -3,7 +3,8 @@
  * added onto shade.frag's diffuse term in the second subpass:
  *   k_s sum_lm f_l c_lm(p) Y_lm(R),  R = 2 (n.v) n - v,
  * in object space, f_l the Phong lobe's zonal factors, c(p) and n(p) the
- * blends of the triangle's corners' c = M L and normals.
+ * blends of the triangle's corners' c = M L (relight.comp's output, by
+ * glossy slot) and normals.
  *
  * The visibility attachment names the glossy triangle this pixel shows
  * (shade.frag). p is where the pixel centre's camera ray meets that
@@ -57,8 +58,8 @@ void main()
     vec3 b = vec3(1.0 - b1 - b2, b1, b2);
     vec3 p = b.x * p0 + b.y * p1 + b.z * p2;
 
-    vec3 n = normalize(b.x * texelFetch(normals, v.x).xyz + b.y * texelFetch(normals, v.y).xyz +
-                       b.z * texelFetch(normals, v.z).xyz);
+    vec4 n0 = texelFetch(normals, v.x), n1 = texelFetch(normals, v.y), n2 = texelFetch(normals, v.z);
+    vec3 n = normalize(b.x * n0.xyz + b.y * n1.xyz + b.z * n2.xyz);
     /* A back face (double-sided materials) would flip n: R stays. */
     vec3 view = normalize(o - p);
     prt_sh_eval(normalize(2.0 * dot(n, view) * n - view));
@@ -73,10 +74,14 @@ void main()
     for (int l = 0; l < SH_ORDER; l++)
         for (int k = -l; k <= l; k++)
             fy[l * (l + 1) + k] = m.phong[l / 4][l % 4] * prt_sh_y[l * (l + 1) + k];
+    /* Corners without a glossy slot (w = -1) have c = 0. */
+    ivec3 slot = ivec3(n0.w, n1.w, n2.w);
+    vec3 bc = vec3(slot.x >= 0 ? b.x : 0.0, slot.y >= 0 ? b.y : 0.0, slot.z >= 0 ? b.z : 0.0);
+    ivec3 g = max(slot, ivec3(0)) * GV4;
     vec4 acc[3] = vec4[3](vec4(0.0), vec4(0.0), vec4(0.0));
     for (int q = 0; q < GV4; q++) {
-        vec4 c = b.x * texelFetch(glossy, v.x * GV4 + q) + b.y * texelFetch(glossy, v.y * GV4 + q) +
-                 b.z * texelFetch(glossy, v.z * GV4 + q);
+        vec4 c = bc.x * texelFetch(glossy, g.x + q) + bc.y * texelFetch(glossy, g.y + q) +
+                 bc.z * texelFetch(glossy, g.z + q);
         vec4 w;
         for (int s = 0; s < 4; s++)
             w[s] = 4 * q + s < 3 * NC ? fy[(4 * q + s) / 3] : 0.0;

@@ -12,14 +12,17 @@
 #define PRT_GPU_MAX_ORDER 8
 #define PRT_GPU_MAX_COEFFS (PRT_GPU_MAX_ORDER * PRT_GPU_MAX_ORDER)
 
-/* vec4s holding 3 N^2 floats: the per-vertex glossy output stride. */
+/* vec4s holding 3 N^2 floats: the glossy output's stride per glossy slot. */
 #define PRT_GPU_GLOSSY_VEC4(order) ((3 * (order) * (order) + 3) / 4)
+/* Glossy slots reach glossy.frag as floats in the normals' w: exact below
+ * 2^24, the most glossy vertices a renderer takes. */
+#define PRT_GPU_MAX_GLOSSY (1u << 24)
 
 /* Relight (compute) descriptor set 0. */
 #define PRT_RELIGHT_BIND_FRAME 0    /* uniform Frame */
-#define PRT_RELIGHT_BIND_TRANSFER 1 /* one chunk of transfer data: RGBA32F texel buffer, SoA */
-#define PRT_RELIGHT_BIND_OUT 2      /* per-vertex exit data, vec4[] */
-#define PRT_RELIGHT_BIND_GVERT 3    /* glossy item -> vertex, uint[] */
+#define PRT_RELIGHT_BIND_TRANSFER 1 /* one chunk of transfer data: RGBA32UI texel buffer, SoA */
+#define PRT_RELIGHT_BIND_OUT 2      /* the chunk's slice of the exit data, vec4[] */
+#define PRT_RELIGHT_BINDINGS 3
 
 /* Raster descriptor set 0 (shade.vert, shade.frag, background.frag,
  * glossy.frag). There are no vertex attributes: shade.vert pulls its
@@ -30,11 +33,11 @@
 #define PRT_SHADE_BIND_ENV 2        /* sampler2D lat-long environment, RGBA32F */
 #define PRT_SHADE_BIND_TRIANGLES 3  /* usamplerBuffer RGBA32UI: corners i0 i1 i2, material; sorted by material */
 #define PRT_SHADE_BIND_POSITIONS 4  /* samplerBuffer RGBA32F: object-space positions */
-#define PRT_SHADE_BIND_NORMALS 5    /* samplerBuffer RGBA32F: object-space normals (glossy scenes) */
+#define PRT_SHADE_BIND_NORMALS 5    /* samplerBuffer RGBA32F: object-space normal, w = glossy slot or -1 (glossy scenes) */
 #define PRT_SHADE_BIND_UVS 6        /* samplerBuffer RG32F: texture coordinates (one 0 if none) */
 #define PRT_SHADE_BIND_COLORS 7     /* samplerBuffer RGBA32F: vertex colours (one white if none) */
 #define PRT_SHADE_BIND_DIFFUSE 8    /* samplerBuffer RGBA32F: per-vertex diffuse exit (relight output) */
-#define PRT_SHADE_BIND_GLOSSY 9     /* samplerBuffer RGBA32F: per-vertex c, GLOSSY_VEC4 texels each */
+#define PRT_SHADE_BIND_GLOSSY 9     /* samplerBuffer RGBA32F: per glossy slot c, GLOSSY_VEC4 texels each */
 #define PRT_SHADE_BIND_MATERIALS 10 /* readonly buffer prt_gpu_material[] (glossy.frag) */
 #define PRT_SHADE_BINDINGS 11
 /* Raster descriptor set 1, per render target, in scenes with glossy
@@ -116,9 +119,7 @@ typedef struct prt_gpu_shade_push {
 _Static_assert(sizeof(prt_gpu_shade_push) <= 128, "guaranteed push-constant size");
 
 typedef struct prt_gpu_relight_push {
-    uint32_t first;  /* global index of the chunk's first item */
-    uint32_t count;  /* items in this chunk */
-    uint32_t stride; /* the chunk's capacity: SoA stride of its transfer data */
+    uint32_t count; /* items in this chunk, also the SoA stride of its transfer data */
 } prt_gpu_relight_push;
 
 #endif

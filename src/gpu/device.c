@@ -302,6 +302,10 @@ bool prt_gpu_create(prt_gpu *gpu, const prt_gpu_params *params, prt_error *err)
     vkGetPhysicalDeviceMemoryProperties(gpu->physical, &gpu->mem_props);
     gpu->queue_family = (uint32_t)pick_queue_family(gpu->physical, gpu->surface);
     gpu->max_storage_range = gpu->props.limits.maxStorageBufferRange;
+    VkPhysicalDeviceMaintenance3Properties m3 = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+    VkPhysicalDeviceProperties2 p2 = {.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, .pNext = &m3};
+    vkGetPhysicalDeviceProperties2(gpu->physical, &p2);
+    gpu->max_allocation = m3.maxMemoryAllocationSize;
 
     float prio = 1.0f;
     VkDeviceQueueCreateInfo qci = {.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO,

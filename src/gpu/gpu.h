@@ -61,6 +61,7 @@ typedef struct prt_gpu {
     bool validation;
     bool swapchain;                /* VK_KHR_swapchain enabled (surface given) */
     uint64_t max_storage_range;    /* props.limits.maxStorageBufferRange */
+    uint64_t max_allocation;       /* maxMemoryAllocationSize (Vulkan 1.1): the largest buffer's memory */
     int validation_messages;       /* warnings + errors seen by the messenger */
     bool no_device;                /* set when create failed for want of any Vulkan device */
 } prt_gpu;

@@ -30,20 +30,20 @@ static uint32_t gcd_u64(uint64_t a, uint64_t b)
     return (uint32_t)a;
 }
 
-/* Splits `items` items of `item_floats` floats (whole vec4 texels) into
- * chunks no larger than max_bytes, each at an offset aligned for a binding. */
-static bool plan_chunks(uint32_t items, uint32_t item_floats, uint64_t max_bytes, uint64_t align,
-                        prt_render_chunk **out, uint32_t *count, VkDeviceSize *total, const char *what,
-                        prt_error *err)
+/* Splits `items` relight items (vertices, or glossy slots) into chunks
+ * whose transfer (item_bytes each, whole 16-byte texels) and output
+ * (out_bytes each) stay within max_bytes, the output slices starting at
+ * offsets aligned for a storage binding. Each chunk's transfer gets its own
+ * buffer, so none exceeds an allocation either. */
+static bool plan_chunks(uint32_t items, uint64_t item_bytes, uint64_t out_bytes, uint64_t max_bytes, uint64_t align,
+                        prt_render_chunk **out, uint32_t *count, const char *what, prt_error *err)
 {
     *out = NULL;
     *count = 0;
-    *total = 0;
     if (items == 0)
         return true;
-    uint64_t item_bytes = (uint64_t)item_floats * 4;
-    uint64_t step = align / gcd_u64(align, item_bytes); /* items per aligned offset */
-    uint64_t cap = max_bytes / item_bytes;
+    uint64_t step = align / gcd_u64(align, out_bytes); /* items per aligned output offset */
+    uint64_t cap = max_bytes / (item_bytes > out_bytes ? item_bytes : out_bytes);
     cap -= cap % step;
     if (cap == 0)
         return prt_fail(err, "%s transfer: one vertex (%llu bytes) exceeds the storage binding limit of %llu bytes",
@@ -54,18 +54,15 @@ static bool plan_chunks(uint32_t items, uint32_t item_floats, uint64_t max_bytes
     prt_render_chunk *c = calloc(n, sizeof *c);
     if (!c)
         return prt_fail(err, "out of memory");
-    VkDeviceSize offset = 0;
     for (uint32_t q = 0; q < n; q++) {
         c[q].first = (uint32_t)(q * cap);
         c[q].count = (uint32_t)((items - c[q].first) < cap ? items - c[q].first : cap);
-        c[q].stride = c[q].count;
-        c[q].offset = offset;
-        c[q].bytes = (VkDeviceSize)c[q].stride * item_bytes;
-        offset += c[q].bytes; /* aligned: every chunk but the last holds cap items */
+        c[q].bytes = (VkDeviceSize)c[q].count * item_bytes;
+        c[q].out_offset = (VkDeviceSize)c[q].first * out_bytes;
+        c[q].out_bytes = (VkDeviceSize)c[q].count * out_bytes;
     }
     *out = c;
     *count = n;
-    *total = offset;
     return true;
 }
 
@@ -76,12 +73,13 @@ static uint32_t texel_values(bool half)
 }
 
 /* Uploads transfer data (item = `rows` rows of nc floats, [item][row][k])
- * into SoA chunks of 16-byte texels (relight.comp): row r's texel q of item
- * i (values V q .. V q + V - 1, V = texel_values, zero past nc) at texel
- * (r KT + q) stride + i; float32 bit patterns, or float16 pairs, the even
- * value in the low 16 bits. The halves of a float16 file are exact. */
-static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_chunk *chunks, uint32_t n,
-                          const float *src, uint32_t rows, uint32_t nc, bool half, prt_error *err)
+ * into each chunk's own buffer of SoA 16-byte texels (relight.comp): row r's
+ * texel q of item i (values V q .. V q + V - 1, V = texel_values, zero past
+ * nc) at texel (r KT + q) count + i; float32 bit patterns, or float16 pairs,
+ * the even value in the low 16 bits. The halves of a float16 file are
+ * exact. */
+static bool upload_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n, const float *src, uint32_t rows,
+                          uint32_t nc, bool half, prt_error *err)
 {
     uint32_t tv = texel_values(half), kt = (nc + tv - 1) / tv;
     size_t max_bytes = 0;
@@ -93,33 +91,38 @@ static bool upload_chunks(prt_gpu *gpu, prt_gpu_buffer *buf, const prt_render_ch
         return prt_fail(err, "out of memory staging %zu bytes of transfer data", max_bytes);
     bool ok = true;
     for (uint32_t q = 0; q < n && ok; q++) {
-        const prt_render_chunk *c = &chunks[q];
+        prt_render_chunk *c = &chunks[q];
         memset(tmp, 0, c->bytes); /* float16 pairs are OR-ed in */
         for (uint32_t i = 0; i < c->count; i++) {
             const float *s = src + (size_t)(c->first + i) * rows * nc;
             for (uint32_t r = 0; r < rows; r++)
                 for (uint32_t k = 0; k < tv * kt; k++) {
                     float x = k < nc ? s[r * nc + k] : 0.0f;
-                    size_t word = (((size_t)r * kt + k / tv) * c->stride + i) * 4 + (k % tv) / (tv / 4);
+                    size_t word = (((size_t)r * kt + k / tv) * c->count + i) * 4 + (k % tv) / (tv / 4);
                     if (half)
                         tmp[word] |= (uint32_t)prt_float_to_half(x) << (16 * (k % 2));
                     else
                         memcpy(&tmp[word], &x, 4);
                 }
         }
-        ok = prt_gpu_buffer_upload(gpu, buf, c->offset, tmp, c->bytes, err);
+        ok = prt_gpu_buffer_create(gpu, c->bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, PRT_GPU_DEVICE,
+                                   &c->transfer, err) &&
+             prt_gpu_buffer_upload(gpu, &c->transfer, 0, tmp, c->bytes, err);
     }
     free(tmp);
     return ok;
 }
 
-/* Mesh, output and storage buffers: one binding each, within the limit. */
-static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *buf, const char *what,
-                           prt_error *err)
+/* Mesh, material and relight output buffers. The shaders read them through
+ * texel views (element counts checked in prt_renderer_create) or, the
+ * outputs, write them chunk by chunk: the whole buffer must only fit one
+ * allocation. */
+static bool device_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *buf, const char *what,
+                          prt_error *err)
 {
-    if (size > r->gpu->max_storage_range)
-        return prt_fail(err, "%s: %llu bytes exceed the device's storage binding limit (%llu bytes)", what,
-                        (unsigned long long)size, (unsigned long long)r->gpu->max_storage_range);
+    if (size > r->gpu->max_allocation)
+        return prt_fail(err, "%s: %llu bytes exceed the device's largest allocation (%llu bytes)", what,
+                        (unsigned long long)size, (unsigned long long)r->gpu->max_allocation);
     return prt_gpu_buffer_create(r->gpu, size,
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
                                      VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
@@ -129,10 +132,10 @@ static bool storage_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *b
 static bool upload_storage(prt_renderer *r, prt_gpu_buffer *buf, const void *data, VkDeviceSize size,
                            const char *what, prt_error *err)
 {
-    return storage_buffer(r, size, buf, what, err) && prt_gpu_buffer_upload(r->gpu, buf, 0, data, size, err);
+    return device_buffer(r, size, buf, what, err) && prt_gpu_buffer_upload(r->gpu, buf, 0, data, size, err);
 }
 
-/* Zero-fills a buffer once (glossy output of vertices without a matrix). */
+/* Zero-fills a buffer once (the glossy output, until the first relight). */
 static bool zero_buffer(prt_gpu *gpu, prt_gpu_buffer *buf, prt_error *err)
 {
     VkCommandBuffer cmd;
@@ -197,13 +200,12 @@ static bool create_env_image(prt_renderer *r, const prt_image *env, prt_error *e
 static bool create_layouts(prt_renderer *r, prt_error *err)
 {
     VkDevice dev = r->gpu->device;
-    VkDescriptorSetLayoutBinding rb[4] = {
+    VkDescriptorSetLayoutBinding rb[PRT_RELIGHT_BINDINGS] = {
         {PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
-        {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
-        {PRT_RELIGHT_BIND_GVERT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
+        {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
     VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
-                                           .bindingCount = 4, .pBindings = rb};
+                                           .bindingCount = PRT_RELIGHT_BINDINGS, .pBindings = rb};
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &r->relight_dsl)))
         return false;
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -407,7 +409,7 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
     uint32_t relight_sets = r->diffuse_chunk_count + r->glossy_chunk_count;
     VkDescriptorPoolSize sizes[4] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, relight_sets + 1},
-        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * relight_sets + 1},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, relight_sets + 1},
         {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets + 7},
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1}};
     VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
@@ -420,28 +422,25 @@ static bool create_descriptors(prt_renderer *r, prt_error *err)
         bool glossy = k >= r->diffuse_chunk_count;
         prt_render_chunk *c = glossy ? &r->glossy_chunks[k - r->diffuse_chunk_count] : &r->diffuse_chunks[k];
         VkBufferViewCreateInfo vci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
-                                      .buffer = glossy ? r->glossy_t.buffer : r->diffuse_t.buffer,
-                                      .format = VK_FORMAT_R32G32B32A32_UINT, .offset = c->offset,
+                                      .buffer = c->transfer.buffer, .format = VK_FORMAT_R32G32B32A32_UINT,
                                       .range = c->bytes};
         if (!VK_CHECK(vkCreateBufferView(dev, &vci, NULL, &c->view)))
             return false;
         ai.pSetLayouts = &r->relight_dsl;
         if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &c->set)))
             return false;
-        VkWriteDescriptorSet w[4];
-        VkDescriptorBufferInfo bi[4];
+        VkWriteDescriptorSet w[3];
+        VkDescriptorBufferInfo bi[2];
         write_buffer(&w[0], &bi[0], c->set, PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                      r->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
         prt_gpu_buffer *out = glossy ? &r->glossy_out : &r->diffuse_out;
         write_buffer(&w[1], &bi[1], c->set, PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                     out->buffer, 0, VK_WHOLE_SIZE);
-        write_buffer(&w[2], &bi[2], c->set, PRT_RELIGHT_BIND_GVERT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                     r->gvert.buffer, 0, VK_WHOLE_SIZE);
-        w[3] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
+                     out->buffer, c->out_offset, c->out_bytes);
+        w[2] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
                                       .dstBinding = PRT_RELIGHT_BIND_TRANSFER, .descriptorCount = 1,
                                       .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                                       .pTexelBufferView = &c->view};
-        vkUpdateDescriptorSets(dev, 4, w, 0, NULL);
+        vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
     }
     ai.pSetLayouts = &r->shade_dsl;
     if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &r->shade_set)))
@@ -590,6 +589,8 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     uint64_t max_binding = r->params.max_binding_bytes ? r->params.max_binding_bytes : gpu->max_storage_range;
     if (max_binding > gpu->max_storage_range)
         max_binding = gpu->max_storage_range;
+    if (max_binding > gpu->max_allocation) /* each chunk's transfer is one buffer */
+        max_binding = gpu->max_allocation;
 
     const prt_scene *s = &file->scene;
     const prt_transfer *t = prt_file_find(file, r->params.policy);
@@ -612,6 +613,9 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     if (r->visibility && s->triangle_count > PRT_VIS_MAX_TRIANGLES)
         return prt_fail(err, "%u triangles: glossy scenes are limited to %u", s->triangle_count,
                         PRT_VIS_MAX_TRIANGLES);
+    if (t->glossy_count > PRT_GPU_MAX_GLOSSY)
+        return prt_fail(err, "%u glossy vertices: the renderer takes at most %u", t->glossy_count,
+                        PRT_GPU_MAX_GLOSSY);
     r->depth_format = VK_FORMAT_D32_SFLOAT;
     if (r->visibility) { /* a stencil too; D32S8 or D24S8, whichever the device has */
         const VkFormat candidates[2] = {VK_FORMAT_D32_SFLOAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT};
@@ -633,70 +637,50 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         r->center[i] = 0.5f * (s->bounds_min[i] + s->bounds_max[i]);
     }
     int nc = r->order * r->order;
-    uint64_t align = gpu->props.limits.minTexelBufferOffsetAlignment;
-    if (align < 16)
-        align = 16;
+    uint64_t align = gpu->props.limits.minStorageBufferOffsetAlignment;
     uint64_t texel_limit = (uint64_t)gpu->props.limits.maxTexelBufferElements * 16;
     if (max_binding > texel_limit)
         max_binding = texel_limit;
-    /* The mesh and the relight outputs are one texel view each (the
-     * transfer is chunked above): their element counts must fit. */
+    /* The mesh and the relight outputs are one texel view each for the
+     * raster pass (the relight works chunk by chunk): their element counts
+     * must fit. */
     uint64_t max_texels = gpu->props.limits.maxTexelBufferElements;
-    uint64_t glossy_texels = t->glossy_count ? (uint64_t)s->vertex_count * PRT_GPU_GLOSSY_VEC4(t->order) : 0;
+    uint64_t gv4 = PRT_GPU_GLOSSY_VEC4(t->order), glossy_texels = (uint64_t)t->glossy_count * gv4;
     if (s->vertex_count > max_texels || s->triangle_count > max_texels || glossy_texels > max_texels)
         return prt_fail(err, "%s: %u vertices, %u triangles (%llu glossy output texels) exceed the device's %llu "
                              "texel-buffer elements",
                         gpu->props.deviceName, s->vertex_count, s->triangle_count,
                         (unsigned long long)glossy_texels, (unsigned long long)max_texels);
 
-    uint32_t *records = NULL, *gvert = NULL;
-    r->slots = malloc(sizeof *r->slots * s->vertex_count);
-    if (t->glossy_count)
-        gvert = malloc(sizeof *gvert * t->glossy_count);
-    if (!r->slots || (t->glossy_count && !gvert)) {
-        prt_fail(err, "out of memory");
-        goto fail;
-    }
-    for (uint32_t v = 0; v < s->vertex_count; v++) {
-        int32_t g = t->glossy_slot ? t->glossy_slot[v] : -1;
-        if (g >= (int32_t)t->glossy_count) {
-            prt_fail(err, "vertex %u has glossy slot %d of %u", v, g, t->glossy_count);
-            goto fail;
-        }
-        r->slots[v] = g;
-        if (g >= 0)
-            gvert[g] = v;
-    }
+    uint32_t *records = NULL;
+    for (uint32_t v = 0; t->glossy_slot && v < s->vertex_count; v++)
+        if (t->glossy_slot[v] >= (int32_t)t->glossy_count)
+            return prt_fail(err, "vertex %u has glossy slot %d of %u", v, t->glossy_slot[v], t->glossy_count);
 
     /* Float16 files stay float16 here: half the memory and fetches. */
     r->half = file->stored_half != 0;
     uint32_t kt = ((uint32_t)nc + texel_values(r->half) - 1) / texel_values(r->half);
-    VkDeviceSize dbytes, gbytes;
-    if (!plan_chunks(s->vertex_count, (uint32_t)t->channels * 4 * kt, max_binding, align, &r->diffuse_chunks,
-                     &r->diffuse_chunk_count, &dbytes, "diffuse", err) ||
-        !plan_chunks(t->glossy_count, (uint32_t)(t->channels * nc) * 4 * kt, max_binding, align, &r->glossy_chunks,
-                     &r->glossy_chunk_count, &gbytes, "glossy", err))
+    uint64_t ditem = 16ull * t->channels * kt, gitem = 16ull * t->channels * nc * kt;
+    if (!plan_chunks(s->vertex_count, ditem, 16, max_binding, align, &r->diffuse_chunks, &r->diffuse_chunk_count,
+                     "diffuse", err) ||
+        !plan_chunks(t->glossy_count, gitem, 16 * gv4, max_binding, align, &r->glossy_chunks,
+                     &r->glossy_chunk_count, "glossy", err))
         goto fail;
-    r->transfer_bytes = dbytes + gbytes;
-    const VkBufferUsageFlags tb = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-    if (!prt_gpu_buffer_create(gpu, dbytes, tb, PRT_GPU_DEVICE, &r->diffuse_t, err) ||
-        !upload_chunks(gpu, &r->diffuse_t, r->diffuse_chunks, r->diffuse_chunk_count, t->diffuse,
-                       (uint32_t)t->channels, (uint32_t)nc, r->half, err) ||
-        !prt_gpu_buffer_create(gpu, gbytes, tb, PRT_GPU_DEVICE, &r->glossy_t, err) ||
-        !upload_chunks(gpu, &r->glossy_t, r->glossy_chunks, r->glossy_chunk_count, t->glossy,
-                       (uint32_t)(t->channels * nc), (uint32_t)nc, r->half, err))
+    r->transfer_bytes = ditem * s->vertex_count + gitem * t->glossy_count;
+    if (!upload_chunks(gpu, r->diffuse_chunks, r->diffuse_chunk_count, t->diffuse, (uint32_t)t->channels,
+                       (uint32_t)nc, r->half, err) ||
+        !upload_chunks(gpu, r->glossy_chunks, r->glossy_chunk_count, t->glossy, (uint32_t)(t->channels * nc),
+                       (uint32_t)nc, r->half, err))
         goto fail;
 
-    VkDeviceSize gstride = 16ull * (t->glossy_count ? PRT_GPU_GLOSSY_VEC4(r->order) : 1);
-    if (!storage_buffer(r, (VkDeviceSize)16 * s->vertex_count, &r->diffuse_out, "per-vertex diffuse output", err) ||
-        !storage_buffer(r, (t->glossy_count ? s->vertex_count : 1) * gstride, &r->glossy_out,
-                        "per-vertex glossy output", err) ||
-        !zero_buffer(gpu, &r->glossy_out, err) ||
-        !upload_storage(r, &r->gvert, gvert ? (const void *)gvert : (const void *)"\0\0\0", gvert ? 4ull * t->glossy_count : 4,
-                        "glossy vertex map", err))
+    /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
+    if (!device_buffer(r, 16ull * s->vertex_count, &r->diffuse_out, "per-vertex diffuse output", err) ||
+        !device_buffer(r, 16 * gv4 * (t->glossy_count ? t->glossy_count : 1), &r->glossy_out,
+                       "per-vertex glossy output", err) ||
+        !zero_buffer(gpu, &r->glossy_out, err))
         goto fail;
-    /* Positions (and normals, read only by glossy.frag) padded to RGBA32F:
-     * texel buffers need no RGB32F support. */
+    /* Positions (and normals, read only by glossy.frag, with the glossy
+     * slot in w) padded to RGBA32F: texel buffers need no RGB32F support. */
     for (int k = 0; k < 2; k++) {
         const float *src = k ? s->normals : s->positions;
         bool used = k == 0 || r->visibility; /* else one zero texel */
@@ -706,9 +690,12 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
             prt_fail(err, "out of memory");
             goto fail;
         }
-        for (uint32_t v = 0; used && v < n; v++)
+        for (uint32_t v = 0; used && v < n; v++) {
             for (int c = 0; c < 3; c++)
                 p4[4 * v + c] = src[3 * v + c];
+            if (k)
+                p4[4 * v + 3] = t->glossy_slot ? (float)t->glossy_slot[v] : -1.0f;
+        }
         bool ok4 = upload_storage(r, k ? &r->normals4 : &r->positions4, p4, 16ull * n, k ? "normals" : "positions",
                                   err);
         free(p4);
@@ -730,6 +717,10 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         !upload_materials(r, s, t, err) ||
         !upload_storage(r, &r->material_buf, r->materials, sizeof *r->materials * nm, "materials", err))
         goto fail;
+    if (sizeof *r->materials * nm > gpu->max_storage_range) { /* one storage binding in glossy.frag */
+        prt_fail(err, "%u materials exceed the device's storage binding limit", nm);
+        goto fail;
+    }
     if (!prt_gpu_buffer_create(gpu, sizeof(prt_gpu_frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, PRT_GPU_DEVICE,
                                &r->frame_ubo, err) ||
         !create_textures(r, s, err) || !create_env_image(r, NULL, err) || !create_layouts(r, err) ||
@@ -746,14 +737,22 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         if (!VK_CHECK(vkCreateQueryPool(gpu->device, &qci, NULL, &r->queries)))
             goto fail;
     }
-    free(gvert);
     free(records);
     return true;
 fail:
-    free(gvert);
     free(records);
     prt_renderer_destroy(r);
     return false;
+}
+
+static void destroy_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n)
+{
+    for (uint32_t q = 0; chunks && q < n; q++) {
+        if (chunks[q].view)
+            vkDestroyBufferView(gpu->device, chunks[q].view, NULL);
+        prt_gpu_buffer_destroy(gpu, &chunks[q].transfer);
+    }
+    free(chunks);
 }
 
 void prt_renderer_destroy(prt_renderer *r)
@@ -763,9 +762,8 @@ void prt_renderer_destroy(prt_renderer *r)
     prt_gpu *gpu = r->gpu;
     VkDevice dev = gpu->device;
     vkDeviceWaitIdle(dev);
-    prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_t, &r->glossy_t, &r->diffuse_out, &r->glossy_out,
-                              &r->triangles, &r->indices, &r->positions4, &r->normals4, &r->uvs, &r->colors,
-                              &r->material_buf, &r->gvert};
+    prt_gpu_buffer *bufs[] = {&r->frame_ubo, &r->diffuse_out, &r->glossy_out, &r->triangles, &r->indices,
+                              &r->positions4, &r->normals4, &r->uvs, &r->colors, &r->material_buf};
     for (int k = 0; k < 7; k++)
         if (r->shade_views[k])
             vkDestroyBufferView(dev, r->shade_views[k], NULL);
@@ -801,15 +799,8 @@ void prt_renderer_destroy(prt_renderer *r)
         vkDestroyDescriptorPool(dev, r->pool, NULL);
     if (r->queries)
         vkDestroyQueryPool(dev, r->queries, NULL);
-    for (uint32_t q = 0; r->diffuse_chunks && q < r->diffuse_chunk_count; q++)
-        if (r->diffuse_chunks[q].view)
-            vkDestroyBufferView(dev, r->diffuse_chunks[q].view, NULL);
-    for (uint32_t q = 0; r->glossy_chunks && q < r->glossy_chunk_count; q++)
-        if (r->glossy_chunks[q].view)
-            vkDestroyBufferView(dev, r->glossy_chunks[q].view, NULL);
-    free(r->diffuse_chunks);
-    free(r->glossy_chunks);
-    free(r->slots);
+    destroy_chunks(gpu, r->diffuse_chunks, r->diffuse_chunk_count);
+    destroy_chunks(gpu, r->glossy_chunks, r->glossy_chunk_count);
     free(r->materials);
     free(r->draws);
     memset(r, 0, sizeof *r);
@@ -969,7 +960,7 @@ static void dispatch_chunks(prt_renderer *r, VkCommandBuffer cmd, VkPipeline pip
 {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe);
     for (uint32_t q = 0; q < n; q++) {
-        prt_gpu_relight_push pc = {chunks[q].first, chunks[q].count, chunks[q].stride};
+        prt_gpu_relight_push pc = {chunks[q].count};
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, r->relight_layout, 0, 1, &chunks[q].set, 0, NULL);
         vkCmdPushConstants(cmd, r->relight_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
         vkCmdDispatch(cmd, (chunks[q].count + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
@@ -1104,13 +1095,12 @@ bool prt_renderer_read_relight(prt_renderer *r, float *diffuse, float *glossy, p
     if (!glossy || !r->glossy_count)
         return true;
     size_t stride = 4 * (size_t)PRT_GPU_GLOSSY_VEC4(r->order);
-    float *all = malloc(sizeof(float) * stride * r->vertex_count);
+    float *all = malloc(sizeof(float) * stride * r->glossy_count);
     if (!all)
         return prt_fail(err, "out of memory");
-    bool ok = prt_gpu_buffer_download(r->gpu, &r->glossy_out, 0, all, sizeof(float) * stride * r->vertex_count, err);
-    for (uint32_t v = 0; ok && v < r->vertex_count; v++)
-        if (r->slots[v] >= 0)
-            memcpy(glossy + (size_t)r->slots[v] * 3 * nc, all + v * stride, sizeof(float) * 3 * (size_t)nc);
+    bool ok = prt_gpu_buffer_download(r->gpu, &r->glossy_out, 0, all, sizeof(float) * stride * r->glossy_count, err);
+    for (uint32_t g = 0; ok && g < r->glossy_count; g++)
+        memcpy(glossy + (size_t)g * 3 * nc, all + g * stride, sizeof(float) * 3 * (size_t)nc);
     free(all);
     return ok;
 }

@@ -12,9 +12,11 @@
  *      glossy term k_s sum_lm f_l c_lm Y_lm(R) once per such pixel.
  *
  * All buffers are sized once from the .prt at creation; a frame allocates
- * nothing. Transfer data larger than one storage binding may address
- * (maxStorageBufferRange, 128 MiB on lavapipe) is split into chunks, each its
- * own binding and dispatch; nothing is truncated.
+ * nothing. The relight is split into chunks so that no binding exceeds
+ * what one storage binding may address (maxStorageBufferRange, 128 MiB on
+ * lavapipe) and no buffer one allocation (maxMemoryAllocationSize, 2 GiB):
+ * each chunk's transfer is its own buffer, its output a slice of one
+ * output buffer, one dispatch each; nothing is truncated.
  *
  * Use from a windowed program (prt view): create the gpu with a surface,
  * create the renderer with color_format = the swapchain format and
@@ -65,10 +67,14 @@ typedef struct prt_render_view {
     float diffuse_weight, glossy_weight;
 } prt_render_view;
 
-/* A transfer chunk: items [first, first + count), SoA with stride items. */
+/* A relight chunk: items [first, first + count) (vertices, or glossy
+ * slots), its transfer in a buffer of its own (SoA, stride count), its
+ * output a slice of the output buffer; one binding each, one dispatch. */
 typedef struct prt_render_chunk {
-    uint32_t first, count, stride;
-    VkDeviceSize offset, bytes;
+    uint32_t first, count;
+    prt_gpu_buffer transfer;
+    VkDeviceSize bytes;                 /* transfer bytes */
+    VkDeviceSize out_offset, out_bytes; /* slice of diffuse_out or glossy_out */
     VkBufferView view;
     VkDescriptorSet set;
 } prt_render_chunk;
@@ -88,12 +94,11 @@ typedef struct prt_renderer {
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
     bool half;                      /* transfer kept as float16 (the file stores it so) */
 
-    prt_gpu_buffer frame_ubo, diffuse_t, glossy_t, diffuse_out, glossy_out, gvert;
+    prt_gpu_buffer frame_ubo, diffuse_out, glossy_out; /* outputs: per vertex, per glossy slot */
     prt_gpu_buffer triangles, indices, positions4, normals4, uvs, colors, material_buf;
     /* triangles, positions4, normals4, uvs, colors, diffuse_out, glossy_out */
     VkBufferView shade_views[7];
     prt_gpu_material *materials;    /* per material, pushed with its draw (and material_buf) */
-    int32_t *slots;                 /* vertex -> glossy slot (host copy, for read-back) */
     prt_render_chunk *diffuse_chunks, *glossy_chunks;
     uint32_t diffuse_chunk_count, glossy_chunk_count;
     prt_render_draw *draws;

@@ -26,7 +26,8 @@
  * these ~5-pixel triangles while corner values differ by about the terms'
  * size; the rest is float (measured worst: 1.4e-4; a wrong normal, triangle
  * or material is off by O(1)). At least half the covered pixels must be compared, >100 of each
- * face, and coverage may differ from the CPU's in at most 5% of them. */
+ * face, and coverage may differ from the CPU's in at most 5% of them.
+ * Once more at order 5 with the relight split into many small chunks. */
 #include "gpu/gpu_test.h"
 #include "core/rotation.h"
 #include "render/light.h"
@@ -92,7 +93,7 @@ static bool intersect(const prt_scene *s, const double o[3], const double d[3], 
     return best < INFINITY;
 }
 
-static void run(prt_gpu *gpu, int order)
+static void run(prt_gpu *gpu, int order, uint64_t max_binding)
 {
     prt_file f;
     prt_test_sphere_params sp = {.order = order, .channels = 1, .nlat = 24, .nlon = 48,
@@ -104,7 +105,7 @@ static void run(prt_gpu *gpu, int order)
     int nc = order * order, W = 96, H = 80;
     prt_error err;
     prt_renderer r;
-    prt_render_params rp = {0};
+    prt_render_params rp = {.max_binding_bytes = max_binding};
     if (!prt_renderer_create(&r, gpu, &f, &rp, &err)) {
         CHECK(false, "order %d: create: %s", order, err.message);
         prt_test_file_free(&f);
@@ -212,8 +213,11 @@ static void run(prt_gpu *gpu, int order)
                 bad += e > 1e-3;
             }
         }
-    printf("order %d: %ld covered, %ld compared (%ld back faces), worst relative error %.3g, coverage differs in %ld\n",
-           order, covered, compared, back, worst, coverage_diff);
+    printf("order %d, %u + %u relight chunks: %ld covered, %ld compared (%ld back faces), worst relative error "
+           "%.3g, coverage differs in %ld\n",
+           order, r.diffuse_chunk_count, r.glossy_chunk_count, covered, compared, back, worst, coverage_diff);
+    CHECK(!max_binding || r.glossy_chunk_count > 10, "order %d: a %llu-byte binding limit should split the glossy "
+          "relight, got %u chunks", order, (unsigned long long)max_binding, r.glossy_chunk_count);
     CHECK(compared >= 0.5 * covered && covered > 500, "order %d: compared %ld of %ld covered pixels", order,
           compared, covered);
     CHECK(back > 100 && compared - back > 100, "order %d: both faces seen (%ld back of %ld)", order, back, compared);
@@ -231,8 +235,11 @@ int main(void)
 {
     prt_gpu gpu;
     prt_test_gpu_open(&gpu);
-    run(&gpu, 3);
-    run(&gpu, 5);
+    run(&gpu, 3, 0);
+    run(&gpu, 5, 0);
+    /* Bindings of 16 KiB: the relight runs in many chunks, each writing its
+     * slice of the outputs the shading pass reads whole. */
+    run(&gpu, 5, 16 * 1024);
     prt_test_gpu_close(&gpu);
     return prt_test_end("test_render_pixels");
 }
