@@ -631,6 +631,9 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
                             gpu->props.deviceName);
     }
     r->material_count = s->material_count;
+    /* glossy.frag reads the materials as one storage binding */
+    if (sizeof(prt_gpu_material) * (uint64_t)s->material_count > gpu->max_storage_range)
+        return prt_fail(err, "%u materials exceed the device's storage binding limit", s->material_count);
     for (int i = 0; i < 3; i++) {
         r->bounds_min[i] = s->bounds_min[i];
         r->bounds_max[i] = s->bounds_max[i];
@@ -717,10 +720,6 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
         !upload_materials(r, s, t, err) ||
         !upload_storage(r, &r->material_buf, r->materials, sizeof *r->materials * nm, "materials", err))
         goto fail;
-    if (sizeof *r->materials * nm > gpu->max_storage_range) { /* one storage binding in glossy.frag */
-        prt_fail(err, "%u materials exceed the device's storage binding limit", nm);
-        goto fail;
-    }
     if (!prt_gpu_buffer_create(gpu, sizeof(prt_gpu_frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, PRT_GPU_DEVICE,
                                &r->frame_ubo, err) ||
         !create_textures(r, s, err) || !create_env_image(r, NULL, err) || !create_layouts(r, err) ||
