@@ -30,7 +30,10 @@
 #   per-vertex transfer across its triangles left 0.6-1.4% at order 3 and
 #   0.6-1.6% at order 5 unsubdivided (studio worst); subdivided once (140k
 #   vertices, 2-3 minute bakes, 3.5 GB here): U <= 0.29%, S/I <= 0.63% at
-#   order 3 and <= 0.94% +-0.2 at order 5.
+#   order 3 and <= 0.94% +-0.2 at order 5. At full size (256 x 256) order 5
+#   under studio needs a second level (1.16% / 1.19% at one, 0.78% / 0.92%
+#   at two: 557k vertices, 19 minutes, 12.5 GB), which scripts/bench.sh
+#   --truth runs instead of the suite.
 truth_exe = executable('test_prt_truth', 'test_prt_truth.c', dependencies : test_dep)
 truth_env = test_env
 truth_env.set('PRT_VALIDATION', '1')
