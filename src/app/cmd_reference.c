@@ -52,7 +52,7 @@ static const char usage[] =
     "  --indirect-texture average: interreflected light leaves textured surfaces with\n"
     "                   the texture's average colour, as the bake does (default exact)\n"
     "  --control-variate N  subtract the order-N SH projection of the (clamped) map\n"
-    "                   and add its exact integral: 20-30%% less noise for open scenes\n"
+    "                   and add its exact integral: 20-30% less noise for open scenes\n"
     "                   under skies, more in enclosed ones (default 0: off)\n";
 
 typedef struct progress_state {
