@@ -142,7 +142,11 @@ int prt_cmd_render(int argc, char **argv)
     if (!prt_gpu_create(&gpu, &gp, &err))
         goto done;
     prt_render_params rp = {.policy = (prt_policy)policy};
-    if (!prt_renderer_create(&r, &gpu, &file, &rp, &err) || !prt_renderer_set_env_map(&r, &env, &err) ||
+    if (!prt_renderer_create(&r, &gpu, &file, &rp, &err)) {
+        prt_fail_in(&err, in_path);
+        goto done;
+    }
+    if (!prt_renderer_set_env_map(&r, &env, &err) ||
         !prt_offscreen_create(&r, (uint32_t)width, (uint32_t)height, &off, &err))
         goto done;
     prt_render_view view;

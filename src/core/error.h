@@ -25,6 +25,10 @@ typedef struct prt_error {
  * `return prt_fail(err, "%s: truncated", path);` reads naturally. */
 bool prt_fail(prt_error *err, const char *fmt, ...) PRT_PRINTF(2, 3);
 
+/* Prefixes err's message with "what: " (the file a lower layer's failure
+ * concerns, when that layer does not know its name) and returns false. */
+bool prt_fail_in(prt_error *err, const char *what);
+
 /* Prints "prt: warning: <message>" on stderr unless warnings are silenced. */
 void prt_warn(const char *fmt, ...) PRT_PRINTF(1, 2);
 

@@ -35,7 +35,14 @@ static bool allocate(prt_gpu *gpu, VkMemoryRequirements req, prt_gpu_memory memo
     *host_visible = (gpu->mem_props.memoryTypes[type].propertyFlags & HV) == HV;
     VkMemoryAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
                                .allocationSize = req.size, .memoryTypeIndex = (uint32_t)type};
-    return VK_CHECK(vkAllocateMemory(gpu->device, &ai, NULL, mem));
+    VkResult r = vkAllocateMemory(gpu->device, &ai, NULL, mem);
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) {
+        uint32_t heap = gpu->mem_props.memoryTypes[type].heapIndex;
+        return prt_fail(err, "%s: out of %s memory for %.1f MiB more (its heap holds %.0f MiB in all)",
+                        gpu->props.deviceName, r == VK_ERROR_OUT_OF_DEVICE_MEMORY ? "device" : "host",
+                        req.size / 1048576.0, gpu->mem_props.memoryHeaps[heap].size / 1048576.0);
+    }
+    return VK_CHECK(r);
 }
 
 bool prt_gpu_buffer_create(prt_gpu *gpu, VkDeviceSize size, VkBufferUsageFlags usage,

@@ -128,8 +128,9 @@ static bool create_renderers(viewer *v, prt_error *err)
         if (!prt_file_find(&v->file, (prt_policy)p))
             continue;
         prt_render_params rp = {.policy = (prt_policy)p};
-        if (!prt_renderer_create(&v->renderers[p], &v->gpu, &v->file, &rp, err) ||
-            !prt_renderer_set_env_map(&v->renderers[p], &v->envs.slots[0].image, err))
+        if (!prt_renderer_create(&v->renderers[p], &v->gpu, &v->file, &rp, err))
+            return prt_fail_in(err, v->p->prt_path);
+        if (!prt_renderer_set_env_map(&v->renderers[p], &v->envs.slots[0].image, err))
             return false;
         v->stored |= 1u << p;
         if (v->first < 0)

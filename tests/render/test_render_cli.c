@@ -3,7 +3,8 @@
  * float EXR of the albedo where covered (alpha 1) and the environment
  * (alpha 0) elsewhere, plus a PNG preview; usage errors exit 2; a missing
  * Vulkan driver (VK_ICD_FILENAMES pointing nowhere) exits 1 with one line
- * "prt: ..."; a missing file names it. */
+ * "prt: ..."; a missing file names it, and so does a file the renderer
+ * cannot take (order 9). */
 #include <sys/wait.h>
 
 #include "core/fileio.h"
@@ -25,6 +26,17 @@ static int count_lines(const char *path)
         n += c == '\n';
     fclose(f);
     return n;
+}
+
+static void first_line(const char *path, char *line, size_t n)
+{
+    line[0] = '\0';
+    FILE *f = fopen(path, "r");
+    if (f) {
+        if (!fgets(line, (int)n, f))
+            line[0] = '\0';
+        fclose(f);
+    }
 }
 
 int main(void)
@@ -91,18 +103,26 @@ int main(void)
     /* Missing input: exit 1, names the file. */
     snprintf(cmd, sizeof cmd, "'%s' render '%s.missing' --env '%s' -o '%s' 2>'%s'", exe, prt, env, out, log);
     CHECK(run(cmd) == 1, "missing .prt exits 1");
+    /* A file the renderer cannot take (order 9; it renders 1 to 8): one
+     * line naming the file, exit 1. */
+    prt_test_sphere_params sp9 = {.order = 9, .channels = 1, .nlat = 6, .nlon = 8, .rho_d = 0.25f};
+    prt_test_sphere(&f, &sp9);
+    const char *prt9 = prt_test_tmp("cli_sphere_order9.prt");
+    CHECK(prt_file_write(prt9, &f, NULL, &err), "write order-9 .prt: %s", err.message);
+    prt_test_file_free(&f);
+    snprintf(cmd, sizeof cmd, "'%s' render '%s' --env '%s' -o '%s' 2>'%s'", exe, prt9, env, out, log);
+    CHECK(run(cmd) == 1, "an order-9 file exits 1");
+    CHECK(count_lines(log) == 1, "order 9: one line on stderr (%d)", count_lines(log));
+    char line[1024];
+    first_line(log, line, sizeof line);
+    CHECK(strncmp(line, "prt: ", 5) == 0 && strstr(line, prt9) && strstr(line, "orders up to 8"),
+          "order 9: the message names the file: %s", line);
     /* No Vulkan driver at all: one clear line, exit 1. */
     snprintf(cmd, sizeof cmd, "PRT_VALIDATION=0 VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json '%s' render '%s' "
              "--env '%s' -o '%s' 2>'%s'", exe, prt, env, out, log);
     CHECK(run(cmd) == 1, "no driver exits 1");
     CHECK(count_lines(log) == 1, "no driver: one line on stderr (%d)", count_lines(log));
-    FILE *lf = fopen(log, "r");
-    char line[1024] = "";
-    if (lf) {
-        if (!fgets(line, sizeof line, lf))
-            line[0] = '\0';
-        fclose(lf);
-    }
+    first_line(log, line, sizeof line);
     CHECK(strncmp(line, "prt: ", 5) == 0 && strstr(line, "Vulkan"), "message: %s", line);
     return prt_test_end("test_render_cli");
 }
