@@ -23,15 +23,7 @@ bool prt_fail_in(prt_error *err, const char *what)
         return false;
     char msg[PRT_ERROR_MAX];
     memcpy(msg, err->message, sizeof msg);
-    msg[sizeof msg - 1] = 0;
-    int n = snprintf(err->message, sizeof err->message, "%s: ", what);
-    size_t off = n < 0 ? 0 : (size_t)n < sizeof err->message ? (size_t)n : sizeof err->message - 1;
-    size_t len = strlen(msg), room = sizeof err->message - 1 - off;
-    if (len > room)
-        len = room; /* cut, still one terminated line */
-    memcpy(err->message + off, msg, len);
-    err->message[off + len] = 0;
-    return false;
+    return prt_fail(err, "%s: %s", what, msg); /* vsnprintf: cut, still one terminated line */
 }
 
 void prt_warn(const char *fmt, ...)

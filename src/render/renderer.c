@@ -679,7 +679,7 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
     if (!device_buffer(r, 16ull * s->vertex_count, &r->diffuse_out, "per-vertex diffuse output", err) ||
         !device_buffer(r, 16 * gv4 * (t->glossy_count ? t->glossy_count : 1), &r->glossy_out,
-                       "per-vertex glossy output", err) ||
+                       "glossy output", err) ||
         !zero_buffer(gpu, &r->glossy_out, err))
         goto fail;
     /* Positions (and normals, read only by glossy.frag, with the glossy
