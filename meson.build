@@ -14,6 +14,10 @@ cc = meson.get_compiler('c')
 add_project_arguments(cc.get_supported_arguments([
     '-Wmissing-prototypes', '-Wstrict-prototypes', '-Wshadow', '-Wvla',
     '-Wno-unused-parameter', '-fno-math-errno',
+    # No fused multiply-adds behind our back: the kernels compiled for wider
+    # ISAs (bake.c's target clones) must round exactly as the baseline ones,
+    # so that results do not depend on the CPU.
+    '-ffp-contract=off',
   ]), language : 'c')
 
 if get_option('fuzz')

@@ -3,11 +3,15 @@
 # suites again under AddressSanitizer + UndefinedBehaviorSanitizer in
 # build-asan/. Ends with one line "N passed, N failed, N skipped".
 #
+# PRT_EMBREE_ISA=sse2|sse4.2|avx|avx2|avx512 runs every bake and reference
+# on those Embree kernels (default: the widest the CPU has; core/cpu.h).
+#
 # With CI=true (or PRT_REQUIRE_GPU=1) a GPU test that finds no Vulkan device
 # fails instead of skipping: CI always has lavapipe. CI also runs each libFuzzer
 # target for PRT_FUZZ_SECONDS (default 60; 0 skips) - locally set it to opt in.
 set -u
 cd "$(dirname "$0")/.."
+start=$(date +%s)
 sh scripts/setup.sh || { echo "setup failed"; echo "0 passed, 1 failed"; exit 1; }
 werror=""
 [ "${CI:-}" = true ] && { werror="--werror"; export PRT_REQUIRE_GPU=1; }
@@ -40,6 +44,8 @@ PY
 if ! sh scripts/build.sh build $werror; then
     echo "build failed"; echo "$passed passed, $((failed + 1)) failed, $skipped skipped"; exit 1
 fi
+# Where this runs: a failure report should say on what CPU and Embree kernels.
+build/src/app/prt --version | sed 's/^/test: /'
 run_suite build
 
 if [ "${PRT_SKIP_ASAN:-0}" != 1 ]; then
@@ -58,5 +64,6 @@ if [ "$fuzz_seconds" -gt 0 ]; then
         if bash scripts/fuzz.sh "$fuzz_seconds" "$t"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
     done
 fi
+echo "test: whole run $(( $(date +%s) - start )) s"
 echo "$passed passed, $failed failed, $skipped skipped"
 [ $failed = 0 ]

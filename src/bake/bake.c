@@ -30,7 +30,7 @@ typedef float v8f __attribute__((vector_size(32), may_alias));
 
 /* Kernels compiled for AVX2 + FMA too, picked at load time where the CPU has
  * them (GCC/clang function multi-versioning). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && !defined(PRT_NO_SIMD_CLONES)
 #define PRT_SIMD_CLONES __attribute__((target_clones("avx2,fma", "default")))
 #else
 #define PRT_SIMD_CLONES
@@ -81,7 +81,8 @@ typedef struct bake_ctx {
     bool want_u, want_s, want_i, trace;
     uint32_t V, P, G;
     float *origin, *normal;     /* 3 per point */
-    uint8_t *active;            /* point has a valid normal */
+    uint8_t *active;            /* point has a valid normal and a triangle */
+    uint32_t loose;             /* vertices of no triangle (not baked) */
     uint32_t *point_vertex;     /* P */
     int32_t *back_point;        /* V: -1 or the back-side point */
     int32_t *glossy_slot;       /* V */
@@ -388,6 +389,14 @@ static bool ctx_init(bake_ctx *c, const prt_scene *scene, const prt_bake_params 
         }
     }
     for (uint32_t v = 0; v < V; v++) {
+        if (best[v] == -2.0f && c->active[v]) {
+            /* A vertex of no (non-degenerate) triangle is no part of the surface and never
+             * drawn: it has no side to offset its rays to, and its origin may lie on other
+             * faces (a box's corner shared by two walls, every ray tying between them at
+             * t = 0, resolved differently by each Embree kernel). Not baked: zero transfer. */
+            c->active[v] = 0;
+            c->loose++;
+        }
         if (!c->active[v] && best[v] > -2.0f) {
             /* No usable vertex normal: the adjacent face's (the loader repairs normals; this only
              * guards hand-built scenes). */
@@ -1351,6 +1360,7 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         stats->threads = c->threads;
         stats->buried_points = c->buried_count;
         stats->buried_moved = c->moved_count;
+        stats->loose_vertices = c->loose;
     }
     if (params->buried)
         memcpy(params->buried, c->buried, c->V); /* 0, 1 filled, 2 moved */

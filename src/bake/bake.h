@@ -113,6 +113,7 @@ typedef struct prt_bake_stats {
     int threads;
     uint32_t buried_points; /* bake points found inside closed geometry */
     uint32_t buried_moved;  /* of those, baked at the nearest visible point of an edge instead */
+    uint32_t loose_vertices; /* vertices of no triangle: not baked, zero transfer */
 } prt_bake_stats;
 
 /* Number of transfers prt_bake fills for these params (bits set, >= 1). */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "bake/bake_internal.h"
+#include "core/cpu.h"
 
 static void device_error(void *user, enum RTCError code, const char *message)
 {
@@ -24,7 +25,8 @@ bool prt_bake_device_create(prt_bake_device *d, const prt_scene *scene, int thre
     if (scene->vertex_count == 0 || scene->triangle_count == 0)
         return prt_fail(err, "bake: the scene has no triangles");
     char config[64];
-    snprintf(config, sizeof config, "threads=%d", threads > 0 ? threads : 0);
+    if (!prt_embree_config(config, sizeof config, threads, err))
+        return false;
     d->device = rtcNewDevice(config);
     if (!d->device)
         return prt_fail(err, "bake: cannot create the Embree device (error %d)", (int)rtcGetDeviceError(NULL));

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/cpu.h"
 #include "core/rotation.h"
 #include "image/envmap.h"
 #include "reference/reference_internal.h"
@@ -299,9 +300,11 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
     else
         prt_rot_identity(obj_rot);
 
-    char config[64] = "";
-    if (p.build_threads > 0)
-        snprintf(config, sizeof config, "threads=%d", p.build_threads);
+    char config[64];
+    if (!prt_embree_config(config, sizeof config, p.build_threads, err)) {
+        prt_reference_destroy(&ref);
+        return false;
+    }
     ref->device = rtcNewDevice(config);
     if (!ref->device) {
         prt_fail(err, "reference: cannot create the Embree device (error %d)",

@@ -4,7 +4,7 @@ foreach t : ['sh', 'unshadowed', 'furnace', 'sphere_plane', 'glossy', 'threads',
   test('bake_' + t, executable('test_bake_' + t, 'test_bake_' + t + '.c', dependencies : test_dep),
     env : test_env, suite : ['cpu'], timeout : 60)
 endforeach
-foreach t : ['scale']
+foreach t : ['scale', 'isa']
   test('bake_' + t, executable('test_bake_' + t, 'test_bake_' + t + '.c', dependencies : test_dep),
     env : test_env, suite : ['cpu', 'hard'], timeout : 60)
 endforeach

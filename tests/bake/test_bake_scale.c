@@ -6,39 +6,16 @@
  *  - no leaks: the inside of a closed box (flat faces, vertices not shared
  *    between faces, so corners and edges are cracks in index space) sees no
  *    environment: shadowed and interreflected transfer exactly 0;
- *  - a cup (box without its top) shadows and interreflects the same.
+ *  - a cup (box without its top) shadows and interreflects the same;
+ *  - the 16 vertices of the cup's missing top, in no triangle, are not
+ *    baked (zero transfer): one of them sits on the corner of two walls,
+ *    where every ray ties between the walls at t = 0 and each Embree kernel
+ *    (SSE, AVX, AVX-512) resolved the tie its own way.
  * Float positions at 1e5 are themselves rounded to 8 mm, so the translated
  * model is compared with the same rounded shape moved back to the origin
  * (exact in double), and with the unrounded model only loosely. */
 #include "test.h"
 #include "test_meshes.h"
-
-static void build(prt_scene *s, double scale, const double off[3], bool back)
-{
-    tm_begin(s, 1);
-    tm_material(s, 0, 0.7f, 0, 0);
-    /* Tilted plane about the origin, normal (0.3, 0.9, 0.3) / |.|. */
-    double o[3] = {-1, 0.0, -1}, u[3] = {0, -2.0 / 3.0 * 0, 2}, v[3] = {2, 0, 0};
-    u[1] = -0.3 * 2 / 0.9; /* along z, tilted so that u x v ~ (0.3, 0.9, 0.3) */
-    v[1] = -0.3 * 2 / 0.9;
-    o[1] = 0.3 * 2 / 0.9;
-    tm_quad(s, o, u, v, 6, 0);
-    double box[3] = {0, -6, -6}, cup[3] = {0, -8, 6};
-    tm_box(s, box, 1.0, 1, 3, 0);
-    uint32_t cup_first_tri = s->triangle_count;
-    tm_box(s, cup, 1.0, 1, 3, 0);
-    /* Drop the cup's +y face (the 4th face: axis 1, side +1). */
-    uint32_t per_face = 2 * 3 * 3, top = cup_first_tri + 3 * per_face;
-    memmove(s->indices + 3 * top, s->indices + 3 * (top + per_face),
-            sizeof(uint32_t) * 3 * (s->triangle_count - top - per_face));
-    s->triangle_count -= per_face;
-    tm_transform(s, scale, off);
-    if (back) /* the rounded shape, moved back exactly */
-        for (uint32_t i = 0; i < s->vertex_count; i++)
-            for (int k = 0; k < 3; k++)
-                s->positions[3 * i + k] = (float)((double)s->positions[3 * i + k] - off[k]);
-    tm_bounds(s);
-}
 
 int main(void)
 {
@@ -52,8 +29,9 @@ int main(void)
     prt_error err;
     for (int k = 0; k < 5; k++) {
         prt_transfer t[3];
-        build(&s, scales[k], offs[k], k == 3);
-        if (!prt_bake(&s, &p, t, NULL, &err)) {
+        tm_scale_scene(&s, scales[k], offs[k], k == 3);
+        prt_bake_stats st;
+        if (!prt_bake(&s, &p, t, &st, &err)) {
             CHECK(0, "bake: %s", err.message);
             break;
         }
@@ -69,6 +47,14 @@ int main(void)
                 for (int c = 0; c < 3; c++)
                     leaks += t[2].diffuse[(v * 3 + c) * 9 + i] != 0;
             }
+        const uint32_t top = plane_v + box_v + 3 * 16;
+        uint32_t unbaked = 0;
+        for (uint32_t v = top; v < top + 16; v++)
+            for (int q = 0; q < 3; q++)
+                for (int i = 0; i < 9 * t[q].channels; i++)
+                    unbaked += t[q].diffuse[(size_t)v * t[q].channels * 9 + i] == 0;
+        CHECK(st.loose_vertices == 16 && unbaked == 16 * 9 * 5, "vertices of no triangle: %u counted, %u of %u "
+              "entries zero", st.loose_vertices, unbaked, 16 * 9 * 5);
         CHECK(acne == 0, "scale %g offset %g: flat plane shadowed = unshadowed (%u entries differ)", scales[k],
               offs[k][0], acne);
         CHECK(leaks == 0, "scale %g offset %g: closed box dark inside (%u entries lit)", scales[k], offs[k][0],

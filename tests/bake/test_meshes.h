@@ -202,4 +202,35 @@ static inline uint32_t tm_nearest(const prt_scene *s, const double p[3])
     return best;
 }
 
+/* The scene of test_bake_scale: a tilted plane (49 vertices), a closed box
+ * (96) and a cup (a box without its top, whose top face's 16 vertices stay
+ * as vertices of no triangle), scaled by `scale` and moved by off; with
+ * `back`, the rounded positions are moved back exactly (in double). */
+static inline void tm_scale_scene(prt_scene *s, double scale, const double off[3], bool back)
+{
+    tm_begin(s, 1);
+    tm_material(s, 0, 0.7f, 0, 0);
+    /* Tilted plane about the origin, normal (0.3, 0.9, 0.3) / |.|. */
+    double o[3] = {-1, 0.0, -1}, u[3] = {0, -2.0 / 3.0 * 0, 2}, v[3] = {2, 0, 0};
+    u[1] = -0.3 * 2 / 0.9; /* along z, tilted so that u x v ~ (0.3, 0.9, 0.3) */
+    v[1] = -0.3 * 2 / 0.9;
+    o[1] = 0.3 * 2 / 0.9;
+    tm_quad(s, o, u, v, 6, 0);
+    double box[3] = {0, -6, -6}, cup[3] = {0, -8, 6};
+    tm_box(s, box, 1.0, 1, 3, 0);
+    uint32_t cup_first_tri = s->triangle_count;
+    tm_box(s, cup, 1.0, 1, 3, 0);
+    /* Drop the cup's +y face (the 4th face: axis 1, side +1). */
+    uint32_t per_face = 2 * 3 * 3, top = cup_first_tri + 3 * per_face;
+    memmove(s->indices + 3 * top, s->indices + 3 * (top + per_face),
+            sizeof(uint32_t) * 3 * (s->triangle_count - top - per_face));
+    s->triangle_count -= per_face;
+    tm_transform(s, scale, off);
+    if (back) /* the rounded shape, moved back exactly */
+        for (uint32_t i = 0; i < s->vertex_count; i++)
+            for (int k = 0; k < 3; k++)
+                s->positions[3 * i + k] = (float)((double)s->positions[3 * i + k] - off[k]);
+    tm_bounds(s);
+}
+
 #endif

@@ -161,12 +161,12 @@ static bool render_reference(const prt_reference *ref, const prt_camera *cam, in
  * reference's own standard errors. What is left is the bake's Monte Carlo
  * noise and any disagreement of the two implementations. */
 static double vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse,
-                           const uint8_t *skip, int samples, double *rel_noise)
+                           const uint8_t *skip, const uint8_t *drawn, int samples, double *rel_noise)
 {
     uint32_t step = sc->vertex_count / 400 + 1;
     double diff = 0, var = 0, sum = 0;
     for (uint32_t v = 0; v < sc->vertex_count; v += step) {
-        if (skip && skip[v])
+        if ((skip && skip[v]) || !drawn[v])
             continue;
         prt_reference_point pt = {.rho_d = {1, 1, 1}};
         for (int k = 0; k < 3; k++) {
@@ -225,7 +225,13 @@ int main(int argc, char **argv)
     prt_bake_stats st;
     ok = ok && prt_bake(&f.scene, &bp, transfers, &st, &err);
     CHECK(ok, "%s", err.message);
+    /* Vertices of no triangle are not baked (zero transfer) and never drawn. */
+    uint8_t *drawn = calloc(f.scene.vertex_count + 1, 1);
+    for (size_t i = 0; ok && drawn && i < 3 * (size_t)f.scene.triangle_count; i++)
+        drawn[f.scene.indices[i]] = 1;
+    ok = ok && drawn;
     if (!ok) {
+        free(drawn);
         free(buried);
         prt_scene_free(&f.scene);
         prt_test_gpu_close(&gpu);
@@ -264,7 +270,7 @@ int main(int argc, char **argv)
             if (ok) {
                 double vnoise;
                 const uint8_t *skip = policy == PRT_POLICY_UNSHADOWED ? NULL : buried;
-                double verr = vertex_error(ref, &f.scene, vdiff, skip, VERTEX_SAMPLES, &vnoise);
+                double verr = vertex_error(ref, &f.scene, vdiff, skip, drawn, VERTEX_SAMPLES, &vnoise);
                 truth_stats s;
                 truth_compare(&a, &r1, &r2, &s);
                 dump(&a, &r1, &r2, order, e - 7, policy);
@@ -298,6 +304,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < 3; i++)
         prt_transfer_free(&transfers[i]);
     free(buried);
+    free(drawn);
     f.transfers = NULL;
     f.transfer_count = 0;
     prt_file_free(&f);

@@ -7,6 +7,7 @@ foreach t : [
     ['ref_env_order', ['cpu']],
     ['ref_determinism', ['cpu']],
     ['ref_sh_crosscheck', ['cpu']],
+    ['ref_isa', ['cpu', 'hard']],
   ]
   test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
     env : test_env, suite : t[1], timeout : 60)
