@@ -388,12 +388,23 @@ static bool ctx_init(bake_ctx *c, const prt_scene *scene, const prt_bake_params 
             }
         }
     }
+    /* A vertex of no triangle is no part of the surface and never drawn: it has no side
+     * to offset its rays to, and its origin may lie on other faces (a box's corner shared
+     * by two walls, every ray tying between them at t = 0, resolved differently by each
+     * Embree kernel). Not baked: zero transfer. (A vertex of zero-area triangles only is
+     * still baked, from its own normal.) */
+    uint8_t *used = calloc(V ? V : 1, 1);
+    if (!used) {
+        free(best);
+        free(towards);
+        free(edge);
+        free(fallback);
+        return prt_fail(err, "bake: out of memory for %u bake points", P);
+    }
+    for (size_t i = 0; i < 3 * (size_t)scene->triangle_count; i++)
+        used[scene->indices[i]] = 1;
     for (uint32_t v = 0; v < V; v++) {
-        if (best[v] == -2.0f && c->active[v]) {
-            /* A vertex of no (non-degenerate) triangle is no part of the surface and never
-             * drawn: it has no side to offset its rays to, and its origin may lie on other
-             * faces (a box's corner shared by two walls, every ray tying between them at
-             * t = 0, resolved differently by each Embree kernel). Not baked: zero transfer. */
+        if (!used[v] && c->active[v]) {
             c->active[v] = 0;
             c->loose++;
         }
@@ -423,6 +434,7 @@ static bool ctx_init(bake_ctx *c, const prt_scene *scene, const prt_bake_params 
             }
         }
     }
+    free(used);
     free(best);
     free(towards);
     free(edge);
