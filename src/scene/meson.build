@@ -1,4 +1,6 @@
-# tinygltf is C++: gltf_loader.cpp is the only C++ here and exposes scene.h.
-prt_sources += files('gltf_loader.cpp', 'scene.c', 'default_scene.c', 'subdivide.c')
+# tinygltf is C++: the gltf_*.cpp adapter files (sharing gltf_internal.hpp)
+# are the only C++ here and expose scene.h.
+prt_sources += files('gltf_accessors.cpp', 'gltf_read.cpp', 'gltf_write.cpp',
+  'scene.c', 'default_scene.c', 'subdivide.c')
 # stb: tinygltf's own image decoder, used here to check sizes before decoding.
 prt_deps += [tinygltf_dep, dependency('stb')]

@@ -1,36 +1,36 @@
-/* The tinygltf adapter: the only C++ in src/scene, exposing scene.h.
+/* glTF to prt_scene: the public loaders of scene.h (prt_scene_load_gltf,
+ * prt_scene_load_gltf_memory) and what they turn into the C scene: the
+ * default scene's node hierarchy (transforms, cycles, instancing bounds),
+ * its triangle primitives, materials and base-colour textures.
  *
  * Debian's libtinygltf-dev ships tinygltf 2.7 as a prebuilt shared library
  * (nlohmann json, stb_image and stb_image_write compiled in, linked against
- * libstb), so this file includes tiny_gltf.h for the declarations only and
+ * libstb), so the adapter includes tiny_gltf.h for the declarations only and
  * never defines TINYGLTF_IMPLEMENTATION. Image decoding (PNG, JPEG) is the
  * library's default stb loader, behind a size check (stbi_info_from_memory,
  * from Debian's libstb, which tinygltf links anyway) so that a small file
  * declaring a huge image is an error rather than a giant allocation.
  *
- * tinygltf parses JSON and resolves buffers but checks little else: every
- * index (node, mesh, accessor, buffer view, material, texture, image) and
- * every accessor's byte range is checked here before use, with overflow-safe
- * arithmetic, so a malformed file is a one-line error and never a crash. */
+ * Every node, mesh, material, texture and image index is checked here
+ * before use; accessors are read and checked by gltf_accessors.cpp. */
 #include <stb_image.h>
-#include <tiny_gltf.h>
 
-#include <algorithm>
+#include "scene/gltf_internal.hpp"
+
 #include <cmath>
 #include <cstdint>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <new>
-#include <sstream>
 #include <string>
 #include <vector>
 
 extern "C" {
 #include "core/fileio.h"
-#include "scene/scene.h"
 }
+
+using namespace prt_gltf;
 
 namespace {
 
@@ -38,92 +38,7 @@ namespace {
  * (a node DAG can instance a mesh exponentially often). */
 #define PRT_MAX_SCENE_VERTICES (1u << 26)
 
-struct load_error {
-    std::string message;
-};
-
-[[noreturn]] void fail(const char *fmt, ...) PRT_PRINTF(1, 2);
-void fail(const char *fmt, ...)
-{
-    char buf[PRT_ERROR_MAX];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    throw load_error{buf};
-}
-
-/* tinygltf's messages are multi-line; the contract is one line. */
-std::string one_line(const std::string &s)
-{
-    std::string out;
-    for (char c : s) {
-        if (c == '\n' || c == '\r') {
-            if (!out.empty() && out.back() != ' ')
-                out += "; ";
-        } else
-            out += c;
-    }
-    while (!out.empty() && (out.back() == ' ' || out.back() == ';'))
-        out.pop_back();
-    return out;
-}
-
-bool add_overflows(size_t a, size_t b, size_t *out) { return __builtin_add_overflow(a, b, out); }
-bool mul_overflows(size_t a, size_t b, size_t *out) { return __builtin_mul_overflow(a, b, out); }
-
-int component_size(int type)
-{
-    switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
-    }
-}
-
-int type_components(int type)
-{
-    switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    default: return 0; /* matrices: never a mesh attribute we read */
-    }
-}
-
-/* One component as a double, with glTF's normalisation rules. */
-double read_component(const unsigned char *p, int ctype, bool normalized)
-{
-    switch (ctype) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; memcpy(&f, p, 4); return f; }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
-    case TINYGLTF_COMPONENT_TYPE_BYTE: {
-        double v = (int8_t)p[0];
-        return normalized ? std::fmax(v / 127.0, -1.0) : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        uint16_t u; memcpy(&u, p, 2);
-        return normalized ? u / 65535.0 : u;
-    }
-    case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        int16_t s; memcpy(&s, p, 2);
-        return normalized ? std::fmax(s / 32767.0, -1.0) : s;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t u; memcpy(&u, p, 4); return u; }
-    case TINYGLTF_COMPONENT_TYPE_INT: { int32_t i; memcpy(&i, p, 4); return i; }
-    }
-    return 0;
-}
-
-struct loader {
-    const char *path;
-    const tinygltf::Model &model;
+struct loader : accessor_reader {
     prt_scene *scene;
 
     std::vector<float> pos, nrm, uv, col;
@@ -135,169 +50,7 @@ struct loader {
     std::vector<int> node_stack;
     size_t node_visits = 0;
 
-    loader(const char *p, const tinygltf::Model &m, prt_scene *s) : path(p), model(m), scene(s) {}
-
-    /* Reads accessor `index` as `comps` doubles per element (count elements).
-     * `allowed` lists acceptable component counts, e.g. {3} or {3, 4}. */
-    std::vector<double> read_accessor(int index, const char *what, std::initializer_list<int> allowed,
-                                      int *comps_out, size_t *count_out, bool integer_only = false,
-                                      bool finite_only = true)
-    {
-        if (index < 0 || (size_t)index >= model.accessors.size())
-            fail("%s: %s: accessor %d does not exist", path, what, index);
-        const tinygltf::Accessor &a = model.accessors[index];
-        int csize = component_size(a.componentType);
-        int comps = type_components(a.type);
-        if (!csize)
-            fail("%s: %s: accessor %d has bad componentType %d", path, what, index, a.componentType);
-        bool ok = false;
-        for (int c : allowed)
-            ok |= c == comps;
-        if (!ok)
-            fail("%s: %s: accessor %d has unsupported type %d", path, what, index, a.type);
-        if (integer_only && (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT || a.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
-                             a.componentType == TINYGLTF_COMPONENT_TYPE_SHORT || a.componentType == TINYGLTF_COMPONENT_TYPE_INT))
-            fail("%s: %s: accessor %d must be unsigned byte, short or int", path, what, index);
-        if (a.count > 0xffffffffu)
-            fail("%s: %s: accessor %d count %zu is too large", path, what, index, a.count);
-        size_t count = a.count, elem = (size_t)csize * comps;
-        size_t total;
-        if (mul_overflows(count, (size_t)comps, &total))
-            fail("%s: %s: accessor %d is too large", path, what, index);
-        size_t stride;
-        if (a.bufferView >= 0)
-            view_range(a.bufferView, a.byteOffset, count, elem, what, index, &stride);
-        else if (count > (1u << 24))
-            fail("%s: %s: accessor %d has %zu elements and no buffer view", path, what, index, count);
-        std::vector<double> out(total, 0.0);
-        if (a.bufferView >= 0)
-            read_view(a.bufferView, a.byteOffset, count, elem, csize, comps, a.componentType, a.normalized,
-                      out.data(), nullptr, what, index);
-        if (a.sparse.isSparse)
-            apply_sparse(a, index, elem, csize, comps, out, what);
-        if (finite_only)
-            for (double v : out)
-                if (!std::isfinite(v))
-                    fail("%s: %s: accessor %d holds NaN or infinite values", path, what, index);
-        *comps_out = comps;
-        *count_out = count;
-        return out;
-    }
-
-    /* Checks that count elements of elem bytes at byte_offset fit in buffer
-     * view `view` and its buffer; returns the first element and the stride.
-     * Called before anything is allocated for the elements, so a huge count
-     * is an error, not an allocation. */
-    const unsigned char *view_range(int view, size_t byte_offset, size_t count, size_t elem, const char *what,
-                                    int acc, size_t *stride_out)
-    {
-        if (view < 0 || (size_t)view >= model.bufferViews.size())
-            fail("%s: %s: accessor %d: buffer view %d does not exist", path, what, acc, view);
-        const tinygltf::BufferView &bv = model.bufferViews[view];
-        if (bv.buffer < 0 || (size_t)bv.buffer >= model.buffers.size())
-            fail("%s: %s: buffer view %d: buffer %d does not exist", path, what, view, bv.buffer);
-        const std::vector<unsigned char> &data = model.buffers[bv.buffer].data;
-        size_t view_end;
-        if (add_overflows(bv.byteOffset, bv.byteLength, &view_end) || view_end > data.size())
-            fail("%s: %s: buffer view %d (bytes %zu + %zu) lies outside buffer %d (%zu bytes)", path, what,
-                 view, bv.byteOffset, bv.byteLength, bv.buffer, data.size());
-        size_t stride = bv.byteStride ? bv.byteStride : elem;
-        if (stride < elem)
-            fail("%s: %s: buffer view %d: byteStride %zu is smaller than an element (%zu bytes)", path, what,
-                 view, stride, elem);
-        *stride_out = stride;
-        size_t start, span, end;
-        if (add_overflows(bv.byteOffset, byte_offset, &start) || start > view_end)
-            fail("%s: %s: accessor %d starts outside its buffer view %d", path, what, acc, view);
-        if (count == 0)
-            return data.data() + start;
-        if (mul_overflows(count - 1, stride, &span) || add_overflows(start, span, &end) ||
-            add_overflows(end, elem, &end) || end > view_end)
-            fail("%s: %s: accessor %d (%zu elements) lies outside its buffer view %d (%zu bytes)", path, what,
-                 acc, count, view, bv.byteLength);
-        return data.data() + start;
-    }
-
-    /* Reads count elements from a buffer view into out (comps doubles each),
-     * or, with idx_out, integer indices. */
-    void read_view(int view, size_t byte_offset, size_t count, size_t elem, int csize, int comps, int ctype,
-                   bool normalized, double *out, std::vector<uint32_t> *idx_out, const char *what, int acc)
-    {
-        size_t stride;
-        const unsigned char *base = view_range(view, byte_offset, count, elem, what, acc, &stride);
-        for (size_t i = 0; i < count; i++) {
-            const unsigned char *p = base + i * stride;
-            if (idx_out)
-                (*idx_out)[i] = (uint32_t)read_component(p, ctype, false);
-            else
-                for (int c = 0; c < comps; c++)
-                    out[i * comps + c] = read_component(p + (size_t)c * csize, ctype, normalized);
-        }
-    }
-
-    void apply_sparse(const tinygltf::Accessor &a, int index, size_t elem, int csize, int comps,
-                      std::vector<double> &out, const char *what)
-    {
-        if (a.sparse.count < 0 || (size_t)a.sparse.count > a.count)
-            fail("%s: %s: accessor %d: bad sparse count %d", path, what, index, a.sparse.count);
-        size_t n = (size_t)a.sparse.count;
-        int ictype = a.sparse.indices.componentType;
-        if (ictype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ictype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-            ictype != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-            fail("%s: %s: accessor %d: bad sparse index type %d", path, what, index, ictype);
-        if (a.sparse.indices.byteOffset < 0 || a.sparse.values.byteOffset < 0)
-            fail("%s: %s: accessor %d: negative sparse byteOffset", path, what, index);
-        size_t stride;
-        view_range(a.sparse.indices.bufferView, (size_t)a.sparse.indices.byteOffset, n,
-                   (size_t)component_size(ictype), what, index, &stride);
-        view_range(a.sparse.values.bufferView, (size_t)a.sparse.values.byteOffset, n, elem, what, index, &stride);
-        std::vector<uint32_t> sidx(n);
-        read_view(a.sparse.indices.bufferView, (size_t)a.sparse.indices.byteOffset, n, (size_t)component_size(ictype),
-                  component_size(ictype), 1, ictype, false, nullptr, &sidx, what, index);
-        std::vector<double> vals(n * comps);
-        read_view(a.sparse.values.bufferView, (size_t)a.sparse.values.byteOffset, n, elem, csize, comps,
-                  a.componentType, a.normalized, vals.data(), nullptr, what, index);
-        for (size_t k = 0; k < n; k++) {
-            if (sidx[k] >= a.count)
-                fail("%s: %s: accessor %d: sparse index %u out of range (count %zu)", path, what, index, sidx[k],
-                     a.count);
-            for (int c = 0; c < comps; c++)
-                out[(size_t)sidx[k] * comps + c] = vals[k * comps + c];
-        }
-    }
-
-    std::vector<uint32_t> read_indices(int index, const char *what)
-    {
-        if (index < 0 || (size_t)index >= model.accessors.size())
-            fail("%s: %s: accessor %d does not exist", path, what, index);
-        const tinygltf::Accessor &a = model.accessors[index];
-        if (a.type != TINYGLTF_TYPE_SCALAR ||
-            (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-             a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-             a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
-            fail("%s: %s: accessor %d must be scalar unsigned byte, short or int", path, what, index);
-        if (a.sparse.isSparse) {
-            /* Rare for indices: go through the general reader (exact for u32 in a double). */
-            int comps;
-            size_t count;
-            std::vector<double> d = read_accessor(index, what, {1}, &comps, &count, true);
-            return std::vector<uint32_t>(d.begin(), d.end());
-        }
-        if (a.count > 0xffffffffu)
-            fail("%s: %s: accessor %d count %zu is too large", path, what, index, a.count);
-        int cs = component_size(a.componentType);
-        size_t stride;
-        if (a.bufferView >= 0)
-            view_range(a.bufferView, a.byteOffset, a.count, (size_t)cs, what, index, &stride);
-        else if (a.count > (1u << 24))
-            fail("%s: %s: accessor %d has %zu elements and no buffer view", path, what, index, a.count);
-        std::vector<uint32_t> out(a.count, 0);
-        if (a.bufferView >= 0) {
-            read_view(a.bufferView, a.byteOffset, a.count, (size_t)cs, cs, 1, a.componentType, false, nullptr, &out,
-                      what, index);
-        }
-        return out;
-    }
+    loader(const char *p, const tinygltf::Model &m, prt_scene *s) : accessor_reader(p, m), scene(s) {}
 
     int attribute(const tinygltf::Primitive &prim, const std::string &name)
     {
@@ -830,179 +583,4 @@ extern "C" bool prt_scene_load_gltf(const char *path, prt_scene *scene, prt_erro
     bool ok = prt_scene_load_gltf_memory(data, size, path, scene, err);
     free(data);
     return ok;
-}
-
-/* ---- Writer ---------------------------------------------------------- */
-
-namespace {
-
-struct writer {
-    tinygltf::Model model;
-    std::vector<unsigned char> &bin;
-
-    explicit writer(std::vector<unsigned char> &b) : bin(b) {}
-
-    int add_view(const void *data, size_t bytes, int target)
-    {
-        while (bin.size() % 4)
-            bin.push_back(0);
-        tinygltf::BufferView v;
-        v.buffer = 0;
-        v.byteOffset = bin.size();
-        v.byteLength = bytes;
-        v.target = target;
-        const unsigned char *p = (const unsigned char *)data;
-        bin.insert(bin.end(), p, p + bytes);
-        model.bufferViews.push_back(v);
-        return (int)model.bufferViews.size() - 1;
-    }
-
-    int add_accessor(const std::vector<float> &v, int comps, int type, bool minmax)
-    {
-        tinygltf::Accessor a;
-        a.bufferView = add_view(v.data(), v.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-        a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-        a.count = v.size() / comps;
-        a.type = type;
-        if (minmax) { /* required for POSITION */
-            a.minValues.assign(comps, INFINITY);
-            a.maxValues.assign(comps, -INFINITY);
-            for (size_t k = 0; k < v.size(); k++) {
-                a.minValues[k % comps] = std::fmin(a.minValues[k % comps], v[k]);
-                a.maxValues[k % comps] = std::fmax(a.maxValues[k % comps], v[k]);
-            }
-        }
-        model.accessors.push_back(a);
-        return (int)model.accessors.size() - 1;
-    }
-};
-
-} // namespace
-
-extern "C" bool prt_scene_write_gltf(const char *path, const prt_scene *s, prt_error *err)
-{
-    try {
-        const char *dot = strrchr(path, '.');
-        bool glb = dot && strcmp(dot, ".glb") == 0;
-        if (!glb && !(dot && strcmp(dot, ".gltf") == 0))
-            fail("%s: output must end in .glb or .gltf", path);
-        std::vector<unsigned char> bin;
-        writer w(bin);
-        tinygltf::Model &m = w.model;
-        m.asset.version = "2.0";
-        m.asset.generator = "prt";
-        bool uses_specular = false;
-        for (uint32_t k = 0; k < s->material_count; k++) {
-            const prt_material &pm = s->materials[k];
-            tinygltf::Material gm;
-            gm.name = pm.name;
-            gm.pbrMetallicRoughness.baseColorFactor.assign(pm.base_color, pm.base_color + 4);
-            gm.pbrMetallicRoughness.metallicFactor = pm.metallic;
-            gm.pbrMetallicRoughness.roughnessFactor = pm.roughness;
-            gm.doubleSided = pm.double_sided != 0;
-            if (pm.texture >= 0 && (uint32_t)pm.texture < s->texture_count)
-                gm.pbrMetallicRoughness.baseColorTexture.index = pm.texture;
-            if (pm.specular != 1.0f) {
-                tinygltf::Value::Object o;
-                o["specularFactor"] = tinygltf::Value((double)pm.specular);
-                gm.extensions["KHR_materials_specular"] = tinygltf::Value(o);
-                uses_specular = true;
-            }
-            m.materials.push_back(gm);
-        }
-        if (uses_specular)
-            m.extensionsUsed.push_back("KHR_materials_specular");
-        for (uint32_t k = 0; k < s->texture_count; k++) {
-            const prt_texture &t = s->textures[k];
-            tinygltf::Image img;
-            img.width = t.width;
-            img.height = t.height;
-            img.component = 4;
-            img.bits = 8;
-            img.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-            img.mimeType = "image/png";
-            img.image.assign(t.rgba, t.rgba + (size_t)t.width * t.height * 4);
-            m.images.push_back(img);
-            tinygltf::Texture tex;
-            tex.source = (int)k;
-            m.textures.push_back(tex);
-        }
-
-        /* One primitive per material; a triangle's material is its first vertex's. */
-        tinygltf::Mesh mesh;
-        std::vector<uint32_t> remap(s->vertex_count);
-        for (uint32_t mat = 0; mat < s->material_count; mat++) {
-            std::vector<uint32_t> tri;
-            std::vector<uint32_t> used;
-            std::fill(remap.begin(), remap.end(), UINT32_MAX);
-            for (uint32_t t = 0; t < s->triangle_count; t++) {
-                if (s->vertex_material[s->indices[3 * (size_t)t]] != mat)
-                    continue;
-                for (int c = 0; c < 3; c++) {
-                    uint32_t v = s->indices[3 * (size_t)t + c];
-                    if (remap[v] == UINT32_MAX) {
-                        remap[v] = (uint32_t)used.size();
-                        used.push_back(v);
-                    }
-                    tri.push_back(remap[v]);
-                }
-            }
-            if (tri.empty())
-                continue;
-            std::vector<float> p, n, uv, col;
-            for (uint32_t v : used) {
-                p.insert(p.end(), s->positions + 3 * (size_t)v, s->positions + 3 * (size_t)v + 3);
-                n.insert(n.end(), s->normals + 3 * (size_t)v, s->normals + 3 * (size_t)v + 3);
-                if (s->uvs)
-                    uv.insert(uv.end(), s->uvs + 2 * (size_t)v, s->uvs + 2 * (size_t)v + 2);
-                if (s->colors)
-                    col.insert(col.end(), s->colors + 4 * (size_t)v, s->colors + 4 * (size_t)v + 4);
-            }
-            tinygltf::Primitive prim;
-            prim.mode = TINYGLTF_MODE_TRIANGLES;
-            prim.material = (int)mat;
-            prim.attributes["POSITION"] = w.add_accessor(p, 3, TINYGLTF_TYPE_VEC3, true);
-            prim.attributes["NORMAL"] = w.add_accessor(n, 3, TINYGLTF_TYPE_VEC3, false);
-            if (s->uvs)
-                prim.attributes["TEXCOORD_0"] = w.add_accessor(uv, 2, TINYGLTF_TYPE_VEC2, false);
-            if (s->colors)
-                prim.attributes["COLOR_0"] = w.add_accessor(col, 4, TINYGLTF_TYPE_VEC4, false);
-            tinygltf::Accessor ia;
-            ia.bufferView = w.add_view(tri.data(), tri.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-            ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-            ia.count = tri.size();
-            ia.type = TINYGLTF_TYPE_SCALAR;
-            m.accessors.push_back(ia);
-            prim.indices = (int)m.accessors.size() - 1;
-            mesh.primitives.push_back(prim);
-        }
-        if (mesh.primitives.empty())
-            fail("%s: nothing to write (no triangles)", path);
-        mesh.name = "scene";
-        m.meshes.push_back(mesh);
-        tinygltf::Node node;
-        node.mesh = 0;
-        node.name = "scene";
-        m.nodes.push_back(node);
-        tinygltf::Scene scene;
-        scene.nodes.push_back(0);
-        m.scenes.push_back(scene);
-        m.defaultScene = 0;
-        tinygltf::Buffer buffer;
-        buffer.data = bin;
-        m.buffers.push_back(buffer);
-
-        std::ostringstream out;
-        tinygltf::TinyGLTF gltf;
-        if (!gltf.WriteGltfSceneToStream(&m, out, !glb, glb))
-            fail("%s: tinygltf could not serialise the scene", path);
-        std::string bytes = out.str();
-        return prt_write_file_atomic(path, bytes.data(), bytes.size(), err);
-    } catch (const load_error &e) {
-        return prt_fail(err, "%s", e.message.c_str());
-    } catch (const std::bad_alloc &) {
-        return prt_fail(err, "%s: out of memory", path);
-    } catch (const std::exception &e) {
-        return prt_fail(err, "%s: %s", path, one_line(e.what()).c_str());
-    }
 }
