@@ -176,9 +176,11 @@ int prt_cmd_bake(int argc, char **argv)
             }
         }
         if (st.buried_points && n > 0 && (size_t)n < sizeof line)
-            snprintf(line + n, sizeof line - n, "; %u bake points inside closed geometry (%u baked just outside, "
-                     "%u filled from neighbours)", st.buried_points, st.buried_moved,
-                     st.buried_points - st.buried_moved);
+            n += snprintf(line + n, sizeof line - n, "; %u bake points inside closed geometry (%u baked just "
+                          "outside, %u filled from neighbours)", st.buried_points, st.buried_moved,
+                          st.buried_points - st.buried_moved);
+        if (st.loose_vertices && n > 0 && (size_t)n < sizeof line)
+            snprintf(line + n, sizeof line - n, "; %u vertices of no triangle left unbaked", st.loose_vertices);
         fprintf(stderr, "%s\n", line);
     }
     f.transfers = NULL;

@@ -1,9 +1,8 @@
 /* prt compare: error metrics between an image and a reference (image/compare.h). */
 #include <math.h>
 #include <stdio.h>
-#include <string.h>
-#include <strings.h>
 
+#include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "image/compare.h"
@@ -33,27 +32,6 @@ static void json_number(const char *key, double v, const char *sep)
         printf("\"%s\": null%s", key, sep); /* JSON has no infinity */
 }
 
-/* A JSON string: quotes, backslashes and control characters escaped. */
-static void json_string(const char *s)
-{
-    putchar('"');
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
-            printf("\\%c", *p);
-        else if (*p < 0x20)
-            printf("\\u%04x", *p);
-        else
-            putchar(*p);
-    }
-    putchar('"');
-}
-
-static bool ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), k = strlen(suffix);
-    return n >= k && strcasecmp(s + n - k, suffix) == 0;
-}
-
 int prt_cmd_compare(int argc, char **argv)
 {
     const char *paths[2] = {NULL, NULL}, *diff_path = NULL;
@@ -75,7 +53,7 @@ int prt_cmd_compare(int argc, char **argv)
         return cli.status;
     if (npaths != 2)
         return prt_cli_usage_error(&cli, "expected two images, A and the reference B");
-    if (diff_path && !ends_with(diff_path, ".png") && !ends_with(diff_path, ".exr"))
+    if (diff_path && !prt_has_suffix_nocase(diff_path, ".png") && !prt_has_suffix_nocase(diff_path, ".exr"))
         return prt_cli_usage_error(&cli, "--diff must name a .png or .exr file");
 
     prt_image a = {0}, b = {0};
@@ -94,7 +72,7 @@ int prt_cmd_compare(int argc, char **argv)
     }
     if (diff_path) {
         prt_image d;
-        bool ok = ends_with(diff_path, ".png")
+        bool ok = prt_has_suffix_nocase(diff_path, ".png")
                       ? prt_image_diff_false_colour(&a, &b, diff_scale, &d, &err)
                       : prt_image_diff_abs(&a, &b, &d, &err);
         ok = ok && prt_image_write(diff_path, &d, &err);
@@ -106,9 +84,9 @@ int prt_cmd_compare(int argc, char **argv)
     }
     if (json) {
         printf("{\"a\": ");
-        json_string(paths[0]);
+        prt_json_string(paths[0]);
         printf(", \"b\": ");
-        json_string(paths[1]);
+        prt_json_string(paths[1]);
         printf(", \"width\": %d, \"height\": %d, ", a.width, a.height);
         printf("\"compared\": %ld, \"total\": %ld, ", r.compared, r.total);
         json_number("rel_rmse", r.rel_rmse, ", ");

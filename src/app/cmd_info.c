@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "prtfile/prtfile.h"
@@ -60,28 +61,13 @@ static const char *glossy_reason(const prt_material *m, uint32_t verts, uint32_t
     return "stored";
 }
 
-static void json_string(const char *s)
-{
-    putchar('"');
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            printf("\\%c", c);
-        else if (c < 0x20)
-            printf("\\u%04x", c);
-        else
-            putchar(c);
-    }
-    putchar('"');
-}
-
 static void print_json(const char *path, const prt_file *f)
 {
     const prt_scene *s = &f->scene;
     printf("{\"file\": ");
-    json_string(path);
+    prt_json_string(path);
     printf(", \"format_version\": 1, \"storage\": \"%s\", \"source\": ", f->stored_half ? "float16" : "float32");
-    json_string(f->source);
+    prt_json_string(f->source);
     printf(",\n \"vertex_count\": %u, \"triangle_count\": %u, \"material_count\": %u, \"texture_count\": %u, \"uvs\": %s, "
            "\"vertex_colors\": %s,\n",
            s->vertex_count, s->triangle_count, s->material_count, s->texture_count, s->uvs ? "true" : "false",
@@ -105,7 +91,7 @@ static void print_json(const char *path, const prt_file *f)
     for (uint32_t m = 0; m < s->material_count; m++) {
         const prt_material *mt = &s->materials[m];
         printf("%s\n  {\"name\": ", m ? "," : "");
-        json_string(mt->name);
+        prt_json_string(mt->name);
         printf(", \"rho_d\": [%.6g, %.6g, %.6g], \"k_s\": [%.6g, %.6g, %.6g], \"phong_s\": %.6g, "
                "\"roughness\": %.6g, \"metallic\": %.6g, \"specular\": %.6g, \"texture\": %d, \"double_sided\": %s, "
                "\"glossy\": {",

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "core/camera.h"
@@ -101,12 +102,6 @@ static bool on_pass(void *user, const prt_image *img, int spp_done)
     return true;
 }
 
-static bool has_suffix(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), k = strlen(suffix);
-    return n >= k && strcmp(s + n - k, suffix) == 0;
-}
-
 int prt_cmd_reference(int argc, char **argv)
 {
     const char *scene_path = NULL, *env_path = NULL, *out_path = NULL;
@@ -155,7 +150,7 @@ int prt_cmd_reference(int argc, char **argv)
         return prt_cli_usage_error(&cli, "--env ENV is required");
     if (!out_path)
         return prt_cli_usage_error(&cli, "-o OUT.exr is required");
-    if (!has_suffix(out_path, ".exr") && !has_suffix(out_path, ".EXR"))
+    if (!prt_has_suffix(out_path, ".exr") && !prt_has_suffix(out_path, ".EXR"))
         return prt_cli_usage_error(&cli, "-o must name an .exr file (linear float output)");
     if (seed_text) {
         char *end;

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "core/rotation.h"
@@ -115,14 +116,12 @@ int prt_cmd_render(int argc, char **argv)
     if (!prt_file_read(in_path, &file, &err))
         goto done;
     if (policy < 0) {
-        static const prt_policy prefer[] = {PRT_POLICY_INTERREFLECTED, PRT_POLICY_SHADOWED, PRT_POLICY_UNSHADOWED};
-        for (int i = 0; i < 3 && policy < 0; i++)
-            if (prt_file_find(&file, prefer[i]))
-                policy = (int)prefer[i];
-        if (policy < 0) {
+        const prt_transfer *best = prt_most_complete_transfer(&file);
+        if (!best) {
             prt_fail(&err, "%s: holds no transfer", in_path);
             goto done;
         }
+        policy = (int)best->policy;
     } else if (!prt_file_find(&file, (prt_policy)policy)) {
         prt_fail(&err, "%s: has no %s transfer (bake it with --policy %s)", in_path,
                  prt_policy_name((prt_policy)policy), prt_policy_name((prt_policy)policy));

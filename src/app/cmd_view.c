@@ -5,9 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 #include <sys/stat.h>
 
+#include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "bake/transfer.h"
@@ -64,17 +64,10 @@ static const char usage[] =
     "  R                            reset camera, object and environment rotation\n"
     "  Escape / Q                   quit\n";
 
-static bool ends_with_prt(const char *name)
-{
-    size_t n = strlen(name);
-    return n >= 4 && strcasecmp(name + n - 4, ".prt") == 0;
-}
-
 static bool is_map_name(const char *name)
 {
-    const char *dot = strrchr(name, '.');
-    return dot && name[0] != '.' &&
-           (strcasecmp(dot, ".hdr") == 0 || strcasecmp(dot, ".exr") == 0 || strcasecmp(dot, ".pfm") == 0);
+    return name[0] != '.' && (prt_has_suffix_nocase(name, ".hdr") || prt_has_suffix_nocase(name, ".exr") ||
+                              prt_has_suffix_nocase(name, ".pfm"));
 }
 
 static int compare_names(const void *a, const void *b)
@@ -153,7 +146,7 @@ int prt_cmd_view(int argc, char **argv)
         } else if (prt_cli_flag(&cli, "--no-vsync")) {
             vp.no_vsync = true;
         } else if (prt_cli_string(&cli, "--device", &vp.device)) {
-        } else if (in_env && !ends_with_prt(cli.argv[cli.index]) &&
+        } else if (in_env && !prt_has_suffix_nocase(cli.argv[cli.index], ".prt") &&
                    prt_cli_positional_list(&cli, env_args, &env_arg_count, MAX_ENV_ARGS)) {
             continue;
         } else if (prt_cli_positional(&cli, &vp.prt_path)) {

@@ -1,4 +1,5 @@
-/* The prt subcommands, one file each (cmd_<name>.c). Each takes the argument
+/* The prt subcommands, one file each (cmd_<name>.c; bench/cmd_bench.c for
+ * prt bench, beside the benchmarks it dispatches to). Each takes the argument
  * vector starting at its own name and returns the exit status:
  * 0 success, 1 runtime error (bad input file, no device), 2 usage error. */
 #ifndef PRT_APP_COMMANDS_H

@@ -1,8 +1,12 @@
 /* prt: precomputed radiance transfer. Dispatches to one subcommand. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include <embree3/rtcore_config.h>
+
 #include "app/commands.h"
+#include "core/cpu.h"
 
 typedef struct command {
     const char *name;
@@ -28,7 +32,7 @@ static void print_help(FILE *f)
     fprintf(f, "usage: prt COMMAND [ARGS...]   (prt COMMAND --help for each)\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
-    fprintf(f, "\n  --version  print the version\n  --help     this text\n");
+    fprintf(f, "\n  --version  print the version, the CPU and the Embree kernels it runs\n  --help     this text\n");
 }
 
 int main(int argc, char **argv)
@@ -43,7 +47,17 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(name, "--version") == 0) {
-        printf("prt %s\n", PRT_VERSION);
+        /* The machine too: results are meant not to depend on it, and a report should say. */
+        char cpu[256];
+        prt_cpu_model(cpu, sizeof cpu);
+        prt_error err;
+        int isa = prt_embree_isa(&err);
+        printf("prt %s\nCPU: %s\nEmbree %s: %s kernels%s\n", PRT_VERSION, cpu, RTC_VERSION_STRING,
+               isa < 0 ? "(none)" : prt_embree_isa_names[isa], getenv("PRT_EMBREE_ISA") ? " (PRT_EMBREE_ISA)" : "");
+        if (isa < 0) {
+            fprintf(stderr, "prt: %s\n", err.message);
+            return 1;
+        }
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)

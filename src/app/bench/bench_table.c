@@ -27,7 +27,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "app/bench.h"
+#include "app/bench/bench.h"
 #include "app/cli.h"
 #include "bake/bake.h"
 #include "core/fileio.h"

@@ -16,7 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "app/bench.h"
+#include "app/bench/bench.h"
 #include "app/cli.h"
 #include "bake/bake.h"
 #include "core/timer.h"

@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "app/bench.h"
+#include "app/bench/bench.h"
 #include "app/cli.h"
 #include "core/rotation.h"
 #include "core/timer.h"

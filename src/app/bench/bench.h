@@ -1,8 +1,8 @@
 /* Benchmarks behind `prt bench SECTION` (cmd_bench.c dispatches). Each prints
  * medians of several runs with ratios against a baseline measured in the same
  * run, and returns an exit status. Benchmarks are never timed tests. */
-#ifndef PRT_APP_BENCH_H
-#define PRT_APP_BENCH_H
+#ifndef PRT_APP_BENCH_BENCH_H
+#define PRT_APP_BENCH_BENCH_H
 
 int prt_bench_sh(int argc, char **argv);     /* projection and rotation (bench_sh.c) */
 int prt_bench_bake(int argc, char **argv);   /* bake rays/s against bare Embree (bench_bake.c) */

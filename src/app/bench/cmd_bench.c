@@ -2,7 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "app/bench.h"
+#include "app/bench/bench.h"
 #include "app/commands.h"
 
 static const char usage[] =

@@ -14,7 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "app/bench.h"
+#include "app/app_util.h"
+#include "app/bench/bench.h"
 #include "app/cli.h"
 #include "bake/bake.h"
 #include "core/rotation.h"
@@ -180,10 +181,7 @@ static void summarize(const timing *t, int n, timing *out)
 
 static bool bench_file(prt_gpu *gpu, const prt_file *file, const char *label, const bench_opts *o, prt_error *err)
 {
-    const prt_policy prefer[] = {PRT_POLICY_INTERREFLECTED, PRT_POLICY_SHADOWED, PRT_POLICY_UNSHADOWED};
-    const prt_transfer *t = NULL;
-    for (int i = 0; i < 3 && !t; i++)
-        t = prt_file_find(file, prefer[i]);
+    const prt_transfer *t = prt_most_complete_transfer(file);
     if (!t)
         return prt_fail(err, "%s: holds no transfer", label);
     prt_renderer r = {0};

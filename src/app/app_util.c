@@ -1,0 +1,41 @@
+/* Small helpers shared by the subcommands and benchmarks (app_util.h). */
+#include "app/app_util.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+
+void prt_json_string(const char *s)
+{
+    putchar('"');
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            printf("\\%c", *p);
+        else if (*p < 0x20)
+            printf("\\u%04x", *p);
+        else
+            putchar(*p);
+    }
+    putchar('"');
+}
+
+bool prt_has_suffix(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && strcmp(s + n - k, suffix) == 0;
+}
+
+bool prt_has_suffix_nocase(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && strcasecmp(s + n - k, suffix) == 0;
+}
+
+const prt_transfer *prt_most_complete_transfer(const prt_file *f)
+{
+    static const prt_policy prefer[] = {PRT_POLICY_INTERREFLECTED, PRT_POLICY_SHADOWED, PRT_POLICY_UNSHADOWED};
+    const prt_transfer *t = NULL;
+    for (int i = 0; i < 3 && !t; i++)
+        t = prt_file_find(f, prefer[i]);
+    return t;
+}

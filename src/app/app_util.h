@@ -1,0 +1,25 @@
+/* Small helpers shared by the subcommands and benchmarks, one of each:
+ * JSON string output, file-name suffix tests, and the transfer a command
+ * uses when no --policy is given. (src/view/viewer.c has its own default
+ * policy choice, on a bitmask of stored policies.) */
+#ifndef PRT_APP_APP_UTIL_H
+#define PRT_APP_APP_UTIL_H
+
+#include <stdbool.h>
+
+#include "prtfile/prtfile.h"
+
+/* Prints s to stdout as a JSON string: in quotes, with quotes and
+ * backslashes escaped and control characters as \u00XX. */
+void prt_json_string(const char *s);
+
+/* Whether s ends with suffix, byte for byte. */
+bool prt_has_suffix(const char *s, const char *suffix);
+/* Whether s ends with suffix, ignoring ASCII case (".exr" matches "A.EXR"). */
+bool prt_has_suffix_nocase(const char *s, const char *suffix);
+
+/* The file's most complete transfer: interreflected, else shadowed, else
+ * unshadowed; NULL when it holds none. */
+const prt_transfer *prt_most_complete_transfer(const prt_file *f);
+
+#endif
