@@ -1,6 +1,9 @@
 /* Golden images: small renders of fixed scenes (shared assets, baked here
  * with a fixed seed: the bake does not depend on the thread count) under
- * fixed environments, compared with tests/render/goldens/CASE.exr.
+ * fixed environments, compared with tests/render/goldens/CASE.exr. One case,
+ * the default scene under the bundled sky, needs only the project's data/
+ * (paths starting "data/"), so the golden suite runs where ../shared is
+ * absent.
  *
  * Metric: relative RMSE over pixels covered in both images,
  *   sqrt(sum (a - b)^2 / sum b^2) over RGB, <= 2e-3, and alpha (coverage)
@@ -41,7 +44,24 @@ static const golden_case cases[] = {
      "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL},
     {"spot_glossy", "models/spot/spot.glb", "env/polyhaven-1k/rooitou_park_1k.hdr", PRT_POLICY_SHADOWED, 5,
      128, 0, 1, "0,1,0,-90", NULL},
+    /* The glossy knot (deferred glossy pass) over the Lambertian plate and backdrop. */
+    {"default_interreflected", "data/default.glb", "data/sky.exr", PRT_POLICY_INTERREFLECTED, 3, 128, 1, 0,
+     "0,1,0,30", NULL},
 };
+
+/* A case's file: the project's data/ (from PRT_SOURCE_ROOT) or a shared
+ * asset (exits 77 where ../shared is absent). */
+static const char *case_file(const char *path)
+{
+    static char buf[2][4096];
+    static int next;
+    if (strncmp(path, "data/", 5) != 0)
+        return prt_test_asset(path);
+    const char *root = getenv("PRT_SOURCE_ROOT");
+    char *out = buf[next++ & 1];
+    snprintf(out, sizeof buf[0], "%s/%s", root ? root : ".", path);
+    return out;
+}
 
 static void make_glossy(prt_scene *s)
 {
@@ -118,7 +138,7 @@ static void compare(const golden_case *c, const prt_image *img)
 
 static void run_case(prt_gpu *gpu, const golden_case *c)
 {
-    const char *model = prt_test_asset(c->model), *env_path = prt_test_asset(c->env);
+    const char *model = case_file(c->model), *env_path = case_file(c->env);
     prt_error err;
     prt_file f = {0};
     prt_image env = {0}, img = {0};
@@ -178,7 +198,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "unknown case %s\n", argv[1]);
         return 1;
     }
-    prt_test_asset(c->model); /* skip before opening a device when assets are absent */
+    case_file(c->model); /* skip before opening a device when assets are absent */
+    case_file(c->env);
     prt_gpu gpu;
     prt_test_gpu_open(&gpu);
     run_case(&gpu, c);
