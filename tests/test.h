@@ -40,8 +40,18 @@ static inline int prt_test_end(const char *name)
     return prt_test_failures ? 1 : 0;
 }
 
-/* Path of a file under ../shared/assets (PRT_ASSETS, set by meson), or exits
- * 77 (skipped) with a message when the assets are absent. */
+/* Whether PRT_REQUIRE_ASSETS=1 (set by .ci/run, where ../shared is always
+ * beside the checkout): a missing asset is then a failure, not a skip. */
+static inline int prt_test_require_assets(void)
+{
+    const char *r = getenv("PRT_REQUIRE_ASSETS");
+    return r && *r && strcmp(r, "0") != 0;
+}
+
+/* Path of a file under ../shared/assets (PRT_ASSETS, set by meson), or, when
+ * it is absent, exits 77 (skipped) with a message - or 1 (failed) under
+ * PRT_REQUIRE_ASSETS, or once any check has run: a test resolves its assets
+ * before its first check, so that a failure can never turn into a skip. */
 static inline const char *prt_test_asset(const char *relative)
 {
     static char buf[8][4096];
@@ -51,6 +61,11 @@ static inline const char *prt_test_asset(const char *relative)
     snprintf(out, sizeof buf[0], "%s/%s", root ? root : "", relative);
     FILE *f = root ? fopen(out, "rb") : NULL;
     if (!f) {
+        if (prt_test_require_assets() || prt_test_checks > 0) {
+            fprintf(stderr, "FAIL: shared asset %s not found (%s)\n", relative,
+                    prt_test_checks > 0 ? "asked for after the first check" : "PRT_REQUIRE_ASSETS=1");
+            exit(1);
+        }
         printf("SKIP: shared asset %s not found (../shared/assets absent)\n", relative);
         exit(77);
     }

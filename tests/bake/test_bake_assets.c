@@ -20,6 +20,8 @@ int main(void)
         "models/cornellbox-suzanne/cornellbox_suzanne.glb",
         "models/suzanne/suzanne.gltf",
     };
+    for (size_t m = 0; m < sizeof models / sizeof models[0]; m++) /* all resolved before the first check */
+        prt_test_asset(models[m]);
     for (size_t m = 0; m < sizeof models / sizeof models[0]; m++) {
         const char *path = prt_test_asset(models[m]);
         prt_scene s;

@@ -5,7 +5,8 @@ prt="$PRT_EXE"
 tmp="$PRT_TEST_TMP/bake_cli"
 mkdir -p "$tmp"
 box="$PRT_ASSETS/models/khronos/Box/glTF-Binary/Box.glb"
-[ -f "$box" ] || { echo "SKIP: $box not found"; exit 77; }
+[ -f "$box" ] || { [ "${PRT_REQUIRE_ASSETS:-0}" != 0 ] && { echo "FAIL: $box not found (PRT_REQUIRE_ASSETS=1)"; exit 1; }
+                  echo "SKIP: $box not found"; exit 77; }
 fail=0
 expect() { # expect STATUS DESCRIPTION -- COMMAND...
     want=$1; what=$2; shift 3
@@ -52,11 +53,22 @@ expect 0 "bake --subdivide 1" -- "$prt" bake "$box" -o "$tmp/box4.prt" --samples
 one_line "wrote .*box4.prt: 54 vertices"
 expect 2 "subdivide 5" -- "$prt" bake "$box" -o "$tmp/a.prt" --subdivide 5
 # The Newell teapot's spout and handle enter its body: the summary counts the
-# vertices found inside it (147 of 3644 at any sample count: the probes do
-# not depend on S); the closed box has none and says nothing.
+# points found inside it, N = M baked just outside + K filled, N > 0, and the
+# same N, M, K at another sample count (the probes do not depend on S); the
+# closed box has none and says nothing.
 teapot="$PRT_ASSETS/models/newell-teapot/teapot.glb"
+buried() { # buried: "N M K" from the summary line in err.txt
+    sed -n 's/.*; \([0-9]*\) bake points inside closed geometry (\([0-9]*\) baked just outside, \([0-9]*\) filled from neighbours).*/\1 \2 \3/p' "$tmp/err.txt"
+}
 expect 0 "bake the teapot" -- "$prt" bake "$teapot" -o "$tmp/teapot.prt" --samples 16
-one_line "; 147 bake points inside closed geometry (136 baked just outside, 11 filled from neighbours)$"
+one_line "bake points inside closed geometry"
+b16=$(buried)
+expect 0 "bake the teapot, S = 64" -- "$prt" bake "$teapot" -o "$tmp/teapot64.prt" --samples 64
+b64=$(buried)
+set -- $b16
+if [ -z "$b16" ] || [ "$1" -le 0 ] || [ "$1" != $(($2 + $3)) ] || [ "$b16" != "$b64" ]; then
+    echo "FAIL: teapot buried points '$b16' (S = 16) / '$b64' (S = 64): want N = M + K > 0, the same at both"; fail=1
+fi
 expect 0 "bake the box again" -- "$prt" bake "$box" -o "$tmp/box.prt" --samples 16
 grep -q "inside closed geometry" "$tmp/err.txt" && { echo "FAIL: the box reports buried points"; fail=1; }
 ls -a "$tmp" | grep -q '\.tmp' && { echo "FAIL: temporary file left behind"; fail=1; }

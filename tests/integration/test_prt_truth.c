@@ -206,6 +206,11 @@ int main(int argc, char **argv)
      * measured reason. */
     double limit_u = atof(argv[4]), limit_s = atof(argv[5]), limit_v = atof(argv[6]);
     prt_error err;
+    /* Every asset resolved before the first check (a missing one skips or fails, test.h). */
+    if (strcmp(model, "default") != 0)
+        prt_test_asset(model);
+    for (int e = 7; e < argc; e++)
+        prt_test_asset(argv[e]);
     prt_gpu gpu = {0};
     prt_test_gpu_open(&gpu);
 

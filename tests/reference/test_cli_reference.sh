@@ -51,6 +51,7 @@ assert r["rel_rmse"] == 0 and r["compared"] > 100, r
     expect 0 "reference Box, env order 3" -- "$prt" reference "$box" --env "$t/sky32.exr" -o "$t/box3.exr" \
         --width 32 --height 32 --spp 8 --env-order 3 --pixel-centers --rotate-object 0,1,0,30
 else
+    [ "${PRT_REQUIRE_ASSETS:-0}" != 0 ] && { echo "FAIL: $box not found (PRT_REQUIRE_ASSETS=1)"; fail=1; }
     echo "SKIP: Box.glb not found, the render part is skipped"
 fi
 exit $fail

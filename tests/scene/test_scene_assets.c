@@ -76,6 +76,12 @@ static void check_scene(const char *name, const prt_scene *s)
 int main(void)
 {
     prt_set_quiet(true);
+    /* Every asset resolved before the first check (a missing one skips or fails, test.h). */
+    for (size_t k = 0; k < sizeof models / sizeof *models; k++)
+        prt_test_asset(models[k].path);
+    prt_test_asset("models/khronos/Duck/glTF/Duck.gltf");
+    prt_test_asset("models/khronos/BoxTextured/glTF/BoxTextured.gltf");
+    prt_test_asset("models/suzanne/suzanne.gltf");
     for (size_t k = 0; k < sizeof models / sizeof *models; k++) {
         const char *path = prt_test_asset(models[k].path);
         prt_scene s;

@@ -9,7 +9,8 @@ part=${1:-all} # format | errors | all (meson runs the two halves as two tests)
 tmp="$PRT_TEST_TMP/cli_project_$part" # one folder per half: they run in parallel
 mkdir -p "$tmp"
 env="$PRT_ASSETS/env/probulator/grace.hdr"
-[ -f "$env" ] || { echo "SKIP: $env not found"; exit 77; }
+[ -f "$env" ] || { [ "${PRT_REQUIRE_ASSETS:-0}" != 0 ] && { echo "FAIL: $env not found (PRT_REQUIRE_ASSETS=1)"; exit 1; }
+                  echo "SKIP: $env not found"; exit 77; }
 fail=0
 err="$tmp/err.txt"
 

@@ -27,12 +27,14 @@ ASSETS=${PRT_ASSETS:-$ROOT/../shared/assets}
 ENVDIR=$ASSETS/env/probulator
 required() { [ -n "${PRT_REQUIRE_GPU:-}" ] && [ "${PRT_REQUIRE_GPU}" != 0 ]; }
 skip() { echo "SKIP: $*"; exit 77; }
+# A missing shared asset skips, or fails under PRT_REQUIRE_ASSETS=1 (.ci/run).
+skip_asset() { [ "${PRT_REQUIRE_ASSETS:-0}" != 0 ] && { echo "FAIL: $* (PRT_REQUIRE_ASSETS=1)"; exit 1; }; skip "$@"; }
 
 if [ "$MODE" = no-display ]; then
     # Needs no X server: DISPLAY (and WAYLAND_DISPLAY) removed.
     W=${PRT_TEST_TMP:-/tmp}/view-no-display
     mkdir -p "$W"
-    [ -f "$ENVDIR/grace.hdr" ] || skip "shared assets $ENVDIR absent"
+    [ -f "$ENVDIR/grace.hdr" ] || skip_asset "shared assets $ENVDIR absent"
     "$PRT" bake "$ROOT/data/default.glb" -o "$W/scene.prt" --policy shadowed --order 2 --samples 4 --threads 2 \
         >/dev/null 2>&1 || { echo "FAIL: prt bake"; exit 1; }
     env -u DISPLAY -u WAYLAND_DISPLAY "$PRT" view "$W/scene.prt" --env "$ENVDIR/grace.hdr" \
@@ -47,7 +49,7 @@ if [ "$MODE" = no-display ]; then
     exit 0
 fi
 
-[ -d "$ENVDIR" ] || skip "shared assets $ENVDIR absent"
+[ -d "$ENVDIR" ] || skip_asset "shared assets $ENVDIR absent"
 if [ -z "${PRT_VIEW_INNER:-}" ]; then
     # Re-run this script inside one Xvfb server for all its prt view calls.
     if ! command -v xvfb-run >/dev/null 2>&1; then
