@@ -1,6 +1,8 @@
 /* Glossy matrices M_jk = int Y_j(w) L_in-transfer_k(w) dw:
- *  - convex sphere: shadowed = unshadowed bit for bit, and M L_const is the
- *    projection of the normal's hemisphere (H_l Y_lm(n), H_l = 2 pi int_0^1 P_l);
+ *  - convex sphere: shadowed = unshadowed bit for bit, and every entry of
+ *    every vertex's M is the hemisphere integral int_{n.w > 0} Y_j Y_k dw
+ *    (every_entry below: an exact quadrature, and the bake's actual error
+ *    measured over independent seeds);
  *  - glossy plane under a sphere: (M L_const)_00 = Y_00 times the visible
  *    solid angle 2 pi sqrt(1 - r^2 / D^2) (the hidden cap is a cone);
  *  - shadowed M symmetric and positive semi-definite (a sum of V y y^T);
@@ -12,22 +14,144 @@
 #define ORDER 4
 #define N2 (ORDER * ORDER)
 
-static double legendre_int01(int l)
+/* Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n). */
+static void gauss_legendre01(int n, double *x, double *w)
 {
-    double s = 0;
-    const int q = 100000;
-    for (int k = 0; k < q; k++) {
-        double t = (k + 0.5) / q, p0 = 1, p1 = t;
-        if (l == 0)
-            p1 = 1;
-        for (int j = 2; j <= l; j++) {
-            double p2 = ((2 * j - 1) * t * p1 - (j - 1) * p0) / j;
-            p0 = p1;
-            p1 = p2;
+    for (int i = 0; i < n; i++) {
+        double z = cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1;
+        for (int it = 0; it < 100; it++) {
+            double p0 = 1, p1 = z;
+            for (int j = 2; j <= n; j++) {
+                double p2 = ((2 * j - 1) * z * p1 - (j - 1) * p0) / j;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n * (z * p1 - p0) / (z * z - 1);
+            double dz = p1 / dp;
+            z -= dz;
+            if (fabs(dz) < 1e-15)
+                break;
         }
-        s += p1 / q;
+        x[i] = 0.5 * (z + 1);
+        w[i] = 1.0 / ((1 - z * z) * dp * dp);
     }
-    return s;
+}
+
+/* int_{n.w > 0} Y_j(w) Y_k(w) dw for every j, k (N2 x N2). Y_j Y_k is a
+ * polynomial of degree <= 2 (ORDER - 1) = 6 in w; in the frame of n the
+ * azimuthal integral kills the terms with odd powers of sqrt(1 - z^2), and
+ * the rest is a polynomial in z: Gauss-Legendre in z (exact to degree
+ * 2 x 12 - 1) times the trapezoid rule in phi (exact for harmonics below 24)
+ * is exact up to rounding. */
+static void hemisphere_gram(const double n[3], double *out)
+{
+    enum { NZ = 12, NP = 24 };
+    double zx[NZ], zw[NZ], t[3], b[3];
+    gauss_legendre01(NZ, zx, zw);
+    double a[3] = {fabs(n[0]) < 0.9 ? 1.0 : 0.0, fabs(n[0]) < 0.9 ? 0.0 : 1.0, 0};
+    t[0] = a[1] * n[2] - a[2] * n[1];
+    t[1] = a[2] * n[0] - a[0] * n[2];
+    t[2] = a[0] * n[1] - a[1] * n[0];
+    double tl = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    for (int k = 0; k < 3; k++)
+        t[k] /= tl;
+    b[0] = n[1] * t[2] - n[2] * t[1];
+    b[1] = n[2] * t[0] - n[0] * t[2];
+    b[2] = n[0] * t[1] - n[1] * t[0];
+    memset(out, 0, sizeof(double) * N2 * N2);
+    for (int i = 0; i < NZ; i++)
+        for (int q = 0; q < NP; q++) {
+            double z = zx[i], r = sqrt(1 - z * z), ph = 2 * M_PI * (q + 0.5) / NP, y[N2], d[3];
+            for (int k = 0; k < 3; k++)
+                d[k] = r * cos(ph) * t[k] + r * sin(ph) * b[k] + z * n[k];
+            prt_sh_eval_d(ORDER, d, y);
+            double wgt = zw[i] * 2 * M_PI / NP;
+            for (int j = 0; j < N2; j++)
+                for (int k = 0; k < N2; k++)
+                    out[j * N2 + k] += wgt * y[j] * y[k];
+        }
+}
+
+/* Every entry of the unshadowed M of a convex sphere's vertices against
+ * hemisphere_gram. The tolerance is the bake's actual error, not its iid
+ * estimate (glossy_stderr, an upper bound for the stratified samples):
+ * SEEDS bakes differ only in their Cranley-Patterson shifts, so each entry's
+ * error is an independent zero-mean draw per seed, and its spread over the
+ * seeds measures it. With e_s the error of seed s and sd its sample standard
+ * deviation, t = mean(e) / (sd / sqrt(SEEDS)) is Student-t with SEEDS - 1
+ * degrees of freedom for an unbiased bake: E t^2 = 7 / 5 for 8 seeds. The
+ * mean of t^2 over all entries must stay below 2 (a bias of half an entry's
+ * standard error of the mean adds 0.25 per entry; a wrong entry far more),
+ * entries with no spread (the constant Y_00 Y_00 column) must be exact to
+ * float rounding, and the iid estimate must be an upper bound of the
+ * actual RMS error, as bake.h says. */
+static void every_entry(const prt_scene *s)
+{
+    enum { SEEDS = 8 };
+    const size_t n4 = (size_t)N2 * N2, n = (size_t)s->vertex_count * n4;
+    double *exact = malloc(sizeof(double) * n), *sum = calloc(n, sizeof(double)), *sq = calloc(n, sizeof(double));
+    CHECK(exact && sum && sq, "out of memory");
+    if (!exact || !sum || !sq) {
+        free(exact);
+        free(sum);
+        free(sq);
+        return;
+    }
+    for (uint32_t v = 0; v < s->vertex_count; v++) {
+        double nv[3] = {s->normals[3 * v], s->normals[3 * v + 1], s->normals[3 * v + 2]};
+        double l = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+        for (int k = 0; k < 3; k++)
+            nv[k] /= l;
+        hemisphere_gram(nv, exact + v * n4);
+    }
+    double iid = 0, single = 0;
+    for (int seed = 0; seed < SEEDS; seed++) {
+        prt_transfer t;
+        prt_error err;
+        prt_bake_params p = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_UNSHADOWED), .order = ORDER,
+                             .samples = 256, .threads = 2, .seed = 100 + (uint32_t)seed};
+        bool ok = prt_bake(s, &p, &t, NULL, &err);
+        CHECK(ok, "bake: %s", err.message);
+        if (!ok)
+            break;
+        double se = 0;
+        for (uint32_t v = 0; v < s->vertex_count; v++) {
+            const float *m = t.glossy + (size_t)t.glossy_slot[v] * n4;
+            for (size_t i = 0; i < n4; i++) {
+                double e = m[i] - exact[v * n4 + i];
+                sum[v * n4 + i] += e;
+                sq[v * n4 + i] += e * e;
+                se += e * e;
+            }
+        }
+        if (seed == 0) {
+            single = sqrt(se / n);
+            iid = t.glossy_stderr;
+        }
+        prt_transfer_free(&t);
+    }
+    double t2 = 0, fixed_worst = 0;
+    size_t spread = 0;
+    for (size_t i = 0; i < n; i++) {
+        double mean = sum[i] / SEEDS, var = (sq[i] - SEEDS * mean * mean) / (SEEDS - 1);
+        if (var > 1e-12) {
+            t2 += mean * mean / (var / SEEDS);
+            spread++;
+        } else {
+            fixed_worst = fmax(fixed_worst, fabs(mean));
+        }
+    }
+    t2 /= spread ? (double)spread : 1;
+    printf("convex sphere, every entry of M against the exact hemisphere integral: mean t^2 %.3f over %zu "
+           "entries (1.4 expected, limit 2), entries without spread within %.2g; one bake's RMS error %.3g, "
+           "its iid estimate %.3g (%.0fx)\n",
+           t2, spread, fixed_worst, single, iid, iid / single);
+    CHECK(spread > n / 2 && t2 < 2.0, "M unbiased in every entry: mean t^2 = %.3f", t2);
+    CHECK(fixed_worst < 1e-5, "entries without spread exact: %.3g", fixed_worst);
+    CHECK(single <= iid, "glossy_stderr bounds the actual error: %.3g > %.3g", single, iid);
+    free(exact);
+    free(sum);
+    free(sq);
 }
 
 int main(void)
@@ -52,26 +176,9 @@ int main(void)
         for (int c = 0; c < 3; c++)
             CHECK(memcmp(t[2].glossy + (g * 3 + c) * n4, t[1].glossy + g * n4, sizeof(float) * n4) == 0,
                   "convex: interreflected M = shadowed M in every channel");
-    double H[ORDER], se = 0;
-    for (int l = 0; l < ORDER; l++)
-        H[l] = 2 * M_PI * legendre_int01(l);
-    for (uint32_t v = 0; v < s.vertex_count; v++) {
-        double n[3] = {s.normals[3 * v], s.normals[3 * v + 1], s.normals[3 * v + 2]}, y[N2];
-        prt_sh_eval_d(ORDER, n, y);
-        const float *m = t[0].glossy + (size_t)t[0].glossy_slot[v] * n4;
-        for (int l = 0; l < ORDER; l++)
-            for (int mm = -l; mm <= l; mm++) {
-                int j = prt_sh_index(l, mm);
-                double e = m[j * N2] * 2 * sqrt(M_PI) - H[l] * y[j];
-                se += e * e / (s.vertex_count * N2);
-            }
-    }
-    printf("convex sphere: M L_const vs hemisphere projection, rms %.3g (glossy stderr %.3g)\n", sqrt(se),
-           t[0].glossy_stderr);
-    /* 3 RMS standard errors of an entry, scaled by |L_00| = 2 sqrt(pi). */
-    CHECK(sqrt(se) < 3 * 2 * sqrt(M_PI) * t[0].glossy_stderr, "M L_const = hemisphere projection");
     for (int k = 0; k < 3; k++)
         prt_transfer_free(&t[k]);
+    every_entry(&s);
     tm_free(&s);
 
     /* Glossy plane under a sphere of albedo (0.2, 0.5, 0.8). */
