@@ -1,3 +1,8 @@
+/* The environment's sampling distribution (see env_sample.h): a
+ * piecewise-constant density over a lat-long map's texels, built once into
+ * Walker/Vose alias tables, drawn in O(1), and its density and nearest-texel
+ * lookups. Generic over maps: ref_light.c builds one for the full map and one
+ * for |L_N|. */
 #include "reference/env_sample.h"
 
 #include <math.h>

@@ -1,31 +1,18 @@
-/* Shading for the reference path tracer: the estimator of CONVENTIONS.md's
- * exit radiance (see reference.h for the strategies). All in the local frame
- * (world minus the scene centre; directions are world directions). */
+/* Paths of the reference path tracer: the estimator of CONVENTIONS.md's exit
+ * radiance (strategies in reference.h). Camera rays and secondary rays
+ * (shadow and indirect), the two estimators that shade a point (with the
+ * SH-reconstructed light of env_order, and with the full map by MIS of
+ * environment and lobe samples, optionally with the control variate), their
+ * bounces, and prt_reference_exit_radiance, the same estimator at a given
+ * point. The light it samples and looks up is ref_light.c; the shading data
+ * at a hit come from ref_scene.c. */
 #include <math.h>
 #include <string.h>
 
 #include "core/rotation.h"
 #include "reference/reference_internal.h"
 
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static double max3(const double a[3])
-{
-    return fmax(a[0], fmax(a[1], a[2]));
-}
-
-static bool normalize3(double v[3])
-{
-    double l = sqrt(dot3(v, v));
-    if (!(l > 0) || !isfinite(l))
-        return false;
-    for (int i = 0; i < 3; i++)
-        v[i] /= l;
-    return true;
-}
+/* ---- Sampling ------------------------------------------------------------- */
 
 /* Orthonormal basis around unit n (Duff et al. 2017). */
 static void basis(const double n[3], double t[3], double b[3])
@@ -96,116 +83,7 @@ static double zonal_kernel(const double *f, int order, double t)
     return sum;
 }
 
-/* sum_l f_l sum_m c_lm Y_lm(E^-1 d) for order-N coefficients c ([3 i + ch],
- * world frame of the map; E the env rotation): the map's SH reconstruction
- * (f = NULL) or its convolution with a zonal kernel of factors f, at world
- * direction d. Exact, both being band-limited. */
-static void sh_expand(const prt_reference *ref, int order, const double *coeffs, const double *f,
-                      const double d[3], double out[3])
-{
-    double e[3], y[PRT_SH_MAX_COEFFS];
-    prt_rot_apply(ref->env_rot_inv, d, e);
-    out[0] = out[1] = out[2] = 0;
-    if (!normalize3(e))
-        return;
-    prt_sh_eval_d(order, e, y);
-    for (int l = 0; l < order; l++)
-        for (int i = l * l; i < (l + 1) * (l + 1); i++)
-            for (int c = 0; c < 3; c++)
-                out[c] += (f ? f[l] : 1.0) * coeffs[3 * i + c] * y[i];
-}
-
-void prt_ref_env(const prt_reference *ref, const double w[3], bool lighting, double out[3])
-{
-    if (lighting && ref->order > 0) {
-        sh_expand(ref, ref->order, ref->sh, NULL, w, out);
-        return;
-    }
-    double d[3];
-    prt_rot_apply(ref->env_rot_inv, w, d);
-    prt_env_dist_radiance(&ref->env, d, out);
-}
-
-/* Bilinear, repeat-wrapped lookup of a linear texture at glTF UV (v down). */
-static void texture_sample(const prt_ref_texture *t, double u, double v, double out[3])
-{
-    double x = u * t->width - 0.5, y = v * t->height - 0.5;
-    double fx = floor(x), fy = floor(y);
-    double ax = x - fx, ay = y - fy;
-    long x0 = (long)fx, y0 = (long)fy;
-    out[0] = out[1] = out[2] = 0;
-    for (int k = 0; k < 4; k++) {
-        long xi = x0 + (k & 1), yi = y0 + (k >> 1);
-        xi %= t->width;
-        yi %= t->height;
-        if (xi < 0)
-            xi += t->width;
-        if (yi < 0)
-            yi += t->height;
-        double wgt = ((k & 1) ? ax : 1 - ax) * ((k >> 1) ? ay : 1 - ay);
-        const float *p = t->rgb + ((size_t)yi * t->width + xi) * 3;
-        for (int c = 0; c < 3; c++)
-            out[c] += wgt * p[c];
-    }
-}
-
-bool prt_ref_surface_at(const prt_reference *ref, unsigned prim, double bu, double bv,
-                        const double wo[3], bool primary, prt_ref_surface *s)
-{
-    const uint32_t *tri = ref->idx + 3 * (size_t)prim;
-    double b[3] = {1.0 - bu - bv, bu, bv};
-    const prt_material *m = &ref->materials[ref->tri_mat[prim]];
-    for (int i = 0; i < 3; i++) {
-        s->p[i] = 0;
-        s->n[i] = 0;
-        s->ng[i] = ref->tri_ng[3 * (size_t)prim + i];
-    }
-    for (int k = 0; k < 3; k++)
-        for (int i = 0; i < 3; i++) {
-            s->p[i] += b[k] * ref->pos[3 * (size_t)tri[k] + i];
-            if (ref->nrm)
-                s->n[i] += b[k] * ref->nrm[3 * (size_t)tri[k] + i];
-        }
-    if (!ref->nrm || !normalize3(s->n))
-        memcpy(s->n, s->ng, sizeof s->n);
-    if (dot3(s->ng, wo) < 0) {
-        if (!m->double_sided)
-            return false;
-        for (int i = 0; i < 3; i++) {
-            s->ng[i] = -s->ng[i];
-            s->n[i] = -s->n[i];
-        }
-    }
-    for (int c = 0; c < 3; c++) {
-        s->rho[c] = m->rho_d[c];
-        s->ks[c] = m->k_s[c];
-    }
-    if (ref->col)
-        for (int c = 0; c < 3; c++) {
-            double v = 0;
-            for (int k = 0; k < 3; k++)
-                v += b[k] * ref->col[4 * (size_t)tri[k] + c];
-            s->rho[c] *= v;
-        }
-    if (ref->uv && m->texture >= 0 && (uint32_t)m->texture < ref->texture_count) {
-        double uv[2] = {0, 0}, t[3];
-        for (int k = 0; k < 3; k++)
-            for (int i = 0; i < 2; i++)
-                uv[i] += b[k] * ref->uv[2 * (size_t)tri[k] + i];
-        const prt_ref_texture *tex = &ref->textures[m->texture];
-        if (!primary && ref->indirect_texture_average)
-            memcpy(t, tex->average, sizeof t);
-        else
-            texture_sample(tex, uv[0], uv[1], t);
-        for (int c = 0; c < 3; c++)
-            s->rho[c] *= t[c];
-    }
-    s->s = m->phong_s;
-    s->kernel = ref->kernel ? ref->kernel + (size_t)ref->tri_mat[prim] * ref->order : NULL;
-    s->cv_kernel = ref->cv_kernel ? ref->cv_kernel + (size_t)ref->tri_mat[prim] * ref->cv_order
-                                  : NULL;
-    return true;
-}
+/* ---- Rays ----------------------------------------------------------------- */
 
 enum { RAY_ESCAPED, RAY_HIT, RAY_BLOCKED };
 
@@ -214,9 +92,9 @@ enum { RAY_ESCAPED, RAY_HIT, RAY_BLOCKED };
 static int trace(const prt_reference *ref, const prt_ref_surface *s, const double w[3],
                  bool want_hit, prt_ref_surface *q)
 {
-    if (ref->policy == PRT_POLICY_UNSHADOWED)
+    if (ref->opt.policy == PRT_POLICY_UNSHADOWED)
         return RAY_ESCAPED;
-    double side = dot3(s->ng, w) >= 0 ? ref->offset : -ref->offset;
+    double side = prt_ref_dot3(s->ng, w) >= 0 ? ref->scene.offset : -ref->scene.offset;
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     if (!want_hit) {
@@ -230,7 +108,7 @@ static int trace(const prt_reference *ref, const prt_ref_surface *s, const doubl
         ray.tnear = 0;
         ray.tfar = INFINITY;
         ray.mask = 0xFFFFFFFFu;
-        rtcOccluded1(ref->rtc_scene, &ctx, &ray);
+        rtcOccluded1(ref->scene.rtc, &ctx, &ray);
         return ray.tfar == -INFINITY ? RAY_BLOCKED : RAY_ESCAPED;
     }
     struct RTCRayHit rh = {0};
@@ -244,13 +122,71 @@ static int trace(const prt_reference *ref, const prt_ref_surface *s, const doubl
     rh.ray.tfar = INFINITY;
     rh.ray.mask = 0xFFFFFFFFu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(ref->rtc_scene, &ctx, &rh);
+    rtcIntersect1(ref->scene.rtc, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
         return RAY_ESCAPED;
     double wo[3] = {-w[0], -w[1], -w[2]};
     return prt_ref_surface_at(ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, false, q) ? RAY_HIT
                                                                              : RAY_BLOCKED;
 }
+
+/* Camera rays skip single-sided back faces (intersection-context filter). */
+typedef struct camera_context {
+    struct RTCIntersectContext ctx; /* first member: Embree passes &ctx back */
+    const struct prt_reference *ref;
+} camera_context;
+
+/* Rejects hits on back faces of single-sided materials (camera rays only). */
+static void camera_filter(const struct RTCFilterFunctionNArguments *args)
+{
+    const camera_context *cc = (const camera_context *)args->context;
+    const prt_ref_scene *sc = &cc->ref->scene;
+    unsigned n = args->N;
+    for (unsigned i = 0; i < n; i++) {
+        if (args->valid[i] != -1)
+            continue;
+        const float *ray = (const float *)args->ray;
+        const unsigned *hit = (const unsigned *)args->hit;
+        unsigned prim = hit[5 * n + i];
+        const double *ng = sc->tri_ng + 3 * (size_t)prim;
+        double d = ray[4 * n + i] * ng[0] + ray[5 * n + i] * ng[1] + ray[6 * n + i] * ng[2];
+        if (d > 0 && !sc->materials[sc->tri_mat[prim]].double_sided)
+            args->valid[i] = 0;
+    }
+}
+
+bool prt_ref_camera_radiance(const prt_reference *ref, const double org[3], const double dir[3],
+                             prt_ref_rng *rng, double out[3])
+{
+    int bounces = ref->opt.policy == PRT_POLICY_INTERREFLECTED ? ref->opt.bounces : 0;
+    camera_context cc;
+    rtcInitIntersectContext(&cc.ctx);
+    cc.ctx.filter = camera_filter;
+    cc.ref = ref;
+    struct RTCRayHit rh = {0};
+    rh.ray.org_x = (float)org[0];
+    rh.ray.org_y = (float)org[1];
+    rh.ray.org_z = (float)org[2];
+    rh.ray.dir_x = (float)dir[0];
+    rh.ray.dir_y = (float)dir[1];
+    rh.ray.dir_z = (float)dir[2];
+    rh.ray.tnear = 0;
+    rh.ray.tfar = INFINITY;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(ref->scene.rtc, &cc.ctx, &rh);
+    prt_ref_surface s;
+    double wo[3] = {-dir[0], -dir[1], -dir[2]};
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
+        prt_ref_surface_at(ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, true, &s)) {
+        prt_ref_shade(ref, &s, wo, bounces, rng, out);
+        return true;
+    }
+    prt_ref_env(ref, dir, false, out); /* the background is the map itself */
+    return false;
+}
+
+/* ---- Shading with the SH-reconstructed light (env_order > 0) -------------- */
 
 /* What a secondary ray from s along w brings minus what the unoccluded L_N
  * would: 0 where it escapes, -L_N(w) where blocked, L_q - L_N(w) at a hit
@@ -288,11 +224,11 @@ static void sh_deficit(const prt_reference *ref, const prt_ref_surface *s, const
 static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const double *v,
                      int bounces, prt_ref_rng *rng, double out[3])
 {
-    bool indirect = ref->policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
+    bool indirect = ref->opt.policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
     out[0] = out[1] = out[2] = 0;
-    if (max3(s->rho) > 0) {
+    if (prt_ref_max3(s->rho) > 0) {
         double w[3], base[3], d[3];
-        sh_expand(ref, ref->order, ref->sh, ref->cosine_factors, s->n, base);
+        prt_ref_sh_expand(ref, ref->order, ref->sh, ref->cosine_factors, s->n, base);
         for (int c = 0; c < 3; c++)
             out[c] += s->rho[c] * base[c];
         /* Where |L_N| is large (a sun's lobe), occlusion is sampled by |L_N|
@@ -305,7 +241,7 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
             double e[3];
             double pe = prt_env_dist_sample(&ref->sh_dist, xi, e);
             prt_rot_apply(ref->env_rot, e, w);
-            double cn = dot3(s->n, w);
+            double cn = prt_ref_dot3(s->n, w);
             if (cn > 0 && trace(ref, s, w, false, NULL) != RAY_ESCAPED) {
                 double ln[3], wgt = power_heuristic(pe, cn / M_PI);
                 prt_ref_env(ref, w, true, ln);
@@ -337,13 +273,13 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
                 out[c] += s->rho[c] * d[c]; /* (rho / pi) cos / (cos / pi) */
         }
     }
-    if (v && max3(s->ks) > 0) {
+    if (v && prt_ref_max3(s->ks) > 0) {
         double r[3], w[3], base[3], d[3], sv = fmin(s->s, PRT_REFERENCE_MIRROR_S);
-        double nv = dot3(s->n, v);
+        double nv = prt_ref_dot3(s->n, v);
         for (int i = 0; i < 3; i++)
             r[i] = 2 * nv * s->n[i] - v[i];
-        normalize3(r);
-        sh_expand(ref, ref->order, ref->sh, s->kernel, r, base);
+        prt_ref_normalize3(r);
+        prt_ref_sh_expand(ref, ref->order, ref->sh, s->kernel, r, base);
         if (prt_ref_rand(rng) < 0.5) {
             double z = 2 * prt_ref_rand(rng) - 1, phi = 2 * M_PI * prt_ref_rand(rng);
             double rr = sqrt(fmax(0.0, 1 - z * z));
@@ -353,23 +289,18 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
         } else {
             sample_phong(r, sv, rng, w);
         }
-        double rw = dot3(r, w);
+        double rw = prt_ref_dot3(r, w);
         double pdf = 0.5 / (4 * M_PI) + 0.5 * phong(sv, rw);
         double k = zonal_kernel(s->kernel, ref->order, rw) / pdf;
-        sh_deficit(ref, s, w, !(dot3(s->n, w) > 0), indirect, bounces, rng, d);
+        sh_deficit(ref, s, w, !(prt_ref_dot3(s->n, w) > 0), indirect, bounces, rng, d);
         for (int c = 0; c < 3; c++)
             out[c] += s->ks[c] * (base[c] + k * d[c]);
     }
 }
 
-/* The control variate's radiance toward world w: the order-N projection of
- * the map with its brightest texels clamped (cv_order > 0). */
-static void cv_env(const prt_reference *ref, const double w[3], double out[3])
-{
-    sh_expand(ref, ref->cv_order, ref->cv_sh, NULL, w, out);
-}
+/* ---- Shading with the full map -------------------------------------------- */
 
-/* Full-map estimator. With the control variate G (cv_order > 0, MIS only):
+/* Full-map estimator. With the control variate G (cv.order > 0, MIS only):
  * L = int f = int G k + int (f - G k), the first an exact SH convolution
  * (k the cosine or Phong kernel, no horizon, no occlusion), the second
  * estimated by the same MIS strategies; G follows the smooth part of the
@@ -382,31 +313,31 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         return;
     }
     out[0] = out[1] = out[2] = 0;
-    bool diffuse = max3(s->rho) > 0, glossy = v && max3(s->ks) > 0;
+    bool diffuse = prt_ref_max3(s->rho) > 0, glossy = v && prt_ref_max3(s->ks) > 0;
     if (!diffuse && !glossy)
         return;
-    bool indirect = ref->policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
-    bool env_ok = ref->env.total > 0 && ref->sampling != PRT_REFERENCE_SAMPLE_LOBE;
-    bool lobe_env = ref->sampling != PRT_REFERENCE_SAMPLE_ENV || !(ref->env.total > 0);
+    bool indirect = ref->opt.policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
+    bool env_ok = ref->env.total > 0 && ref->opt.sampling != PRT_REFERENCE_SAMPLE_LOBE;
+    bool lobe_env = ref->opt.sampling != PRT_REFERENCE_SAMPLE_ENV || !(ref->env.total > 0);
     bool mirror = !(s->s <= PRT_REFERENCE_MIRROR_S);
-    bool cv = ref->cv_order > 0 && s->cv_kernel; /* only set up for MIS */
+    bool cv = ref->cv.order > 0 && s->cv_kernel; /* only set up for MIS */
     bool cv_g = cv && glossy && !mirror;
     double r[3] = {0, 0, 0};
     if (glossy) {
-        double nv = dot3(s->n, v);
+        double nv = prt_ref_dot3(s->n, v);
         for (int i = 0; i < 3; i++)
             r[i] = 2 * nv * s->n[i] - v[i];
-        normalize3(r);
+        prt_ref_normalize3(r);
     }
     if (cv) {
         double base[3];
         if (diffuse) {
-            sh_expand(ref, ref->cv_order, ref->cv_sh, ref->cv_cosine, s->n, base);
+            prt_ref_sh_expand(ref, ref->cv.order, ref->cv.sh, ref->cv.cosine, s->n, base);
             for (int c = 0; c < 3; c++)
                 out[c] += s->rho[c] * base[c];
         }
         if (cv_g) {
-            sh_expand(ref, ref->cv_order, ref->cv_sh, s->cv_kernel, r, base);
+            prt_ref_sh_expand(ref, ref->cv.order, ref->cv.sh, s->cv_kernel, r, base);
             for (int c = 0; c < 3; c++)
                 out[c] += s->ks[c] * base[c];
         }
@@ -420,15 +351,15 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         double d[3], w[3];
         double pe = prt_env_dist_sample(&ref->env, xi, d);
         prt_rot_apply(ref->env_rot, d, w);
-        double cn = dot3(s->n, w);
+        double cn = prt_ref_dot3(s->n, w);
         double fd = diffuse && cn > 0 ? cn / M_PI : 0;
-        double pg = glossy && !mirror ? phong(s->s, dot3(r, w)) : 0; /* P_s, no horizon */
+        double pg = glossy && !mirror ? phong(s->s, prt_ref_dot3(r, w)) : 0; /* P_s, no horizon */
         double fg = cn > 0 ? pg : 0;
         double l[3] = {0, 0, 0};
         if ((fd > 0 || fg > 0) && trace(ref, s, w, false, NULL) == RAY_ESCAPED)
             prt_ref_env(ref, w, true, l);
         if (cv && (fd > 0 || (cv_g && pg > 0)))
-            cv_env(ref, w, g);
+            prt_ref_cv_env(ref, w, g);
         double wd = lobe_env ? power_heuristic(pe, cn / M_PI) : 1;
         double wg = lobe_env ? power_heuristic(pe, pg) : 1;
         for (int c = 0; c < 3; c++)
@@ -442,12 +373,13 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         double cn = sample_cosine(s->n, rng, w);
         prt_ref_surface q;
         int hit = trace(ref, s, w, indirect, &q);
-        double wgt = lobe_env ? (env_ok ? power_heuristic(cn / M_PI, prt_ref_env_pdf(ref, w)) : 1) : 0;
+        double wgt =
+            lobe_env ? (env_ok ? power_heuristic(cn / M_PI, prt_ref_env_pdf(ref, w)) : 1) : 0;
         double l[3] = {0, 0, 0};
         if (hit == RAY_ESCAPED)
             prt_ref_env(ref, w, true, l);
         if (cv)
-            cv_env(ref, w, g);
+            prt_ref_cv_env(ref, w, g);
         for (int c = 0; c < 3; c++)
             out[c] += s->rho[c] * wgt * (l[c] - (cv ? g[c] : 0));
         if (hit == RAY_HIT) {
@@ -465,9 +397,9 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
             memcpy(w, r, sizeof w);
         else
             sample_phong(r, s->s, rng, w);
-        bool above = dot3(s->n, w) > 0;
+        bool above = prt_ref_dot3(s->n, w) > 0;
         double wgt = (lobe_env || mirror)
-                         ? (env_ok && !mirror ? power_heuristic(phong(s->s, dot3(r, w)),
+                         ? (env_ok && !mirror ? power_heuristic(phong(s->s, prt_ref_dot3(r, w)),
                                                                 prt_ref_env_pdf(ref, w))
                                               : 1)
                          : 0;
@@ -477,7 +409,7 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         if (hit == RAY_ESCAPED)
             prt_ref_env(ref, w, true, l);
         if (cv_g)
-            cv_env(ref, w, g);
+            prt_ref_cv_env(ref, w, g);
         for (int c = 0; c < 3; c++)
             out[c] += s->ks[c] * wgt * (l[c] - (cv_g ? g[c] : 0));
         if (hit == RAY_HIT) {
@@ -488,13 +420,15 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
     }
 }
 
+/* ---- At a given point ----------------------------------------------------- */
+
 void prt_reference_exit_radiance(const prt_reference *ref, const prt_reference_point *pt,
                                  const double v[3], int samples, uint64_t seed, double mean[3],
                                  double stderr_out[3])
 {
     prt_ref_surface s;
     for (int i = 0; i < 3; i++) {
-        s.p[i] = pt->p[i] - ref->centre[i];
+        s.p[i] = pt->p[i] - ref->scene.centre[i];
         s.n[i] = pt->n[i];
         s.ng[i] = pt->ng[i];
         s.rho[i] = pt->rho_d[i];
@@ -511,11 +445,11 @@ void prt_reference_exit_radiance(const prt_reference *ref, const prt_reference_p
     }
     double cv_kernel[PRT_SH_MAX_ORDER];
     s.cv_kernel = NULL;
-    if (ref->cv_order > 0) {
-        prt_ref_phong_factors(ref->cv_order, pt->phong_s, cv_kernel);
+    if (ref->cv.order > 0) {
+        prt_ref_phong_factors(ref->cv.order, pt->phong_s, cv_kernel);
         s.cv_kernel = cv_kernel;
     }
-    int bounces = ref->policy == PRT_POLICY_INTERREFLECTED ? ref->bounces : 0;
+    int bounces = ref->opt.policy == PRT_POLICY_INTERREFLECTED ? ref->opt.bounces : 0;
     double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
     for (int k = 0; k < samples; k++) {
         prt_ref_rng rng = prt_ref_rng_seed(seed, UINT64_MAX, (uint64_t)k);
@@ -533,31 +467,5 @@ void prt_reference_exit_radiance(const prt_reference *ref, const prt_reference_p
             double var = samples > 1 ? (sum2[c] - samples * m * m) / (samples - 1) : 0;
             stderr_out[c] = sqrt(fmax(0.0, var) / (samples > 0 ? samples : 1));
         }
-    }
-}
-
-double prt_ref_env_pdf(const prt_reference *ref, const double w[3])
-{
-    double d[3];
-    prt_rot_apply(ref->env_rot_inv, w, d);
-    return prt_env_dist_pdf(&ref->env, d);
-}
-
-void prt_ref_phong_factors(int order, double s, double *factors)
-{
-    /* f_l = (s + 1) int_0^1 t^s P_l(t) dt: f_0 = 1, f_1 = (s + 1) / (s + 2),
-     * f_l = f_(l-2) (s - l + 2) / (s + l + 1) (from the Legendre recurrence;
-     * ratios of nearby numbers, so stable for any s). Independent of the SH
-     * library on purpose: the reference checks it. */
-    bool mirror = !(s <= PRT_REFERENCE_MIRROR_S);
-    for (int l = 0; l < order; l++) {
-        if (mirror)
-            factors[l] = 1;
-        else if (l == 0)
-            factors[l] = 1;
-        else if (l == 1)
-            factors[l] = (s + 1) / (s + 2);
-        else
-            factors[l] = factors[l - 2] * (s - l + 2) / (s + l + 1);
     }
 }
