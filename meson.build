@@ -15,7 +15,7 @@ add_project_arguments(cc.get_supported_arguments([
     '-Wmissing-prototypes', '-Wstrict-prototypes', '-Wshadow', '-Wvla',
     '-Wno-unused-parameter', '-fno-math-errno',
     # No fused multiply-adds behind our back: the kernels compiled for wider
-    # ISAs (bake.c's target clones) must round exactly as the baseline ones,
+    # ISAs (the bake's target clones) must round exactly as the baseline ones,
     # so that results do not depend on the CPU.
     '-ffp-contract=off',
   ]), language : 'c')

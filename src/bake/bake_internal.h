@@ -1,12 +1,22 @@
 /* Internals shared by the bake's files: the Embree scene, per-vertex ray
- * sets and a table-driven SH evaluator. Not a public header. */
+ * sets, a table-driven SH evaluator, the buried points' mesh helpers, and
+ * the context of one bake with the functions each file gives the others
+ * (one section per file). Not a public header.
+ *
+ * Files: bake.c (prt_bake, set-up, outputs), bake_points.c (bake points),
+ * bake_passes.c (worker threads, progress), bake_buried.c (buried points),
+ * bake_trace.c (pass 0 and stored hits), bake_bounce.c (bounce passes),
+ * bake_variance.c (error estimate), bake_embree.c, bake_samples.c. */
 #ifndef PRT_BAKE_BAKE_INTERNAL_H
 #define PRT_BAKE_BAKE_INTERNAL_H
 
 #include <embree3/rtcore.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdbool.h>
 #include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "bake/bake.h"
 #include "core/error.h"
@@ -127,5 +137,213 @@ typedef struct prt_bake_sh {
 
 void prt_bake_sh_init(prt_bake_sh *t, int order);
 void prt_bake_sh_eval(const prt_bake_sh *t, const float dir[3], float *out);
+
+/* ---- The context of one bake (bake.c) ------------------------------------- */
+
+#define PRT_BAKE_CHUNK 64             /* bake points per work item */
+#define PRT_BAKE_BACK_BIT 0x80000000u /* prt_bake_hit.prim: back face of a double-sided material */
+
+/* may_alias: the kernels read and write float arrays through this type. */
+typedef float v8f __attribute__((vector_size(32), may_alias));
+
+/* Kernels compiled for AVX2 + FMA too, picked at load time where the CPU has
+ * them (GCC/clang function multi-versioning). They are element-wise, and the
+ * build's -ffp-contract=off keeps every clone rounding as the default one. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && !defined(PRT_NO_SIMD_CLONES)
+#define PRT_SIMD_CLONES __attribute__((target_clones("avx2,fma", "default")))
+#else
+#define PRT_SIMD_CLONES
+#endif
+
+/* A stored hit: triangle (PRT_BAKE_BACK_BIT: the back face of a double-sided
+ * material) and barycentrics (u, v) of Embree, quantised to 16 bits. */
+typedef struct prt_bake_hit {
+    uint32_t prim;
+    uint16_t b1, b2;
+} prt_bake_hit;
+
+/* The stored hits of one chunk of bake points (bake_trace.c). */
+typedef struct prt_bake_chunk_hits {
+    uint64_t *mask;   /* PRT_BAKE_CHUNK * mask_words bits: sample s of point i hit; NULL = re-trace */
+    prt_bake_hit *recs; /* in point, then sample order */
+    uint32_t start[PRT_BAKE_CHUNK + 1];
+} prt_bake_chunk_hits;
+
+/* The kinds of pass (bake_passes.c runs them). */
+enum {
+    PRT_BAKE_PASS_PROBE,
+    PRT_BAKE_PASS_MOVE,
+    PRT_BAKE_PASS_TRACE,
+    PRT_BAKE_PASS_BOUNCE,
+    PRT_BAKE_PASS_VARIANCE,
+    PRT_BAKE_PASS_BARE
+};
+
+/* The buffers of one worker thread, kept over all passes. */
+typedef struct prt_bake_thread {
+    float *y;                 /* n2p SH values (zero padded) */
+    float *acc_u, *acc_s;     /* n2p diffuse sums */
+    float *acc_i;             /* 3 * n2p */
+    float *eq;                /* 3 * n2p interpolated exit transfer */
+    float *gm_u, *gm_s;       /* n2 x n2p glossy sums (upper triangle) */
+    float *gm_i;              /* 3 x n2 x n2p */
+    prt_bake_hit *tmp_recs;   /* the chunk being traced */
+    size_t tmp_cap, tmp_n;
+    int tmp_failed;
+    uint64_t *tmp_mask;       /* PRT_BAKE_CHUNK * mask_words */
+    uint32_t tmp_start[PRT_BAKE_CHUNK + 1];
+    prt_bake_hit *ph;         /* one point's hits (S) */
+    uint32_t *ps;             /* their sample indices */
+    double *vd;               /* variance sums: 2 x (1 + 1 + 3) x n2 */
+    double *vg;               /* 2 x (1 + 1 + 3) x n2 x n2 */
+    double cpu_seconds;       /* thread CPU time of the last pass */
+} prt_bake_thread;
+
+typedef struct prt_bake_ctx {
+    const prt_scene *scene;
+    const prt_bake_params *params;
+    prt_bake_device dev;
+    prt_bake_samples tab;
+    prt_bake_sh sh;
+    int order, n2, n2p, S, bounces, threads;
+    uint32_t seed;
+    bool want_u, want_s, want_i, trace;
+    /* bake points (bake_points.c): vertices, then back sides of double-sided ones */
+    uint32_t V, P, G;
+    float *origin, *normal;     /* 3 per point */
+    uint8_t *active;            /* point has a valid normal and a triangle */
+    uint32_t loose;             /* vertices of no triangle (not baked) */
+    uint32_t *point_vertex;     /* P */
+    int32_t *back_point;        /* V: -1 or the back-side point */
+    int32_t *glossy_slot;       /* V */
+    uint8_t *tri_double;        /* per triangle: material double-sided */
+    float *albedo;              /* 3 per vertex */
+    /* buried points (bake_buried.c) */
+    struct {
+        uint8_t *state;         /* P: 0, 1 inside closed geometry, 2 moved outside */
+        uint32_t count, moved_count;
+        uint32_t *list;         /* the buried points, in order */
+        float *moved;           /* per buried point: origin, normal, moved flag (7 floats) */
+        prt_bake_samples probe_few; /* PRT_BAKE_PROBE_FEW directions */
+        prt_bake_samples probe;     /* PRT_BAKE_PROBE_RAYS directions */
+        prt_bake_rings rings;   /* vertex one-rings, once some point is buried */
+    } buried;
+    /* outputs; interreflection's transfer between bounces (bake_bounce.c) */
+    prt_transfer *out_u, *out_s, *out_i;
+    float *tsh;                 /* P * n2, interreflected only */
+    float *e_prev, *t_cur;      /* P * 3 * n2 */
+    /* stored hits of pass 0 (bake_trace.c), read by the bounces */
+    struct {
+        int mask_words;
+        prt_bake_chunk_hits *chunks;
+        uint32_t count;
+        size_t budget;
+        atomic_size_t bytes;
+        atomic_int retraced;
+    } hits;
+    /* pass control (bake_passes.c) */
+    struct {
+        int kind;               /* PRT_BAKE_PASS_* */
+        bool final_bounce;
+        uint32_t items, per_chunk;
+        atomic_uint next_chunk;
+        atomic_ullong units;
+        atomic_int workers_done;
+    } pass;
+    prt_bake_thread *ts;        /* threads */
+    atomic_ullong rays;         /* all passes */
+    /* variance subset (bake_variance.c) */
+    struct {
+        uint32_t count;
+        uint32_t *point;
+        uint8_t *glossy;
+        double *out;            /* count x 6: diffuse u, s, i; glossy u, s, i */
+    } var;
+    /* bare-loop baseline (bake.c, prt_bake_bare_occlusion) */
+    struct {
+        struct RTCRay *rays;
+        uint64_t count;
+    } bare;
+    /* progress */
+    struct {
+        double t0, units_total;
+        const char *stage;
+    } progress;
+} prt_bake_ctx;
+
+static inline void *prt_bake_aligned_zalloc(size_t bytes)
+{
+    bytes = (bytes + 63) & ~(size_t)63;
+    void *p = aligned_alloc(64, bytes ? bytes : 64);
+    if (p)
+        memset(p, 0, bytes);
+    return p;
+}
+
+static inline float prt_bake_len3(const float v[3]) { return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/* ---- bake.c --------------------------------------------------------------- */
+
+/* The *_chunk functions: work item `chunk` of one pass, on worker thread ts. */
+void prt_bake_bare_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
+
+/* ---- bake_points.c -------------------------------------------------------- */
+
+/* Per-vertex material data: glossy slots, albedo, back-side points (sets P),
+ * double-sided triangles. */
+bool prt_bake_materials_init(prt_bake_ctx *c, prt_error *err);
+/* Every bake point's normal and ray origin (needs c->dev). */
+bool prt_bake_points_init(prt_bake_ctx *c, prt_error *err);
+/* The ray set of bake point p. */
+void prt_bake_point_frame(const prt_bake_ctx *c, uint32_t p, prt_bake_frame *f);
+
+/* ---- bake_passes.c -------------------------------------------------------- */
+
+bool prt_bake_thread_init(prt_bake_ctx *c, prt_bake_thread *t);
+void prt_bake_thread_free(prt_bake_thread *t);
+/* Runs `items` work items of pass kind `pass` on c->threads threads; the
+ * calling thread reports progress. unit_weight: progress units per item. */
+void prt_bake_run_pass(prt_bake_ctx *c, int pass, uint32_t items, double *base_units, double unit_weight);
+
+/* ---- bake_buried.c -------------------------------------------------------- */
+
+void prt_bake_probe_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
+void prt_bake_move_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
+/* Before pass 0: finds the buried points and moves each to the nearest
+ * visible point of its edges; what stays buried is filled after each pass. */
+bool prt_bake_find_buried(prt_bake_ctx *c, double *units);
+/* Fills the rows of buried points in one array: rows of len floats per point
+ * (row NULL) or per glossy slot; both_sides for arrays that hold back-side
+ * points too. */
+bool prt_bake_fill_buried_rows(prt_bake_ctx *c, float *data, size_t len, const int32_t *row, bool both_sides);
+/* The vertex's own origin and normal of moved point p. */
+const float *prt_bake_buried_home(const prt_bake_ctx *c, uint32_t p);
+
+/* ---- bake_trace.c --------------------------------------------------------- */
+
+void prt_bake_ray_init(struct RTCRay *r, const float o[3], const float d[3]);
+/* Traces with closest hit; returns 0 for an escaped ray, 1 for a hit that
+ * reflects (rec filled), 2 for a blocked ray that reflects nothing (back
+ * face of a single-sided material). */
+int prt_bake_trace_hit(prt_bake_ctx *c, const float o[3], const float d[3], prt_bake_hit *rec);
+bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3]);
+void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
+
+/* ---- bake_bounce.c -------------------------------------------------------- */
+
+/* eq (3 rows of n2p) = exit transfer of the previous bounce at a hit. */
+void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, float *eq);
+/* e_prev = albedo x t, t the transfer of every point: `channels` rows of n2
+ * (1: the same row for r, g, b). */
+void prt_bake_exit_transfer(prt_bake_ctx *c, const float *t, int channels);
+void prt_bake_bounce_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
+
+/* ---- bake_variance.c ------------------------------------------------------ */
+
+/* Picks the vertex subset of the error estimate; false when out of memory. */
+bool prt_bake_variance_init(prt_bake_ctx *c);
+void prt_bake_variance_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
+/* Sets every output's diffuse_stderr and glossy_stderr from the pass's sums. */
+void prt_bake_variance_finish(prt_bake_ctx *c);
 
 #endif

@@ -1,0 +1,156 @@
+/* The bounce passes of interreflected transfer: bounce b gathers, at each
+ * reflecting hit of a point's rays (stored by pass 0, or traced again), the
+ * exit transfer of bounce b - 1 (e_prev: albedo x transfer, interpolated
+ * over the hit triangle) and adds it to the direct part; the last bounce
+ * also fills the glossy matrices. */
+#include <math.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake/bake_internal.h"
+
+/* ---- Kernels ------------------------------------------------------------- */
+
+/* m (n2 rows of n2p) += a e^T for a full matrix. */
+PRT_SIMD_CLONES static void rank1_full(float *m, int n2, int n2p, const float *a, const float *e)
+{
+    const v8f *ev = (const v8f *)e;
+    for (int j = 0; j < n2; j++) {
+        v8f aj = {a[j], a[j], a[j], a[j], a[j], a[j], a[j], a[j]};
+        v8f *row = (v8f *)(m + (size_t)j * n2p);
+        for (int kb = 0; kb < (n2p >> 3); kb++)
+            row[kb] += aj * ev[kb];
+    }
+}
+
+/* eq[c][k] (3 rows of n2p) = exit transfer of the previous bounce at a hit
+ * (e_prev rows are n2p long, zero padded). */
+PRT_SIMD_CLONES void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, float *eq)
+{
+    uint32_t prim = rec->prim & ~PRT_BAKE_BACK_BIT;
+    bool back = rec->prim & PRT_BAKE_BACK_BIT;
+    const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
+    float w1 = rec->b1 * (1.0f / 65535.0f), w2 = rec->b2 * (1.0f / 65535.0f), w0 = 1.0f - w1 - w2;
+    const int nb = 3 * c->n2p / 8;
+    const v8f *e[3];
+    for (int corner = 0; corner < 3; corner++) {
+        uint32_t v = tri[corner];
+        uint32_t pt = back ? (uint32_t)c->back_point[v] : v;
+        e[corner] = (const v8f *)(c->e_prev + (size_t)pt * 3 * c->n2p);
+    }
+    v8f a = {w0, w0, w0, w0, w0, w0, w0, w0}, b = {w1, w1, w1, w1, w1, w1, w1, w1};
+    v8f d = {w2, w2, w2, w2, w2, w2, w2, w2};
+    v8f *out = (v8f *)eq;
+    for (int k = 0; k < nb; k++)
+        out[k] = a * e[0][k] + b * e[1][k] + d * e[2][k];
+}
+
+/* ---- Exit transfer ------------------------------------------------------- */
+
+/* e_prev, the light each point sends on, from its transfer t (bake_internal.h). */
+void prt_bake_exit_transfer(prt_bake_ctx *c, const float *t, int channels)
+{
+    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    const size_t point_stride = (size_t)channels * n2, channel_stride = channels == 3 ? n2 : 0;
+    for (uint32_t p = 0; p < c->P; p++) {
+        const float *a = c->albedo + 3 * (size_t)c->point_vertex[p];
+        const float *tp = t + p * point_stride;
+        for (int ch = 0; ch < 3; ch++)
+            for (size_t i = 0; i < n2; i++)
+                c->e_prev[(p * 3 + ch) * n2p + i] = a[ch] * tp[ch * channel_stride + i];
+    }
+}
+
+/* ---- Bounce passes ------------------------------------------------------- */
+
+/* The reflecting hits of point p: from storage, or traced again. */
+static uint32_t point_hits(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, const prt_bake_frame *f)
+{
+    const prt_bake_chunk_hits *ch = &c->hits.chunks[p / PRT_BAKE_CHUNK];
+    uint32_t li = p % PRT_BAKE_CHUNK, n = 0;
+    if (ch->mask) {
+        const uint64_t *mask = ch->mask + (size_t)li * c->hits.mask_words;
+        const prt_bake_hit *r = ch->recs + ch->start[li];
+        for (int w = 0; w < c->hits.mask_words; w++) {
+            uint64_t bits = mask[w];
+            while (bits) {
+                int b = __builtin_ctzll(bits);
+                bits &= bits - 1;
+                ts->ps[n] = (uint32_t)(w * 64 + b);
+                ts->ph[n] = r[n];
+                n++;
+            }
+        }
+        return n;
+    }
+    float dir[3];
+    for (int s = 0; s < c->S; s++) {
+        prt_bake_frame_dir(f, &c->tab, s, dir);
+        prt_bake_hit rec;
+        if (prt_bake_trace_hit(c, f->origin, dir, &rec) == 1) {
+            ts->ps[n] = (uint32_t)s;
+            ts->ph[n] = rec;
+            n++;
+        }
+    }
+    atomic_fetch_add_explicit(&c->rays, (uint64_t)c->S, memory_order_relaxed);
+    return n;
+}
+
+static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
+{
+    const int n2 = c->n2, n2p = c->n2p, S = c->S;
+    float *tc = c->t_cur + (size_t)p * 3 * n2;
+    const float *tsh = c->tsh + (size_t)p * n2;
+    for (int ch = 0; ch < 3; ch++)
+        for (int i = 0; i < n2; i++)
+            tc[ch * n2 + i] = tsh[i];
+    if (!c->active[p])
+        return;
+    prt_bake_frame f;
+    prt_bake_point_frame(c, p, &f);
+    int32_t g = p < c->V ? c->glossy_slot[p] : -1;
+    const bool glossy = c->pass.final_bounce && g >= 0;
+    uint32_t n = point_hits(c, ts, p, &f);
+    memset(ts->acc_i, 0, sizeof(float) * 3 * n2p);
+    if (glossy)
+        memset(ts->gm_i, 0, sizeof(float) * 3 * n2 * n2p);
+    float dir[3];
+    for (uint32_t h = 0; h < n; h++) {
+        prt_bake_interpolate_exit(c, &ts->ph[h], ts->eq);
+        float w = 1.0f;
+        if (f.uniform) {
+            float z = prt_bake_frame_dir(&f, &c->tab, (int)ts->ps[h], dir);
+            w = 2.0f * z;
+            if (glossy) {
+                prt_bake_sh_eval(&c->sh, dir, ts->y);
+                for (int ch = 0; ch < 3; ch++)
+                    rank1_full(ts->gm_i + (size_t)ch * n2 * n2p, n2, n2p, ts->y, ts->eq + ch * n2p);
+            }
+        }
+        for (int k = 0; k < 3 * n2p; k++)
+            ts->acc_i[k] += w * ts->eq[k];
+    }
+    const float inv = 1.0f / (float)S;
+    for (int ch = 0; ch < 3; ch++)
+        for (int i = 0; i < n2; i++)
+            tc[ch * n2 + i] += ts->acc_i[ch * n2p + i] * inv;
+    if (glossy) {
+        float *m = c->out_i->glossy + (size_t)g * 3 * n2 * n2;
+        const float ginv = (float)(2 * M_PI) / (float)S;
+        for (int ch = 2; ch >= 0; ch--) /* channel 0 holds the direct part: read it last */
+            for (int j = 0; j < n2; j++)
+                for (int k = 0; k < n2; k++)
+                    m[(ch * n2 + j) * n2 + k] =
+                        m[j * n2 + k] + ginv * ts->gm_i[((size_t)ch * n2 + j) * n2p + k];
+    }
+}
+
+void prt_bake_bounce_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
+{
+    uint32_t first = chunk * PRT_BAKE_CHUNK;
+    uint32_t end = first + PRT_BAKE_CHUNK < c->P ? first + PRT_BAKE_CHUNK : c->P;
+    for (uint32_t p = first; p < end; p++)
+        bounce_point(c, ts, p);
+}

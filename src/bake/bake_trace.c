@@ -1,0 +1,255 @@
+/* Pass 0: every bake point casts its S rays once, for the unshadowed and
+ * shadowed transfer (diffuse vectors and glossy matrices) and, for
+ * interreflection, the direct part every bounce adds to. With
+ * interreflection it records the reflecting hits of each chunk of points
+ * (prt_bake_chunk_hits) within the hit budget, for the bounce passes; a
+ * chunk past the budget is traced again there. Also the ray casts every
+ * pass uses (closest hit with the hit record, occlusion). */
+#include <math.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake/bake_internal.h"
+
+/* ---- Rays ---------------------------------------------------------------- */
+
+void prt_bake_ray_init(struct RTCRay *r, const float o[3], const float d[3])
+{
+    r->org_x = o[0];
+    r->org_y = o[1];
+    r->org_z = o[2];
+    r->tnear = 0.0f;
+    r->dir_x = d[0];
+    r->dir_y = d[1];
+    r->dir_z = d[2];
+    r->time = 0.0f;
+    r->tfar = INFINITY;
+    r->mask = 0xFFFFFFFFu;
+    r->id = 0;
+    r->flags = 0;
+}
+
+/* Closest hit, returning 0, 1 or 2 (bake_internal.h). */
+int prt_bake_trace_hit(prt_bake_ctx *c, const float o[3], const float d[3], prt_bake_hit *rec)
+{
+    struct RTCIntersectContext ictx;
+    rtcInitIntersectContext(&ictx);
+    struct RTCRayHit rh;
+    prt_bake_ray_init(&rh.ray, o, d);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(c->dev.scene, &ictx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+        return 0;
+    uint32_t prim = rh.hit.primID;
+    const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
+    const float *pos = c->dev.positions;
+    const float *a = pos + 3 * tri[0], *b = pos + 3 * tri[1], *q = pos + 3 * tri[2];
+    float e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    float e2[3] = {q[0] - a[0], q[1] - a[1], q[2] - a[2]};
+    float ng[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                   e1[0] * e2[1] - e1[1] * e2[0]};
+    bool back = ng[0] * d[0] + ng[1] * d[1] + ng[2] * d[2] > 0;
+    if (back && !c->tri_double[prim])
+        return 2;
+    float u = fminf(fmaxf(rh.hit.u, 0.0f), 1.0f), v = fminf(fmaxf(rh.hit.v, 0.0f), 1.0f);
+    rec->prim = prim | (back ? PRT_BAKE_BACK_BIT : 0);
+    rec->b1 = (uint16_t)(u * 65535.0f + 0.5f);
+    rec->b2 = (uint16_t)(v * 65535.0f + 0.5f);
+    return 1;
+}
+
+bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3])
+{
+    struct RTCIntersectContext ictx;
+    rtcInitIntersectContext(&ictx);
+    struct RTCRay r;
+    prt_bake_ray_init(&r, o, d);
+    rtcOccluded1(c->dev.scene, &ictx, &r);
+    return r.tfar < 0.0f;
+}
+
+/* ---- Kernel -------------------------------------------------------------- */
+
+/* m (rows of n2p floats, 32-byte aligned) += y y^T on and above the diagonal,
+ * in blocks of 8 columns. */
+PRT_SIMD_CLONES static void rank1_upper(float *m, int n2, int n2p, const float *y)
+{
+    for (int j = 0; j < n2; j++) {
+        v8f yj = {y[j], y[j], y[j], y[j], y[j], y[j], y[j], y[j]};
+        v8f *row = (v8f *)(m + (size_t)j * n2p);
+        const v8f *yv = (const v8f *)y;
+        for (int kb = j >> 3; kb < (n2p >> 3); kb++)
+            row[kb] += yj * yv[kb];
+    }
+}
+
+/* ---- Pass 0 -------------------------------------------------------------- */
+
+static void store_glossy(const prt_bake_ctx *c, const float *acc, float scale, float *out)
+{
+    const int n2 = c->n2, n2p = c->n2p;
+    for (int j = 0; j < n2; j++)
+        for (int k = 0; k < n2; k++)
+            out[j * n2 + k] = scale * (k >= j ? acc[j * n2p + k] : acc[k * n2p + j]);
+}
+
+static void accumulate_unshadowed(const prt_bake_ctx *c, prt_bake_thread *ts, float w, bool glossy)
+{
+    for (int i = 0; i < c->n2; i++)
+        ts->acc_u[i] += w * ts->y[i];
+    if (glossy)
+        rank1_upper(ts->gm_u, c->n2, c->n2p, ts->y);
+}
+
+/* The unshadowed sums of moved point p from its vertex's own origin and
+ * normal (kept in c->buried.moved by prt_bake_find_buried). */
+static void unshadowed_at_vertex(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, bool glossy)
+{
+    const float *home = prt_bake_buried_home(c, p);
+    prt_bake_frame f;
+    int uniform = p < c->V && c->glossy_slot[p] >= 0;
+    prt_bake_frame_init(&f, home, home + 3, c->seed, p, uniform);
+    float dir[3];
+    for (int s = 0; s < c->S; s++) {
+        float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
+        prt_bake_sh_eval(&c->sh, dir, ts->y);
+        accumulate_unshadowed(c, ts, f.uniform ? 2.0f * z : 1.0f, glossy);
+    }
+}
+
+static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32_t li)
+{
+    const int n2 = c->n2, n2p = c->n2p, S = c->S;
+    const bool record = c->want_i;
+    uint64_t *mask = ts->tmp_mask + (size_t)li * c->hits.mask_words;
+    memset(mask, 0, sizeof(uint64_t) * c->hits.mask_words);
+    ts->tmp_start[li] = (uint32_t)ts->tmp_n;
+    if (!c->active[p]) {
+        ts->tmp_start[li + 1] = (uint32_t)ts->tmp_n;
+        return; /* no normal: zero transfer */
+    }
+    prt_bake_frame f;
+    prt_bake_point_frame(c, p, &f);
+    int32_t g = p < c->V ? c->glossy_slot[p] : -1;
+    memset(ts->acc_u, 0, sizeof(float) * n2p);
+    memset(ts->acc_s, 0, sizeof(float) * n2p);
+    if (g >= 0) {
+        memset(ts->gm_u, 0, sizeof(float) * n2 * n2p);
+        memset(ts->gm_s, 0, sizeof(float) * n2 * n2p);
+    }
+    /* A moved buried point keeps its unshadowed transfer at the vertex
+     * (it ignores geometry, and an unshadowed-only bake moves nothing). */
+    const bool moved = c->buried.state[p] == 2, want_u = c->want_u && !moved;
+    const bool glossy_u = g >= 0 && c->want_u;
+    const bool glossy_s = g >= 0 && (c->want_s || c->want_i);
+    if (moved && c->want_u)
+        unshadowed_at_vertex(c, ts, p, glossy_u);
+    uint64_t rays = 0;
+    float dir[3];
+    for (int s = 0; s < S; s++) {
+        float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
+        float w = f.uniform ? 2.0f * z : 1.0f;
+        if (want_u) {
+            prt_bake_sh_eval(&c->sh, dir, ts->y);
+            accumulate_unshadowed(c, ts, w, glossy_u);
+        }
+        if (!c->trace)
+            continue;
+        rays++;
+        bool blocked;
+        if (record) {
+            prt_bake_hit rec;
+            int h = prt_bake_trace_hit(c, f.origin, dir, &rec);
+            blocked = h != 0;
+            if (h == 1 && !ts->tmp_failed) {
+                if (ts->tmp_n == ts->tmp_cap) {
+                    size_t cap = ts->tmp_cap ? 2 * ts->tmp_cap : 4096;
+                    prt_bake_hit *nr = realloc(ts->tmp_recs, cap * sizeof(prt_bake_hit));
+                    if (!nr)
+                        ts->tmp_failed = 1; /* this chunk's bounces re-trace */
+                    else {
+                        ts->tmp_recs = nr;
+                        ts->tmp_cap = cap;
+                    }
+                }
+                if (!ts->tmp_failed) {
+                    ts->tmp_recs[ts->tmp_n++] = rec;
+                    mask[s >> 6] |= 1ull << (s & 63);
+                }
+            }
+        } else {
+            blocked = prt_bake_trace_occluded(c, f.origin, dir);
+        }
+        if (!blocked) {
+            if (!want_u) /* blocked rays need no SH values */
+                prt_bake_sh_eval(&c->sh, dir, ts->y);
+            for (int i = 0; i < n2; i++)
+                ts->acc_s[i] += w * ts->y[i];
+            if (glossy_s)
+                rank1_upper(ts->gm_s, n2, n2p, ts->y);
+        }
+    }
+    ts->tmp_start[li + 1] = (uint32_t)ts->tmp_n;
+    atomic_fetch_add_explicit(&c->rays, rays, memory_order_relaxed);
+
+    const float inv = 1.0f / (float)S, ginv = (float)(2 * M_PI) / (float)S;
+    if (p < c->V) {
+        if (c->want_u)
+            for (int i = 0; i < n2; i++)
+                c->out_u->diffuse[(size_t)p * n2 + i] = ts->acc_u[i] * inv;
+        if (c->want_s)
+            for (int i = 0; i < n2; i++)
+                c->out_s->diffuse[(size_t)p * n2 + i] = ts->acc_s[i] * inv;
+        if (glossy_u)
+            store_glossy(c, ts->gm_u, ginv, c->out_u->glossy + (size_t)g * n2 * n2);
+        if (g >= 0 && c->want_s)
+            store_glossy(c, ts->gm_s, ginv, c->out_s->glossy + (size_t)g * n2 * n2);
+        if (g >= 0 && c->want_i) /* channel 0 holds the direct part until the last bounce */
+            store_glossy(c, ts->gm_s, ginv, c->out_i->glossy + (size_t)g * 3 * n2 * n2);
+    }
+    if (c->want_i)
+        for (int i = 0; i < n2; i++)
+            c->tsh[(size_t)p * n2 + i] = ts->acc_s[i] * inv;
+}
+
+void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
+{
+    uint32_t first = chunk * PRT_BAKE_CHUNK;
+    uint32_t end = first + PRT_BAKE_CHUNK < c->P ? first + PRT_BAKE_CHUNK : c->P;
+    ts->tmp_n = 0;
+    ts->tmp_failed = 0;
+    for (uint32_t p = first; p < end; p++)
+        trace_point(c, ts, p, p - first);
+    if (!c->want_i)
+        return;
+    prt_bake_chunk_hits *ch = &c->hits.chunks[chunk];
+    size_t mask_bytes = sizeof(uint64_t) * PRT_BAKE_CHUNK * (size_t)c->hits.mask_words;
+    size_t bytes = ts->tmp_n * sizeof(prt_bake_hit) + mask_bytes;
+    if (ts->tmp_failed) {
+        atomic_store(&c->hits.retraced, 1);
+        return;
+    }
+    size_t before = atomic_fetch_add(&c->hits.bytes, bytes);
+    if (before + bytes > c->hits.budget) {
+        atomic_fetch_sub(&c->hits.bytes, bytes);
+        atomic_store(&c->hits.retraced, 1);
+        return;
+    }
+    ch->mask = malloc(mask_bytes);
+    ch->recs = malloc(ts->tmp_n ? ts->tmp_n * sizeof(prt_bake_hit) : 1);
+    if (!ch->mask || !ch->recs) {
+        free(ch->mask);
+        free(ch->recs);
+        ch->mask = NULL;
+        ch->recs = NULL;
+        atomic_fetch_sub(&c->hits.bytes, bytes);
+        atomic_store(&c->hits.retraced, 1);
+        return;
+    }
+    memcpy(ch->mask, ts->tmp_mask, mask_bytes);
+    if (ts->tmp_n)
+        memcpy(ch->recs, ts->tmp_recs, ts->tmp_n * sizeof(prt_bake_hit));
+    memcpy(ch->start, ts->tmp_start, sizeof ch->start);
+}

@@ -1,0 +1,146 @@
+/* The error estimate (bake.h "Monte Carlo error"): the last pass traces
+ * again the rays of an evenly spaced subset of at most VAR_DIFFUSE_POINTS
+ * vertices (and VAR_GLOSSY_POINTS glossy ones) and takes the iid sample
+ * variance of each transfer entry's mean, RMS over entries, as every
+ * output's diffuse_stderr and glossy_stderr. */
+#include <math.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake/bake_internal.h"
+
+#define VAR_DIFFUSE_POINTS 512   /* vertices in the diffuse error estimate */
+#define VAR_GLOSSY_POINTS 128    /* glossy vertices in the glossy error estimate */
+
+bool prt_bake_variance_init(prt_bake_ctx *c)
+{
+    /* Variance subset: every dstride-th vertex, every gstride-th glossy vertex. */
+    uint32_t dstride = c->V / VAR_DIFFUSE_POINTS + 1, gstride = c->G / VAR_GLOSSY_POINTS + 1;
+    c->var.point = malloc(sizeof(uint32_t) * (c->V ? c->V : 1));
+    c->var.glossy = malloc(c->V ? c->V : 1);
+    if (!c->var.point || !c->var.glossy)
+        return false;
+    for (uint32_t v = 0; v < c->V; v++) {
+        bool dg = c->glossy_slot[v] >= 0 && (uint32_t)c->glossy_slot[v] % gstride == 0;
+        if (v % dstride == 0 || dg) {
+            c->var.point[c->var.count] = v;
+            c->var.glossy[c->var.count++] = dg;
+        }
+    }
+    c->var.out = calloc(6 * (size_t)c->var.count + 1, sizeof(double));
+    return c->var.out != NULL;
+}
+
+/* Sample variance of the mean of every transfer entry at one vertex,
+ * recomputing each sample's contribution X_s: sums of var over entries into
+ * out[0..5] (diffuse u, s, i; glossy u, s, i). The iid formula: for the
+ * stratified (Hammersley) samples the true error is lower, so this is an
+ * upper estimate. */
+static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, double *out)
+{
+    uint32_t p = c->var.point[vi];
+    const int n2 = c->n2, n2p = c->n2p, S = c->S;
+    for (int k = 0; k < 6; k++)
+        out[k] = 0;
+    if (!c->active[p] || S < 2)
+        return;
+    prt_bake_frame f;
+    prt_bake_point_frame(c, p, &f);
+    const bool glossy = c->var.glossy[vi];
+    /* vd layout: [sum|sq][policy 0..4 (u, s, i r, g, b)][n2] */
+    double *sd = ts->vd, *qd = ts->vd + 5 * n2;
+    memset(ts->vd, 0, sizeof(double) * 10 * n2);
+    size_t n4 = (size_t)n2 * n2;
+    double *sg = ts->vg, *qg = glossy ? ts->vg + 5 * n4 : NULL;
+    if (glossy)
+        memset(ts->vg, 0, sizeof(double) * 10 * n4);
+    /* Entries of the wanted policies only: k0 .. k1 - 1 of (u, s, i r, g, b). */
+    const int k0 = c->want_u ? 0 : c->want_s ? 1 : 2, k1 = c->want_i ? 5 : c->want_s ? 2 : 1;
+    float dir[3];
+    for (int s = 0; s < S; s++) {
+        float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
+        double w = f.uniform ? 2.0 * z : 1.0;
+        prt_bake_sh_eval(&c->sh, dir, ts->y);
+        int h = 0;
+        prt_bake_hit rec;
+        if (c->want_i)
+            h = prt_bake_trace_hit(c, f.origin, dir, &rec);
+        else if (c->want_s)
+            h = prt_bake_trace_occluded(c, f.origin, dir) ? 2 : 0;
+        if (c->trace)
+            atomic_fetch_add_explicit(&c->rays, 1, memory_order_relaxed);
+        double vis = h == 0 ? 1.0 : 0.0;
+        if (h == 1)
+            prt_bake_interpolate_exit(c, &rec, ts->eq);
+        for (int i = 0; i < n2; i++) {
+            double x[5];
+            x[0] = w * ts->y[i];
+            x[1] = vis * x[0];
+            for (int ch = 0; ch < 3; ch++)
+                x[2 + ch] = x[1] + (h == 1 ? w * ts->eq[ch * n2p + i] : 0.0);
+            for (int k = k0; k < k1; k++) {
+                sd[k * n2 + i] += x[k];
+                qd[k * n2 + i] += x[k] * x[k];
+            }
+        }
+        if (!glossy)
+            continue;
+        const double tp = 2 * M_PI;
+        for (int j = 0; j < n2; j++)
+            for (int k = 0; k < n2; k++) {
+                double x[5];
+                x[0] = tp * ts->y[j] * ts->y[k];
+                x[1] = vis * x[0];
+                for (int ch = 0; ch < 3; ch++)
+                    x[2 + ch] = x[1] + (h == 1 ? tp * ts->y[j] * ts->eq[ch * n2p + k] : 0.0);
+                size_t e = (size_t)j * n2 + k;
+                for (int q = k0; q < k1; q++) {
+                    sg[q * n4 + e] += x[q];
+                    qg[q * n4 + e] += x[q] * x[q];
+                }
+            }
+    }
+    /* var of the mean = (sum x^2 - (sum x)^2 / S) / (S (S - 1)) */
+    const double norm = 1.0 / ((double)S * (S - 1));
+    for (int k = k0; k < k1; k++)
+        for (int i = 0; i < n2; i++) {
+            double v = (qd[k * n2 + i] - sd[k * n2 + i] * sd[k * n2 + i] / S) * norm;
+            out[k < 2 ? k : 2] += v > 0 ? v : 0;
+        }
+    if (glossy)
+        for (int k = k0; k < k1; k++)
+            for (size_t e = 0; e < n4; e++) {
+                double v = (qg[k * n4 + e] - sg[k * n4 + e] * sg[k * n4 + e] / S) * norm;
+                out[3 + (k < 2 ? k : 2)] += v > 0 ? v : 0;
+            }
+}
+
+void prt_bake_variance_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
+{
+    uint32_t first = chunk * c->pass.per_chunk;
+    uint32_t end = first + c->pass.per_chunk < c->var.count ? first + c->pass.per_chunk : c->var.count;
+    for (uint32_t i = first; i < end; i++)
+        variance_point(c, ts, i, c->var.out + 6 * (size_t)i);
+}
+
+void prt_bake_variance_finish(prt_bake_ctx *c)
+{
+    double sum[6] = {0};
+    uint32_t nd = 0, ng = 0;
+    for (uint32_t i = 0; i < c->var.count; i++) {
+        for (int k = 0; k < 6; k++)
+            sum[k] += c->var.out[6 * i + k];
+        nd++;
+        ng += c->var.glossy[i];
+    }
+    double ed = (double)nd * c->n2, eg = (double)ng * c->n2 * c->n2;
+    prt_transfer *ts[3] = {c->out_u, c->out_s, c->out_i};
+    for (int k = 0; k < 3; k++) {
+        if (!ts[k])
+            continue;
+        double chs = ts[k]->channels;
+        ts[k]->diffuse_stderr = ed > 0 ? (float)sqrt(sum[k] / (ed * chs)) : 0.0f;
+        ts[k]->glossy_stderr = eg > 0 ? (float)sqrt(sum[3 + k] / (eg * chs)) : 0.0f;
+    }
+}
