@@ -23,7 +23,7 @@
 #include "prt_gpu_shared.h"
 
 layout(early_fragment_tests) in;
-layout(constant_id = 1) const int SH_ORDER = 3;
+layout(constant_id = PRT_SPEC_SHADE_ORDER) const int SH_ORDER = 3;
 
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
 layout(set = 0, binding = PRT_SHADE_BIND_TRIANGLES) uniform usamplerBuffer triangles;

@@ -2,7 +2,10 @@
  * descriptor bindings, the per-frame uniform block and the material record.
  * GLSL sees the VULKAN macro (glslang defines it for --target-env vulkan*);
  * C sees the struct mirrors, whose sizes and offsets are checked with
- * _Static_assert against the std140 / std430 rules. */
+ * _Static_assert against the std140 / std430 rules. The Frame block's
+ * members are listed once (PRT_FRAME_MEMBERS) for both; specialization
+ * constant ids are named here (PRT_SPEC_*) for the shaders and the
+ * VkSpecializationMapEntry tables. */
 #ifndef PRT_GPU_SHARED_H
 #define PRT_GPU_SHARED_H
 
@@ -55,25 +58,49 @@
  * uniform for the draw, and cheap on lavapipe, where storage-buffer loads
  * go lane by lane. */
 
+/* Specialization constant ids (layout(constant_id = ...)), one group per
+ * VkSpecializationInfo; each constant is a 32-bit value at offset 4 x id.
+ * relight.comp: */
+#define PRT_SPEC_RELIGHT_ORDER 0    /* int: SH order N */
+#define PRT_SPEC_RELIGHT_CHANNELS 1 /* int: transfer channels, 1 or 3 */
+#define PRT_SPEC_RELIGHT_GLOSSY 2   /* int: 0 diffuse, 1 glossy (transfer matrices) */
+#define PRT_SPEC_RELIGHT_HALF 3     /* int: transfer stored as packed float16 */
+#define PRT_SPEC_RELIGHT_COUNT 4
+/* The raster pipelines (shade.vert, shade.frag, glossy.frag; background.*
+ * take none): one VkSpecializationInfo for both stages. */
+#define PRT_SPEC_SHADE_TEXTURES 0   /* int: sampler2D array size, max(1, texture count) */
+#define PRT_SPEC_SHADE_ORDER 1      /* int: SH order N (glossy.frag) */
+#define PRT_SPEC_SHADE_HAS_UVS 2    /* bool: the mesh has texture coordinates */
+#define PRT_SPEC_SHADE_HAS_COLORS 3 /* bool: the mesh has vertex colours */
+#define PRT_SPEC_SHADE_COUNT 4
+
+/* Per-frame data (std140): the one list of members, expanded into both the
+ * GLSL block (PRT_FRAME_BLOCK) and the C struct (prt_gpu_frame). model:
+ * object to world (rotation about the box centre). cam_pos_obj: the eye in
+ * object space (glossy shading works in object space, where the transfer and
+ * the rotated light live). cam_u/v/w: the world camera basis as prt_camera
+ * (u.w = tan(fov/2) aspect, v.w = tan(fov/2)), for the background rays.
+ * env_inv: world direction to the unrotated map's direction (R_env^-1).
+ * viewport: width, height. light: environment coefficients rotated into
+ * object space, one plane per colour (channel c's coefficient i at
+ * light[c N4 + i / 4][i % 4], N4 = PRT_GPU_MAX_COEFFS / 4), zero beyond N^2,
+ * ready for vec4 dot products. weights: the diffuse and glossy terms' factors (1, 1
+ * unless prt_render_view.weighted; prt view's D/L/G keys). */
+#define PRT_FRAME_MEMBERS(MAT4, VEC4, VEC4_ARRAY)                                   \
+    MAT4(view) MAT4(proj) MAT4(model)                                               \
+    VEC4(cam_pos_obj) VEC4(cam_u) VEC4(cam_v) VEC4(cam_w)                           \
+    MAT4(env_inv) VEC4(viewport)                                                    \
+    VEC4_ARRAY(light, 3 * PRT_GPU_MAX_COEFFS / 4)                                   \
+    VEC4(weights)
+
 #ifdef VULKAN
-/* Per-frame data (std140). model: object to world (rotation about the box
- * centre). cam_pos_obj: the eye in object space (glossy shading works in
- * object space, where the transfer and the rotated light live). cam_u/v/w:
- * the world camera basis as prt_camera (u.w = tan(fov/2) aspect, v.w =
- * tan(fov/2)), for the background rays. env_inv: world direction to the
- * unrotated map's direction (R_env^-1). viewport: width, height. light:
- * environment coefficients rotated into object space, one plane per colour
- * (channel c's coefficient i at light[c N4 + i / 4][i % 4], N4 =
- * PRT_GPU_MAX_COEFFS / 4), zero beyond N^2, ready for vec4 dot products.
- * weights: the diffuse and glossy terms' factors (1, 1 unless
- * prt_render_view.weighted; prt view's D/L/G keys). */
+#define PRT_FRAME_GLSL_MAT4(name_) mat4 name_;
+#define PRT_FRAME_GLSL_VEC4(name_) vec4 name_;
+#define PRT_FRAME_GLSL_VEC4_ARRAY(name_, n_) vec4 name_[n_];
 #define PRT_FRAME_BLOCK(binding_)                                                   \
     layout(std140, set = 0, binding = binding_) uniform Frame {                     \
-        mat4 view; mat4 proj; mat4 model;                                           \
-        vec4 cam_pos_obj; vec4 cam_u; vec4 cam_v; vec4 cam_w;                       \
-        mat4 env_inv; vec4 viewport;                                                \
-        vec4 light[3 * PRT_GPU_MAX_COEFFS / 4];                                     \
-        vec4 weights;                                                               \
+        PRT_FRAME_MEMBERS(PRT_FRAME_GLSL_MAT4, PRT_FRAME_GLSL_VEC4,                 \
+                          PRT_FRAME_GLSL_VEC4_ARRAY)                                \
     } frame;
 
 /* Push-constant layout (std430 rules): rho_d (rgb), k_s (rgb), phong f_l for
@@ -88,14 +115,24 @@ struct prt_gpu_material {
 #include <stddef.h>
 #include <stdint.h>
 
+/* Column-major matrices; light: channel c's coefficient i at
+ * [c PRT_GPU_MAX_COEFFS + i]; weights: diffuse, glossy, 0, 0. Every member
+ * is whole vec4s, so std140 puts each right after the one before, as C does
+ * without padding (checked below). */
+#define PRT_FRAME_C_MAT4(name_) float name_[16];
+#define PRT_FRAME_C_VEC4(name_) float name_[4];
+#define PRT_FRAME_C_VEC4_ARRAY(name_, n_) float name_[4 * (n_)];
 typedef struct prt_gpu_frame {
-    float view[16], proj[16], model[16]; /* column-major */
-    float cam_pos_obj[4], cam_u[4], cam_v[4], cam_w[4];
-    float env_inv[16];
-    float viewport[4];
-    float light[3 * PRT_GPU_MAX_COEFFS];
-    float weights[4]; /* diffuse, glossy, 0, 0 */
+    PRT_FRAME_MEMBERS(PRT_FRAME_C_MAT4, PRT_FRAME_C_VEC4, PRT_FRAME_C_VEC4_ARRAY)
 } prt_gpu_frame;
+#define PRT_FRAME_SIZE_MAT4(name_) + 64
+#define PRT_FRAME_SIZE_VEC4(name_) + 16
+#define PRT_FRAME_SIZE_VEC4_ARRAY(name_, n_) + 16 * (n_)
+_Static_assert(sizeof(prt_gpu_frame) ==
+                   0 PRT_FRAME_MEMBERS(PRT_FRAME_SIZE_MAT4, PRT_FRAME_SIZE_VEC4, PRT_FRAME_SIZE_VEC4_ARRAY),
+               "std140 Frame: no padding between members");
+_Static_assert(offsetof(prt_gpu_frame, proj) == 64, "std140 Frame layout");
+_Static_assert(offsetof(prt_gpu_frame, model) == 128, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, cam_pos_obj) == 192, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, env_inv) == 256, "std140 Frame layout");
 _Static_assert(offsetof(prt_gpu_frame, light) == 336, "std140 Frame layout");

@@ -23,10 +23,10 @@
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
-layout(constant_id = 0) const int ORDER = 3;
-layout(constant_id = 1) const int CHANNELS = 1;
-layout(constant_id = 2) const int GLOSSY = 0;
-layout(constant_id = 3) const int HALF = 0;
+layout(constant_id = PRT_SPEC_RELIGHT_ORDER) const int ORDER = 3;
+layout(constant_id = PRT_SPEC_RELIGHT_CHANNELS) const int CHANNELS = 1;
+layout(constant_id = PRT_SPEC_RELIGHT_GLOSSY) const int GLOSSY = 0;
+layout(constant_id = PRT_SPEC_RELIGHT_HALF) const int HALF = 0;
 
 layout(local_size_x = PRT_RELIGHT_WG) in;
 

@@ -10,7 +10,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
-layout(constant_id = 0) const int TEXTURES = 1;
+layout(constant_id = PRT_SPEC_SHADE_TEXTURES) const int TEXTURES = 1;
 
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
 layout(set = 0, binding = PRT_SHADE_BIND_TEXTURES) uniform sampler2D tex[TEXTURES];

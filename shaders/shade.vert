@@ -12,8 +12,8 @@
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
-layout(constant_id = 2) const bool HAS_UVS = false;
-layout(constant_id = 3) const bool HAS_COLORS = false;
+layout(constant_id = PRT_SPEC_SHADE_HAS_UVS) const bool HAS_UVS = false;
+layout(constant_id = PRT_SPEC_SHADE_HAS_COLORS) const bool HAS_COLORS = false;
 
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
 layout(set = 0, binding = PRT_SHADE_BIND_TRIANGLES) uniform usamplerBuffer triangles;

@@ -242,14 +242,26 @@ static bool create_layouts(prt_renderer *r, prt_error *err)
     return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &r->shade_layout));
 }
 
+/* Specialization constants 0..n-1 (PRT_SPEC_*), constant id's 32-bit value
+ * at values[id]; entries is filled in. */
+static VkSpecializationInfo spec_info(uint32_t n, VkSpecializationMapEntry *entries, const int32_t *values)
+{
+    for (uint32_t id = 0; id < n; id++)
+        entries[id] = (VkSpecializationMapEntry){id, id * (uint32_t)sizeof(int32_t), sizeof(int32_t)};
+    return (VkSpecializationInfo){n, entries, n * sizeof(int32_t), values};
+}
+
 static bool create_compute(prt_renderer *r, int glossy, VkPipeline *out, prt_error *err)
 {
     VkShaderModule mod;
     if (!prt_gpu_shader_create(r->gpu, prt_spv_relight_comp, sizeof prt_spv_relight_comp, &mod, err))
         return false;
-    int32_t values[4] = {r->order, r->channels, glossy, r->half};
-    VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
-    VkSpecializationInfo spec = {4, entries, sizeof values, values};
+    int32_t values[PRT_SPEC_RELIGHT_COUNT] = {[PRT_SPEC_RELIGHT_ORDER] = r->order,
+                                              [PRT_SPEC_RELIGHT_CHANNELS] = r->channels,
+                                              [PRT_SPEC_RELIGHT_GLOSSY] = glossy,
+                                              [PRT_SPEC_RELIGHT_HALF] = r->half};
+    VkSpecializationMapEntry entries[PRT_SPEC_RELIGHT_COUNT];
+    VkSpecializationInfo spec = spec_info(PRT_SPEC_RELIGHT_COUNT, entries, values);
     VkComputePipelineCreateInfo ci = {
         .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
         .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
@@ -341,9 +353,12 @@ static bool create_graphics(prt_renderer *r, pipeline_kind kind, VkCullModeFlags
                   : prt_gpu_shader_create(r->gpu, prt_spv_background_frag, sizeof prt_spv_background_frag, &fs,
                                           err));
     if (ok) {
-        int32_t values[4] = {(int32_t)r->texture_count, r->order, r->has_uvs, r->has_colors};
-        VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
-        VkSpecializationInfo spec = {4, entries, sizeof values, values};
+        int32_t values[PRT_SPEC_SHADE_COUNT] = {[PRT_SPEC_SHADE_TEXTURES] = (int32_t)r->texture_count,
+                                                [PRT_SPEC_SHADE_ORDER] = r->order,
+                                                [PRT_SPEC_SHADE_HAS_UVS] = r->has_uvs,
+                                                [PRT_SPEC_SHADE_HAS_COLORS] = r->has_colors};
+        VkSpecializationMapEntry entries[PRT_SPEC_SHADE_COUNT];
+        VkSpecializationInfo spec = spec_info(PRT_SPEC_SHADE_COUNT, entries, values);
         /* Subpass 0 of a glossy scene also writes the visibility attachment.
          * Subpass 1 adds the glossy term onto the colour, alpha kept. */
         VkPipelineColorBlendAttachmentState blend[2] = {{.colorWriteMask = 0xf}, {.colorWriteMask = 0xf}};
