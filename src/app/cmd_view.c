@@ -10,7 +10,7 @@
 #include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
-#include "bake/transfer.h"
+#include "prtfile/transfer.h"
 #include "core/camera.h"
 #include "core/rotation.h"
 #include "view/controls.h"

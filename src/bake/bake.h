@@ -1,4 +1,4 @@
-/* The transfer bake (CONVENTIONS.md "Shading model", bake/transfer.h).
+/* The transfer bake (CONVENTIONS.md "Shading model", prtfile/transfer.h).
  *
  * One Embree 3 scene of the whole model, re-centred on its bounding box so
  * that translated models keep their float precision. Every vertex casts S
@@ -60,7 +60,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "bake/transfer.h"
+#include "prtfile/transfer.h"
 #include "core/error.h"
 #include "scene/scene.h"
 

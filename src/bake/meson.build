@@ -1,3 +1,3 @@
-prt_sources += files('transfer.c', 'bake.c', 'bake_points.c', 'bake_passes.c', 'bake_buried.c',
+prt_sources += files('bake.c', 'bake_points.c', 'bake_passes.c', 'bake_buried.c',
   'bake_trace.c', 'bake_bounce.c', 'bake_variance.c', 'bake_embree.c', 'bake_samples.c')
 prt_deps += embree_dep

@@ -11,7 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "bake/transfer.h"
+#include "prtfile/transfer.h"
 #include "core/error.h"
 #include "scene/scene.h"
 

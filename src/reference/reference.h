@@ -35,7 +35,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "bake/transfer.h"
+#include "prtfile/transfer.h"
 #include "core/camera.h"
 #include "core/error.h"
 #include "image/image.h"

@@ -30,7 +30,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "bake/transfer.h"
+#include "prtfile/transfer.h"
 #include "core/camera.h"
 #include "core/error.h"
 #include "gpu/gpu.h"

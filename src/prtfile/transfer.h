@@ -1,4 +1,5 @@
-/* Baked transfer for one policy (CONVENTIONS.md "Shading model").
+/* Baked transfer for one policy (CONVENTIONS.md "Shading model"): the
+ * central type of the .prt file, which the bake fills and the renderer reads.
  *
  * Diffuse: per vertex a vector T with N^2 entries per channel such that the
  * diffuse exit radiance is rho_d(p) * sum_i T_i L_i, L_i the environment's
@@ -12,8 +13,8 @@
  * to those of the incident radiance L_in(p, w); the Phong lobe is applied at
  * shading time as a zonal kernel evaluated at the reflection direction.
  * Channels as for diffuse. */
-#ifndef PRT_BAKE_TRANSFER_H
-#define PRT_BAKE_TRANSFER_H
+#ifndef PRT_PRTFILE_TRANSFER_H
+#define PRT_PRTFILE_TRANSFER_H
 
 #include <stdint.h>
 

@@ -1,5 +1,5 @@
 /* prt_transfer helpers shared by the bake, the .prt file and the renderer. */
-#include "bake/transfer.h"
+#include "prtfile/transfer.h"
 
 #include <stdlib.h>
 #include <string.h>
