@@ -8,34 +8,12 @@
  *  - shadowed M symmetric and positive semi-definite (a sum of V y y^T);
  *  - interreflected, one bounce, sphere albedo (0.2, 0.5, 0.8): the added
  *    light is linear in the sphere's albedo, so blue gains 4x red, green 2.5x. */
+#include "sh/sh_util.h"
 #include "test.h"
 #include "test_meshes.h"
 
 #define ORDER 4
 #define N2 (ORDER * ORDER)
-
-/* Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n). */
-static void gauss_legendre01(int n, double *x, double *w)
-{
-    for (int i = 0; i < n; i++) {
-        double z = cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1;
-        for (int it = 0; it < 100; it++) {
-            double p0 = 1, p1 = z;
-            for (int j = 2; j <= n; j++) {
-                double p2 = ((2 * j - 1) * z * p1 - (j - 1) * p0) / j;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1);
-            double dz = p1 / dp;
-            z -= dz;
-            if (fabs(dz) < 1e-15)
-                break;
-        }
-        x[i] = 0.5 * (z + 1);
-        w[i] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-}
 
 /* int_{n.w > 0} Y_j(w) Y_k(w) dw for every j, k (N2 x N2). Y_j Y_k is a
  * polynomial of degree <= 2 (ORDER - 1) = 6 in w; in the frame of n the
@@ -47,7 +25,11 @@ static void hemisphere_gram(const double n[3], double *out)
 {
     enum { NZ = 12, NP = 24 };
     double zx[NZ], zw[NZ], t[3], b[3];
-    gauss_legendre01(NZ, zx, zw);
+    sh_gauss_legendre(NZ, zx, zw);
+    for (int i = 0; i < NZ; i++) { /* [-1, 1] to [0, 1] */
+        zx[i] = 0.5 * (zx[i] + 1);
+        zw[i] *= 0.5;
+    }
     double a[3] = {fabs(n[0]) < 0.9 ? 1.0 : 0.0, fabs(n[0]) < 0.9 ? 0.0 : 1.0, 0};
     t[0] = a[1] * n[2] - a[2] * n[1];
     t[1] = a[2] * n[0] - a[0] * n[2];

@@ -215,4 +215,16 @@ static inline void ref_scene_transform(prt_scene *s, double scale, const double 
             s->positions[3 * v + i] = (float)(offset[i] + scale * s->positions[3 * v + i]);
 }
 
+/* A glossy sphere (rho 0.8, k_s 0.2, Phong 30; radius 0.8 at y = 1) over a
+ * Lambertian floor (rho 0.5, double-sided, half-size 3): the scene of the
+ * determinism and per-ISA tests. */
+static inline void ref_scene_sphere_over_floor(prt_scene *s)
+{
+    uint32_t ms = ref_scene_material(s, 0.8, 0.2, 30, 0);
+    uint32_t mp = ref_scene_material(s, 0.5, 0, 0, 1);
+    double c[3] = {0, 1, 0};
+    ref_scene_sphere(s, c, 0.8, 16, 8, 1, ms);
+    ref_scene_floor(s, 0, 0, 0, 3, mp);
+}
+
 #endif

@@ -22,11 +22,7 @@ static prt_image render(const prt_reference *ref, int threads, int pass_spp, uin
 static void determinism(void)
 {
     prt_scene scene = {0};
-    uint32_t ms = ref_scene_material(&scene, 0.8, 0.2, 30, 0);
-    uint32_t mp = ref_scene_material(&scene, 0.5, 0, 0, 1);
-    double c[3] = {0, 1, 0};
-    ref_scene_sphere(&scene, c, 0.8, 16, 8, 1, ms);
-    ref_scene_floor(&scene, 0, 0, 0, 3, mp);
+    ref_scene_sphere_over_floor(&scene);
     prt_image env = ref_constant_env(16, 8, 1.0);
     prt_image_pixel(&env, 3, 2)[0] = 40;
     prt_reference *ref = NULL;

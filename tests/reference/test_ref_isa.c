@@ -96,11 +96,7 @@ int main(void)
     prt_scene_free(&scene);
 
     prt_scene s2 = {0};
-    uint32_t ms = ref_scene_material(&s2, 0.8, 0.2, 30, 0);
-    uint32_t mp = ref_scene_material(&s2, 0.5, 0, 0, 1);
-    double c[3] = {0, 1, 0};
-    ref_scene_sphere(&s2, c, 0.8, 16, 8, 1, ms);
-    ref_scene_floor(&s2, 0, 0, 0, 3, mp);
+    ref_scene_sphere_over_floor(&s2);
     prt_camera cam2 = {.width = 32, .height = 24, .pos = {0.5, 2.5, 4}, .target = {0, 0.5, 0}};
     all_isas("sphere over floor", &s2, &env, &cam2);
     ref_scene_free(&s2);
