@@ -6,12 +6,29 @@
 
 static bool quiet_warnings;
 
+static void set(prt_error *err, prt_error_code code, const char *fmt, va_list ap)
+{
+    err->code = code;
+    vsnprintf(err->message, sizeof err->message, fmt, ap); /* cut, still one terminated line */
+}
+
 bool prt_fail(prt_error *err, const char *fmt, ...)
 {
     if (err) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        set(err, PRT_ERROR_FAILED, fmt, ap);
+        va_end(ap);
+    }
+    return false;
+}
+
+bool prt_fail_code(prt_error *err, prt_error_code code, const char *fmt, ...)
+{
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        set(err, code, fmt, ap);
         va_end(ap);
     }
     return false;
@@ -23,7 +40,7 @@ bool prt_fail_in(prt_error *err, const char *what)
         return false;
     char msg[PRT_ERROR_MAX];
     memcpy(msg, err->message, sizeof msg);
-    return prt_fail(err, "%s: %s", what, msg); /* vsnprintf: cut, still one terminated line */
+    return prt_fail_code(err, err->code, "%s: %s", what, msg);
 }
 
 void prt_warn(const char *fmt, ...)

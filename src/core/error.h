@@ -11,7 +11,15 @@
 
 #define PRT_ERROR_MAX 1024
 
+/* What kind of failure, for callers that act on it (a test skips where no
+ * Vulkan device exists); the message stays the user's account of it. */
+typedef enum prt_error_code {
+    PRT_ERROR_FAILED = 0, /* anything else: the message says what */
+    PRT_ERROR_NO_DEVICE,  /* no Vulkan driver or no usable device */
+} prt_error_code;
+
 typedef struct prt_error {
+    prt_error_code code;
     char message[PRT_ERROR_MAX];
 } prt_error;
 
@@ -21,12 +29,17 @@ typedef struct prt_error {
 #define PRT_PRINTF(fmt, args)
 #endif
 
-/* Sets err (may be NULL) to the formatted message and returns false, so that
- * `return prt_fail(err, "%s: truncated", path);` reads naturally. */
+/* Sets err (may be NULL) to the formatted message (code PRT_ERROR_FAILED)
+ * and returns false, so that `return prt_fail(err, "%s: truncated", path);`
+ * reads naturally. */
 bool prt_fail(prt_error *err, const char *fmt, ...) PRT_PRINTF(2, 3);
 
+/* prt_fail with a code other than PRT_ERROR_FAILED. */
+bool prt_fail_code(prt_error *err, prt_error_code code, const char *fmt, ...) PRT_PRINTF(3, 4);
+
 /* Prefixes err's message with "what: " (the file a lower layer's failure
- * concerns, when that layer does not know its name) and returns false. */
+ * concerns, when that layer does not know its name), keeps its code and
+ * returns false. */
 bool prt_fail_in(prt_error *err, const char *what);
 
 /* Prints "prt: warning: <message>" on stderr unless warnings are silenced. */

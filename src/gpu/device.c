@@ -229,8 +229,8 @@ bool prt_gpu_create(prt_gpu *gpu, const prt_gpu_params *params, prt_error *err)
     VkResult r = vkCreateInstance(&ici, NULL, &gpu->instance);
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED) {
         gpu->instance = VK_NULL_HANDLE;
-        gpu->no_device = true;
-        return prt_fail(err, "no Vulkan device: no Vulkan 1.2 driver found (install mesa-vulkan-drivers for lavapipe)");
+        return prt_fail_code(err, PRT_ERROR_NO_DEVICE,
+                             "no Vulkan device: no Vulkan 1.2 driver found (install mesa-vulkan-drivers for lavapipe)");
     }
     if (!VK_CHECK(r)) {
         gpu->instance = VK_NULL_HANDLE;
@@ -255,10 +255,8 @@ bool prt_gpu_create(prt_gpu *gpu, const prt_gpu_params *params, prt_error *err)
         n = 16;
     vkEnumeratePhysicalDevices(gpu->instance, &n, pds);
     if (n == 0) {
-        prt_fail(err, "no Vulkan device found (install mesa-vulkan-drivers for lavapipe)");
         prt_gpu_destroy(gpu);
-        gpu->no_device = true;
-        return false;
+        return prt_fail_code(err, PRT_ERROR_NO_DEVICE, "no Vulkan device found (install mesa-vulkan-drivers for lavapipe)");
     }
     const char *sel = params->device;
     if (!sel || !*sel)
@@ -361,8 +359,6 @@ void prt_gpu_destroy(prt_gpu *gpu)
         vkDestroyInstance(gpu->instance, NULL);
     }
     int messages = gpu->validation_messages;
-    bool no_device = gpu->no_device;
     memset(gpu, 0, sizeof *gpu);
     gpu->validation_messages = messages; /* tests read it after destroy */
-    gpu->no_device = no_device;
 }

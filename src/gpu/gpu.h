@@ -63,11 +63,10 @@ typedef struct prt_gpu {
     uint64_t max_storage_range;    /* props.limits.maxStorageBufferRange */
     uint64_t max_allocation;       /* maxMemoryAllocationSize (Vulkan 1.1): the largest buffer's memory */
     int validation_messages;       /* warnings + errors seen by the messenger */
-    bool no_device;                /* set when create failed for want of any Vulkan device */
 } prt_gpu;
 
 /* Creates instance and device. With no Vulkan driver or no suitable device,
- * fails with a one-line message that says so. */
+ * fails with a one-line message that says so (code PRT_ERROR_NO_DEVICE). */
 bool prt_gpu_create(prt_gpu *gpu, const prt_gpu_params *params, prt_error *err);
 /* Waits for the device to go idle and destroys everything; NULL-safe,
  * accepts a half-built gpu, zeroes it. */

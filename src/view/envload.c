@@ -28,7 +28,7 @@ static void *worker(void *arg)
             break;
         /* Work on locals; publish under the lock. */
         prt_image img = {0};
-        prt_error err = {{0}};
+        prt_error err = {0};
         double coeffs[3 * PRT_GPU_MAX_COEFFS] = {0};
         bool ok;
         load_slot(&l->slots[i], l->order, &img, &err, &ok, coeffs);

@@ -7,7 +7,7 @@ static void expect_fail(prt_scene *s, const prt_bake_params *p, const char *need
 {
     prt_transfer t[3];
     memset(t, 0x5a, sizeof t);
-    prt_error err = {{0}};
+    prt_error err = {0};
     CHECK(!prt_bake(s, p, t, NULL, &err), "bake must fail (%s)", needle);
     CHECK(strncmp(err.message, "bake: ", 6) == 0 && strstr(err.message, needle), "message '%s' lacks '%s'",
           err.message, needle);

@@ -21,7 +21,7 @@ static inline void prt_test_gpu_open(prt_gpu *gpu)
     prt_gpu_params p = {.validation = true};
     if (!prt_gpu_create(gpu, &p, &err)) {
         const char *req = getenv("PRT_REQUIRE_GPU");
-        if (gpu->no_device && !(req && *req && strcmp(req, "0") != 0)) {
+        if (err.code == PRT_ERROR_NO_DEVICE && !(req && *req && strcmp(req, "0") != 0)) {
             printf("SKIP: %s\n", err.message);
             exit(77);
         }
