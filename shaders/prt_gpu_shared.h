@@ -73,6 +73,9 @@
 #define PRT_SPEC_SHADE_HAS_UVS 2    /* bool: the mesh has texture coordinates */
 #define PRT_SPEC_SHADE_HAS_COLORS 3 /* bool: the mesh has vertex colours */
 #define PRT_SPEC_SHADE_COUNT 4
+/* prt view's display pass (view_display.frag; src/view/display.c). */
+#define PRT_SPEC_DISPLAY_ENCODE_SRGB 0 /* bool: sRGB-encode in the shader (UNORM swapchain) */
+#define PRT_SPEC_DISPLAY_COUNT 1
 
 /* Per-frame data (std140): the one list of members, expanded into both the
  * GLSL block (PRT_FRAME_BLOCK) and the C struct (prt_gpu_frame). model:

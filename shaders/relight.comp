@@ -8,7 +8,7 @@
  *             pixel in glossy.frag, after interpolation).
  * With CHANNELS = 1 the one transfer channel multiplies each colour's light.
  *
- * Work comes in chunks of pc.count items (renderer.c plan_chunks), so that
+ * Work comes in chunks of pc.count items (relight.c plan_chunks), so that
  * no binding exceeds the device's limits: the chunk's transfer is its own
  * RGBA32UI texel buffer, and `o` is bound to the chunk's slice of the
  * output, so item i of the chunk writes o[i] (diffuse) or o[i GV4 + q].

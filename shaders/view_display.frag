@@ -4,7 +4,10 @@
  * here when the swapchain format is UNORM (an *_SRGB format is encoded by
  * the hardware on write). The float frame itself stays linear: it is what
  * screenshots save. */
-layout(constant_id = 0) const bool ENCODE_SRGB = false;
+#extension GL_GOOGLE_include_directive : require
+#include "prt_gpu_shared.h"
+
+layout(constant_id = PRT_SPEC_DISPLAY_ENCODE_SRGB) const bool ENCODE_SRGB = false;
 
 layout(set = 0, binding = 0) uniform sampler2D frame_image;
 layout(push_constant) uniform Push { float scale; } pc;

@@ -1,1 +1,2 @@
-prt_sources += files('renderer.c', 'light.c')
+# The renderer; renderer_internal.h says which file holds what.
+prt_sources += files('renderer.c', 'mesh.c', 'relight.c', 'raster.c', 'target.c', 'frame.c')

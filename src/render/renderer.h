@@ -67,22 +67,10 @@ typedef struct prt_render_view {
     float diffuse_weight, glossy_weight;
 } prt_render_view;
 
-/* A relight chunk: items [first, first + count) (vertices, or glossy
- * slots), its transfer in a buffer of its own (SoA, stride count), its
- * output a slice of the output buffer; one binding each, one dispatch. */
-typedef struct prt_render_chunk {
-    uint32_t first, count;
-    prt_gpu_buffer transfer;
-    VkDeviceSize bytes;                 /* transfer bytes */
-    VkDeviceSize out_offset, out_bytes; /* slice of diffuse_out or glossy_out */
-    VkBufferView view;
-    VkDescriptorSet set;
-} prt_render_chunk;
-
-typedef struct prt_render_draw {
-    uint32_t first_vertex, vertex_count, material; /* 3 per triangle; shade.vert */
-    bool double_sided;
-} prt_render_draw;
+/* The GPU objects (buffers, layouts, pipelines, descriptor sets), grouped
+ * by the part of the renderer that owns them: private to src/render
+ * (render/renderer_internal.h). */
+typedef struct prt_render_state prt_render_state;
 
 typedef struct prt_renderer {
     prt_gpu *gpu;
@@ -93,35 +81,9 @@ typedef struct prt_renderer {
     float bounds_min[3], bounds_max[3];
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
     bool half;                      /* transfer kept as float16 (the file stores it so) */
-
-    prt_gpu_buffer frame_ubo, diffuse_out, glossy_out; /* outputs: per vertex, per glossy slot */
-    prt_gpu_buffer triangles, indices, positions4, normals4, uvs, colors, material_buf;
-    /* triangles, positions4, normals4, uvs, colors, diffuse_out, glossy_out */
-    VkBufferView shade_views[7];
-    prt_gpu_material *materials;    /* per material, pushed with its draw (and material_buf) */
-    prt_render_chunk *diffuse_chunks, *glossy_chunks;
-    uint32_t diffuse_chunk_count, glossy_chunk_count;
-    prt_render_draw *draws;
-    uint32_t draw_count;
-    bool has_uvs, has_colors;
+    uint32_t diffuse_chunk_count, glossy_chunk_count; /* relight dispatches per frame */
     bool visibility;                /* glossy materials: visibility attachment + glossy subpass */
-    VkFormat depth_format;          /* D32, or with a stencil in glossy scenes */
-
-    prt_gpu_image *textures;        /* texture_count (at least one: a white texel) */
-    prt_gpu_image env;
-    VkSampler tex_sampler, env_sampler;
-
-    VkDescriptorSetLayout relight_dsl, shade_dsl, target_dsl;
-    VkPipelineLayout relight_layout, shade_layout;
-    VkPipeline relight_diffuse, relight_glossy, background;
-    VkPipeline shade_cull, shade_nocull, glossy;
-    VkRenderPass render_pass;
-    VkDescriptorPool pool;
-    VkDescriptorSet shade_set;
-    VkQueryPool queries;
-
-    double light[3 * PRT_GPU_MAX_COEFFS]; /* last world-frame coefficients */
-    bool have_light;
+    prt_render_state *state;
 } prt_renderer;
 
 /* Creates every GPU resource for file's transfer of params->policy (the

@@ -3,6 +3,7 @@
 
 #include <string.h>
 
+#include "prt_gpu_shared.h"
 #include "view/view_display.frag.h"
 #include "view/view_display.vert.h"
 
@@ -84,8 +85,9 @@ static bool create_pipeline(prt_display *d, VkFormat format, bool hw_srgb, prt_e
               prt_gpu_shader_create(d->gpu, prt_spv_view_display_frag, sizeof prt_spv_view_display_frag, &fs, err);
     if (ok) {
         VkBool32 encode = !hw_srgb;
-        VkSpecializationMapEntry entry = {0, 0, sizeof encode};
-        VkSpecializationInfo spec = {1, &entry, sizeof encode, &encode};
+        VkSpecializationMapEntry entry = {PRT_SPEC_DISPLAY_ENCODE_SRGB,
+                                          PRT_SPEC_DISPLAY_ENCODE_SRGB * (uint32_t)sizeof encode, sizeof encode};
+        VkSpecializationInfo spec = {PRT_SPEC_DISPLAY_COUNT, &entry, sizeof encode, &encode};
         prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .fs_spec = &spec, .cull = VK_CULL_MODE_NONE,
                                   .layout = d->layout, .render_pass = d->pass};
         ok = prt_gpu_raster_pipeline_create(d->gpu, &rd, &d->pipe, err);

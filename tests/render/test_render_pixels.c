@@ -30,7 +30,7 @@
  * Once more at order 5 with the relight split into many small chunks. */
 #include "gpu/gpu_test.h"
 #include "core/rotation.h"
-#include "render/light.h"
+#include "sh/sh.h"
 
 static void open_top(prt_file *f, float zcut)
 {
@@ -139,7 +139,7 @@ static void run(prt_gpu *gpu, int order, uint64_t max_binding)
     CHECK(ok, "order %d: render: %s", order, ok ? "" : err.message);
 
     double f_l[PRT_GPU_MAX_ORDER];
-    prt_render_phong_factors(order, s->materials[0].phong_s, f_l);
+    prt_sh_kernel_phong(order, s->materials[0].phong_s, f_l);
     const double *ro = view.object_rotation;
     double c[3], o[3], rel[3];
     for (int k = 0; k < 3; k++) {

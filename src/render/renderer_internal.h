@@ -1,0 +1,128 @@
+/* Shared by the files of the renderer; not part of the public API. Who owns
+ * what (each part's objects sit in the sub-struct of prt_render_state named
+ * after it, created and destroyed by that file):
+ *   renderer.c  prt_renderer_create's checks and order of creation, the
+ *               descriptor pool, the timestamp queries, prt_renderer_destroy
+ *   mesh.c      the scene's GPU copy: mesh buffers, per-material draws and
+ *               push constants, textures, the environment map and samplers
+ *   relight.c   the relight (compute): chunk plan, transfer upload, output
+ *               buffers, its layouts, pipelines and per-chunk sets, dispatch
+ *   raster.c    the raster passes: render pass, shade / target layouts,
+ *               graphics pipelines, the shade set, the recorded draws
+ *   target.c    render targets (framebuffers) and offscreen read-back
+ *   frame.c     per frame: the object-space light (SH rotation), the frame
+ *               uniforms (camera and model matrices), recording, timings */
+#ifndef PRT_RENDER_RENDERER_INTERNAL_H
+#define PRT_RENDER_RENDERER_INTERNAL_H
+
+#include "render/renderer.h"
+
+/* Timestamps per frame: start, after the relight, after the raster pass. */
+#define PRT_RENDER_TIMESTAMPS 3
+
+/* A relight chunk: items [first, first + count) (vertices, or glossy
+ * slots), its transfer in a buffer of its own (SoA, stride count), its
+ * output a slice of the output buffer; one binding each, one dispatch. */
+typedef struct prt_render_chunk {
+    uint32_t first, count;
+    prt_gpu_buffer transfer;
+    VkDeviceSize bytes;                 /* transfer bytes */
+    VkDeviceSize out_offset, out_bytes; /* slice of diffuse_out or glossy_out */
+    VkBufferView view;
+    VkDescriptorSet set;
+} prt_render_chunk;
+
+typedef struct prt_render_draw {
+    uint32_t first_vertex, vertex_count, material; /* 3 per triangle; shade.vert */
+    bool double_sided;
+} prt_render_draw;
+
+/* mesh.c: what the raster pass reads of the scene. */
+typedef struct prt_render_mesh {
+    prt_gpu_buffer triangles, indices, positions4, normals4, uvs, colors, material_buf;
+    prt_gpu_material *materials;    /* per material, pushed with its draw (and material_buf) */
+    prt_render_draw *draws;
+    uint32_t draw_count;
+    bool has_uvs, has_colors;
+    prt_gpu_image *textures;        /* texture_count (at least one: a white texel) */
+    prt_gpu_image env;
+    VkSampler tex_sampler, env_sampler;
+} prt_render_mesh;
+
+/* relight.c: relight.comp's resources. */
+typedef struct prt_render_relight {
+    prt_gpu_buffer diffuse_out, glossy_out; /* outputs: per vertex, per glossy slot */
+    prt_render_chunk *diffuse_chunks, *glossy_chunks; /* diffuse_chunk_count, glossy_chunk_count */
+    VkDescriptorSetLayout set_layout;
+    VkPipelineLayout layout;
+    VkPipeline diffuse, glossy;     /* glossy: only with glossy vertices */
+} prt_render_relight;
+
+/* raster.c: the render pass and what draws in it. */
+typedef struct prt_render_raster {
+    VkFormat depth_format;          /* D32, or with a stencil in glossy scenes */
+    VkRenderPass pass;
+    VkDescriptorSetLayout shade_set_layout, target_set_layout; /* sets 0 and (glossy scenes) 1 */
+    VkPipelineLayout layout;
+    VkPipeline background, shade_cull, shade_nocull, glossy; /* glossy: glossy scenes only */
+    /* triangles, positions4, normals4, uvs, colors, diffuse_out, glossy_out */
+    VkBufferView views[7];
+    VkDescriptorSet set;
+} prt_render_raster;
+
+struct prt_render_state {
+    prt_render_mesh mesh;
+    prt_render_relight relight;
+    prt_render_raster raster;
+    prt_gpu_buffer frame_ubo;       /* prt_gpu_frame, rewritten by each recorded frame */
+    VkDescriptorPool pool;          /* the relight chunks' sets and the shade set */
+    VkQueryPool queries;            /* params.timestamps */
+    double light[3 * PRT_GPU_MAX_COEFFS]; /* last world-frame coefficients */
+    bool have_light;
+};
+
+/* mesh.c */
+/* A device buffer the shaders read through texel views or as storage (and
+ * the index buffer); fails where size exceeds one allocation. */
+bool prt_render_device_buffer(prt_renderer *r, VkDeviceSize size, prt_gpu_buffer *buf, const char *what,
+                              prt_error *err);
+/* Positions, normals, uvs, colours, triangles, indices and materials. */
+bool prt_render_mesh_upload(prt_renderer *r, const prt_scene *s, const prt_transfer *t, prt_error *err);
+/* The scene's textures, the samplers and a black environment map. */
+bool prt_render_mesh_images(prt_renderer *r, const prt_scene *s, prt_error *err);
+void prt_render_mesh_destroy(prt_renderer *r);
+
+/* relight.c */
+/* Plans the chunks within max_binding bytes (storage offsets aligned to
+ * align), uploads the transfer, creates the zeroed output buffers. */
+bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t max_binding, uint64_t align,
+                               prt_error *err);
+bool prt_render_relight_pipelines(prt_renderer *r, prt_error *err);
+/* Buffer views and descriptor sets (from the state's pool), one per chunk. */
+bool prt_render_relight_sets(prt_renderer *r, prt_error *err);
+void prt_render_relight_dispatch(prt_renderer *r, VkCommandBuffer cmd);
+void prt_render_relight_destroy(prt_renderer *r);
+
+/* raster.c */
+/* Picks the depth(-stencil) format: fails without one in glossy scenes. */
+bool prt_render_raster_depth_format(prt_renderer *r, prt_error *err);
+bool prt_render_raster_pipelines(prt_renderer *r, prt_error *err);
+/* The shade set (set 0, from the state's pool) and its texel views. */
+bool prt_render_raster_set(prt_renderer *r, prt_error *err);
+void prt_render_raster_write_env(prt_renderer *r);
+/* Records the render pass into t's framebuffer. */
+void prt_render_raster_record(prt_renderer *r, VkCommandBuffer cmd, const prt_render_target *t);
+void prt_render_raster_destroy(prt_renderer *r);
+/* Specialization constants 0..n-1 (PRT_SPEC_*), constant id's 32-bit value
+ * at values[id]; entries is filled in. */
+VkSpecializationInfo prt_render_spec_info(uint32_t n, VkSpecializationMapEntry *entries, const int32_t *values);
+/* w: one buffer descriptor (bi, filled in) at binding of set. */
+void prt_render_write_buffer(VkWriteDescriptorSet *w, VkDescriptorBufferInfo *bi, VkDescriptorSet set,
+                             uint32_t binding, VkDescriptorType type, VkBuffer buf, VkDeviceSize offset,
+                             VkDeviceSize range);
+
+/* frame.c */
+void prt_render_memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkAccessFlags src_access,
+                               VkPipelineStageFlags dst, VkAccessFlags dst_access);
+
+#endif
