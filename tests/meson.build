@@ -17,6 +17,7 @@ test_env.set('UBSAN_OPTIONS', 'print_stacktrace=1:halt_on_error=1')
 
 # Each subdir defines its tests as
 #   test(name, executable(name, srcs, dependencies : test_dep), env : test_env, suite : [...])
+subdir('core')
 subdir('sh')
 subdir('image')
 subdir('scene')

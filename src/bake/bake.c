@@ -18,10 +18,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "bake/bake.h"
 #include "bake/bake_internal.h"
+#include "core/parallel.h"
 #include "core/timer.h"
 
 int prt_bake_policy_count(const prt_bake_params *params)
@@ -30,12 +30,6 @@ int prt_bake_policy_count(const prt_bake_params *params)
     if (!p)
         return 1;
     return (p & 1) + ((p >> 1) & 1) + ((p >> 2) & 1);
-}
-
-static int online_cpus(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? (int)(n > 256 ? 256 : n) : 1;
 }
 
 /* ---- Set-up -------------------------------------------------------------- */
@@ -89,9 +83,9 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
     c->order = p->order ? p->order : PRT_BAKE_DEFAULT_ORDER;
     c->S = p->samples ? p->samples : PRT_BAKE_DEFAULT_SAMPLES;
     c->bounces = p->bounces ? p->bounces : PRT_BAKE_DEFAULT_BOUNCES;
-    c->threads = p->threads > 0 ? p->threads : online_cpus();
-    if (c->threads > 256)
-        c->threads = 256;
+    c->threads = p->threads > 0 ? p->threads : prt_parallel_default_threads();
+    if (c->threads > PRT_PARALLEL_MAX_THREADS)
+        c->threads = PRT_PARALLEL_MAX_THREADS;
     c->seed = p->seed;
     c->hits.budget = p->hit_memory ? p->hit_memory : PRT_BAKE_DEFAULT_HIT_MEMORY;
     uint32_t pol = p->policies & PRT_BAKE_ALL_POLICIES;

@@ -4,7 +4,7 @@
  * (one section per file). Not a public header.
  *
  * Files: bake.c (prt_bake, set-up, outputs), bake_points.c (bake points),
- * bake_passes.c (worker threads, progress), bake_buried.c (buried points),
+ * bake_passes.c (passes on prt_parallel_for, progress), bake_buried.c (buried points),
  * bake_trace.c (pass 0 and stored hits), bake_bounce.c (bounce passes),
  * bake_variance.c (error estimate), bake_embree.c, bake_samples.c. */
 #ifndef PRT_BAKE_BAKE_INTERNAL_H
@@ -245,12 +245,9 @@ typedef struct prt_bake_ctx {
     struct {
         int kind;               /* PRT_BAKE_PASS_* */
         bool final_bounce;
-        uint32_t items, per_chunk;
-        atomic_uint next_chunk;
-        atomic_ullong units;
-        atomic_int workers_done;
+        uint32_t per_chunk;
     } pass;
-    prt_bake_thread *ts;        /* threads */
+    prt_bake_thread *ts;        /* threads, indexed by prt_parallel_for's thread */
     atomic_ullong rays;         /* all passes */
     /* variance subset (bake_variance.c) */
     struct {
@@ -301,8 +298,9 @@ void prt_bake_point_frame(const prt_bake_ctx *c, uint32_t p, prt_bake_frame *f);
 
 bool prt_bake_thread_init(prt_bake_ctx *c, prt_bake_thread *t);
 void prt_bake_thread_free(prt_bake_thread *t);
-/* Runs `items` work items of pass kind `pass` on c->threads threads; the
- * calling thread reports progress. unit_weight: progress units per item. */
+/* Runs `items` work items of pass kind `pass` on c->threads threads
+ * (prt_parallel_for); the calling thread reports progress.
+ * unit_weight: progress units per item. */
 void prt_bake_run_pass(prt_bake_ctx *c, int pass, uint32_t items, double *base_units, double unit_weight);
 
 /* ---- bake_buried.c -------------------------------------------------------- */

@@ -1,16 +1,16 @@
 /* The pass runner: every pass (probe, move, trace, bounce, error estimate,
- * bare-loop baseline) is a number of work items that c->threads worker
- * threads take in turn from one atomic counter, each with its own buffers
- * (prt_bake_thread); the calling thread meanwhile reports progress. Which
- * thread runs an item never changes its result (bake.c, "Determinism"). */
+ * bare-loop baseline) is a number of work items run by prt_parallel_for on
+ * c->threads threads, each with its own buffers (prt_bake_thread, indexed
+ * by the thread); with a progress callback the calling thread meanwhile
+ * reports progress. Which thread runs an item never changes its result
+ * (bake.c, "Determinism"). */
 #include <math.h>
-#include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "bake/bake_internal.h"
+#include "core/parallel.h"
 #include "core/timer.h"
 
 /* ---- Thread buffers ------------------------------------------------------ */
@@ -60,52 +60,35 @@ bool prt_bake_thread_init(prt_bake_ctx *c, prt_bake_thread *t)
     return true;
 }
 
-/* ---- Workers and progress ------------------------------------------------ */
+/* ---- Passes and progress ------------------------------------------------- */
 
-typedef struct worker_arg {
+typedef struct pass_job {
     prt_bake_ctx *c;
-    prt_bake_thread *ts;
-} worker_arg;
+    double base_units, unit_weight;
+} pass_job;
 
-static double thread_cpu_seconds(void)
+static void run_chunk(void *user, int thread, size_t item)
 {
-    struct timespec t;
-    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0)
-        return 0;
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static void *worker(void *arg)
-{
-    worker_arg *a = arg;
-    prt_bake_ctx *c = a->c;
-    double cpu0 = thread_cpu_seconds();
-    for (;;) {
-        uint32_t chunk = atomic_fetch_add(&c->pass.next_chunk, 1);
-        if (chunk >= c->pass.items)
-            break;
-        switch (c->pass.kind) {
-        case PRT_BAKE_PASS_PROBE: prt_bake_probe_chunk(c, a->ts, chunk); break;
-        case PRT_BAKE_PASS_MOVE: prt_bake_move_chunk(c, a->ts, chunk); break;
-        case PRT_BAKE_PASS_TRACE: prt_bake_trace_chunk(c, a->ts, chunk); break;
-        case PRT_BAKE_PASS_BOUNCE: prt_bake_bounce_chunk(c, a->ts, chunk); break;
-        case PRT_BAKE_PASS_VARIANCE: prt_bake_variance_chunk(c, a->ts, chunk); break;
-        default: prt_bake_bare_chunk(c, a->ts, chunk); break;
-        }
-        atomic_fetch_add_explicit(&c->pass.units, 1, memory_order_relaxed);
+    prt_bake_ctx *c = ((pass_job *)user)->c;
+    prt_bake_thread *ts = &c->ts[thread];
+    uint32_t chunk = (uint32_t)item;
+    switch (c->pass.kind) {
+    case PRT_BAKE_PASS_PROBE: prt_bake_probe_chunk(c, ts, chunk); break;
+    case PRT_BAKE_PASS_MOVE: prt_bake_move_chunk(c, ts, chunk); break;
+    case PRT_BAKE_PASS_TRACE: prt_bake_trace_chunk(c, ts, chunk); break;
+    case PRT_BAKE_PASS_BOUNCE: prt_bake_bounce_chunk(c, ts, chunk); break;
+    case PRT_BAKE_PASS_VARIANCE: prt_bake_variance_chunk(c, ts, chunk); break;
+    default: prt_bake_bare_chunk(c, ts, chunk); break;
     }
-    a->ts->cpu_seconds = thread_cpu_seconds() - cpu0;
-    atomic_fetch_add(&c->pass.workers_done, 1);
-    return NULL;
 }
 
-static void report_progress(prt_bake_ctx *c, double base_units, double unit_weight)
+static void report_progress(void *user, size_t items_done)
 {
+    const pass_job *job = user;
+    const prt_bake_ctx *c = job->c;
     const prt_bake_params *p = c->params;
-    if (!p || !p->progress)
-        return;
     prt_bake_progress pr;
-    double done = base_units + unit_weight * (double)atomic_load(&c->pass.units);
+    double done = job->base_units + job->unit_weight * (double)items_done;
     pr.fraction = c->progress.units_total > 0 ? fmin(done / c->progress.units_total, 1.0) : 1.0;
     pr.rays = atomic_load(&c->rays);
     pr.seconds = prt_now_seconds() - c->progress.t0;
@@ -113,39 +96,17 @@ static void report_progress(prt_bake_ctx *c, double base_units, double unit_weig
     p->progress(p->progress_user, &pr);
 }
 
-/* Runs `items` work items of the current pass on c->threads threads; the
- * calling thread reports progress. unit_weight: progress units per item. */
+/* Runs `items` work items of pass kind `pass` on c->threads threads; with
+ * params->progress the calling thread reports progress (and once at the
+ * end). unit_weight: progress units per item. */
 void prt_bake_run_pass(prt_bake_ctx *c, int pass, uint32_t items, double *base_units, double unit_weight)
 {
     c->pass.kind = pass;
-    c->pass.items = items;
-    atomic_store(&c->pass.next_chunk, 0);
-    atomic_store(&c->pass.units, 0);
-    atomic_store(&c->pass.workers_done, 0);
-    pthread_t tid[256];
-    worker_arg args[256];
-    int started = 0;
-    for (int i = 0; i < c->threads; i++) {
-        args[i].c = c;
-        args[i].ts = &c->ts[i];
-        if (pthread_create(&tid[i], NULL, worker, &args[i]) != 0)
-            break;
-        started++;
-    }
-    if (started == 0) {
-        worker(&args[0]); /* no threads to be had: do it here */
-    } else if (c->params && c->params->progress) {
-        while (atomic_load(&c->pass.workers_done) < started) {
-            struct timespec ts = {0, 200 * 1000 * 1000};
-            report_progress(c, *base_units, unit_weight);
-            for (int k = 0; k < 20 && atomic_load(&c->pass.workers_done) < started; k++) {
-                struct timespec q = {0, ts.tv_nsec / 20};
-                nanosleep(&q, NULL);
-            }
-        }
-    }
-    for (int i = 0; i < started; i++)
-        pthread_join(tid[i], NULL);
+    pass_job job = {.c = c, .base_units = *base_units, .unit_weight = unit_weight};
+    bool progress = c->params && c->params->progress;
+    double cpu[PRT_PARALLEL_MAX_THREADS];
+    prt_parallel_for(c->threads, items, run_chunk, &job, progress ? report_progress : NULL, cpu);
+    for (int i = 0; i < c->threads; i++)
+        c->ts[i].cpu_seconds = cpu[i];
     *base_units += unit_weight * items;
-    report_progress(c, *base_units, 0);
 }

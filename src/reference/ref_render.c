@@ -1,13 +1,12 @@
 /* The image render of the reference: prt_reference_render's progressive
- * passes over the samples, the worker threads that take rows in turn, and
- * the per-pixel loop (seeding, jitter, camera ray through
+ * passes over the samples, each a prt_parallel_for over the rows, and the
+ * per-pixel loop (seeding, jitter, camera ray through
  * prt_ref_camera_radiance). Each sample is seeded from (seed, pixel, sample
  * index) alone, so the image depends neither on the thread count nor on the
  * pass split. */
-#include <pthread.h>
 #include <stdlib.h>
-#include <unistd.h>
 
+#include "core/parallel.h"
 #include "reference/reference_internal.h"
 
 typedef struct render_job {
@@ -16,10 +15,7 @@ typedef struct render_job {
     const prt_reference_render_params *rp;
     double *accum;           /* width * height * 4 */
     int sample_begin, sample_end;
-    _Atomic int next_row;
-    _Atomic long samples_done;
     long samples_total;
-    pthread_mutex_t progress_lock;
 } render_job;
 
 static void render_pixel(const render_job *job, int x, int y, double acc[4])
@@ -46,32 +42,21 @@ static void render_pixel(const render_job *job, int x, int y, double acc[4])
     }
 }
 
-static void *render_worker(void *arg)
+static void render_row(void *user, int thread, size_t row)
 {
-    render_job *job = arg;
-    const prt_camera *cam = job->cam;
-    int n = job->sample_end - job->sample_begin;
-    for (;;) {
-        int y = atomic_fetch_add(&job->next_row, 1);
-        if (y >= cam->height)
-            break;
-        for (int x = 0; x < cam->width; x++)
-            render_pixel(job, x, y, job->accum + ((size_t)y * cam->width + x) * 4);
-        long row = (long)n * cam->width;
-        long done = atomic_fetch_add(&job->samples_done, row) + row;
-        if (job->rp->on_progress) {
-            pthread_mutex_lock(&job->progress_lock);
-            job->rp->on_progress(job->rp->user, (double)done / (double)job->samples_total);
-            pthread_mutex_unlock(&job->progress_lock);
-        }
-    }
-    return NULL;
+    (void)thread;
+    const render_job *job = user;
+    int y = (int)row, width = job->cam->width;
+    for (int x = 0; x < width; x++)
+        render_pixel(job, x, y, job->accum + ((size_t)y * width + x) * 4);
 }
 
-static int default_threads(void)
+static void report_progress(void *user, size_t rows_done)
 {
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? (int)(n < 256 ? n : 256) : 1;
+    const render_job *job = user;
+    long per_row = (long)(job->sample_end - job->sample_begin) * job->cam->width;
+    long done = (long)job->sample_begin * job->cam->width * job->cam->height + (long)rows_done * per_row;
+    job->rp->on_progress(job->rp->user, (double)done / (double)job->samples_total);
 }
 
 bool prt_reference_render(const prt_reference *ref, const prt_camera *cam,
@@ -84,7 +69,7 @@ bool prt_reference_render(const prt_reference *ref, const prt_camera *cam,
         rp.spp = 64;
     if (rp.pass_spp <= 0)
         rp.pass_spp = rp.spp / 8 > 0 ? rp.spp / 8 : 1;
-    int threads = rp.threads > 0 ? rp.threads : default_threads();
+    int threads = rp.threads > 0 ? rp.threads : prt_parallel_default_threads();
     if (cam->width < 1 || cam->height < 1 || cam->width > 65536 || cam->height > 65536)
         return prt_fail(err, "reference: image size %dx%d out of range", cam->width, cam->height);
     size_t npix = (size_t)cam->width * (size_t)cam->height;
@@ -95,27 +80,14 @@ bool prt_reference_render(const prt_reference *ref, const prt_camera *cam,
         free(accum);
         return false;
     }
-    pthread_t *tids = malloc((size_t)threads * sizeof *tids);
-    if (!tids) {
-        free(accum);
-        prt_image_free(out);
-        return prt_fail(err, "reference: out of memory");
-    }
     render_job job = {.ref = ref, .cam = cam, .rp = &rp, .accum = accum,
                       .samples_total = (long)npix * rp.spp};
-    pthread_mutex_init(&job.progress_lock, NULL);
     for (int begin = 0; begin < rp.spp;) {
         int end = begin + rp.pass_spp < rp.spp ? begin + rp.pass_spp : rp.spp;
         job.sample_begin = begin;
         job.sample_end = end;
-        atomic_store(&job.next_row, 0);
-        int started = 0;
-        for (; started < threads - 1; started++)
-            if (pthread_create(&tids[started], NULL, render_worker, &job) != 0)
-                break;
-        render_worker(&job); /* the calling thread works too */
-        for (int t = 0; t < started; t++)
-            pthread_join(tids[t], NULL);
+        prt_parallel_for(threads, (size_t)cam->height, render_row, &job,
+                         rp.on_progress ? report_progress : NULL, NULL);
         begin = end;
         double inv = 1.0 / end;
         for (size_t k = 0; k < npix * 4; k++)
@@ -123,8 +95,6 @@ bool prt_reference_render(const prt_reference *ref, const prt_camera *cam,
         if (rp.on_pass && !rp.on_pass(rp.user, out, end))
             break;
     }
-    pthread_mutex_destroy(&job.progress_lock);
-    free(tids);
     free(accum);
     return true;
 }

@@ -133,7 +133,8 @@ void prt_reference_env_radiance(const prt_reference *ref, const double w[3], dou
 /* Called after each pass with the image so far (RGBA, alpha = coverage) and
  * the samples per pixel it holds; return false to stop early. */
 typedef bool (*prt_reference_pass_fn)(void *user, const prt_image *img, int spp_done);
-/* Called now and then from worker threads (serialised) with the fraction done. */
+/* Called on the thread that called prt_reference_render, about five times a
+ * second, with the fraction done. */
 typedef void (*prt_reference_progress_fn)(void *user, double fraction);
 
 typedef struct prt_reference_render_params {
