@@ -16,6 +16,7 @@
 typedef enum prt_error_code {
     PRT_ERROR_FAILED = 0, /* anything else: the message says what */
     PRT_ERROR_NO_DEVICE,  /* no Vulkan driver or no usable device */
+    PRT_ERROR_LIMIT,      /* the input exceeds a device limit (binding size, texel count) */
 } prt_error_code;
 
 typedef struct prt_error {

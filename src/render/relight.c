@@ -39,8 +39,9 @@ static bool plan_chunks(uint32_t items, uint64_t item_bytes, uint64_t out_bytes,
     uint64_t cap = max_bytes / (item_bytes > out_bytes ? item_bytes : out_bytes);
     cap -= cap % step;
     if (cap == 0)
-        return prt_fail(err, "%s transfer: one vertex (%llu bytes) exceeds the storage binding limit of %llu bytes",
-                        what, (unsigned long long)item_bytes, (unsigned long long)max_bytes);
+        return prt_fail_code(err, PRT_ERROR_LIMIT,
+                             "%s transfer: one vertex (%llu bytes) exceeds the storage binding limit of %llu bytes", what,
+                             (unsigned long long)item_bytes, (unsigned long long)max_bytes);
     if (cap > items)
         cap = items;
     uint32_t n = (uint32_t)((items + cap - 1) / cap);

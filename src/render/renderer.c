@@ -90,8 +90,8 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     uint64_t max_texels = gpu->props.limits.maxTexelBufferElements;
     uint64_t glossy_texels = (uint64_t)t->glossy_count * PRT_GPU_GLOSSY_VEC4(t->order);
     if (s->vertex_count > max_texels || s->triangle_count > max_texels || glossy_texels > max_texels) {
-        prt_fail(err, "%s: %u vertices, %u triangles (%llu glossy output texels) exceed the device's %llu "
-                      "texel-buffer elements",
+        prt_fail_code(err, PRT_ERROR_LIMIT, "%s: %u vertices, %u triangles (%llu glossy output texels) exceed "
+                                            "the device's %llu texel-buffer elements",
                  gpu->props.deviceName, s->vertex_count, s->triangle_count, (unsigned long long)glossy_texels,
                  (unsigned long long)max_texels);
         goto fail;

@@ -125,7 +125,8 @@ int main(void)
         prt_renderer r;
         prt_render_params rp = {.max_binding_bytes = 512};
         CHECK(!prt_renderer_create(&r, &gpu, &f, &rp, &err), "a 1 KiB glossy matrix cannot fit in 512 bytes");
-        CHECK(strstr(err.message, "exceeds the storage binding limit") != NULL, "message: %s", err.message);
+        CHECK(err.code == PRT_ERROR_LIMIT && strstr(err.message, "storage binding limit") != NULL,
+              "code %d, message: %s", (int)err.code, err.message);
         prt_test_file_free(&f);
     }
     prt_test_gpu_close(&gpu);
