@@ -34,6 +34,7 @@ tinygltf_dep = dependency('tinygltf')
 embree_dep = cc.find_library('embree3', has_headers : ['embree3/rtcore.h'])
 vulkan_dep = dependency('vulkan')
 glfw_dep = dependency('glfw3')
+imgui_dep = dependency('imgui') # Debian's libimgui-dev: static, GLFW and Vulkan backends inside
 glslang = find_program('glslangValidator')
 
 # Each src/ subdirectory appends its files to these; together they make libprt,

@@ -14,6 +14,7 @@
 #include "core/camera.h"
 #include "core/rotation.h"
 #include "view/controls.h"
+#include "view/ui_script.h"
 #include "view/viewer.h"
 
 #define MAX_ENV_ARGS 256
@@ -25,8 +26,11 @@ static const char usage[] =
     "Opens a window showing FILE.prt lit by the environment maps (lat-long\n"
     ".hdr/.exr/.pfm; a directory means every such map in it, sorted by name), with\n"
     "the shading of prt render. The first map is loaded before the first frame, the\n"
-    "others in the background. Frame time, SH order, policy, environment and vsync\n"
-    "are shown in the window title.\n"
+    "others in the background. A control panel (Tab or F1 shows and hides it) holds\n"
+    "every setting below, the maps, the light as the renderer sees it (the map\n"
+    "beside its SH reconstruction at the file's order), frame timings and what the\n"
+    "file holds; frame time, SH order, policy, environment and vsync are also in\n"
+    "the window title.\n"
     "\n"
     "options:\n"
     "  --width W, --height H        window size (default 960 x 720)\n"
@@ -43,8 +47,20 @@ static const char usage[] =
     "                               the same view (exposure is not applied)\n"
     "  --keys K1,K2,...             scripted keys, one a frame from the first: the\n"
     "                               names below (LEFT, RIGHT, UP, DOWN, N, B, 1, 2, 3,\n"
-    "                               G, D, L, E, V, P, R, Q, ESCAPE), shift+KEY, WAIT\n"
+    "                               G, D, L, E, W, V, P, R, TAB, F1, Q, ESCAPE),\n"
+    "                               shift+KEY, WAIT\n"
     "  --no-vsync                   start with vsync off (MAILBOX or IMMEDIATE)\n"
+    "  --ui                         show the panel from the start in a --frames run\n"
+    "                               (interactive runs always start with it shown)\n"
+    "  --no-ui                      no panel at all (keys only)\n"
+    "  --ui-script A1,A2,...        scripted clicks on the panel, from the first frame\n"
+    "                               it is shown: click:LABEL, set:LABEL=VALUE (a\n"
+    "                               slider), wait; LABEL as shown, any case; a click\n"
+    "                               takes three frames\n"
+    "  --ui-scale S                 panel size factor (default: the window's content\n"
+    "                               scale, glfwGetWindowContentScale)\n"
+    "  --window-png OUT.png         with --frames: write the last frame as the window\n"
+    "                               shows it (panel, exposure, sRGB), 8-bit\n"
     "  --device N|NAME              Vulkan device index or name substring (or env PRT_DEVICE)\n"
     "\n"
     "controls:\n"
@@ -59,9 +75,11 @@ static const char usage[] =
     "  D / Shift+D                  diffuse weight -/+ 0.1\n"
     "  L / Shift+L                  glossy weight -/+ 0.1\n"
     "  E / Shift+E                  exposure -/+ 0.5 EV (display only)\n"
+    "  W                            SH window of the light: none, Hann, Lanczos\n"
     "  V                            vsync on / off\n"
     "  P                            save a screenshot (EXR) as prt-view-NNN.exr\n"
     "  R                            reset camera, object and environment rotation\n"
+    "  Tab / F1                     show / hide the panel\n"
     "  Escape / Q                   quit\n";
 
 static bool is_map_name(const char *name)
@@ -145,6 +163,13 @@ int prt_cmd_view(int argc, char **argv)
         } else if (prt_cli_string(&cli, "--keys", &vp.keys)) {
         } else if (prt_cli_flag(&cli, "--no-vsync")) {
             vp.no_vsync = true;
+        } else if (prt_cli_flag(&cli, "--ui")) {
+            vp.ui_shown = true;
+        } else if (prt_cli_flag(&cli, "--no-ui")) {
+            vp.no_ui = true;
+        } else if (prt_cli_string(&cli, "--ui-script", &vp.ui_script)) {
+        } else if (prt_cli_double(&cli, "--ui-scale", 0.25, 8, &vp.ui_scale)) {
+        } else if (prt_cli_string(&cli, "--window-png", &vp.window_png)) {
         } else if (prt_cli_string(&cli, "--device", &vp.device)) {
         } else if (in_env && !prt_has_suffix_nocase(cli.argv[cli.index], ".prt") &&
                    prt_cli_positional_list(&cli, env_args, &env_arg_count, MAX_ENV_ARGS)) {
@@ -165,6 +190,21 @@ int prt_cmd_view(int argc, char **argv)
     if (vp.screenshot && !vp.frames)
         return prt_cli_usage_error(&cli, "--screenshot needs --frames N (it saves the last frame; press P "
                                          "for screenshots in an interactive run)");
+    if (vp.no_ui && (vp.ui_shown || vp.ui_script || vp.ui_scale > 0))
+        return prt_cli_usage_error(&cli, "--no-ui cannot go with --ui, --ui-script or --ui-scale");
+    if (vp.window_png && !vp.frames)
+        return prt_cli_usage_error(&cli, "--window-png needs --frames N (it saves the last frame)");
+    if (vp.window_png && !prt_has_suffix_nocase(vp.window_png, ".png"))
+        return prt_cli_usage_error(&cli, "--window-png: '%s' does not end in .png", vp.window_png);
+    if (vp.ui_script) {
+        static prt_ui_script script;
+        prt_error serr;
+        if (!prt_ui_script_parse(vp.ui_script, &script, &serr))
+            return prt_cli_usage_error(&cli, "%s", serr.message);
+        if (vp.frames && prt_ui_script_frames(&script) > vp.frames)
+            return prt_cli_usage_error(&cli, "--ui-script takes at least %d frames but --frames is %d",
+                                       prt_ui_script_frames(&script), vp.frames);
+    }
     if (vp.keys) { /* usage errors before any window opens */
         static prt_key keys[PRT_VIEW_MAX_KEYS];
         static bool shifts[PRT_VIEW_MAX_KEYS];

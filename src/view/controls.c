@@ -100,17 +100,15 @@ void prt_view_key(prt_view_state *s, prt_key key, bool shift)
     case PRT_KEY_B: s->env_index = wrap(s->env_index - 1, s->env_count); break;
     case PRT_KEY_1:
     case PRT_KEY_2:
-    case PRT_KEY_3: {
-        int want = key - PRT_KEY_1;
-        if (want < s->policy_count && (!s->policy_mask || (s->policy_mask >> want & 1u)))
-            s->policy_index = want;
-        break;
-    }
+    case PRT_KEY_3: prt_view_set_policy(s, key - PRT_KEY_1); break;
     case PRT_KEY_G: s->glossy_on = !s->glossy_on; break;
     case PRT_KEY_D: s->diffuse_weight = weight_step(s->diffuse_weight, sign); break;
     case PRT_KEY_L: s->glossy_weight = weight_step(s->glossy_weight, sign); break;
     case PRT_KEY_E: s->exposure_ev = clamp(s->exposure_ev + 0.5 * sign, -16, 16); break;
     case PRT_KEY_V: s->vsync = !s->vsync; break;
+    case PRT_KEY_W: s->sh_window = (s->sh_window + 1) % 3; break; /* none, Hann, Lanczos */
+    case PRT_KEY_TAB:
+    case PRT_KEY_F1: s->ui_visible = !s->ui_visible; break;
     case PRT_KEY_P: s->screenshot_requests++; break;
     case PRT_KEY_R:
         memcpy(s->target, s->home_target, sizeof s->target);
@@ -124,6 +122,39 @@ void prt_view_key(prt_view_state *s, prt_key key, bool shift)
     case PRT_KEY_ESCAPE: s->quit = true; break;
     case PRT_KEY_NONE: s->changed = false; break;
     }
+}
+
+bool prt_view_set_policy(prt_view_state *s, int p)
+{
+    if (p < 0 || p >= s->policy_count || (s->policy_mask && !(s->policy_mask >> p & 1u)))
+        return false;
+    s->policy_index = p;
+    s->changed = true;
+    return true;
+}
+
+void prt_view_rot_to_angles(const double r[9], double deg[3])
+{
+    /* R = Ry(a) Rx(b) Rz(c): r[5] = -sin b, r[2] / r[8] = tan a, r[3] / r[4] = tan c. */
+    double sb = clamp(-r[5], -1, 1), a, c;
+    if (fabs(sb) < 1 - 1e-12) {
+        a = atan2(r[2], r[8]);
+        c = atan2(r[3], r[4]);
+    } else { /* gimbal lock: only a -+ c is defined; take c = 0 */
+        a = atan2(-r[6], r[0]);
+        c = 0;
+    }
+    deg[0] = a * 180 / M_PI + 0.0; /* + 0.0: no "-0.0" on the panel */
+    deg[1] = asin(sb) * 180 / M_PI + 0.0;
+    deg[2] = c * 180 / M_PI + 0.0;
+}
+
+void prt_view_rot_from_angles(const double deg[3], double r[9])
+{
+    prt_rot_identity(r);
+    rotate_world(r, 0, 0, 1, deg[2]);
+    rotate_world(r, 1, 0, 0, deg[1]);
+    rotate_world(r, 0, 1, 0, deg[0]);
 }
 
 void prt_view_mouse_button(prt_view_state *s, int button, bool press, bool shift, double x, double y)
@@ -174,6 +205,7 @@ static const struct {
     {"n", PRT_KEY_N}, {"b", PRT_KEY_B}, {"1", PRT_KEY_1}, {"2", PRT_KEY_2}, {"3", PRT_KEY_3},
     {"g", PRT_KEY_G}, {"d", PRT_KEY_D}, {"l", PRT_KEY_L}, {"e", PRT_KEY_E}, {"v", PRT_KEY_V},
     {"p", PRT_KEY_P}, {"r", PRT_KEY_R}, {"q", PRT_KEY_Q}, {"escape", PRT_KEY_ESCAPE},
+    {"w", PRT_KEY_W}, {"tab", PRT_KEY_TAB}, {"f1", PRT_KEY_F1},
     {"wait", PRT_KEY_NONE},
 };
 

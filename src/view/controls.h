@@ -14,6 +14,8 @@
  *   L / Shift+L          glossy weight -/+ 0.1
  *   E / Shift+E          exposure -/+ 0.5 EV
  *   V                    vsync on / off
+ *   W                    SH window of the light: none, Hann, Lanczos
+ *   Tab / F1             show / hide the control panel
  *   P                    save a screenshot (EXR) as prt-view-NNN.exr
  *   R                    reset camera, object and environment rotation
  *   Escape / Q           quit */
@@ -31,7 +33,7 @@ typedef enum prt_key {
     PRT_KEY_LEFT, PRT_KEY_RIGHT, PRT_KEY_UP, PRT_KEY_DOWN,
     PRT_KEY_N, PRT_KEY_B, PRT_KEY_1, PRT_KEY_2, PRT_KEY_3,
     PRT_KEY_G, PRT_KEY_D, PRT_KEY_L, PRT_KEY_E, PRT_KEY_V, PRT_KEY_P, PRT_KEY_R,
-    PRT_KEY_Q, PRT_KEY_ESCAPE,
+    PRT_KEY_Q, PRT_KEY_ESCAPE, PRT_KEY_W, PRT_KEY_TAB, PRT_KEY_F1,
 } prt_key;
 
 typedef struct prt_view_state {
@@ -49,6 +51,9 @@ typedef struct prt_view_state {
     bool glossy_on;
     double diffuse_weight, glossy_weight;
     double exposure_ev;
+    int sh_window;         /* prt_sh_window applied to the light (W, panel) */
+    bool ui_visible;       /* the control panel is shown (Tab / F1) */
+    bool always_relight;   /* relight every frame (panel; for the timings) */
     bool vsync;
     bool quit;
     int screenshot_requests; /* incremented by P; the window saves and clears */
@@ -70,6 +75,16 @@ void prt_view_state_set_policies(prt_view_state *s, unsigned mask, int initial);
 void prt_view_state_camera(const prt_view_state *s, prt_camera *cam);
 
 void prt_view_key(prt_view_state *s, prt_key key, bool shift);
+/* Selects policy p (a prt_policy, or an index without a mask) if stored;
+ * returns whether it did. Keys 1 2 3 and the panel both go through it. */
+bool prt_view_set_policy(prt_view_state *s, int p);
+
+/* Rotations as the panel shows them: yaw about +Y, then pitch about +X,
+ * then roll about +Z, R = Ry(yaw) Rx(pitch) Rz(roll), degrees. Arrow keys
+ * change yaw (Left/Right) and pitch (Up/Down, about world +X) of an
+ * environment that has no roll. to_angles picks roll 0 at pitch +-90. */
+void prt_view_rot_to_angles(const double r[9], double deg[3]);
+void prt_view_rot_from_angles(const double deg[3], double r[9]);
 /* Mouse: button 0 = left, 1 = right; press/release at (x, y) in pixels. */
 void prt_view_mouse_button(prt_view_state *s, int button, bool press, bool shift, double x, double y);
 void prt_view_mouse_move(prt_view_state *s, double x, double y, int window_height);

@@ -72,12 +72,17 @@ static bool create_pipeline(prt_display *d, VkFormat format, bool hw_srgb, prt_e
                                 .pColorAttachments = &ref};
     /* The acquire semaphore is waited at COLOR_ATTACHMENT_OUTPUT; the layout
      * transition out of UNDEFINED must come after it. */
-    VkSubpassDependency dep = {VK_SUBPASS_EXTERNAL, 0, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-                               VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, 0,
-                               VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, 0};
+    /* After the pass, a copy of the image (--window-png) reads it at
+     * TRANSFER, after the transition to PRESENT_SRC. */
+    VkSubpassDependency deps[2] = {
+        {VK_SUBPASS_EXTERNAL, 0, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+         VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, 0, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, 0},
+        {0, VK_SUBPASS_EXTERNAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+         VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, 0},
+    };
     VkRenderPassCreateInfo rci = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO, .attachmentCount = 1,
                                   .pAttachments = &att, .subpassCount = 1, .pSubpasses = &sub,
-                                  .dependencyCount = 1, .pDependencies = &dep};
+                                  .dependencyCount = 2, .pDependencies = deps};
     if (!VK_CHECK(vkCreateRenderPass(dev, &rci, NULL, &d->pass)))
         return false;
     VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
@@ -99,7 +104,6 @@ static bool create_pipeline(prt_display *d, VkFormat format, bool hw_srgb, prt_e
     d->format = ok ? format : VK_FORMAT_UNDEFINED;
     return ok;
 }
-
 
 bool prt_display_create(prt_display *d, prt_gpu *gpu, prt_error *err)
 {
@@ -136,7 +140,7 @@ bool prt_display_attach(prt_display *d, const prt_window *w, VkImageView source,
     return true;
 }
 
-void prt_display_record(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkExtent2D extent, float scale)
+void prt_display_begin(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkExtent2D extent, float scale)
 {
     VkRenderPassBeginInfo rbi = {.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, .renderPass = d->pass,
                                  .framebuffer = d->framebuffers[image], .renderArea = {{0, 0}, extent}};
@@ -149,6 +153,10 @@ void prt_display_record(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkE
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d->layout, 0, 1, &d->set, 0, NULL);
     vkCmdPushConstants(cmd, d->layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof scale, &scale);
     vkCmdDraw(cmd, 3, 1, 0, 0);
+}
+
+void prt_display_end(VkCommandBuffer cmd)
+{
     vkCmdEndRenderPass(cmd);
 }
 

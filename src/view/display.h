@@ -30,8 +30,12 @@ bool prt_display_create(prt_display *d, prt_gpu *gpu, prt_error *err);
  * sampled in SHADER_READ_ONLY_OPTIMAL) bound. */
 bool prt_display_attach(prt_display *d, const prt_window *w, VkImageView source, prt_error *err);
 void prt_display_destroy_framebuffers(prt_display *d);
-/* Records the pass into swapchain image `image` (left in PRESENT_SRC). */
-void prt_display_record(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkExtent2D extent, float scale);
+/* Begins the pass on swapchain image `image` and draws the frame; the
+ * caller may draw more (the panel), then ends it with prt_display_end
+ * (the image is left in PRESENT_SRC; a later copy may read it after a
+ * TRANSFER-stage barrier). */
+void prt_display_begin(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkExtent2D extent, float scale);
+void prt_display_end(VkCommandBuffer cmd);
 void prt_display_destroy(prt_display *d);
 
 #endif

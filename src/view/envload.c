@@ -7,13 +7,17 @@
 #include "core/timer.h"
 #include "image/envmap.h"
 #include "sh/sh.h"
+#include "view/lightview.h"
 
-static void load_slot(prt_env_slot *s, int order, prt_image *img, prt_error *err, bool *ok, double *coeffs)
+static void load_slot(prt_env_slot *s, int order, prt_image *img, prt_image *small, prt_error *err, bool *ok,
+                      double *coeffs)
 {
     double t0 = prt_now_seconds();
     *ok = prt_envmap_load(s->path, img, err);
     if (*ok)
         prt_sh_project_latlong(img, order, coeffs);
+    if (*ok && !(*ok = prt_lightview_shrink(img, small, err)))
+        prt_image_free(img);
     s->seconds = prt_now_seconds() - t0;
 }
 
@@ -27,14 +31,15 @@ static void *worker(void *arg)
         if (stop)
             break;
         /* Work on locals; publish under the lock. */
-        prt_image img = {0};
+        prt_image img = {0}, small = {0};
         prt_error err = {0};
         double coeffs[3 * PRT_GPU_MAX_COEFFS] = {0};
         bool ok;
-        load_slot(&l->slots[i], l->order, &img, &err, &ok, coeffs);
+        load_slot(&l->slots[i], l->order, &img, &small, &err, &ok, coeffs);
         pthread_mutex_lock(&l->lock);
         prt_env_slot *s = &l->slots[i];
         s->image = img;
+        s->small = small;
         s->err = err;
         memcpy(s->coeffs, coeffs, sizeof coeffs);
         s->status = ok ? PRT_ENV_READY : PRT_ENV_FAILED;
@@ -60,7 +65,7 @@ bool prt_env_loader_start(prt_env_loader *l, const char *const *paths, int count
         l->slots[i].name = slash ? slash + 1 : paths[i];
     }
     bool ok;
-    load_slot(&l->slots[0], order, &l->slots[0].image, err, &ok, l->slots[0].coeffs);
+    load_slot(&l->slots[0], order, &l->slots[0].image, &l->slots[0].small, err, &ok, l->slots[0].coeffs);
     if (!ok) {
         free(l->slots);
         memset(l, 0, sizeof *l);
@@ -109,8 +114,10 @@ void prt_env_loader_stop(prt_env_loader *l)
     }
     pthread_cond_destroy(&l->changed);
     pthread_mutex_destroy(&l->lock);
-    for (int i = 0; i < l->count; i++)
+    for (int i = 0; i < l->count; i++) {
         prt_image_free(&l->slots[i].image);
+        prt_image_free(&l->slots[i].small);
+    }
     free(l->slots);
     memset(l, 0, sizeof *l);
 }

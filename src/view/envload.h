@@ -1,7 +1,8 @@
 /* prt view's environment maps, loaded and projected to SH in the background.
  *
  * One pthread worker loads each map in turn (prt_envmap_load) and projects
- * it at the .prt's order (prt_sh_project_latlong); the first map is done
+ * it at the .prt's order (prt_sh_project_latlong) and shrinks a copy for
+ * the panel's previews (prt_lightview_shrink); the first map is done
  * synchronously before the worker starts, so that the first frame is lit.
  * A slot, once ready, is never written again: the frame loop reads its image
  * and coefficients without the lock after seeing `ready` under it. All maps
@@ -27,6 +28,7 @@ typedef struct prt_env_slot {
     const char *name;                    /* file name part of path */
     prt_env_status status;
     prt_image image;
+    prt_image small;                     /* preview-size copy for the panel (lightview.h) */
     double coeffs[3 * PRT_GPU_MAX_COEFFS]; /* world frame, [3 i + c] */
     double seconds;                      /* load + projection time */
     prt_error err;

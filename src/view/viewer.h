@@ -2,7 +2,8 @@
  * the same shading as `prt render` (the same prt_renderer, into an offscreen
  * RGBA32F target), then a display pass (exposure, sRGB) into the swapchain.
  * Screenshots read back the float target: linear scene-referred radiance,
- * exactly what `prt render` writes for the same view. */
+ * exactly what `prt render` writes for the same view, panel or not (the
+ * panel is drawn in the display pass, over the swapchain image only). */
 #ifndef PRT_VIEW_VIEWER_H
 #define PRT_VIEW_VIEWER_H
 
@@ -27,6 +28,12 @@ typedef struct prt_viewer_params {
     bool no_vsync;
     int policy;                    /* -1: the file's most complete */
     const char *device;
+    /* The control panel (overlay.h): none at all with no_ui; shown from
+     * the start when ui_shown (else Tab / F1, or TAB in keys, shows it). */
+    bool no_ui, ui_shown;
+    double ui_scale;               /* 0: the window's content scale */
+    const char *ui_script;         /* --ui-script, or NULL */
+    const char *window_png;        /* with frames: the last frame as the window shows it */
 } prt_viewer_params;
 
 /* Runs the viewer until the window closes, Q/Escape, or params->frames.

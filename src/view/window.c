@@ -8,6 +8,8 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
+#include "view/ui.h"
+
 /* GLFW reports errors through a callback; keep the last one for our own
  * one-line message instead of letting it print. */
 static char glfw_message[256];
@@ -43,28 +45,36 @@ static prt_key map_key(int key)
     case GLFW_KEY_R: return PRT_KEY_R;
     case GLFW_KEY_Q: return PRT_KEY_Q;
     case GLFW_KEY_ESCAPE: return PRT_KEY_ESCAPE;
+    case GLFW_KEY_W: return PRT_KEY_W;
+    case GLFW_KEY_TAB: return PRT_KEY_TAB;
+    case GLFW_KEY_F1: return PRT_KEY_F1;
     default: return PRT_KEY_NONE;
     }
 }
 
 static void on_key(GLFWwindow *g, int key, int scancode, int action, int mods)
 {
+    prt_window *w = self(g);
+    if (w->ui && prt_ui_wants_text(w->ui)) /* typing a value into the panel */
+        return;
     prt_key k = map_key(key);
     /* Auto-repeat only for the rotation keys: holding an arrow spins the
      * environment, holding P should not write a screenshot per repeat. */
     bool repeatable = k == PRT_KEY_LEFT || k == PRT_KEY_RIGHT || k == PRT_KEY_UP || k == PRT_KEY_DOWN;
     if (k != PRT_KEY_NONE && (action == GLFW_PRESS || (action == GLFW_REPEAT && repeatable)))
-        prt_view_key(self(g)->state, k, (mods & GLFW_MOD_SHIFT) != 0);
+        prt_view_key(w->state, k, (mods & GLFW_MOD_SHIFT) != 0);
 }
 
 static void on_mouse_button(GLFWwindow *g, int button, int action, int mods)
 {
     int b = button == GLFW_MOUSE_BUTTON_LEFT ? 0 : button == GLFW_MOUSE_BUTTON_RIGHT ? 1 : -1;
-    if (b < 0)
+    prt_window *w = self(g);
+    /* A press on the panel is the panel's; releases always end our drags. */
+    if (b < 0 || (action == GLFW_PRESS && w->ui && prt_ui_wants_mouse(w->ui)))
         return;
     double x, y;
     glfwGetCursorPos(g, &x, &y);
-    prt_view_mouse_button(self(g)->state, b, action == GLFW_PRESS, (mods & GLFW_MOD_SHIFT) != 0, x, y);
+    prt_view_mouse_button(w->state, b, action == GLFW_PRESS, (mods & GLFW_MOD_SHIFT) != 0, x, y);
 }
 
 static void on_cursor(GLFWwindow *g, double x, double y)
@@ -76,7 +86,14 @@ static void on_cursor(GLFWwindow *g, double x, double y)
 
 static void on_scroll(GLFWwindow *g, double dx, double dy)
 {
-    prt_view_scroll(self(g)->state, dy);
+    prt_window *w = self(g);
+    if (!(w->ui && prt_ui_wants_mouse(w->ui)))
+        prt_view_scroll(w->state, dy);
+}
+
+static void on_content_scale(GLFWwindow *g, float sx, float sy)
+{
+    self(g)->scale_changed = true;
 }
 
 static void on_resize(GLFWwindow *g, int width, int height)
@@ -112,6 +129,7 @@ bool prt_window_open(prt_window *w, int width, int height, const char *title, pr
     glfwSetCursorPosCallback(w->glfw, on_cursor);
     glfwSetScrollCallback(w->glfw, on_scroll);
     glfwSetFramebufferSizeCallback(w->glfw, on_resize);
+    glfwSetWindowContentScaleCallback(w->glfw, on_content_scale);
     return true;
 }
 
@@ -155,20 +173,24 @@ void prt_window_swapchain_destroy(prt_window *w)
 }
 
 /* An *_SRGB format if there is one (exact encoding in hardware), else an
- * 8-bit UNORM one (the display pass encodes), else whatever comes first. */
-static VkSurfaceFormatKHR choose_format(const VkSurfaceFormatKHR *f, uint32_t n, bool *hw_srgb)
+ * 8-bit UNORM one (the display pass encodes), else whatever comes first;
+ * UNORM first when prefer_unorm (ImGui's colours and blending are sRGB
+ * values, as on a UNORM target). */
+static VkSurfaceFormatKHR choose_format(const VkSurfaceFormatKHR *f, uint32_t n, bool prefer_unorm, bool *hw_srgb)
 {
     static const VkFormat srgb[] = {VK_FORMAT_B8G8R8A8_SRGB, VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_A8B8G8R8_SRGB_PACK32};
     static const VkFormat unorm[] = {VK_FORMAT_B8G8R8A8_UNORM, VK_FORMAT_R8G8B8A8_UNORM,
                                      VK_FORMAT_A8B8G8R8_UNORM_PACK32};
-    for (int pass = 0; pass < 2; pass++)
+    for (int pass = 0; pass < 2; pass++) {
+        bool want_srgb = (pass == 0) != prefer_unorm;
         for (int k = 0; k < 3; k++)
             for (uint32_t i = 0; i < n; i++)
-                if (f[i].format == (pass ? unorm : srgb)[k] &&
+                if (f[i].format == (want_srgb ? srgb : unorm)[k] &&
                     f[i].colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR) {
-                    *hw_srgb = pass == 0;
+                    *hw_srgb = want_srgb;
                     return f[i];
                 }
+    }
     *hw_srgb = false;
     return f[0];
 }
@@ -224,7 +246,7 @@ bool prt_window_swapchain(prt_window *w, prt_gpu *gpu, bool vsync, prt_error *er
     uint32_t nf = 64;
     if (vkGetPhysicalDeviceSurfaceFormatsKHR(gpu->physical, gpu->surface, &nf, formats) < 0 || nf == 0)
         return prt_fail(err, "view: no display: the window surface offers no formats");
-    VkSurfaceFormatKHR fmt = choose_format(formats, nf, &w->hw_srgb);
+    VkSurfaceFormatKHR fmt = choose_format(formats, nf, w->prefer_unorm, &w->hw_srgb);
     w->present_mode = choose_present_mode(gpu->physical, gpu->surface, vsync);
     w->vsync = w->present_mode == VK_PRESENT_MODE_FIFO_KHR;
     /* One image more than the minimum, so that the CPU can record the next
@@ -238,12 +260,15 @@ bool prt_window_swapchain(prt_window *w, prt_gpu *gpu, bool vsync, prt_error *er
     for (uint32_t b = 1; !(caps.supportedCompositeAlpha & alpha) && b; b <<= 1)
         if (caps.supportedCompositeAlpha & b)
             alpha = (VkCompositeAlphaFlagBitsKHR)b;
+    /* Readable where the surface allows it, for --window-png. */
+    w->readable = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
+    VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | (w->readable ? VK_IMAGE_USAGE_TRANSFER_SRC_BIT : 0);
     VkSwapchainKHR old = w->swapchain;
     VkSwapchainCreateInfoKHR sci = {.sType = VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR,
                                     .surface = gpu->surface, .minImageCount = count,
                                     .imageFormat = fmt.format, .imageColorSpace = fmt.colorSpace,
                                     .imageExtent = extent, .imageArrayLayers = 1,
-                                    .imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+                                    .imageUsage = usage,
                                     .imageSharingMode = VK_SHARING_MODE_EXCLUSIVE,
                                     .preTransform = caps.currentTransform, .compositeAlpha = alpha,
                                     .presentMode = w->present_mode, .clipped = VK_TRUE, .oldSwapchain = old};
@@ -288,6 +313,13 @@ void prt_window_close(prt_window *w)
 void prt_window_set_title(prt_window *w, const char *title)
 {
     glfwSetWindowTitle(w->glfw, title);
+}
+
+float prt_window_content_scale(prt_window *w)
+{
+    float sx = 1, sy = 1;
+    glfwGetWindowContentScale(w->glfw, &sx, &sy);
+    return sx > sy ? sx : sy;
 }
 
 void prt_window_framebuffer_size(prt_window *w, int *width, int *height)

@@ -25,10 +25,14 @@
 #define PRT_WINDOW_MAX_IMAGES 8
 
 typedef struct GLFWwindow GLFWwindow;
+typedef struct prt_ui prt_ui;
 
 typedef struct prt_window {
     GLFWwindow *glfw;
     prt_view_state *state;   /* input callbacks drive it; not owned */
+    prt_ui *ui;              /* the panel, or NULL: input it takes is not the view's */
+    bool prefer_unorm;       /* an 8-bit UNORM swapchain before *_SRGB (ImGui blends in sRGB) */
+    bool scale_changed;      /* the content scale changed (monitor, DPI setting) */
     bool resized;            /* framebuffer size changed since the last swapchain */
     VkResult surface_result; /* of glfwCreateWindowSurface, for the error message */
 
@@ -36,6 +40,7 @@ typedef struct prt_window {
     VkSwapchainKHR swapchain;
     VkFormat format;
     bool hw_srgb;            /* *_SRGB format: the hardware encodes on write */
+    bool readable;           /* images have TRANSFER_SRC usage (--window-png) */
     VkExtent2D extent;       /* 0 x 0 while minimised: no swapchain then */
     VkPresentModeKHR present_mode;
     bool vsync;              /* present_mode is FIFO */
@@ -61,6 +66,8 @@ void prt_window_swapchain_destroy(prt_window *w);
 void prt_window_close(prt_window *w);
 
 void prt_window_set_title(prt_window *w, const char *title);
+/* glfwGetWindowContentScale: how much larger than usual text should be. */
+float prt_window_content_scale(prt_window *w);
 void prt_window_framebuffer_size(prt_window *w, int *width, int *height);
 bool prt_window_should_close(prt_window *w);
 bool prt_window_iconified(prt_window *w);

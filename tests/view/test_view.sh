@@ -3,7 +3,8 @@
 # on (PRT_VALIDATION=1: any validation message makes prt view exit 1, and the
 # test also fails on any "vulkan error/warning" line on stderr).
 #
-#   test_view.sh MODE      MODE = screenshot | rotation | switching | weights | resize | no-display
+#   test_view.sh MODE      MODE = screenshot | rotation | switching | weights | window | panel | resize
+#                                 | no-display
 #
 # Each mode bakes the default scene (all three policies, order 3, few samples:
 # noise does not matter, both sides render the same file) and compares
@@ -19,6 +20,10 @@
 #           edge may pick the neighbouring texel).
 # Scripted runs are reproducible: an environment switch waits for the
 # background loader when it comes from --keys.
+# The control panel is hidden in --frames runs unless --ui (or TAB) shows
+# it; panel modes drive it with --ui-script (clicks through ImGui's own
+# input handling) and compare the frame with prt render or with the same
+# change made by keys.
 set -u
 MODE=${1:?mode}
 PRT=${PRT_EXE:?PRT_EXE}
@@ -157,6 +162,63 @@ weights)
     run view "$W/scene.prt" --env "$GRACE" $CAM --keys G,D,D,shift+D,shift+D,G --frames 6 --screenshot "$W/view-1.exr"
     check "weights back to 1, glossy on: equals prt render" rotated "$W/view-1.exr" "$W/render.exr"
     ;;
+window)
+    # The SH window (W key, none -> Hann -> Lanczos -> none) tapers the light:
+    # it changes the frame, and a full cycle gives back the unwindowed one.
+    run render "$W/scene.prt" --env "$GRACE" $CAM -o "$W/render.exr"
+    run view "$W/scene.prt" --env "$GRACE" $CAM --keys W --frames 2 --screenshot "$W/view-hann.exr"
+    check "W (Hann) changes the frame" sh -c "! oiiotool '$W/view-hann.exr' '$W/render.exr' --fail 1e-3 --diff"
+    run view "$W/scene.prt" --env "$GRACE" $CAM --keys W,W,W --frames 3 --screenshot "$W/view-none.exr"
+    check "W x 3 (back to none) equals prt render" exact "$W/view-none.exr" "$W/render.exr"
+    # What the window shows: without the panel, prt render's sRGB preview
+    # (within one 8-bit step); with it, something else where it is drawn.
+    run render "$W/scene.prt" --env "$GRACE" $CAM -o "$W/render.exr" --png "$W/render.png"
+    run view "$W/scene.prt" --env "$GRACE" $CAM --no-ui --frames 2 --window-png "$W/window-noui.png"
+    check "--no-ui --window-png equals prt render --png (1/255)" \
+        sh -c "oiiotool '$W/window-noui.png' --ch R,G,B '$W/render.png' --ch R,G,B --fail 0.0040 --diff"
+    run view "$W/scene.prt" --env "$GRACE" $CAM --ui --frames 4 --window-png "$W/window-ui.png"
+    check "--ui --window-png shows the panel" \
+        sh -c "! oiiotool '$W/window-ui.png' '$W/window-noui.png' --fail 0.05 --failpercent 5 --diff"
+    ;;
+panel)
+    # Panel clicks change the frame as keys and prt render flags do. A
+    # larger window than the other modes: the panel needs room (it scrolls
+    # to a widget below the fold, as a user would).
+    CAMP="--width 480 --height 360 $EYE"
+    run render "$W/scene.prt" --env "$GRACE" $CAMP --policy shadowed -o "$W/render-sh.exr"
+    run render "$W/scene.prt" --env "$GRACE" $CAMP --policy unshadowed -o "$W/render-un.exr"
+    run view "$W/scene.prt" --env "$GRACE" $CAMP --ui --ui-script click:shadowed --frames 8 \
+        --screenshot "$W/view-sh.exr"
+    check "panel: click shadowed equals prt render --policy shadowed" exact "$W/view-sh.exr" "$W/render-sh.exr"
+    run view "$W/scene.prt" --env "$GRACE" $CAMP --ui --ui-script "click:shadowed,set:Diffuse weight=0.5" \
+        --frames 12 --screenshot "$W/view-ui-w.exr"
+    run view "$W/scene.prt" --env "$GRACE" $CAMP --policy shadowed --keys D,D,D,D,D --frames 5 \
+        --screenshot "$W/view-keys-w.exr"
+    check "panel: diffuse weight 0.5 equals five D presses" exact "$W/view-ui-w.exr" "$W/view-keys-w.exr"
+    check "... and differs from the unweighted frame" \
+        sh -c "! oiiotool '$W/view-ui-w.exr' '$W/render-sh.exr' --fail 1e-3 --diff"
+    # TAB in --keys shows the panel; at --ui-scale 2 (the high-DPI layout)
+    # the script still finds its widgets; Hann from the panel equals W.
+    run view "$W/scene.prt" --env "$GRACE" $CAMP --keys TAB --ui-scale 2 --ui-script click:unshadowed \
+        --frames 10 --screenshot "$W/view-un.exr"
+    check "TAB, scale 2, click unshadowed: prt render --policy unshadowed" exact "$W/view-un.exr" "$W/render-un.exr"
+    run view "$W/scene.prt" --env "$GRACE" $CAMP --ui --ui-script click:Hann --frames 8 \
+        --screenshot "$W/view-hann-ui.exr"
+    run view "$W/scene.prt" --env "$GRACE" $CAMP --keys W --frames 2 --screenshot "$W/view-hann-key.exr"
+    check "panel: Hann equals the W key" exact "$W/view-hann-ui.exr" "$W/view-hann-key.exr"
+    # A map picked in the list (scrolled to), and a panel that is hidden:
+    # the script's widget never appears, one line, exit 1.
+    run render "$W/scene.prt" --env "$ENVDIR/pisa.hdr" $CAMP -o "$W/render-pisa.exr"
+    run view "$W/scene.prt" --env "$ENVDIR" $CAMP --ui --ui-script click:pisa.hdr --frames 8 \
+        --screenshot "$W/view-pisa.exr"
+    check "panel: click pisa.hdr in the list equals prt render of pisa" exact "$W/view-pisa.exr" "$W/render-pisa.exr"
+    "$PRT" view "$W/scene.prt" --env "$GRACE" $CAM --ui-script click:shadowed --frames 70 >"$W/hidden.out" \
+        2>"$W/hidden.err"
+    rc=$?
+    check "hidden panel: exit 1" test $rc -eq 1
+    check "hidden panel: one line" sh -c "[ \$(wc -l <'$W/hidden.err') -eq 1 ]"
+    check "... naming the widget" grep -q "^prt: view: --ui-script: no widget 'shadowed'" "$W/hidden.err"
+    ;;
 resize)
     # The window is resized from outside (tests/view/xresize.c, once frames
     # run: the title starts "prt view |"): swapchain and offscreen target are
@@ -169,6 +231,12 @@ resize)
     run view "$W/scene.prt" --env "$GRACE" $CAM --frames 400 --screenshot "$W/view-resized.exr"
     check "the resize helper found the window" wait $helper
     check "after a resize to 200x150: prt render at 200x150" exact "$W/view-resized.exr" "$W/render-200.exr"
+    # The same with the panel shown: it follows the new size.
+    "${PRT_XRESIZE:?}" "prt view |" 200 150 120 &
+    helper=$!
+    run view "$W/scene.prt" --env "$GRACE" $CAM --ui --frames 400 --screenshot "$W/view-resized-ui.exr"
+    check "the resize helper found the window (panel shown)" wait $helper
+    check "panel shown, after a resize: prt render at 200x150" exact "$W/view-resized-ui.exr" "$W/render-200.exr"
     ;;
 *)
     echo "unknown mode $MODE"

@@ -1,8 +1,9 @@
 /* The demo's controls without a window: camera round trip, key bindings,
- * scripted key parsing. */
+ * scripted key parsing, the panel's rotation angles and script parsing. */
 #include "core/rotation.h"
 #include "test.h"
 #include "view/controls.h"
+#include "view/ui_script.h"
 
 static double rot_distance_from_identity(const double r[9])
 {
@@ -58,14 +59,6 @@ int main(void)
     CHECK(s.policy_index == 1, "policy 2 = shadowed: %d", s.policy_index);
 
     prt_view_key(&s, PRT_KEY_E, true);
-    /* With a mask, keys name policies: a file holding shadowed and
-     * interreflected only ignores 1. */
-    prt_view_state_set_policies(&s, 6u, 2);
-    prt_view_key(&s, PRT_KEY_1, false);
-    CHECK(s.policy_index == 2, "unstored policy 1 ignored: %d", s.policy_index);
-    prt_view_key(&s, PRT_KEY_2, false);
-    CHECK(s.policy_index == 1, "policy 2 = shadowed: %d", s.policy_index);
-
     prt_view_key(&s, PRT_KEY_E, true);
     CHECK_NEAR(s.exposure_ev, 1.0, 1e-12, "shift+E raises exposure by 0.5 EV a press");
     prt_view_key(&s, PRT_KEY_G, false);
@@ -109,6 +102,48 @@ int main(void)
     prt_view_state_camera(&s, &back);
     CHECK_NEAR(back.pos[2], cam.pos[2], 1e-9, "reset camera");
 
+    /* Panel and SH window keys. */
+    CHECK(!s.ui_visible && s.sh_window == 0, "panel hidden, no window at first");
+    prt_view_key(&s, PRT_KEY_TAB, false);
+    CHECK(s.ui_visible, "Tab shows the panel");
+    prt_view_key(&s, PRT_KEY_F1, false);
+    CHECK(!s.ui_visible, "F1 hides it");
+    prt_view_key(&s, PRT_KEY_W, false);
+    CHECK(s.sh_window == 1, "W: Hann");
+    prt_view_key(&s, PRT_KEY_W, false);
+    prt_view_key(&s, PRT_KEY_W, false);
+    CHECK(s.sh_window == 0, "W x 3: back to none");
+    CHECK(!prt_view_set_policy(&s, 0) && s.policy_index == 1, "the panel cannot pick an unstored policy");
+    CHECK(prt_view_set_policy(&s, 2) && s.policy_index == 2, "nor miss a stored one");
+
+    /* Angles as the panel shows them: yaw for Right, pitch for Down, and a
+     * round trip through the angles for a general rotation. */
+    double r[9], deg[3], back_r[9];
+    prt_rot_identity(r);
+    for (int k = 0; k < 2; k++) {
+        double q[9], axis[3] = {0, 1, 0};
+        prt_rot_axis_angle(axis, 15, q);
+        prt_rot_mul(q, r, r);
+    }
+    prt_view_rot_to_angles(r, deg);
+    CHECK_NEAR(deg[0], 30, 1e-9, "two Right presses: yaw 30");
+    CHECK_NEAR(deg[1], 0, 1e-9, "pitch 0");
+    CHECK(!signbit(deg[1]) && !signbit(deg[2]), "no negative zeros");
+    double general[3] = {-120, 35, 70};
+    prt_view_rot_from_angles(general, r);
+    prt_view_rot_to_angles(r, deg);
+    for (int i = 0; i < 3; i++)
+        CHECK_NEAR(deg[i], general[i], 1e-9, "angles round trip");
+    prt_view_rot_from_angles(deg, back_r);
+    for (int i = 0; i < 9; i++)
+        CHECK_NEAR(back_r[i], r[i], 1e-12, "rotation round trip");
+    double locked[3] = {40, 90, 0};
+    prt_view_rot_from_angles(locked, r);
+    prt_view_rot_to_angles(r, deg);
+    prt_view_rot_from_angles(deg, back_r);
+    for (int i = 0; i < 9; i++)
+        CHECK_NEAR(back_r[i], r[i], 1e-9, "gimbal lock: same rotation");
+
     prt_view_key(&s, PRT_KEY_Q, false);
     CHECK(s.quit, "Q quits");
 
@@ -123,5 +158,24 @@ int main(void)
           "parsed sequence");
     CHECK(!prt_view_parse_keys("RIGHT,bogus", keys, shift, 8, &n, &err), "unknown key rejected");
     CHECK(strstr(err.message, "bogus") != NULL, "message names the key: %s", err.message);
+    CHECK(prt_view_parse_keys("tab,F1,w", keys, shift, 8, &n, &err) && n == 3 && keys[0] == PRT_KEY_TAB &&
+              keys[1] == PRT_KEY_F1 && keys[2] == PRT_KEY_W,
+          "tab, f1, w parse");
+
+    /* Panel scripts. */
+    static prt_ui_script us;
+    CHECK(prt_ui_script_parse("click:shadowed,set:Diffuse weight=0.5,wait,click:pisa.hdr", &us, &err),
+          "script parses: %s", err.message);
+    CHECK(us.count == 4 && us.actions[0].kind == PRT_UI_CLICK && strcmp(us.actions[0].name, "shadowed") == 0 &&
+              us.actions[1].kind == PRT_UI_SET && strcmp(us.actions[1].name, "Diffuse weight") == 0 &&
+              us.actions[1].value == 0.5 && us.actions[2].kind == PRT_UI_WAIT,
+          "parsed actions");
+    CHECK(prt_ui_script_frames(&us) == 10, "3 frames a click, 1 a wait: %d", prt_ui_script_frames(&us));
+    CHECK(!prt_ui_script_parse("click:shadowed,drag:x", &us, &err) && strstr(err.message, "drag:x"),
+          "unknown action named: %s", err.message);
+    CHECK(!prt_ui_script_parse("set:Exposure=bright", &us, &err) && strstr(err.message, "bright"),
+          "bad value named: %s", err.message);
+    CHECK(!prt_ui_script_parse("set:Exposure", &us, &err), "set needs a value");
+    CHECK(!prt_ui_script_parse("click:", &us, &err), "click needs a name");
     return prt_test_end("test_view_controls");
 }
