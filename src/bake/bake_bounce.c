@@ -10,19 +10,7 @@
 
 #include "bake/bake_internal.h"
 
-/* ---- Kernels ------------------------------------------------------------- */
-
-/* m (n2 rows of n2p) += a e^T for a full matrix. */
-PRT_SIMD_CLONES static void rank1_full(float *m, int n2, int n2p, const float *a, const float *e)
-{
-    const v8f *ev = (const v8f *)e;
-    for (int j = 0; j < n2; j++) {
-        v8f aj = {a[j], a[j], a[j], a[j], a[j], a[j], a[j], a[j]};
-        v8f *row = (v8f *)(m + (size_t)j * n2p);
-        for (int kb = 0; kb < (n2p >> 3); kb++)
-            row[kb] += aj * ev[kb];
-    }
-}
+/* ---- Exit transfer at hits ---------------------------------------------- */
 
 /* eq[c][k] (3 rows of n2p) = exit transfer of the previous bounce at a hit
  * (e_prev rows are n2p long, zero padded). */
@@ -116,21 +104,30 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
     memset(ts->acc_i, 0, sizeof(float) * 3 * n2p);
     if (glossy)
         memset(ts->gm_i, 0, sizeof(float) * 3 * n2 * n2p);
-    float dir[3];
-    for (uint32_t h = 0; h < n; h++) {
-        prt_bake_interpolate_exit(c, &ts->ph[h], ts->eq);
-        float w = 1.0f;
-        if (f.uniform) {
-            float z = prt_bake_frame_dir(&f, &c->tab, (int)ts->ps[h], dir);
-            w = 2.0f * z;
-            if (glossy) {
-                prt_bake_sh_eval(&c->sh, dir, ts->y);
-                for (int ch = 0; ch < 3; ch++)
-                    rank1_full(ts->gm_i + (size_t)ch * n2 * n2p, n2, n2p, ts->y, ts->eq + ch * n2p);
+    /* In batches: the hits' exit transfer (rows of 3 * n2p in ts->eq) and,
+     * for the glossy sums, their directions' SH values (ts->y). */
+    const int es = 3 * n2p;
+    float w[PRT_BAKE_BATCH], x[PRT_BAKE_BATCH], y[PRT_BAKE_BATCH], z[PRT_BAKE_BATCH];
+    for (uint32_t h0 = 0; h0 < n; h0 += PRT_BAKE_BATCH) {
+        const int nb = n - h0 < PRT_BAKE_BATCH ? (int)(n - h0) : PRT_BAKE_BATCH;
+        for (int r = 0; r < nb; r++) {
+            prt_bake_interpolate_exit(c, &ts->ph[h0 + r], ts->eq + (size_t)r * es);
+            w[r] = 1.0f;
+            if (f.uniform) {
+                float dir[3];
+                w[r] = 2.0f * prt_bake_frame_dir(&f, &c->tab, (int)ts->ps[h0 + r], dir);
+                x[r] = dir[0];
+                y[r] = dir[1];
+                z[r] = dir[2];
             }
         }
-        for (int k = 0; k < 3 * n2p; k++)
-            ts->acc_i[k] += w * ts->eq[k];
+        if (glossy && f.uniform) {
+            prt_bake_sh_eval_batch(&c->sh, nb, x, y, z, ts->y, n2p);
+            for (int ch = 0; ch < 3; ch++)
+                prt_bake_rank_full(ts->gm_i + (size_t)ch * n2 * n2p, n2, n2p, ts->y, n2p, ts->eq + ch * n2p, es,
+                                   nb);
+        }
+        prt_bake_accumulate(ts->acc_i, es, ts->eq, w, nb);
     }
     const float inv = 1.0f / (float)S;
     for (int ch = 0; ch < 3; ch++)

@@ -4,6 +4,7 @@
  * (one section per file). Not a public header.
  *
  * Files: bake.c (prt_bake, set-up, outputs), bake_points.c (bake points),
+ * bake_kernels.c (batched SH values and glossy sums),
  * bake_passes.c (passes on prt_parallel_for, progress), bake_buried.c (buried points),
  * bake_trace.c (pass 0 and stored hits), bake_bounce.c (bounce passes),
  * bake_variance.c (error estimate), bake_embree.c, bake_samples.c. */
@@ -138,6 +139,34 @@ typedef struct prt_bake_sh {
 void prt_bake_sh_init(prt_bake_sh *t, int order);
 void prt_bake_sh_eval(const prt_bake_sh *t, const float dir[3], float *out);
 
+/* ---- Vector kernels (bake_kernels.c) -------------------------------------- */
+
+/* Rays per batch: the passes gather this many rays' SH values (and exit
+ * transfer) before the kernels sum them. Any size gives the same bits. */
+#define PRT_BAKE_BATCH 32
+
+/* SH values of n directions (x, y, z arrays), row r at out + r * stride:
+ * the bits of prt_bake_sh_eval for each direction. Leaves out's other
+ * columns (the zero padding) untouched. */
+void prt_bake_sh_eval_batch(const prt_bake_sh *t, int n, const float *x, const float *y, const float *z,
+                            float *out, int stride);
+/* prt_bake_frame_dir for samples s0 .. s0 + n - 1 of f (the same bits):
+ * directions to x, y, z, weights (uniform: 2 cos theta, else 1) to w; the
+ * arrays hold n rounded up to 8. */
+void prt_bake_frame_dirs(const prt_bake_frame *f, const prt_bake_samples *tab, int s0, int n, float *x, float *y,
+                         float *z, float *w);
+/* acc (n2p floats) += w_r y_r for the n rows y_r = y + r * n2p (32-byte
+ * aligned), in row order. */
+void prt_bake_accumulate(float *acc, int n2p, const float *y, const float *w, int n);
+/* m (n2 rows of n2p, 32-byte aligned) += y_r y_r^T for the n rows y_r of y
+ * (n2p floats each, 32-byte aligned, zero padded), on and above the diagonal
+ * in blocks of 8 columns. Each entry adds the rays' products one after
+ * another in r order: the bits of n rank-1 updates. */
+void prt_bake_rank_upper(float *m, int n2, int n2p, const float *y, int n);
+/* m (n2 rows of n2p) += a_r e_r^T for the rows a_r = a + r * as and
+ * e_r = e + r * es (32-byte aligned), full matrix, rays in r order. */
+void prt_bake_rank_full(float *m, int n2, int n2p, const float *a, int as, const float *e, int es, int n);
+
 /* ---- The context of one bake (bake.c) ------------------------------------- */
 
 #define PRT_BAKE_CHUNK 64             /* bake points per work item */
@@ -146,11 +175,11 @@ void prt_bake_sh_eval(const prt_bake_sh *t, const float dir[3], float *out);
 /* may_alias: the kernels read and write float arrays through this type. */
 typedef float v8f __attribute__((vector_size(32), may_alias));
 
-/* Kernels compiled for AVX2 + FMA too, picked at load time where the CPU has
+/* Kernels compiled for AVX-512 and AVX2 + FMA too, picked at load time where the CPU has
  * them (GCC/clang function multi-versioning). They are element-wise, and the
  * build's -ffp-contract=off keeps every clone rounding as the default one. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && !defined(PRT_NO_SIMD_CLONES)
-#define PRT_SIMD_CLONES __attribute__((target_clones("avx2,fma", "default")))
+#define PRT_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2,fma", "default")))
 #else
 #define PRT_SIMD_CLONES
 #endif
@@ -181,10 +210,11 @@ enum {
 
 /* The buffers of one worker thread, kept over all passes. */
 typedef struct prt_bake_thread {
-    float *y;                 /* n2p SH values (zero padded) */
+    float *y;                 /* PRT_BAKE_BATCH rows of n2p SH values (zero padded) */
+    float *y2;                /* the same, the unblocked rays' */
     float *acc_u, *acc_s;     /* n2p diffuse sums */
     float *acc_i;             /* 3 * n2p */
-    float *eq;                /* 3 * n2p interpolated exit transfer */
+    float *eq;                /* PRT_BAKE_BATCH rows of 3 * n2p interpolated exit transfer */
     float *gm_u, *gm_s;       /* n2 x n2p glossy sums (upper triangle) */
     float *gm_i;              /* 3 x n2 x n2p */
     prt_bake_hit *tmp_recs;   /* the chunk being traced */

@@ -18,6 +18,7 @@
 void prt_bake_thread_free(prt_bake_thread *t)
 {
     free(t->y);
+    free(t->y2);
     free(t->acc_u);
     free(t->acc_s);
     free(t->acc_i);
@@ -38,11 +39,13 @@ bool prt_bake_thread_init(prt_bake_ctx *c, prt_bake_thread *t)
 {
     memset(t, 0, sizeof *t);
     size_t n2p = (size_t)c->n2p, n2 = (size_t)c->n2;
-    t->y = prt_bake_aligned_zalloc(sizeof(float) * n2p);
+    const size_t batch = PRT_BAKE_BATCH;
+    t->y = prt_bake_aligned_zalloc(sizeof(float) * batch * n2p);
+    t->y2 = prt_bake_aligned_zalloc(sizeof(float) * batch * n2p);
     t->acc_u = prt_bake_aligned_zalloc(sizeof(float) * n2p);
     t->acc_s = prt_bake_aligned_zalloc(sizeof(float) * n2p);
     t->acc_i = prt_bake_aligned_zalloc(sizeof(float) * 3 * n2p);
-    t->eq = prt_bake_aligned_zalloc(sizeof(float) * 3 * n2p);
+    t->eq = prt_bake_aligned_zalloc(sizeof(float) * batch * 3 * n2p);
     bool glossy = c->G > 0;
     t->gm_u = glossy ? prt_bake_aligned_zalloc(sizeof(float) * n2 * n2p) : NULL;
     t->gm_s = glossy ? prt_bake_aligned_zalloc(sizeof(float) * n2 * n2p) : NULL;
@@ -52,7 +55,7 @@ bool prt_bake_thread_init(prt_bake_ctx *c, prt_bake_thread *t)
     t->ps = malloc(sizeof(uint32_t) * (size_t)c->S);
     t->vd = calloc(2 * 5 * n2, sizeof(double));
     t->vg = glossy ? calloc(2 * 5 * n2 * n2, sizeof(double)) : NULL;
-    if (!t->y || !t->acc_u || !t->acc_s || !t->acc_i || !t->eq || !t->tmp_mask || !t->ph || !t->ps ||
+    if (!t->y || !t->y2 || !t->acc_u || !t->acc_s || !t->acc_i || !t->eq || !t->tmp_mask || !t->ph || !t->ps ||
         !t->vd || (glossy && (!t->gm_u || !t->gm_s || !t->gm_i || !t->vg))) {
         prt_bake_thread_free(t);
         return false;

@@ -70,21 +70,6 @@ bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3]
     return r.tfar < 0.0f;
 }
 
-/* ---- Kernel -------------------------------------------------------------- */
-
-/* m (rows of n2p floats, 32-byte aligned) += y y^T on and above the diagonal,
- * in blocks of 8 columns. */
-PRT_SIMD_CLONES static void rank1_upper(float *m, int n2, int n2p, const float *y)
-{
-    for (int j = 0; j < n2; j++) {
-        v8f yj = {y[j], y[j], y[j], y[j], y[j], y[j], y[j], y[j]};
-        v8f *row = (v8f *)(m + (size_t)j * n2p);
-        const v8f *yv = (const v8f *)y;
-        for (int kb = j >> 3; kb < (n2p >> 3); kb++)
-            row[kb] += yj * yv[kb];
-    }
-}
-
 /* ---- Pass 0 -------------------------------------------------------------- */
 
 static void store_glossy(const prt_bake_ctx *c, const float *acc, float scale, float *out)
@@ -95,12 +80,24 @@ static void store_glossy(const prt_bake_ctx *c, const float *acc, float scale, f
             out[j * n2 + k] = scale * (k >= j ? acc[j * n2p + k] : acc[k * n2p + j]);
 }
 
-static void accumulate_unshadowed(const prt_bake_ctx *c, prt_bake_thread *ts, float w, bool glossy)
+/* The directions of samples s0 .. s0 + n - 1 of frame f, their weights. */
+typedef struct ray_batch {
+    int n;
+    float x[PRT_BAKE_BATCH], y[PRT_BAKE_BATCH], z[PRT_BAKE_BATCH], w[PRT_BAKE_BATCH];
+} ray_batch;
+
+static void batch_dirs(const prt_bake_frame *f, const prt_bake_samples *tab, int s0, int n, ray_batch *b)
 {
-    for (int i = 0; i < c->n2; i++)
-        ts->acc_u[i] += w * ts->y[i];
+    b->n = n;
+    prt_bake_frame_dirs(f, tab, s0, n, b->x, b->y, b->z, b->w);
+}
+
+/* The unshadowed sums of batch b (SH values in ts->y). */
+static void accumulate_unshadowed(const prt_bake_ctx *c, prt_bake_thread *ts, const ray_batch *b, bool glossy)
+{
+    prt_bake_accumulate(ts->acc_u, c->n2p, ts->y, b->w, b->n);
     if (glossy)
-        rank1_upper(ts->gm_u, c->n2, c->n2p, ts->y);
+        prt_bake_rank_upper(ts->gm_u, c->n2, c->n2p, ts->y, b->n);
 }
 
 /* The unshadowed sums of moved point p from its vertex's own origin and
@@ -111,12 +108,31 @@ static void unshadowed_at_vertex(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t 
     prt_bake_frame f;
     int uniform = p < c->V && c->glossy_slot[p] >= 0;
     prt_bake_frame_init(&f, home, home + 3, c->seed, p, uniform);
-    float dir[3];
-    for (int s = 0; s < c->S; s++) {
-        float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
-        prt_bake_sh_eval(&c->sh, dir, ts->y);
-        accumulate_unshadowed(c, ts, f.uniform ? 2.0f * z : 1.0f, glossy);
+    ray_batch b;
+    for (int s0 = 0; s0 < c->S; s0 += PRT_BAKE_BATCH) {
+        batch_dirs(&f, &c->tab, s0, c->S - s0 < PRT_BAKE_BATCH ? c->S - s0 : PRT_BAKE_BATCH, &b);
+        prt_bake_sh_eval_batch(&c->sh, b.n, b.x, b.y, b.z, ts->y, c->n2p);
+        accumulate_unshadowed(c, ts, &b, glossy);
     }
+}
+
+/* Records hit rec of sample s in the chunk being traced. */
+static void record_hit(prt_bake_thread *ts, uint64_t *mask, int s, const prt_bake_hit *rec)
+{
+    if (ts->tmp_failed)
+        return;
+    if (ts->tmp_n == ts->tmp_cap) {
+        size_t cap = ts->tmp_cap ? 2 * ts->tmp_cap : 4096;
+        prt_bake_hit *nr = realloc(ts->tmp_recs, cap * sizeof(prt_bake_hit));
+        if (!nr) {
+            ts->tmp_failed = 1; /* this chunk's bounces re-trace */
+            return;
+        }
+        ts->tmp_recs = nr;
+        ts->tmp_cap = cap;
+    }
+    ts->tmp_recs[ts->tmp_n++] = *rec;
+    mask[s >> 6] |= 1ull << (s & 63);
 }
 
 static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32_t li)
@@ -135,61 +151,64 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
     int32_t g = p < c->V ? c->glossy_slot[p] : -1;
     memset(ts->acc_u, 0, sizeof(float) * n2p);
     memset(ts->acc_s, 0, sizeof(float) * n2p);
-    if (g >= 0) {
-        memset(ts->gm_u, 0, sizeof(float) * n2 * n2p);
-        memset(ts->gm_s, 0, sizeof(float) * n2 * n2p);
-    }
     /* A moved buried point keeps its unshadowed transfer at the vertex
      * (it ignores geometry, and an unshadowed-only bake moves nothing). */
     const bool moved = c->buried.state[p] == 2, want_u = c->want_u && !moved;
     const bool glossy_u = g >= 0 && c->want_u;
     const bool glossy_s = g >= 0 && (c->want_s || c->want_i);
+    if (glossy_u)
+        memset(ts->gm_u, 0, sizeof(float) * n2 * n2p);
+    if (glossy_s)
+        memset(ts->gm_s, 0, sizeof(float) * n2 * n2p);
     if (moved && c->want_u)
         unshadowed_at_vertex(c, ts, p, glossy_u);
     uint64_t rays = 0;
-    float dir[3];
-    for (int s = 0; s < S; s++) {
-        float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
-        float w = f.uniform ? 2.0f * z : 1.0f;
+    ray_batch b, open; /* open: the batch's unblocked rays */
+    struct RTCIntersectContext ictx;
+    rtcInitIntersectContext(&ictx);
+    struct RTCRay ray;
+    prt_bake_ray_init(&ray, f.origin, f.n);
+    for (int s0 = 0; s0 < S; s0 += PRT_BAKE_BATCH) {
+        batch_dirs(&f, &c->tab, s0, S - s0 < PRT_BAKE_BATCH ? S - s0 : PRT_BAKE_BATCH, &b);
         if (want_u) {
-            prt_bake_sh_eval(&c->sh, dir, ts->y);
-            accumulate_unshadowed(c, ts, w, glossy_u);
+            prt_bake_sh_eval_batch(&c->sh, b.n, b.x, b.y, b.z, ts->y, n2p);
+            accumulate_unshadowed(c, ts, &b, glossy_u);
         }
         if (!c->trace)
             continue;
-        rays++;
-        bool blocked;
-        if (record) {
-            prt_bake_hit rec;
-            int h = prt_bake_trace_hit(c, f.origin, dir, &rec);
-            blocked = h != 0;
-            if (h == 1 && !ts->tmp_failed) {
-                if (ts->tmp_n == ts->tmp_cap) {
-                    size_t cap = ts->tmp_cap ? 2 * ts->tmp_cap : 4096;
-                    prt_bake_hit *nr = realloc(ts->tmp_recs, cap * sizeof(prt_bake_hit));
-                    if (!nr)
-                        ts->tmp_failed = 1; /* this chunk's bounces re-trace */
-                    else {
-                        ts->tmp_recs = nr;
-                        ts->tmp_cap = cap;
-                    }
-                }
-                if (!ts->tmp_failed) {
-                    ts->tmp_recs[ts->tmp_n++] = rec;
-                    mask[s >> 6] |= 1ull << (s & 63);
-                }
+        rays += (uint64_t)b.n;
+        open.n = 0;
+        for (int r = 0; r < b.n; r++) {
+            bool blocked;
+            if (record) {
+                const float dir[3] = {b.x[r], b.y[r], b.z[r]};
+                prt_bake_hit rec;
+                int h = prt_bake_trace_hit(c, f.origin, dir, &rec);
+                blocked = h != 0;
+                if (h == 1)
+                    record_hit(ts, mask, s0 + r, &rec);
+            } else { /* prt_bake_trace_occluded, the ray set up once per point */
+                ray.dir_x = b.x[r];
+                ray.dir_y = b.y[r];
+                ray.dir_z = b.z[r];
+                ray.tfar = INFINITY;
+                rtcOccluded1(c->dev.scene, &ictx, &ray);
+                blocked = ray.tfar < 0.0f;
             }
-        } else {
-            blocked = prt_bake_trace_occluded(c, f.origin, dir);
+            if (blocked)
+                continue;
+            if (want_u) /* its SH values are row r of ts->y */
+                memcpy(ts->y2 + (size_t)open.n * n2p, ts->y + (size_t)r * n2p, sizeof(float) * n2p);
+            open.x[open.n] = b.x[r];
+            open.y[open.n] = b.y[r];
+            open.z[open.n] = b.z[r];
+            open.w[open.n++] = b.w[r];
         }
-        if (!blocked) {
-            if (!want_u) /* blocked rays need no SH values */
-                prt_bake_sh_eval(&c->sh, dir, ts->y);
-            for (int i = 0; i < n2; i++)
-                ts->acc_s[i] += w * ts->y[i];
-            if (glossy_s)
-                rank1_upper(ts->gm_s, n2, n2p, ts->y);
-        }
+        if (!want_u) /* blocked rays need no SH values */
+            prt_bake_sh_eval_batch(&c->sh, open.n, open.x, open.y, open.z, ts->y2, n2p);
+        prt_bake_accumulate(ts->acc_s, n2p, ts->y2, open.w, open.n);
+        if (glossy_s)
+            prt_bake_rank_upper(ts->gm_s, n2, n2p, ts->y2, open.n);
     }
     ts->tmp_start[li + 1] = (uint32_t)ts->tmp_n;
     atomic_fetch_add_explicit(&c->rays, rays, memory_order_relaxed);

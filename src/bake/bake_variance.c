@@ -86,20 +86,32 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
         }
         if (!glossy)
             continue;
+        /* Only the wanted entries; with a blocked ray every shadowed
+         * product is 0 and adding it would change no sum (they start at
+         * +0, so never -0): skipped. */
         const double tp = 2 * M_PI;
-        for (int j = 0; j < n2; j++)
+        const bool sum_u = k0 == 0, sum_s = k0 <= 1 && k1 > 1 && (h == 0 || k1 == 5), sum_i = k1 == 5;
+        for (int j = 0; j < n2; j++) {
+            const double yj = tp * ts->y[j];
             for (int k = 0; k < n2; k++) {
-                double x[5];
-                x[0] = tp * ts->y[j] * ts->y[k];
-                x[1] = vis * x[0];
-                for (int ch = 0; ch < 3; ch++)
-                    x[2 + ch] = x[1] + (h == 1 ? tp * ts->y[j] * ts->eq[ch * n2p + k] : 0.0);
-                size_t e = (size_t)j * n2 + k;
-                for (int q = k0; q < k1; q++) {
-                    sg[q * n4 + e] += x[q];
-                    qg[q * n4 + e] += x[q] * x[q];
+                const double x0 = yj * ts->y[k], x1 = vis * x0;
+                const size_t e = (size_t)j * n2 + k;
+                if (sum_u) {
+                    sg[e] += x0;
+                    qg[e] += x0 * x0;
                 }
+                if (sum_s) {
+                    sg[n4 + e] += x1;
+                    qg[n4 + e] += x1 * x1;
+                }
+                if (sum_i)
+                    for (int ch = 0; ch < 3; ch++) {
+                        const double x = x1 + (h == 1 ? yj * ts->eq[ch * n2p + k] : 0.0);
+                        sg[(2 + ch) * n4 + e] += x;
+                        qg[(2 + ch) * n4 + e] += x * x;
+                    }
             }
+        }
     }
     /* var of the mean = (sum x^2 - (sum x)^2 / S) / (S (S - 1)) */
     const double norm = 1.0 / ((double)S * (S - 1));
