@@ -176,9 +176,13 @@ void prt_bake_rank_full(float *m, int n2, int n2p, const float *a, int as, const
 typedef float v8f __attribute__((vector_size(32), may_alias));
 
 /* Kernels compiled for AVX-512 and AVX2 + FMA too, picked at load time where the CPU has
- * them (GCC/clang function multi-versioning). They are element-wise, and the
- * build's -ffp-contract=off keeps every clone rounding as the default one. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && !defined(PRT_NO_SIMD_CLONES)
+ * them (GCC function multi-versioning). They are element-wise, and the
+ * build's -ffp-contract=off keeps every clone rounding as the default one.
+ * Not under clang (the fuzz build): clang 14 wants the attribute on every
+ * declaration of an extern multiversioned function, and the baseline code
+ * gives the same results anyway. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(PRT_NO_SIMD_CLONES)
 #define PRT_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2,fma", "default")))
 #else
 #define PRT_SIMD_CLONES

@@ -1,11 +1,24 @@
 /* CPU model and Embree kernel selection (core/cpu.h). */
 #include "core/cpu.h"
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <cpuid.h>
+#endif
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 const char *const prt_embree_isa_names[PRT_EMBREE_ISA_COUNT] = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
+
+#if defined(__x86_64__) || defined(__i386__)
+/* LZCNT (AMD's ABM bit, CPUID 0x80000001 ECX bit 5): clang's __builtin_cpu_supports knows no name for it. */
+static bool has_lzcnt(void)
+{
+    unsigned a, b, c, d;
+    return __get_cpuid(0x80000001u, &a, &b, &c, &d) && (c & (1u << 5));
+}
+#endif
 
 bool prt_cpu_has_embree_isa(int i)
 {
@@ -20,7 +33,7 @@ bool prt_cpu_has_embree_isa(int i)
         return prt_cpu_has_embree_isa(1) && __builtin_cpu_supports("avx");
     case 3: /* Embree's AVX2 also needs FMA3, BMI1/2 and LZCNT (abm) */
         return prt_cpu_has_embree_isa(2) && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-               __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("abm");
+               __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") && has_lzcnt();
     case 4: /* the Skylake-X set */
         return prt_cpu_has_embree_isa(3) && __builtin_cpu_supports("avx512f") &&
                __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&

@@ -59,9 +59,11 @@ static void shading(const prt_panel_model *m, prt_view_state *s)
         s->glossy_on = glossy;
         s->changed = true;
     }
-    if (prt_ui_slider("Diffuse weight", &s->diffuse_weight, 0, 4, "%.2f") |
-        prt_ui_slider("Glossy weight", &s->glossy_weight, 0, 4, "%.2f") |
-        prt_ui_slider("Exposure", &s->exposure_ev, -16, 16, "%+.1f EV"))
+    /* Every slider is drawn each frame (no short circuit). */
+    bool moved = prt_ui_slider("Diffuse weight", &s->diffuse_weight, 0, 4, "%.2f");
+    moved = prt_ui_slider("Glossy weight", &s->glossy_weight, 0, 4, "%.2f") || moved;
+    moved = prt_ui_slider("Exposure", &s->exposure_ev, -16, 16, "%+.1f EV") || moved;
+    if (moved)
         s->changed = true;
     prt_ui_label("SH window");
     for (int w = 0; w < 3; w++) {

@@ -46,6 +46,7 @@ static void item_fn(void *user, int thread, size_t item)
     volatile double x = 0; /* a little work, so that threads overlap */
     for (int k = 0; k < 200; k++)
         x += (double)k * (double)item;
+    (void)x;
     if (r->sleep_ns) {
         struct timespec ts = {0, r->sleep_ns};
         nanosleep(&ts, NULL);
