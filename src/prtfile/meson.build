@@ -1,1 +1,1 @@
-prt_sources += files('transfer.c', 'prtfile.c', 'half.c')
+prt_sources += files('transfer.c', 'prtfile.c', 'half.c', 'cpca.c')

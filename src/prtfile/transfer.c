@@ -11,6 +11,8 @@ void prt_transfer_free(prt_transfer *t)
     free(t->diffuse);
     free(t->glossy_slot);
     free(t->glossy);
+    prt_cpca_destroy(&t->glossy_cpca);
+    prt_cpca_destroy(&t->diffuse_cpca);
     memset(t, 0, sizeof *t);
 }
 

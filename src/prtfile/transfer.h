@@ -18,6 +18,8 @@
 
 #include <stdint.h>
 
+#include "prtfile/cpca.h"
+
 typedef enum prt_policy {
     PRT_POLICY_UNSHADOWED = 0,
     PRT_POLICY_SHADOWED = 1,
@@ -42,6 +44,11 @@ typedef struct prt_transfer {
      * error measured when the file was written, |half(x) - x| / max(|x|, 2^-14)
      * over all diffuse and glossy entries. */
     float half_max_rel_error, half_rms_rel_error;
+    /* Clustered-PCA forms (prtfile/cpca.h, src/compress), NULL when not
+     * compressed. When set, this is what the file stores and the renderer
+     * relights; a transfer read from a file has no dense glossy array then
+     * (glossy NULL) and a dense diffuse array rebuilt from diffuse_cpca. */
+    prt_cpca *glossy_cpca, *diffuse_cpca;
 } prt_transfer;
 
 void prt_transfer_free(prt_transfer *t);

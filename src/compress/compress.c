@@ -1,0 +1,202 @@
+/* A transfer's compression (compress.h): which arrays, what K and P (the
+ * --target-error search), and the expansion back to dense arrays. */
+#include "compress/compress.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "compress/cpca_kernels.h"
+#include "core/parallel.h"
+#include "core/timer.h"
+
+typedef struct truncation {
+    const prt_cpca *c;
+    const float *X;
+    double *centred2; /* per item: |x - mu|^2 */
+} truncation;
+
+static void centred_fn(void *user, int thread, size_t item)
+{
+    truncation *t = user;
+    const prt_cpca *c = t->c;
+    const float *mu = c->basis + (size_t)c->cluster[item] * (c->pca + 1) * c->dim;
+    t->centred2[item] = prt_cpca_dist2(t->X + item * c->dim, mu, c->dim);
+}
+
+/* Relative errors of c truncated to its first p = 0 .. P basis vectors
+ * (orthonormal, so dropping direction q adds w_q^2 to an item's residual). */
+static bool truncation_errors(const prt_cpca *c, const float *X, int threads, double *rel)
+{
+    truncation t = {c, X, malloc(sizeof(double) * c->items)};
+    if (!t.centred2)
+        return false;
+    prt_parallel_for(threads, c->items, centred_fn, &t, NULL, NULL);
+    double x2 = 0;
+    for (uint32_t i = 0; i < c->items; i++)
+        x2 += prt_cpca_dot(X + (size_t)i * c->dim, X + (size_t)i * c->dim, c->dim);
+    for (uint32_t p = 0; p <= c->pca; p++) {
+        double r = 0;
+        for (uint32_t i = 0; i < c->items; i++) {
+            double e = t.centred2[i];
+            for (uint32_t q = 0; q < p; q++) {
+                double w = c->weights[(size_t)i * c->pca + q];
+                e -= w * w;
+            }
+            r += e > 0 ? e : 0;
+        }
+        rel[p] = x2 > 0 ? sqrt(r / x2) : 0;
+    }
+    free(t.centred2);
+    return true;
+}
+
+static bool fit_measured(const float *X, uint32_t n, uint32_t dim, uint32_t K, uint32_t P,
+                         const prt_compress_params *p, const char *what, prt_cpca *out, prt_compress_stats *st,
+                         prt_error *err)
+{
+    char stage[64];
+    snprintf(stage, sizeof stage, "%s K=%u P=%u", what, K, P);
+    int iters = 0;
+    if (!prt_cpca_fit(X, n, dim, K, P, p, stage, out, &iters, err))
+        return false;
+    prt_cpca_measure(out, X, p->threads);
+    if (st) {
+        st->fits++;
+        st->iterations = iters;
+    }
+    return true;
+}
+
+/* The smallest P at K meeting p->target_error; K doubles (up to n, where
+ * P = 0 is exact) when even the cap misses. A fit at the cap gives the
+ * errors of all smaller P on its clusters; the fit at the chosen P (its own
+ * clusters) is then checked and P raised while it misses. */
+static bool fit_to_target(const float *X, uint32_t n, uint32_t dim, uint32_t K, uint32_t cap,
+                          const prt_compress_params *p, const char *what, prt_cpca *out, prt_compress_stats *st,
+                          prt_error *err)
+{
+    double target = p->target_error;
+    for (;;) {
+        prt_cpca probe;
+        if (!fit_measured(X, n, dim, K, cap, p, what, &probe, st, err))
+            return false;
+        double rel[PRT_CPCA_MAX_PCA + 1];
+        if (!truncation_errors(&probe, X, p->threads, rel)) {
+            prt_cpca_free(&probe);
+            return prt_fail(err, "compress: out of memory");
+        }
+        uint32_t P = 0;
+        while (P < cap && rel[P] > target)
+            P++;
+        bool found = false;
+        if (P == cap && probe.rel_error <= target) {
+            *out = probe;
+            found = true;
+        } else {
+            prt_cpca_free(&probe);
+            for (; !found && P <= cap && rel[P] <= target; P++) {
+                if (!fit_measured(X, n, dim, K, P, p, what, out, st, err))
+                    return false;
+                if (out->rel_error <= target)
+                    found = true;
+                else
+                    prt_cpca_free(out);
+            }
+            P--;
+        }
+        if (found) {
+            /* Fits of their own at fewer directions can do better than the
+             * truncations said: go down while they still meet the target. */
+            while (P > 0) {
+                prt_cpca less;
+                if (!fit_measured(X, n, dim, K, P - 1, p, what, &less, st, err)) {
+                    prt_cpca_free(out);
+                    return false;
+                }
+                if (less.rel_error > target) {
+                    prt_cpca_free(&less);
+                    break;
+                }
+                prt_cpca_free(out);
+                *out = less;
+                P--;
+            }
+            return true;
+        }
+        if (K == n)
+            return prt_fail(err, "compress: %s: cannot reach relative error %g even with one cluster per item",
+                            what, target);
+        K = K > n / 2 ? n : 2 * K;
+    }
+}
+
+static bool compress_array(const float *X, uint32_t n, uint32_t dim, const prt_compress_params *p,
+                           const char *what, prt_cpca **slot, prt_compress_stats *st, prt_error *err)
+{
+    uint32_t K = p->clusters ? p->clusters : PRT_COMPRESS_DEFAULT_CLUSTERS;
+    if (K > n)
+        K = n;
+    uint32_t cap = p->pca >= 0 ? (uint32_t)p->pca : p->target_error > 0 ? PRT_CPCA_MAX_PCA : PRT_COMPRESS_DEFAULT_PCA;
+    if (cap > dim)
+        cap = dim;
+    if (cap > PRT_CPCA_MAX_PCA)
+        return prt_fail(err, "compress: --pca %u: at most %d basis vectors", cap, PRT_CPCA_MAX_PCA);
+    prt_cpca *c = calloc(1, sizeof *c);
+    if (!c)
+        return prt_fail(err, "compress: out of memory");
+    bool ok = p->target_error > 0 ? fit_to_target(X, n, dim, K, cap, p, what, c, st, err)
+                                  : fit_measured(X, n, dim, K, cap, p, what, c, st, err);
+    if (!ok) {
+        free(c);
+        return false;
+    }
+    prt_cpca_destroy(slot);
+    *slot = c;
+    return true;
+}
+
+bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st, prt_error *err)
+{
+    double t0 = prt_now_seconds();
+    if (st) {
+        memset(st, 0, sizeof *st);
+        st->threads = p->threads > 0 ? p->threads : prt_parallel_default_threads();
+    }
+    uint32_t n2 = (uint32_t)(t->order * t->order), ch = (uint32_t)t->channels;
+    if (t->glossy_count && !t->glossy)
+        return prt_fail(err, "compress: the glossy transfer is already compressed (expand it first)");
+    if (t->glossy_count &&
+        !compress_array(t->glossy, t->glossy_count, ch * n2 * n2, p, "glossy", &t->glossy_cpca, st, err))
+        return false;
+    if (p->diffuse && !compress_array(t->diffuse, t->vertex_count, ch * n2, p, "diffuse", &t->diffuse_cpca, st, err))
+        return false;
+    if (st)
+        st->seconds = prt_now_seconds() - t0;
+    return true;
+}
+
+bool prt_compress_expand(prt_transfer *t, prt_error *err)
+{
+    if (t->glossy_cpca) {
+        float *g = malloc(sizeof(float) * (size_t)t->glossy_cpca->items * t->glossy_cpca->dim + 1);
+        if (!g)
+            return prt_fail(err, "compress: out of memory expanding the glossy transfer");
+        prt_cpca_reconstruct_all(t->glossy_cpca, g);
+        free(t->glossy);
+        t->glossy = g;
+        prt_cpca_destroy(&t->glossy_cpca);
+    }
+    if (t->diffuse_cpca) {
+        if (!t->diffuse) {
+            float *d = malloc(sizeof(float) * (size_t)t->diffuse_cpca->items * t->diffuse_cpca->dim + 1);
+            if (!d)
+                return prt_fail(err, "compress: out of memory expanding the diffuse transfer");
+            prt_cpca_reconstruct_all(t->diffuse_cpca, d);
+            t->diffuse = d;
+        }
+        prt_cpca_destroy(&t->diffuse_cpca);
+    }
+    return true;
+}

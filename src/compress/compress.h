@@ -1,0 +1,77 @@
+/* prt compress: clustered PCA of a transfer's glossy matrices (and, when
+ * asked, its diffuse vectors), the representation of prtfile/cpca.h.
+ *
+ * The fit is the paper's CPCA iteration (Sloan et al. 2003, section 4;
+ * D3DX's high-quality mode): seed K clusters (k-means++ from a fixed seed),
+ * then repeatedly compute each cluster's mean and first P principal
+ * directions and move every item to the cluster whose affine P-dimensional
+ * subspace reconstructs it best, until no item moves or the iteration limit.
+ * Every item's result depends on the item and the clusters alone and every
+ * sum runs in item order, so the result is the same for any thread count.
+ * The eigenproblems go to LAPACK (cpca_basis.c). */
+#ifndef PRT_COMPRESS_COMPRESS_H
+#define PRT_COMPRESS_COMPRESS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "core/error.h"
+#include "prtfile/cpca.h"
+#include "prtfile/transfer.h"
+
+#define PRT_COMPRESS_DEFAULT_CLUSTERS 64
+#define PRT_COMPRESS_DEFAULT_PCA 8
+#define PRT_COMPRESS_DEFAULT_ITERATIONS 12
+
+typedef struct prt_compress_progress {
+    double fraction;          /* of the current fit, 0 .. 1 */
+    double seconds;           /* since the start */
+    const char *stage;        /* e.g. "glossy K=64 P=8" */
+} prt_compress_progress;
+
+typedef void (*prt_compress_progress_fn)(void *user, const prt_compress_progress *p);
+
+typedef struct prt_compress_params {
+    uint32_t clusters;        /* K; 0: PRT_COMPRESS_DEFAULT_CLUSTERS (never more than the items) */
+    int pca;                  /* P; -1: PRT_COMPRESS_DEFAULT_PCA, or with target_error the cap
+                                 (PRT_CPCA_MAX_PCA); never more than the item's dimension */
+    /* > 0: the smallest P (at K; K doubled when even the cap misses) whose
+     * relative Frobenius error is at most this. */
+    double target_error;
+    bool diffuse;             /* also compress the diffuse vectors */
+    bool half;                /* the file stores float16: round basis and weights, measure after */
+    int iterations;           /* 0: PRT_COMPRESS_DEFAULT_ITERATIONS */
+    int threads;              /* 0: every core; the result does not depend on it */
+    uint64_t seed;            /* seeding's random stream */
+    prt_compress_progress_fn progress;
+    void *progress_user;
+} prt_compress_params;
+
+typedef struct prt_compress_stats {
+    double seconds;
+    int threads;
+    int fits;                 /* CPCA fits run (more than one with target_error) */
+    int iterations;           /* of the last glossy fit */
+} prt_compress_stats;
+
+/* Fits n items of dim floats (rows of X) with K clusters and P basis
+ * vectors into out (allocated here). */
+bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, uint32_t pca,
+                  const prt_compress_params *p, const char *stage, prt_cpca *out, int *iterations,
+                  prt_error *err);
+
+/* Measures out->rel_error, worst_error, worst_item against X. */
+void prt_cpca_measure(prt_cpca *c, const float *X, int threads);
+
+/* Compresses t's glossy matrices (if any) and, with p->diffuse, its
+ * diffuse vectors: sets t->glossy_cpca / t->diffuse_cpca, replacing earlier
+ * ones; the dense arrays stay (the writer stores the compressed form). A
+ * transfer read compressed has no dense glossy: expand it first. */
+bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st,
+                           prt_error *err);
+
+/* Rebuilds t's dense glossy (and diffuse) arrays from its compressed
+ * forms, which it drops: what a recompression starts from. */
+bool prt_compress_expand(prt_transfer *t, prt_error *err);
+
+#endif

@@ -1,0 +1,349 @@
+/* The CPCA iteration (compress.h): k-means++ seeding from a fixed random
+ * stream, then alternately each cluster's mean and principal directions
+ * (cpca_basis.c) and each item's best cluster, the one whose affine
+ * subspace leaves the smallest residual
+ *     |x - mu_k|^2 - sum_p (b_kp . (x - mu_k))^2
+ *   = |x|^2 - 2 x.mu_k + |mu_k|^2 - sum_p (x.b_kp - mu_k.b_kp)^2
+ * (ties to the lowest k). Both steps lower the total squared error, so it
+ * stops when no item moves, or after the iteration limit. A cluster left
+ * empty takes the item of largest residual, so K stay in use. Loops run
+ * over items or clusters in parallel; every per-item result depends on the
+ * item alone, and sums over items run in item order afterwards. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "compress/compress.h"
+#include "compress/cpca_basis.h"
+#include "compress/cpca_kernels.h"
+#include "core/parallel.h"
+#include "core/timer.h"
+#include "prtfile/half.h"
+
+#define BLOCK 16 /* items per parallel-for item */
+
+typedef struct fit {
+    const float *X;
+    uint32_t n, dim, K, P;
+    prt_cpca *out;          /* basis[k] = [mean | P directions] */
+    double *norm2;          /* n: |x|^2 */
+    double *mu2, *mub;      /* K, K P: |mu|^2, b_p . mu */
+    uint32_t *count, *start, *members; /* members of k: members[start[k] .. start[k] + count[k]) */
+    uint32_t *assign, *next;
+    double *resid;          /* n: residual at next */
+    /* seeding */
+    double *dist;
+    const float *center;
+    uint32_t center_k;
+    bool failed;
+    /* progress */
+    const prt_compress_params *p;
+    const char *stage;
+    double t0, frac0, frac_span;
+    size_t progress_total;  /* the assign pass's share of the fit */
+    double progress_base, progress_span;
+} fit;
+
+static void report(fit *f, double fraction)
+{
+    if (!f->p->progress)
+        return;
+    prt_compress_progress pr = {f->frac0 + f->frac_span * fraction, prt_now_seconds() - f->t0, f->stage};
+    if (pr.fraction > 1)
+        pr.fraction = 1;
+    f->p->progress(f->p->progress_user, &pr);
+}
+
+static void block_range(const fit *f, size_t item, uint32_t *lo, uint32_t *hi)
+{
+    *lo = (uint32_t)(item * BLOCK);
+    *hi = *lo + BLOCK < f->n ? *lo + BLOCK : f->n;
+}
+
+static size_t blocks(const fit *f)
+{
+    return ((size_t)f->n + BLOCK - 1) / BLOCK;
+}
+
+static void norm_fn(void *user, int thread, size_t item)
+{
+    fit *f = user;
+    uint32_t lo, hi;
+    block_range(f, item, &lo, &hi);
+    for (uint32_t i = lo; i < hi; i++) {
+        const float *x = f->X + (size_t)i * f->dim;
+        f->norm2[i] = prt_cpca_dot(x, x, f->dim);
+    }
+}
+
+static void seed_fn(void *user, int thread, size_t item)
+{
+    fit *f = user;
+    uint32_t lo, hi;
+    block_range(f, item, &lo, &hi);
+    for (uint32_t i = lo; i < hi; i++) {
+        double d = prt_cpca_dist2(f->X + (size_t)i * f->dim, f->center, f->dim);
+        if (d < f->dist[i]) {
+            f->dist[i] = d;
+            f->assign[i] = f->center_k;
+        }
+    }
+}
+
+/* splitmix64: the seeding's random stream. */
+static uint64_t next_random(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+static double uniform(uint64_t *s)
+{
+    return (double)(next_random(s) >> 11) * 0x1p-53;
+}
+
+/* k-means++ (Arthur and Vassilvitskii 2007): each next centre drawn with
+ * probability proportional to the squared distance to the nearest chosen
+ * one; assign = the nearest centre. Centres that cannot be drawn (all
+ * distances zero) leave their clusters empty for the reseeding. */
+static void seed(fit *f, int threads)
+{
+    uint64_t rng = f->p->seed ^ 0x5eedc9cau;
+    for (uint32_t i = 0; i < f->n; i++) {
+        f->dist[i] = INFINITY;
+        f->assign[i] = 0;
+    }
+    uint32_t pick = (uint32_t)(uniform(&rng) * f->n);
+    for (uint32_t k = 0; k < f->K; k++) {
+        f->center = f->X + (size_t)pick * f->dim;
+        f->center_k = k;
+        prt_parallel_for(threads, blocks(f), seed_fn, f, NULL, NULL);
+        report(f, 0.1 * (k + 1) / f->K);
+        if (k + 1 == f->K)
+            break;
+        double total = 0;
+        for (uint32_t i = 0; i < f->n; i++)
+            total += f->dist[i];
+        if (!(total > 0))
+            break;
+        double r = uniform(&rng) * total, run = 0;
+        pick = f->n - 1;
+        for (uint32_t i = 0; i < f->n; i++) {
+            run += f->dist[i];
+            if (run > r && f->dist[i] > 0) {
+                pick = i;
+                break;
+            }
+        }
+    }
+}
+
+/* Members by cluster, in item order. */
+static void gather(fit *f)
+{
+    memset(f->count, 0, sizeof *f->count * f->K);
+    for (uint32_t i = 0; i < f->n; i++)
+        f->count[f->assign[i]]++;
+    uint32_t run = 0;
+    for (uint32_t k = 0; k < f->K; k++) {
+        f->start[k] = run;
+        run += f->count[k];
+    }
+    uint32_t *fill = f->next; /* scratch: the next assignment is written later */
+    memcpy(fill, f->start, sizeof *fill * f->K);
+    for (uint32_t i = 0; i < f->n; i++)
+        f->members[fill[f->assign[i]]++] = i;
+}
+
+static float *cluster_block(const fit *f, uint32_t k)
+{
+    return f->out->basis + (size_t)k * (f->P + 1) * f->dim;
+}
+
+/* mu2 and mub of cluster k from its (possibly rounded) basis block. */
+static void cluster_dots(fit *f, uint32_t k)
+{
+    const float *mu = cluster_block(f, k);
+    f->mu2[k] = prt_cpca_dot(mu, mu, f->dim);
+    for (uint32_t q = 0; q < f->P; q++)
+        f->mub[(size_t)k * f->P + q] = prt_cpca_dot(mu + (size_t)(q + 1) * f->dim, mu, f->dim);
+}
+
+static void update_fn(void *user, int thread, size_t item)
+{
+    fit *f = user;
+    uint32_t k = (uint32_t)item;
+    float *b = cluster_block(f, k);
+    if (!prt_cpca_cluster_basis(f->X, f->dim, f->members + f->start[k], f->count[k], f->P, b, b + f->dim))
+        f->failed = true;
+    cluster_dots(f, k);
+}
+
+/* Residual of item i (x, |x|^2) in cluster k. */
+static double residual(const fit *f, const float *x, uint32_t i, uint32_t k)
+{
+    const float *b = cluster_block(f, k);
+    double r = f->norm2[i] - 2 * prt_cpca_dot(x, b, f->dim) + f->mu2[k];
+    for (uint32_t q = 0; q < f->P; q++) {
+        double w = prt_cpca_dot(x, b + (size_t)(q + 1) * f->dim, f->dim) - f->mub[(size_t)k * f->P + q];
+        r -= w * w;
+    }
+    return r > 0 ? r : 0;
+}
+
+static void assign_fn(void *user, int thread, size_t item)
+{
+    fit *f = user;
+    uint32_t lo, hi;
+    block_range(f, item, &lo, &hi);
+    for (uint32_t i = lo; i < hi; i++) {
+        const float *x = f->X + (size_t)i * f->dim;
+        uint32_t best = f->assign[i];
+        double br = INFINITY;
+        for (uint32_t k = 0; k < f->K; k++) {
+            if (!f->count[k])
+                continue;
+            double r = residual(f, x, i, k);
+            if (r < br) {
+                br = r;
+                best = k;
+            }
+        }
+        f->next[i] = best;
+        f->resid[i] = br;
+    }
+}
+
+static void assign_progress(void *user, size_t done)
+{
+    fit *f = user;
+    report(f, f->progress_base + f->progress_span * (double)done / (double)(f->progress_total ? f->progress_total : 1));
+}
+
+/* Empty clusters take the item of largest residual from a cluster of two
+ * or more (the first of equals): sequential, in item order. */
+static void reseed_empty(fit *f)
+{
+    memset(f->count, 0, sizeof *f->count * f->K);
+    for (uint32_t i = 0; i < f->n; i++)
+        f->count[f->next[i]]++;
+    for (uint32_t k = 0; k < f->K; k++) {
+        if (f->count[k])
+            continue;
+        uint32_t pick = UINT32_MAX;
+        for (uint32_t i = 0; i < f->n; i++)
+            if (f->count[f->next[i]] >= 2 && (pick == UINT32_MAX || f->resid[i] > f->resid[pick]))
+                pick = i;
+        if (pick == UINT32_MAX)
+            return; /* fewer items than clusters */
+        f->count[f->next[pick]]--;
+        f->next[pick] = k;
+        f->count[k] = 1;
+        f->resid[pick] = 0;
+    }
+}
+
+static void weights_fn(void *user, int thread, size_t item)
+{
+    fit *f = user;
+    uint32_t lo, hi;
+    block_range(f, item, &lo, &hi);
+    for (uint32_t i = lo; i < hi; i++) {
+        const float *x = f->X + (size_t)i * f->dim, *b = cluster_block(f, f->assign[i]);
+        float *w = f->out->weights + (size_t)i * f->P;
+        for (uint32_t q = 0; q < f->P; q++) {
+            double v = prt_cpca_dot(x, b + (size_t)(q + 1) * f->dim, f->dim) -
+                       f->mub[(size_t)f->assign[i] * f->P + q];
+            if (f->p->half) /* clamped as the writer clamps */
+                v = prt_half_to_float(prt_float_to_half((float)fmax(fmin(v, 65504.0), -65504.0)));
+            w[q] = (float)v;
+        }
+    }
+}
+
+bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, uint32_t pca,
+                  const prt_compress_params *p, const char *stage, prt_cpca *out, int *iterations,
+                  prt_error *err)
+{
+    if (n == 0 || dim == 0 || clusters == 0 || clusters > n || pca > dim || pca > PRT_CPCA_MAX_PCA)
+        return prt_fail(err, "compress: %u clusters and %u basis vectors do not fit %u items of %u values",
+                        clusters, pca, n, dim);
+    prt_cpca_blas_single_thread();
+    if (!prt_cpca_alloc(out, clusters, pca, n, dim))
+        return prt_fail(err, "compress: out of memory");
+    int threads = p->threads > 0 ? p->threads : prt_parallel_default_threads();
+    fit f = {.X = X, .n = n, .dim = dim, .K = clusters, .P = pca, .out = out, .p = p, .stage = stage,
+             .t0 = prt_now_seconds(), .frac0 = 0, .frac_span = 1};
+    f.norm2 = malloc(sizeof(double) * n);
+    f.mu2 = malloc(sizeof(double) * clusters);
+    f.mub = malloc(sizeof(double) * ((size_t)clusters * pca + 1));
+    f.count = malloc(sizeof(uint32_t) * clusters);
+    f.start = malloc(sizeof(uint32_t) * clusters);
+    f.members = malloc(sizeof(uint32_t) * n);
+    f.assign = malloc(sizeof(uint32_t) * n);
+    f.next = malloc(sizeof(uint32_t) * (n > clusters ? n : clusters));
+    f.resid = malloc(sizeof(double) * n);
+    f.dist = malloc(sizeof(double) * n);
+    bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
+              f.dist;
+    int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
+    if (ok) {
+        prt_parallel_for(threads, blocks(&f), norm_fn, &f, NULL, NULL);
+        seed(&f, threads);
+        bool settled = false;
+        for (it = 0; it < iters && !f.failed; it++) {
+            gather(&f);
+            prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
+            f.progress_total = blocks(&f);
+            f.progress_base = 0.1 + 0.9 * (it + 0.2) / iters;
+            f.progress_span = 0.9 * 0.8 / iters;
+            prt_parallel_for(threads, blocks(&f), assign_fn, &f, p->progress ? assign_progress : NULL, NULL);
+            reseed_empty(&f);
+            uint32_t moved = 0;
+            for (uint32_t i = 0; i < n; i++)
+                moved += f.next[i] != f.assign[i];
+            memcpy(f.assign, f.next, sizeof(uint32_t) * n);
+            if (moved == 0) {
+                settled = true; /* the bases are those of this assignment */
+                it++;
+                break;
+            }
+        }
+        if (!settled && !f.failed) {
+            gather(&f);
+            prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
+        }
+        ok = !f.failed;
+    }
+    if (ok) {
+        if (p->half) { /* what the file will hold; the weights are fitted to it */
+            size_t nb = (size_t)clusters * (pca + 1) * dim;
+            for (size_t e = 0; e < nb; e++)
+                out->basis[e] = prt_half_to_float(prt_float_to_half(out->basis[e]));
+            for (uint32_t k = 0; k < clusters; k++)
+                cluster_dots(&f, k);
+        }
+        memcpy(out->cluster, f.assign, sizeof(uint32_t) * n);
+        prt_parallel_for(threads, blocks(&f), weights_fn, &f, NULL, NULL);
+        report(&f, 1.0);
+    }
+    free(f.norm2);
+    free(f.mu2);
+    free(f.mub);
+    free(f.count);
+    free(f.start);
+    free(f.members);
+    free(f.assign);
+    free(f.next);
+    free(f.resid);
+    free(f.dist);
+    if (iterations)
+        *iterations = it;
+    if (!ok) {
+        prt_cpca_free(out);
+        return prt_fail(err, "compress: out of memory or the eigensolver failed");
+    }
+    return true;
+}

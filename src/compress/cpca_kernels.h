@@ -1,0 +1,14 @@
+/* The inner products of the CPCA fit, summed in a fixed order (eight
+ * double partial sums, combined pairwise) so that a result depends on its
+ * inputs alone: not on the thread, the CPU or its vector width (the project
+ * builds with -ffp-contract=off). Float products are exact in double. */
+#ifndef PRT_COMPRESS_CPCA_KERNELS_H
+#define PRT_COMPRESS_CPCA_KERNELS_H
+
+#include <stddef.h>
+
+double prt_cpca_dot(const float *a, const float *b, size_t n);
+/* sum_e (a_e - b_e)^2 */
+double prt_cpca_dist2(const float *a, const float *b, size_t n);
+
+#endif

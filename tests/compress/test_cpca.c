@@ -1,0 +1,165 @@
+/* The CPCA fit against cases with an exact answer:
+ *   - items exactly of rank P about K well-separated means reconstruct
+ *     exactly with K clusters and P basis vectors;
+ *   - K = number of items, or P = the full dimension, reproduce every item;
+ *   - the result is bit-identical for 1, 2 and 3 threads;
+ *   - --target-error's choice meets the target, and one basis vector fewer
+ *     at the same K does not.
+ * "Exact" here is float arithmetic: an item x stored as floats (relative
+ * rounding u = 2^-24 = 6e-8 per value), its mean and basis stored as
+ * floats too, the weights computed in double from float inputs. The
+ * reconstruction mu + sum_p w_p b_p then has a relative error of a few u
+ * per term: with P + 1 <= 9 terms of magnitude <= |x| each, at most about
+ * 2 (P + 1) u |x| = 1.1e-6 |x|; the limits below are 2e-6 (relative
+ * Frobenius and worst item). A wrong cluster or a missing direction gives
+ * errors of order 1 on this data. */
+#include "test.h"
+
+#include "compress/compress.h"
+
+static uint32_t rng_state = 12345;
+
+static double rnd(void) /* uniform in [-1, 1) */
+{
+    rng_state = rng_state * 1664525u + 1013904223u;
+    return (double)(rng_state >> 8) / 8388608.0 - 1.0;
+}
+
+/* n items of dim values: cluster c = i % K, mean 10 e_c (separated by 14),
+ * plus P random directions of that cluster with weights in [-1, 1]. */
+static float *rank_p_data(uint32_t n, uint32_t dim, uint32_t K, uint32_t P)
+{
+    float *X = calloc((size_t)n * dim, sizeof *X);
+    double *dirs = malloc(sizeof(double) * K * P * dim);
+    for (size_t e = 0; e < (size_t)K * P * dim; e++)
+        dirs[e] = rnd() * 0.3;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t c = i % K;
+        X[(size_t)i * dim + c] = 10.0f;
+        for (uint32_t p = 0; p < P; p++) {
+            double w = rnd();
+            for (uint32_t e = 0; e < dim; e++)
+                X[(size_t)i * dim + e] += (float)(w * dirs[((size_t)c * P + p) * dim + e]);
+        }
+    }
+    free(dirs);
+    return X;
+}
+
+static bool same_fit(const prt_cpca *a, const prt_cpca *b)
+{
+    return a->clusters == b->clusters && a->pca == b->pca &&
+           memcmp(a->cluster, b->cluster, sizeof(uint32_t) * a->items) == 0 &&
+           memcmp(a->weights, b->weights, sizeof(float) * a->items * a->pca) == 0 &&
+           memcmp(a->basis, b->basis, sizeof(float) * a->clusters * (a->pca + 1) * a->dim) == 0;
+}
+
+int main(void)
+{
+    prt_error err;
+    const uint32_t n = 600, dim = 40, K = 6, P = 3;
+    float *X = rank_p_data(n, dim, K, P);
+    prt_compress_params p = {.pca = -1};
+
+    /* Exact rank P per cluster: 100 items per cluster > 40 dimensions (the
+     * scatter-matrix form), then 12 per cluster (the Gram form). */
+    prt_cpca c;
+    p.threads = 2;
+    CHECK(prt_cpca_fit(X, n, dim, K, P, &p, "test", &c, NULL, &err), "fit: %s", err.message);
+    prt_cpca_measure(&c, X, 2);
+    CHECK(c.rel_error < 2e-6 && c.worst_error < 2e-6, "rank-%u clusters: relative error %g, worst %g (limit 2e-6)",
+          P, c.rel_error, c.worst_error);
+    uint32_t wrong = 0;
+    for (uint32_t i = 0; i < n; i++)
+        wrong += c.cluster[i] != c.cluster[i % K];
+    CHECK(wrong == 0, "%u items not clustered with their generating cluster", wrong);
+    /* With P - 1 directions the same data cannot be exact. */
+    prt_cpca fewer;
+    CHECK(prt_cpca_fit(X, n, dim, K, P - 1, &p, "test", &fewer, NULL, &err), "fit: %s", err.message);
+    prt_cpca_measure(&fewer, X, 2);
+    CHECK(fewer.rel_error > 1e-3, "P - 1 directions: relative error %g should be far from 0", fewer.rel_error);
+    prt_cpca_free(&fewer);
+
+    float *Xs = rank_p_data(24, dim, 2, P); /* 12 items per cluster < 40 dims: Gram form */
+    prt_cpca g;
+    CHECK(prt_cpca_fit(Xs, 24, dim, 2, P, &p, "test", &g, NULL, &err), "fit: %s", err.message);
+    prt_cpca_measure(&g, Xs, 1);
+    CHECK(g.rel_error < 2e-6 && g.worst_error < 2e-6, "Gram form: relative error %g, worst %g", g.rel_error,
+          g.worst_error);
+    prt_cpca_free(&g);
+
+    /* One cluster per item: exact with P = 0 (the mean of one float item is
+     * the item). The full dimension at K = 1: exact to rounding. */
+    prt_cpca one;
+    CHECK(prt_cpca_fit(Xs, 24, dim, 24, 0, &p, "test", &one, NULL, &err), "fit: %s", err.message);
+    prt_cpca_measure(&one, Xs, 2);
+    CHECK(one.rel_error == 0 && one.worst_error == 0, "K = items: error %g, worst %g (expected 0)", one.rel_error,
+          one.worst_error);
+    prt_cpca_free(&one);
+    float *R = malloc(sizeof(float) * 30 * 8);
+    for (int e = 0; e < 30 * 8; e++)
+        R[e] = (float)rnd();
+    prt_cpca full;
+    CHECK(prt_cpca_fit(R, 30, 8, 1, 8, &p, "test", &full, NULL, &err), "fit: %s", err.message);
+    prt_cpca_measure(&full, R, 2);
+    /* 9 terms of magnitude <= |x|: 2 * 9 u = 1.1e-6. */
+    CHECK(full.rel_error < 2e-6 && full.worst_error < 2e-6, "P = dim: error %g, worst %g", full.rel_error,
+          full.worst_error);
+    prt_cpca_free(&full);
+
+    /* Thread count: bit-identical results (noisy data so that assignments
+     * are close calls). */
+    float *N = malloc(sizeof(float) * n * dim);
+    for (size_t e = 0; e < (size_t)n * dim; e++)
+        N[e] = X[e] + (float)(0.5 * rnd());
+    prt_cpca t1, t2, t3;
+    p.threads = 1;
+    bool ok = prt_cpca_fit(N, n, dim, 8, 4, &p, "test", &t1, NULL, &err);
+    p.threads = 2;
+    ok = ok && prt_cpca_fit(N, n, dim, 8, 4, &p, "test", &t2, NULL, &err);
+    p.threads = 3;
+    ok = ok && prt_cpca_fit(N, n, dim, 8, 4, &p, "test", &t3, NULL, &err);
+    CHECK(ok, "fits: %s", err.message);
+    if (ok) {
+        CHECK(same_fit(&t1, &t2) && same_fit(&t1, &t3), "1, 2 and 3 threads give different fits");
+        prt_cpca_free(&t1);
+        prt_cpca_free(&t2);
+        prt_cpca_free(&t3);
+    }
+
+    /* --target-error through a transfer: order 2, one channel, glossy
+     * matrices (16 values) = the noisy items' first 16 values. */
+    prt_transfer t = {.order = 2, .channels = 1, .vertex_count = n, .glossy_count = n};
+    t.diffuse = calloc((size_t)n * 4, sizeof(float));
+    t.glossy = malloc(sizeof(float) * n * 16);
+    t.glossy_slot = malloc(sizeof(int32_t) * n);
+    for (uint32_t i = 0; i < n; i++) {
+        memcpy(t.glossy + (size_t)i * 16, N + (size_t)i * dim, sizeof(float) * 16);
+        t.glossy_slot[i] = (int32_t)i;
+    }
+    prt_compress_params tp = {.clusters = 4, .pca = -1, .target_error = 0.05, .threads = 2};
+    prt_compress_stats st;
+    CHECK(prt_compress_transfer(&t, &tp, &st, &err), "target: %s", err.message);
+    if (t.glossy_cpca) {
+        const prt_cpca *gc = t.glossy_cpca;
+        CHECK(gc->rel_error <= 0.05, "target 0.05: got %g with K %u P %u", gc->rel_error, gc->clusters, gc->pca);
+        if (gc->pca > 0) {
+            prt_cpca less;
+            p.threads = 2;
+            CHECK(prt_cpca_fit(t.glossy, n, 16, gc->clusters, gc->pca - 1, &p, "test", &less, NULL, &err), "%s",
+                  err.message);
+            prt_cpca_measure(&less, t.glossy, 2);
+            CHECK(less.rel_error > 0.05, "P - 1 = %u already meets the target (%g): P was not the smallest",
+                  gc->pca - 1, less.rel_error);
+            prt_cpca_free(&less);
+        }
+        printf("target 0.05: K %u, P %u, error %.4g, %d fits\n", gc->clusters, gc->pca, gc->rel_error, st.fits);
+    }
+    prt_transfer_free(&t);
+    prt_cpca_free(&c);
+    free(X);
+    free(Xs);
+    free(R);
+    free(N);
+    return prt_test_end("test_cpca");
+}
