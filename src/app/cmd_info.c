@@ -15,7 +15,10 @@ static const char usage[] =
     "source scene, mesh counts and bounds, each baked transfer (policy, SH order,\n"
     "samples, bounces, channels, Monte Carlo standard errors, bytes), each\n"
     "material (rho_d, k_s, Phong exponent, whether glossy transfer is stored and\n"
-    "why not), and the memory per vertex. --json prints the same as one object.\n";
+    "why not), and the memory per vertex. For compressed (clustered PCA) arrays:\n"
+    "clusters K, basis vectors P, bytes per vertex, the compression ratio and the\n"
+    "approximation error measured when compressing (relative Frobenius error over\n"
+    "all vertices, and the worst vertex's). --json prints the same as one object.\n";
 
 typedef struct transfer_stats {
     uint64_t file_bytes, memory_bytes;
@@ -27,7 +30,53 @@ static transfer_stats stats_of(const prt_transfer *t, bool half)
     uint64_t nd = (uint64_t)t->vertex_count * (uint64_t)t->channels * n2;
     uint64_t ng = (uint64_t)t->glossy_count * (uint64_t)t->channels * n2 * n2;
     uint64_t slots = t->glossy_count ? (uint64_t)t->vertex_count * 4 : 0;
-    return (transfer_stats){(nd + ng) * vb + slots, (nd + ng) * 4 + (uint64_t)t->vertex_count * 4};
+    /* A compressed array is stored and held (glossy) in its compressed form. */
+    uint64_t dfile = t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, (uint32_t)vb) : nd * vb;
+    uint64_t gfile = t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, (uint32_t)vb) : ng * vb;
+    uint64_t dmem = nd * 4 + (t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, 4) : 0);
+    uint64_t gmem = t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, 4) : ng * 4;
+    return (transfer_stats){dfile + gfile + slots, dmem + gmem + (uint64_t)t->vertex_count * 4};
+}
+
+/* What prt info says of a compressed array: K, P, bytes per item against
+ * the uncompressed ones (the stored value size), the error figures. */
+typedef struct cpca_stats {
+    double bytes_per_item, ratio;   /* everything (basis shared out), against dense */
+    double record_bytes, basis_bytes; /* per item: cluster id + P weights; the K (P + 1) basis */
+} cpca_stats;
+
+static cpca_stats cpca_stats_of(const prt_cpca *c, bool half)
+{
+    uint32_t vb = half ? 2 : 4;
+    double bytes = (double)prt_cpca_bytes(c, vb), dense = (double)c->items * c->dim * vb;
+    return (cpca_stats){bytes / c->items, dense / bytes, 4.0 + (double)vb * c->pca,
+                        (double)vb * c->clusters * (c->pca + 1) * c->dim};
+}
+
+static void print_cpca_json(const char *name, const prt_cpca *c, bool half)
+{
+    if (!c) {
+        printf(", \"%s_compressed\": null", name);
+        return;
+    }
+    cpca_stats cs = cpca_stats_of(c, half);
+    printf(", \"%s_compressed\": {\"clusters\": %u, \"pca\": %u, \"bytes_per_vertex\": %.2f, "
+           "\"record_bytes_per_vertex\": %.0f, \"basis_bytes\": %.0f, \"compression_ratio\": %.2f, \"rel_error\": %.6g, "
+           "\"worst_vertex_rel_error\": %.6g, \"worst_item\": %u}",
+           name, c->clusters, c->pca, cs.bytes_per_item, cs.record_bytes, cs.basis_bytes, cs.ratio, c->rel_error,
+           c->worst_error, c->worst_item);
+}
+
+static void print_cpca_text(const char *name, const prt_cpca *c, bool half)
+{
+    if (!c)
+        return;
+    cpca_stats cs = cpca_stats_of(c, half);
+    printf("%20s%s compressed: K %u clusters, P %u basis vectors; %.0f B/vertex (cluster id, weights) + %.1f KB "
+           "basis = %.1f B/vertex, %.1fx smaller\n",
+           "", name, c->clusters, c->pca, cs.record_bytes, cs.basis_bytes / 1e3, cs.bytes_per_item, cs.ratio);
+    printf("%20s%s approximation error: %.3g relative (Frobenius, all vertices), worst vertex %.3g\n", "", name,
+           c->rel_error, c->worst_error);
 }
 
 static uint64_t mesh_bytes(const prt_scene *s)
@@ -66,7 +115,8 @@ static void print_json(const char *path, const prt_file *f)
     const prt_scene *s = &f->scene;
     printf("{\"file\": ");
     prt_json_string(path);
-    printf(", \"format_version\": 1, \"storage\": \"%s\", \"source\": ", f->stored_half ? "float16" : "float32");
+    printf(", \"format_version\": %u, \"storage\": \"%s\", \"source\": ", f->format_version,
+           f->stored_half ? "float16" : "float32");
     prt_json_string(f->source);
     printf(",\n \"vertex_count\": %u, \"triangle_count\": %u, \"material_count\": %u, \"texture_count\": %u, \"uvs\": %s, "
            "\"vertex_colors\": %s,\n",
@@ -81,11 +131,14 @@ static void print_json(const char *path, const prt_file *f)
         printf("%s\n  {\"policy\": \"%s\", \"order\": %d, \"coefficients\": %d, \"samples\": %d, \"seed\": %u, "
                "\"bounces\": %d, \"channels\": %d, \"diffuse_stderr\": %.6g, \"glossy_vertices\": %u, "
                "\"glossy_stderr\": %.6g, \"file_bytes\": %llu, \"memory_bytes\": %llu, "
-               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g}",
+               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g",
                k ? "," : "", prt_policy_name(t->policy), t->order, t->order * t->order, t->samples, t->seed,
                t->bounces, t->channels, t->diffuse_stderr, t->glossy_count, t->glossy_stderr,
                (unsigned long long)st.file_bytes, (unsigned long long)st.memory_bytes,
                (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error);
+        print_cpca_json("glossy", t->glossy_cpca, f->stored_half);
+        print_cpca_json("diffuse", t->diffuse_cpca, f->stored_half);
+        printf("}");
     }
     printf("],\n \"materials\": [");
     for (uint32_t m = 0; m < s->material_count; m++) {
@@ -113,7 +166,8 @@ static void print_text(const char *path, const prt_file *f)
 {
     const prt_scene *s = &f->scene;
     printf("%s\n", path);
-    printf("  format      .prt version 1, transfer data stored as %s\n", f->stored_half ? "float16" : "float32");
+    printf("  format      .prt version %u, transfer data stored as %s\n", f->format_version,
+           f->stored_half ? "float16" : "float32");
     printf("  source      %s\n", f->source[0] ? f->source : "(not recorded)");
     printf("  mesh        %u vertices, %u triangles, %u material%s, %u texture%s%s%s\n", s->vertex_count,
            s->triangle_count, s->material_count, s->material_count == 1 ? "" : "s", s->texture_count,
@@ -140,6 +194,8 @@ static void print_text(const char *path, const prt_file *f)
                    t->order * t->order, t->order * t->order, t->glossy_stderr);
         else
             printf("%20sglossy: none stored\n", "");
+        print_cpca_text("glossy", t->glossy_cpca, f->stored_half);
+        print_cpca_text("diffuse", t->diffuse_cpca, f->stored_half);
         printf("%20s%.2f MB in the file (%.1f B/vertex), %.2f MB in memory as float32\n", "",
                st.file_bytes / 1e6, (double)st.file_bytes / t->vertex_count, st.memory_bytes / 1e6);
         if (f->stored_half)

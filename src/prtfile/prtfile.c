@@ -1,4 +1,5 @@
-/* The .prt file format, version 1. All numbers little-endian; every section
+/* The .prt file format, version 2 (version 1 still read: the same without
+ * compressed sections, bytes 52..63 of every transfer header zero). All numbers little-endian; every section
  * starts on a 16-byte boundary (zero padding between sections).
  *
  * Header, 128 bytes:
@@ -20,7 +21,14 @@
  * u32 0[3]} then w*h*4 RGBA8 sRGB bytes; per transfer k: 'XFER' k a 64-byte header
  * (see write_transfer_header), 'DIFF' k diffuse values [v][c][i], 'GSLT' k i32[V]
  * glossy slots, 'GLOS' k glossy values [g][c][j][k]; values are f32, or f16 when the
- * header's value size is 2. */
+ * header's value size is 2.
+ * Version 2: a transfer header's u32 at 52 says which of its arrays are stored
+ * compressed (prtfile/cpca.h): bit 1 glossy, in 'GCPC' k instead of 'GLOS' k
+ * ('GSLT' k stays), bit 2 diffuse, in 'DCPC' k instead of 'DIFF' k. A compressed
+ * section: u32 K, u32 P, u32 items, u32 dim, f32 relative Frobenius error,
+ * f32 worst item's relative error, u32 worst item, u32 0; then u32 cluster
+ * ids[items], weights[items][P] and basis[K][P + 1][dim] values (f32 or f16 as
+ * above). */
 #include "prtfile/prtfile.h"
 
 #include <math.h>
@@ -34,7 +42,10 @@
 #error "the .prt reader and writer assume a little-endian host"
 #endif
 
-#define PRT_FILE_VERSION 1u
+#define PRT_FILE_VERSION 2u
+#define CPCA_HEADER_SIZE 32u
+#define COMPRESSED_GLOSSY 1u
+#define COMPRESSED_DIFFUSE 2u
 #define HEADER_SIZE 128u
 #define ENTRY_SIZE 24u
 #define MATERIAL_SIZE 128u
@@ -62,6 +73,8 @@ enum {
     TAG_DIFF = TAG('D', 'I', 'F', 'F'),
     TAG_GSLT = TAG('G', 'S', 'L', 'T'),
     TAG_GLOS = TAG('G', 'L', 'O', 'S'),
+    TAG_GCPC = TAG('G', 'C', 'P', 'C'),
+    TAG_DCPC = TAG('D', 'C', 'P', 'C'),
 };
 
 static uint64_t fnv1a64(const unsigned char *p, size_t n)
@@ -99,6 +112,17 @@ static uint64_t diffuse_count(const prt_transfer *t)
 static uint64_t glossy_count(const prt_transfer *t)
 {
     return (uint64_t)t->glossy_count * (uint64_t)t->channels * coeffs(t->order) * coeffs(t->order);
+}
+
+static uint64_t cpca_section_bytes(const prt_cpca *c, uint64_t vb)
+{
+    return CPCA_HEADER_SIZE + 4ull * c->items +
+           vb * ((uint64_t)c->items * c->pca + (uint64_t)c->clusters * (c->pca + 1) * c->dim);
+}
+
+static uint32_t compressed_bits(const prt_transfer *t)
+{
+    return (t->glossy_cpca ? COMPRESSED_GLOSSY : 0) | (t->diffuse_cpca ? COMPRESSED_DIFFUSE : 0);
 }
 
 static void half_error_of(const float *v, uint64_t n, double *max_rel, double *sum_sq)
@@ -243,6 +267,27 @@ static void write_transfer_header(unsigned char *p, const prt_transfer *t, bool 
         prt_transfer_half_error(t, &mx, &rms);
     putf(p + 44, (float)mx);
     putf(p + 48, (float)rms);
+    put32(p + 52, compressed_bits(t));
+}
+
+static void write_cpca(unsigned char *p, const prt_cpca *c, bool half)
+{
+    if (!p)
+        return;
+    memset(p, 0, CPCA_HEADER_SIZE);
+    put32(p, c->clusters);
+    put32(p + 4, c->pca);
+    put32(p + 8, c->items);
+    put32(p + 12, c->dim);
+    putf(p + 16, c->rel_error);
+    putf(p + 20, c->worst_error);
+    put32(p + 24, c->worst_item);
+    p += CPCA_HEADER_SIZE;
+    memcpy(p, c->cluster, 4ull * c->items);
+    p += 4ull * c->items;
+    uint64_t nw = (uint64_t)c->items * c->pca, vb = half ? 2 : 4;
+    write_floats(p, c->weights, nw, half);
+    write_floats(p + nw * vb, c->basis, (uint64_t)c->clusters * (c->pca + 1) * c->dim, half);
 }
 
 static void lay_out(out_file *o, const prt_file *f, bool half)
@@ -284,15 +329,38 @@ static void lay_out(out_file *o, const prt_file *f, bool half)
         const prt_transfer *t = &f->transfers[k];
         if ((p = add_section(o, TAG_XFER, k, TRANSFER_HEADER_SIZE)))
             write_transfer_header(p, t, half);
-        p = add_section(o, TAG_DIFF, k, diffuse_count(t) * vb);
-        write_floats(p, t->diffuse, diffuse_count(t), half);
+        if (t->diffuse_cpca) {
+            write_cpca(add_section(o, TAG_DCPC, k, cpca_section_bytes(t->diffuse_cpca, vb)), t->diffuse_cpca, half);
+        } else {
+            p = add_section(o, TAG_DIFF, k, diffuse_count(t) * vb);
+            write_floats(p, t->diffuse, diffuse_count(t), half);
+        }
         if (t->glossy_count) {
             if ((p = add_section(o, TAG_GSLT, k, nv * 4)))
                 memcpy(p, t->glossy_slot, nv * 4);
-            p = add_section(o, TAG_GLOS, k, glossy_count(t) * vb);
-            write_floats(p, t->glossy, glossy_count(t), half);
+            if (t->glossy_cpca) {
+                write_cpca(add_section(o, TAG_GCPC, k, cpca_section_bytes(t->glossy_cpca, vb)), t->glossy_cpca,
+                           half);
+            } else {
+                p = add_section(o, TAG_GLOS, k, glossy_count(t) * vb);
+                write_floats(p, t->glossy, glossy_count(t), half);
+            }
         }
     }
+}
+
+/* A compressed array's consistency with its transfer (what the reader checks). */
+static bool cpca_consistent(const prt_cpca *c, uint32_t items, uint32_t dim)
+{
+    if (c->items != items || c->dim != dim || !c->clusters || c->clusters > items || c->pca > dim ||
+        c->pca > PRT_CPCA_MAX_PCA || !c->cluster || !c->weights || !c->basis || !isfinite(c->rel_error) ||
+        !isfinite(c->worst_error) || c->rel_error < 0 || c->worst_error < 0 || c->worst_item >= items)
+        return false;
+    for (uint32_t i = 0; i < items; i++)
+        if (c->cluster[i] >= c->clusters)
+            return false;
+    return all_finite(c->weights, (uint64_t)items * c->pca) &&
+           all_finite(c->basis, (uint64_t)c->clusters * (c->pca + 1) * dim);
 }
 
 /* What the reader will check, checked before writing so that a bad bake is
@@ -320,16 +388,23 @@ static bool check_for_write(const char *path, const prt_file *f, prt_error *err)
     for (uint32_t k = 0; k < f->transfer_count; k++) {
         const prt_transfer *t = &f->transfers[k];
         if ((unsigned)t->policy > PRT_POLICY_INTERREFLECTED || t->order < 1 || t->order > MAX_ORDER ||
-            (t->channels != 1 && t->channels != 3) || t->vertex_count != s->vertex_count || !t->diffuse ||
-            t->glossy_count > t->vertex_count || (t->glossy_count && (!t->glossy || !t->glossy_slot)) ||
+            (t->channels != 1 && t->channels != 3) || t->vertex_count != s->vertex_count ||
+            (!t->diffuse && !t->diffuse_cpca) || t->glossy_count > t->vertex_count ||
+            (t->glossy_count && ((!t->glossy && !t->glossy_cpca) || !t->glossy_slot)) ||
+            (t->glossy_cpca && !t->glossy_count) ||
             !isfinite(t->diffuse_stderr) || !isfinite(t->glossy_stderr) || t->diffuse_stderr < 0 ||
             t->glossy_stderr < 0 || t->bounces < 0 || t->samples < 0)
             return prt_fail(err, "%s: cannot write: transfer %u is inconsistent with the scene", path, k);
         for (uint32_t j = 0; j < k; j++)
             if (f->transfers[j].policy == t->policy)
                 return prt_fail(err, "%s: cannot write: two %s transfers", path, prt_policy_name(t->policy));
-        if (!all_finite(t->diffuse, diffuse_count(t)) || (t->glossy_count && !all_finite(t->glossy, glossy_count(t))))
+        if ((!t->diffuse_cpca && !all_finite(t->diffuse, diffuse_count(t))) ||
+            (t->glossy_count && !t->glossy_cpca && !all_finite(t->glossy, glossy_count(t))))
             return prt_fail(err, "%s: cannot write: transfer %u has NaN or infinite values", path, k);
+        uint32_t n2 = (uint32_t)coeffs(t->order), ch = (uint32_t)t->channels;
+        if ((t->glossy_cpca && !cpca_consistent(t->glossy_cpca, t->glossy_count, ch * n2 * n2)) ||
+            (t->diffuse_cpca && !cpca_consistent(t->diffuse_cpca, t->vertex_count, ch * n2)))
+            return prt_fail(err, "%s: cannot write: transfer %u's compressed form is inconsistent", path, k);
         if (t->glossy_count)
             for (uint32_t v = 0; v < t->vertex_count; v++)
                 if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
@@ -405,6 +480,7 @@ bool prt_file_write(const char *path, const prt_file *f, const prt_write_options
 /* ---- Reading ---------------------------------------------------------- */
 
 typedef struct in_file {
+    uint32_t version;
     const char *path;
     const unsigned char *data;
     uint64_t size;
@@ -471,12 +547,70 @@ static float *read_values(const unsigned char *p, uint64_t n, uint32_t value_byt
     return v;
 }
 
+/* A compressed section (tag, k) of `items` items of dim values into *out. */
+static bool read_cpca(in_file *in, uint32_t tag, uint32_t k, uint32_t items, uint32_t dim, uint32_t value_bytes,
+                      prt_cpca **out)
+{
+    const char *what = tag == TAG_GCPC ? "glossy" : "diffuse";
+    const unsigned char *p;
+    uint64_t sz;
+    if (!find_section(in, tag, k, UINT64_MAX, true, &p, &sz))
+        return false;
+    if (sz < CPCA_HEADER_SIZE)
+        return CORRUPT(in, "transfer %u: compressed %s section too short", k, what);
+    uint32_t K = get32(p), P = get32(p + 4), n = get32(p + 8), d = get32(p + 12);
+    if (n != items || d != dim)
+        return CORRUPT(in, "transfer %u: compressed %s holds %u items of %u values, expected %u of %u", k, what, n, d,
+                       items, dim);
+    if (!K || K > n || P > d || P > PRT_CPCA_MAX_PCA)
+        return CORRUPT(in, "transfer %u: compressed %s has %u clusters and %u basis vectors for %u items of %u values",
+                       k, what, K, P, n, d);
+    /* Every factor < 2^32 and P + 1 <= 65: no overflow below 2^64. */
+    prt_cpca shape = {.clusters = K, .pca = P, .items = n, .dim = d};
+    if (sz != cpca_section_bytes(&shape, value_bytes))
+        return CORRUPT(in, "transfer %u: compressed %s section has %llu bytes, expected %llu", k, what,
+                       (unsigned long long)sz, (unsigned long long)cpca_section_bytes(&shape, value_bytes));
+    prt_cpca *c = calloc(1, sizeof *c);
+    if (!c || !prt_cpca_alloc(c, K, P, n, d)) {
+        free(c);
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    }
+    *out = c;
+    c->rel_error = getf(p + 16);
+    c->worst_error = getf(p + 20);
+    c->worst_item = get32(p + 24);
+    if (!(c->rel_error >= 0) || !(c->worst_error >= 0) || !isfinite(c->rel_error) || !isfinite(c->worst_error) ||
+        c->worst_item >= n)
+        return CORRUPT(in, "transfer %u: compressed %s has bad error figures", k, what);
+    p += CPCA_HEADER_SIZE;
+    memcpy(c->cluster, p, 4ull * n);
+    for (uint32_t i = 0; i < n; i++)
+        if (c->cluster[i] >= K)
+            return CORRUPT(in, "transfer %u: compressed %s item %u in cluster %u of %u", k, what, i, c->cluster[i], K);
+    p += 4ull * n;
+    uint64_t nw = (uint64_t)n * P, nb = (uint64_t)K * (P + 1) * d;
+    float *w = read_values(p, nw, value_bytes), *b = read_values(p + nw * value_bytes, nb, value_bytes);
+    if (!w || !b) {
+        free(w);
+        free(b);
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    }
+    free(c->weights);
+    free(c->basis);
+    c->weights = w;
+    c->basis = b;
+    if (!all_finite(w, nw) || !all_finite(b, nb))
+        return CORRUPT(in, "transfer %u: compressed %s has NaN or infinite values", k, what);
+    return true;
+}
+
 static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, prt_transfer *t)
 {
     const unsigned char *h, *p;
     if (!find_section(in, TAG_XFER, k, TRANSFER_HEADER_SIZE, true, &h, NULL))
         return false;
     uint32_t policy = get32(h), value_bytes = get32(h + 40);
+    uint32_t compressed = in->version >= 2 ? get32(h + 52) : 0;
     t->policy = (prt_policy)policy;
     t->bounces = (int32_t)get32(h + 4);
     t->order = (int32_t)get32(h + 8);
@@ -504,18 +638,34 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
     if (value_bytes != ((flags & FLAG_HALF) ? 2u : 4u))
         return CORRUPT(in, "transfer %u stores %u-byte values, the header says %s", k, value_bytes,
                        (flags & FLAG_HALF) ? "float16" : "float32");
+    if (compressed & ~(COMPRESSED_GLOSSY | COMPRESSED_DIFFUSE))
+        return CORRUPT(in, "transfer %u has unknown compression bits 0x%x", k, compressed);
+    if ((compressed & COMPRESSED_GLOSSY) && !t->glossy_count)
+        return CORRUPT(in, "transfer %u has compressed glossy data but no glossy vertices", k);
     if (!(t->diffuse_stderr >= 0) || !(t->glossy_stderr >= 0) || !isfinite(t->diffuse_stderr) ||
         !isfinite(t->glossy_stderr) || !(t->half_max_rel_error >= 0) || !(t->half_rms_rel_error >= 0) ||
         !isfinite(t->half_max_rel_error) || !isfinite(t->half_rms_rel_error))
         return CORRUPT(in, "transfer %u has bad error figures", k);
     /* All sizes below are < 2^52 (counts < 2^32, channels <= 3, order <= 16). */
     uint64_t nd = diffuse_count(t), ng = glossy_count(t);
-    if (!find_section(in, TAG_DIFF, k, nd * value_bytes, true, &p, NULL))
-        return false;
-    if (!(t->diffuse = read_values(p, nd, value_bytes)))
-        return prt_fail(in->err, "%s: out of memory", in->path);
-    if (!all_finite(t->diffuse, nd))
-        return CORRUPT(in, "transfer %u has NaN or infinite diffuse values", k);
+    uint32_t n2 = (uint32_t)coeffs(t->order), ch = (uint32_t)t->channels;
+    if (compressed & COMPRESSED_DIFFUSE) {
+        /* The dense diffuse array is small: rebuilt for every consumer. */
+        if (!read_cpca(in, TAG_DCPC, k, nv, ch * n2, value_bytes, &t->diffuse_cpca))
+            return false;
+        if (!(t->diffuse = malloc((size_t)nd * sizeof(float) + 1)))
+            return prt_fail(in->err, "%s: out of memory", in->path);
+        prt_cpca_reconstruct_all(t->diffuse_cpca, t->diffuse);
+        if (!all_finite(t->diffuse, nd))
+            return CORRUPT(in, "transfer %u's compressed diffuse values overflow", k);
+    } else {
+        if (!find_section(in, TAG_DIFF, k, nd * value_bytes, true, &p, NULL))
+            return false;
+        if (!(t->diffuse = read_values(p, nd, value_bytes)))
+            return prt_fail(in->err, "%s: out of memory", in->path);
+        if (!all_finite(t->diffuse, nd))
+            return CORRUPT(in, "transfer %u has NaN or infinite diffuse values", k);
+    }
     if (t->glossy_count) {
         if (!find_section(in, TAG_GSLT, k, (uint64_t)nv * 4, true, &p, NULL))
             return false;
@@ -525,6 +675,8 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
             if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
                 return CORRUPT(in, "transfer %u: vertex %u has glossy slot %d of %u", k, v, t->glossy_slot[v],
                                t->glossy_count);
+        if (compressed & COMPRESSED_GLOSSY) /* stays compressed: the renderer relights it so */
+            return read_cpca(in, TAG_GCPC, k, t->glossy_count, ch * n2 * n2, value_bytes, &t->glossy_cpca);
         if (!find_section(in, TAG_GLOS, k, ng * value_bytes, true, &p, NULL))
             return false;
         if (!(t->glossy = read_values(p, ng, value_bytes)))
@@ -577,9 +729,10 @@ static bool parse(in_file *in, prt_file *f)
     if (in->size < 32)
         return CORRUPT(in, "truncated header (%llu bytes)", (unsigned long long)in->size);
     uint32_t version = get32(d + 8);
-    if (version != PRT_FILE_VERSION)
-        return prt_fail(in->err, "%s: .prt format version %u, this prt reads version %u%s", in->path, version,
+    if (version < 1 || version > PRT_FILE_VERSION)
+        return prt_fail(in->err, "%s: .prt format version %u, this prt reads versions 1 to %u%s", in->path, version,
                         PRT_FILE_VERSION, version > PRT_FILE_VERSION ? " (re-bake or update prt)" : "");
+    in->version = version;
     if (get64(d + 16) != in->size)
         return CORRUPT(in, "the header says %llu bytes, the file has %llu (truncated or appended to)",
                        (unsigned long long)get64(d + 16), (unsigned long long)in->size);
@@ -688,6 +841,7 @@ static bool parse(in_file *in, prt_file *f)
                 return CORRUPT(in, "two %s transfers", prt_policy_name(f->transfers[k].policy));
     }
     f->stored_half = (flags & FLAG_HALF) ? 1 : 0;
+    f->format_version = version;
     return true;
 }
 

@@ -21,6 +21,7 @@ typedef struct prt_file {
     prt_transfer *transfers;
     char source[512];       /* the glTF file the bake read */
     int32_t stored_half;    /* set by the reader: transfer data was float16 */
+    uint32_t format_version; /* set by the reader: 1, or 2 (compressed sections possible) */
 } prt_file;
 
 typedef struct prt_write_options {

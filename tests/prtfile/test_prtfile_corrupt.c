@@ -2,10 +2,12 @@
  * crash: truncation at a set of cut points (header, section table, every
  * section boundary, inside data), single bit flips (caught by the checksum or
  * the header checks), and crafted files whose checksum is right but whose
- * content is not (bad indices, materials, slots, counts, offsets). */
+ * content is not (bad indices, materials, slots, counts, offsets), for a
+ * plain file and one with compressed sections (version 2). */
 #include <stdio.h>
 
 #include "core/fileio.h"
+#include "compress/compress.h"
 #include "synthetic.h"
 #include "test.h"
 
@@ -86,18 +88,9 @@ static void crafted(const char tag[4], uint32_t index, size_t at, const void *va
     free(d);
 }
 
-int main(void)
+/* Truncations, appended bytes and bit flips of the good file. */
+static void damage_everywhere(void)
 {
-    prt_file f;
-    prt_error err;
-    synth_file(&f, 3, 6);
-    const char *path = prt_test_tmp("corrupt_good.prt");
-    prt_write_options opt = {0};
-    CHECK(prt_file_write(path, &f, &opt, &err), "write: %s", err.message);
-    prt_file_free(&f);
-    CHECK(prt_read_file(path, &good, &good_size, &err), "read back: %s", err.message);
-    CHECK(prt_file_read(path, &f, &err), "the good file reads: %s", err.message);
-    prt_file_free(&f);
 
     /* Truncation. The cut points: inside the header, the section table, at
      * and around every section boundary, and spread through the data. */
@@ -147,6 +140,39 @@ int main(void)
             free(d);
         }
     }
+}
+
+/* The good file: the synthetic one, with compress = true its shadowed glossy
+ * and its interreflected glossy and diffuse arrays clustered-PCA compressed. */
+static void make_good(const char *name, bool compress)
+{
+    prt_file f;
+    prt_error err;
+    synth_file(&f, 3, 6);
+    if (compress) {
+        prt_compress_params cp = {.clusters = 3, .pca = 2, .threads = 1};
+        CHECK(prt_compress_transfer(&f.transfers[1], &cp, NULL, &err), "compress: %s", err.message);
+        cp.diffuse = true;
+        CHECK(prt_compress_transfer(&f.transfers[2], &cp, NULL, &err), "compress: %s", err.message);
+    }
+    const char *path = prt_test_tmp(name);
+    prt_write_options opt = {0};
+    CHECK(prt_file_write(path, &f, &opt, &err), "write: %s", err.message);
+    prt_file_free(&f);
+    free(good);
+    CHECK(prt_read_file(path, &good, &good_size, &err), "read back: %s", err.message);
+    CHECK(prt_file_read(path, &f, &err), "the good file reads: %s", err.message);
+    prt_file_free(&f);
+}
+
+int main(void)
+{
+    prt_file f;
+    prt_error err;
+    make_good("corrupt_good.prt", false);
+    damage_everywhere();
+    uint64_t table;
+    memcpy(&table, good + 40, 8);
 
     /* Crafted: the checksum is right, the content is not. */
     uint32_t big = 0xfffffff0u, nv;
@@ -174,6 +200,30 @@ int main(void)
     crafted("XFER", 1, 40, &half_bytes, 4, "float32", "value size disagrees with the flags");
     int32_t dup = 0;
     crafted("XFER", 1, 0, &dup, 4, "two unshadowed", "duplicate policy");
+    uint32_t bits = 1, bad_bits = 8;
+    crafted("XFER", 0, 52, &bad_bits, 4, "compression bits", "unknown compression bits");
+    crafted("XFER", 0, 52, &bits, 4, "missing", "compressed bit without its section");
+
+    /* Version 2's compressed sections ('GCPC', 'DCPC'). */
+    make_good("corrupt_good_compressed.prt", true);
+    damage_everywhere();
+    uint32_t zero = 0, many = 1000, pca = 5, cluster = 3;
+    crafted("GCPC", 1, 0, &zero, 4, "clusters", "no clusters");
+    crafted("GCPC", 1, 0, &many, 4, "clusters", "more clusters than items");
+    crafted("GCPC", 1, 4, &pca, 4, "bytes", "basis count disagrees with the section size");
+    crafted("GCPC", 1, 8, &many, 4, "items", "item count disagrees with the transfer");
+    crafted("DCPC", 2, 12, &many, 4, "values", "dimension disagrees with the transfer");
+    crafted("GCPC", 2, 32 + 4 * 5, &cluster, 4, "cluster 3 of 3", "cluster id out of range");
+    crafted("GCPC", 1, 16, &nan, 4, "error figures", "NaN error figure");
+    crafted("GCPC", 1, 24, &many, 4, "error figures", "worst item out of range");
+    uint64_t gsize;
+    CHECK(section("GCPC", 1, &gsize) && gsize > 8, "GCPC 1 found");
+    crafted("GCPC", 1, (size_t)gsize - 4, &nan, 4, "NaN", "NaN basis value");
+    crafted("DCPC", 2, (size_t)32 + 4 * nv, &nan, 4, "NaN", "NaN weight");
+    /* The same file labelled version 1, which has no compressed sections:
+     * the dense arrays are then missing. */
+    uint32_t v1 = 1;
+    crafted(NULL, 0, 8, &v1, 4, "missing", "compressed file labelled version 1");
 
     /* Not a .prt at all, and a missing file. */
     expect_reject((const unsigned char *)"glTF....", 8, "not a .prt", "a glb");
