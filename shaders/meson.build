@@ -9,7 +9,7 @@
 # (prt_spv_shade_*_vis), for scenes with glossy materials: one more varying
 # and a second colour output, an interface specialization cannot change.
 glslang_cmd = [glslang, '--target-env', 'vulkan1.2', '--quiet', '-I' + meson.current_source_dir()]
-foreach s : ['relight.comp', 'background.vert', 'background.frag', 'shade.vert', 'shade.frag', 'glossy.frag']
+foreach s : ['relight.comp', 'relight_combine.comp', 'background.vert', 'background.frag', 'shade.vert', 'shade.frag', 'glossy.frag']
   foreach variant : s.startswith('shade') ? ['', '_vis'] : ['']
     shader_headers += custom_target(s.underscorify() + variant,
       input : s, output : s + variant + '.h', depfile : s + variant + '.d',

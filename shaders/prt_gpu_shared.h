@@ -27,6 +27,14 @@
 #define PRT_RELIGHT_BIND_OUT 2      /* the chunk's slice of the exit data, vec4[] */
 #define PRT_RELIGHT_BINDINGS 3
 
+/* Compressed transfer, second relight stage (relight_combine.comp) set 0.
+ * The first stage is relight.comp run over the clusters' K (P + 1) basis
+ * items; the second sums, per item, its cluster's results with its weights. */
+#define PRT_COMBINE_BIND_WEIGHTS 0  /* one chunk of (cluster id, P weights): RGBA32UI texel buffer, SoA */
+#define PRT_COMBINE_BIND_BASIS 1    /* readonly vec4[]: the first stage's output, all clusters */
+#define PRT_COMBINE_BIND_OUT 2      /* the chunk's slice of the exit data, vec4[] */
+#define PRT_COMBINE_BINDINGS 3
+
 /* Raster descriptor set 0 (shade.vert, shade.frag, background.frag,
  * glossy.frag). There are no vertex attributes: shade.vert pulls its
  * vertex's data from texel buffers (one draw per material; in glossy
@@ -66,6 +74,10 @@
 #define PRT_SPEC_RELIGHT_GLOSSY 2   /* int: 0 diffuse, 1 glossy (transfer matrices) */
 #define PRT_SPEC_RELIGHT_HALF 3     /* int: transfer stored as packed float16 */
 #define PRT_SPEC_RELIGHT_COUNT 4
+/* relight_combine.comp: */
+#define PRT_SPEC_COMBINE_PCA 0      /* int: P, basis vectors per cluster */
+#define PRT_SPEC_COMBINE_STRIDE 1   /* int: vec4s per output item (1 diffuse, GLOSSY_VEC4 glossy) */
+#define PRT_SPEC_COMBINE_COUNT 2
 /* The raster pipelines (shade.vert, shade.frag, glossy.frag; background.*
  * take none): one VkSpecializationInfo for both stages. */
 #define PRT_SPEC_SHADE_TEXTURES 0   /* int: sampler2D array size, max(1, texture count) */

@@ -1,5 +1,5 @@
 /* The relight (relight.comp): per vertex sum_i T_i L_i, per glossy vertex
- * c = M L. Holds the plan that splits the items into chunks within one
+ * c = M L (for compressed arrays: per basis item, relight_cpca.c). Holds the plan that splits the items into chunks within one
  * storage binding, the upload of each chunk's transfer into its own buffer,
  * the output buffers, the compute layouts, pipelines and per-chunk sets, the
  * dispatches of a frame, and the read-back of the outputs. Kept apart from
@@ -28,7 +28,7 @@ static uint32_t gcd_u64(uint64_t a, uint64_t b)
  * (out_bytes each) stay within max_bytes, the output slices starting at
  * offsets aligned for a storage binding. Each chunk's transfer gets its own
  * buffer, so none exceeds an allocation either. */
-static bool plan_chunks(uint32_t items, uint64_t item_bytes, uint64_t out_bytes, uint64_t max_bytes, uint64_t align,
+bool prt_render_plan_chunks(uint32_t items, uint64_t item_bytes, uint64_t out_bytes, uint64_t max_bytes, uint64_t align,
                         prt_render_chunk **out, uint32_t *count, const char *what, prt_error *err)
 {
     *out = NULL;
@@ -125,16 +125,26 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
     uint64_t gv4 = PRT_GPU_GLOSSY_VEC4(r->order);
     uint32_t kt = ((uint32_t)nc + texel_values(r->half) - 1) / texel_values(r->half);
     uint64_t ditem = 16ull * t->channels * kt, gitem = 16ull * t->channels * nc * kt;
-    if (!plan_chunks(r->vertex_count, ditem, 16, max_binding, align, &rl->diffuse_chunks, &r->diffuse_chunk_count,
-                     "diffuse", err) ||
-        !plan_chunks(t->glossy_count, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
-                     &r->glossy_chunk_count, "glossy", err))
+    /* Compressed arrays: relight.comp runs over the clusters' basis items
+     * (relight_cpca.c adds the second stage). */
+    const prt_cpca *dc = t->diffuse_cpca, *gc = t->glossy_cpca;
+    uint32_t ditems = dc ? dc->clusters * (dc->pca + 1) : r->vertex_count;
+    uint32_t gitems = gc ? gc->clusters * (gc->pca + 1) : t->glossy_count;
+    if (!prt_render_plan_chunks(ditems, ditem, 16, max_binding, align, &rl->diffuse_chunks,
+                                &r->diffuse_chunk_count, "diffuse", err) ||
+        !prt_render_plan_chunks(gitems, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
+                                &r->glossy_chunk_count, "glossy", err))
         return false;
-    r->transfer_bytes = ditem * r->vertex_count + gitem * t->glossy_count;
-    if (!upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, t->diffuse, (uint32_t)t->channels,
-                       (uint32_t)nc, r->half, err) ||
-        !upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, t->glossy, (uint32_t)(t->channels * nc),
-                       (uint32_t)nc, r->half, err))
+    r->transfer_bytes = ditem * ditems + gitem * gitems;
+    if (!upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, dc ? dc->basis : t->diffuse,
+                       (uint32_t)t->channels, (uint32_t)nc, r->half, err) ||
+        !upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, gc ? gc->basis : t->glossy,
+                       (uint32_t)(t->channels * nc), (uint32_t)nc, r->half, err))
+        return false;
+    if ((dc && !prt_render_combine_upload(r, &rl->diffuse_combine, dc, 1, max_binding, align, "compressed diffuse",
+                                          err)) ||
+        (gc && !prt_render_combine_upload(r, &rl->glossy_combine, gc, (uint32_t)gv4, max_binding, align,
+                                          "compressed glossy", err)))
         return false;
 
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
@@ -184,7 +194,8 @@ bool prt_render_relight_pipelines(prt_renderer *r, prt_error *err)
                                        .setLayoutCount = 1, .pSetLayouts = &rl->set_layout,
                                        .pushConstantRangeCount = 1, .pPushConstantRanges = &rpc};
     return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &rl->layout)) &&
-           create_compute(r, 0, &rl->diffuse, err) && (!r->glossy_count || create_compute(r, 1, &rl->glossy, err));
+           create_compute(r, 0, &rl->diffuse, err) && (!r->glossy_count || create_compute(r, 1, &rl->glossy, err)) &&
+           prt_render_combine_pipelines(r, err);
 }
 
 bool prt_render_relight_sets(prt_renderer *r, prt_error *err)
@@ -209,7 +220,8 @@ bool prt_render_relight_sets(prt_renderer *r, prt_error *err)
         VkDescriptorBufferInfo bi[2];
         prt_render_write_buffer(&w[0], &bi[0], c->set, PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                 r->state->frame_ubo.buffer, 0, VK_WHOLE_SIZE);
-        prt_gpu_buffer *out = glossy ? &rl->glossy_out : &rl->diffuse_out;
+        prt_render_combine *cb = glossy ? &rl->glossy_combine : &rl->diffuse_combine;
+        prt_gpu_buffer *out = cb->clusters ? &cb->basis_out : glossy ? &rl->glossy_out : &rl->diffuse_out;
         prt_render_write_buffer(&w[1], &bi[1], c->set, PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                 out->buffer, c->out_offset, c->out_bytes);
         w[2] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
@@ -218,7 +230,7 @@ bool prt_render_relight_sets(prt_renderer *r, prt_error *err)
                                       .pTexelBufferView = &c->view};
         vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
     }
-    return true;
+    return prt_render_combine_sets(r, err);
 }
 
 static void dispatch_chunks(prt_renderer *r, VkCommandBuffer cmd, VkPipeline pipe, const prt_render_chunk *chunks,
@@ -240,6 +252,7 @@ void prt_render_relight_dispatch(prt_renderer *r, VkCommandBuffer cmd)
     dispatch_chunks(r, cmd, rl->diffuse, rl->diffuse_chunks, r->diffuse_chunk_count);
     if (r->glossy_count)
         dispatch_chunks(r, cmd, rl->glossy, rl->glossy_chunks, r->glossy_chunk_count);
+    prt_render_combine_dispatch(r, cmd);
 }
 
 bool prt_renderer_read_relight(prt_renderer *r, float *diffuse, float *glossy, prt_error *err)
@@ -262,7 +275,7 @@ bool prt_renderer_read_relight(prt_renderer *r, float *diffuse, float *glossy, p
     return ok;
 }
 
-static void destroy_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n)
+void prt_render_destroy_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n)
 {
     for (uint32_t q = 0; chunks && q < n; q++) {
         if (chunks[q].view)
@@ -286,6 +299,7 @@ void prt_render_relight_destroy(prt_renderer *r)
         vkDestroyPipelineLayout(dev, rl->layout, NULL);
     if (rl->set_layout)
         vkDestroyDescriptorSetLayout(dev, rl->set_layout, NULL);
-    destroy_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count);
-    destroy_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count);
+    prt_render_destroy_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count);
+    prt_render_destroy_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count);
+    prt_render_combine_destroy(r);
 }

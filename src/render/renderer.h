@@ -38,6 +38,9 @@
 #include "prtfile/prtfile.h"
 #include "prt_gpu_shared.h"
 
+/* Compressed transfer (a .prt holding clustered-PCA arrays) needs no flag:
+ * relight.comp then runs over each cluster's basis, and a second compute
+ * stage sums the per-vertex weights into the same outputs (relight_cpca.c). */
 typedef struct prt_render_params {
     prt_policy policy;              /* which of the file's transfers to use */
     VkFormat color_format;          /* 0: VK_FORMAT_R32G32B32A32_SFLOAT */
@@ -82,6 +85,9 @@ typedef struct prt_renderer {
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
     bool half;                      /* transfer kept as float16 (the file stores it so) */
     uint32_t diffuse_chunk_count, glossy_chunk_count; /* relight dispatches per frame */
+    /* Compressed transfer's second-stage dispatches (relight_combine.comp);
+     * 0 for uncompressed files. */
+    uint32_t combine_chunk_count;
     bool visibility;                /* glossy materials: visibility attachment + glossy subpass */
     prt_render_state *state;
 } prt_renderer;

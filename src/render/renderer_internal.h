@@ -49,13 +49,27 @@ typedef struct prt_render_mesh {
     VkSampler tex_sampler, env_sampler;
 } prt_render_mesh;
 
-/* relight.c: relight.comp's resources. */
+/* relight_cpca.c: a compressed array's second stage (clusters 0: the
+ * array is not compressed and relight.comp writes the output directly). */
+typedef struct prt_render_combine {
+    uint32_t clusters, pca, stride; /* K, P, vec4s per output item */
+    prt_gpu_buffer basis_out;       /* the first stage's output: K (P + 1) results */
+    prt_render_chunk *chunks;       /* over the items: (cluster id, weights) records */
+    uint32_t chunk_count;
+    VkPipeline pipeline;
+} prt_render_combine;
+
+/* relight.c: relight.comp's resources. With compressed transfer its
+ * chunks run over the clusters' basis items, into the combine's basis_out. */
 typedef struct prt_render_relight {
     prt_gpu_buffer diffuse_out, glossy_out; /* outputs: per vertex, per glossy slot */
     prt_render_chunk *diffuse_chunks, *glossy_chunks; /* diffuse_chunk_count, glossy_chunk_count */
     VkDescriptorSetLayout set_layout;
     VkPipelineLayout layout;
     VkPipeline diffuse, glossy;     /* glossy: only with glossy vertices */
+    prt_render_combine diffuse_combine, glossy_combine;
+    VkDescriptorSetLayout combine_set_layout; /* only with a compressed array */
+    VkPipelineLayout combine_layout;
 } prt_render_relight;
 
 /* raster.c: the render pass and what draws in it. */
@@ -102,6 +116,23 @@ bool prt_render_relight_pipelines(prt_renderer *r, prt_error *err);
 bool prt_render_relight_sets(prt_renderer *r, prt_error *err);
 void prt_render_relight_dispatch(prt_renderer *r, VkCommandBuffer cmd);
 void prt_render_relight_destroy(prt_renderer *r);
+/* Splits `items` items (item_bytes of transfer, out_bytes of output each)
+ * into chunks within max_bytes, output offsets aligned to align. */
+bool prt_render_plan_chunks(uint32_t items, uint64_t item_bytes, uint64_t out_bytes, uint64_t max_bytes,
+                            uint64_t align, prt_render_chunk **out, uint32_t *count, const char *what,
+                            prt_error *err);
+void prt_render_destroy_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n);
+
+/* relight_cpca.c */
+/* The second stage of compressed array c (stride vec4s per output item):
+ * record chunks and upload, the first stage's output buffer. */
+bool prt_render_combine_upload(prt_renderer *r, prt_render_combine *cb, const prt_cpca *c, uint32_t stride,
+                               uint64_t max_binding, uint64_t align, const char *what, prt_error *err);
+bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err);
+bool prt_render_combine_sets(prt_renderer *r, prt_error *err);
+/* After the first stage's dispatches: a barrier, then the second stage. */
+void prt_render_combine_dispatch(prt_renderer *r, VkCommandBuffer cmd);
+void prt_render_combine_destroy(prt_renderer *r);
 
 /* raster.c */
 /* Picks the depth(-stencil) format: fails without one in glossy scenes. */
