@@ -8,6 +8,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/compress_run.h"
 #include "bake/bake.h"
 #include "prtfile/prtfile.h"
 #include "scene/scene.h"
@@ -15,7 +16,7 @@
 static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
-    "                [--subdivide L]\n"
+    "                [--subdivide L] [--compress K,P]\n"
     "\n"
     "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
     "  --policy    unshadowed, shadowed, interreflected, a comma list, or all\n"
@@ -29,6 +30,8 @@ static const char usage[] =
     "  --subdivide split every triangle into 4 at its edge midpoints, L times\n"
     "              (0..4, default 0): the surface is unchanged, the vertices 4^L\n"
     "              times denser where transfer varies within a triangle\n"
+    "  --compress  K,P: compress the glossy matrices by clustered PCA, K clusters of\n"
+    "              P basis matrices each (prt compress has more options)\n"
     "Glossy matrices are baked only for vertices of glossy materials.\n";
 
 typedef struct bar_state {
@@ -88,7 +91,7 @@ static bool parse_policies(const char *text, uint32_t *bits, char *bad, size_t n
 
 int prt_cmd_bake(int argc, char **argv)
 {
-    const char *in_path = NULL, *out_path = NULL, *policy_text = "shadowed";
+    const char *in_path = NULL, *out_path = NULL, *policy_text = "shadowed", *compress_text = NULL;
     int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
     int seed = 0, subdivide = 0;
     bool half = false, bounces_set = false;
@@ -103,6 +106,7 @@ int prt_cmd_bake(int argc, char **argv)
         } else if (prt_cli_int(&cli, "--threads", 1, 256, &threads)) {
         } else if (prt_cli_int(&cli, "--seed", 0, INT_MAX, &seed)) {
         } else if (prt_cli_int(&cli, "--subdivide", 0, 4, &subdivide)) {
+        } else if (prt_cli_string(&cli, "--compress", &compress_text)) {
         } else if (prt_cli_flag(&cli, "--half")) {
             half = true;
         } else if (prt_cli_positional(&cli, &in_path)) {
@@ -120,6 +124,12 @@ int prt_cmd_bake(int argc, char **argv)
     if (!parse_policies(policy_text, &policies, bad, sizeof bad))
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, "
                                          "interreflected, all)", bad);
+    int ck = 0, cp = 0;
+    char tail;
+    if (compress_text && (sscanf(compress_text, "%d,%d%c", &ck, &cp, &tail) != 2 || ck < 1 || cp < 0 ||
+                          cp > PRT_CPCA_MAX_PCA))
+        return prt_cli_usage_error(&cli, "--compress: '%s' is not K,P (K >= 1 clusters, P 0..%d basis vectors)",
+                                   compress_text, PRT_CPCA_MAX_PCA);
     if (bounces_set && !(policies & PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED)))
         prt_warn("bake: --bounces applies to the interreflected policy only");
 
@@ -152,7 +162,9 @@ int prt_cmd_bake(int argc, char **argv)
     f.transfers = transfers;
     f.transfer_count = (uint32_t)count;
     prt_write_options opt = {.half = half};
-    ok = prt_file_write(out_path, &f, &opt, &err);
+    prt_compress_params cparams = {.clusters = (uint32_t)ck, .pca = cp, .threads = threads};
+    ok = (!compress_text || prt_app_compress_file(&f, &cparams, 0, half, &err)) &&
+         prt_file_write(out_path, &f, &opt, &err);
     if (ok) {
         /* One summary line: work, speed, Monte Carlo error (diffuse/glossy) per policy. */
         char line[1024];

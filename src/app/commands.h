@@ -7,6 +7,7 @@
 
 int prt_cmd_project(int argc, char **argv);
 int prt_cmd_bake(int argc, char **argv);
+int prt_cmd_compress(int argc, char **argv);
 int prt_cmd_info(int argc, char **argv);
 int prt_cmd_render(int argc, char **argv);
 int prt_cmd_view(int argc, char **argv);

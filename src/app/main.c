@@ -17,6 +17,7 @@ typedef struct command {
 static const command commands[] = {
     {"project", prt_cmd_project, "print the SH coefficients of an environment map"},
     {"bake", prt_cmd_bake, "precompute transfer for a glTF scene into a .prt file"},
+    {"compress", prt_cmd_compress, "clustered-PCA compression of a .prt file's transfer"},
     {"info", prt_cmd_info, "describe what a .prt file holds"},
     {"render", prt_cmd_render, "render a .prt file under an environment to EXR (offscreen)"},
     {"view", prt_cmd_view, "the windowed real-time demo"},

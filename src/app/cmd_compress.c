@@ -1,0 +1,106 @@
+/* prt compress: clustered-PCA compression of a .prt file's transfers
+ * (src/compress), written as a version-2 .prt through a temporary file and
+ * rename. */
+#include <limits.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "app/compress_run.h"
+
+static const char usage[] =
+    "usage: prt compress IN.prt -o OUT.prt [--clusters K] [--pca P] [--target-error E]\n"
+    "                    [--policy P[,P...]|all] [--diffuse] [--iterations N] [--threads T]\n"
+    "                    [--seed X]\n"
+    "\n"
+    "Compresses per-vertex transfer by clustered PCA (Sloan et al. 2003): each\n"
+    "vertex's glossy matrices become a cluster id and P weights on its cluster's\n"
+    "mean and P basis matrices. prt render and prt view take the result as is.\n"
+    "  --clusters      K, clusters per array (default 64, at most the vertices)\n"
+    "  --pca           P, basis vectors per cluster, 0..64 (default 8)\n"
+    "  --target-error  E: the smallest P (at K; K doubled if even P = 64, or --pca,\n"
+    "                  misses) whose relative Frobenius error over all vertices is\n"
+    "                  at most E (e.g. 0.02)\n"
+    "  --policy        which transfers (unshadowed, shadowed, interreflected, a\n"
+    "                  comma list, or all; default all)\n"
+    "  --diffuse       compress the diffuse vectors too (small already; off by default)\n"
+    "  --iterations    most CPCA iterations (default 12; stops when no vertex moves)\n"
+    "  --threads       worker threads (default: every core); results do not depend on it\n"
+    "  --seed          seeding's random stream (default 0)\n"
+    "The file's float32 / float16 storage is kept. Already compressed arrays are\n"
+    "expanded and compressed again. prt info shows K, P, sizes and errors.\n";
+
+/* "shadowed,interreflected" or "all" into bits 1 << policy. */
+static bool parse_policies(const char *text, uint32_t *bits)
+{
+    *bits = 0;
+    if (strcmp(text, "all") == 0)
+        return true;
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", text);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        int p = prt_policy_parse(tok);
+        if (p < 0)
+            return false;
+        *bits |= 1u << (unsigned)p;
+    }
+    return *bits != 0;
+}
+
+int prt_cmd_compress(int argc, char **argv)
+{
+    const char *in_path = NULL, *out_path = NULL, *policy_text = "all";
+    int clusters = 0, pca = -1, iterations = 0, threads = 0, seed = 0;
+    double target = 0;
+    bool diffuse = false;
+    prt_cli cli = prt_cli_begin("compress", argc, argv, usage);
+    while (prt_cli_next(&cli)) {
+        if (prt_cli_string(&cli, "-o", &out_path)) {
+        } else if (prt_cli_int(&cli, "--clusters", 1, 1 << 24, &clusters)) {
+        } else if (prt_cli_int(&cli, "--pca", 0, PRT_CPCA_MAX_PCA, &pca)) {
+        } else if (prt_cli_double(&cli, "--target-error", 1e-9, 1, &target)) {
+        } else if (prt_cli_string(&cli, "--policy", &policy_text)) {
+        } else if (prt_cli_flag(&cli, "--diffuse")) {
+            diffuse = true;
+        } else if (prt_cli_int(&cli, "--iterations", 1, 1000, &iterations)) {
+        } else if (prt_cli_int(&cli, "--threads", 1, 256, &threads)) {
+        } else if (prt_cli_int(&cli, "--seed", 0, INT_MAX, &seed)) {
+        } else if (prt_cli_positional(&cli, &in_path)) {
+        } else
+            prt_cli_unknown(&cli);
+    }
+    if (cli.status >= 0)
+        return cli.status;
+    if (!in_path)
+        return prt_cli_usage_error(&cli, "an IN.prt is required");
+    if (!out_path)
+        return prt_cli_usage_error(&cli, "-o OUT.prt is required");
+    uint32_t policies;
+    if (!parse_policies(policy_text, &policies))
+        return prt_cli_usage_error(&cli, "--policy: '%s' is not a list of unshadowed, shadowed, interreflected, or all",
+                                   policy_text);
+    prt_file f;
+    prt_error err;
+    if (!prt_file_read(in_path, &f, &err))
+        return prt_report(&err);
+    bool any = false;
+    for (uint32_t k = 0; k < f.transfer_count; k++)
+        any |= !policies || (policies & (1u << (unsigned)f.transfers[k].policy));
+    if (!any) {
+        prt_file_free(&f);
+        fprintf(stderr, "prt: %s: no transfer of the policies asked for (--policy %s)\n", in_path, policy_text);
+        return 1;
+    }
+    prt_compress_params p = {.clusters = (uint32_t)clusters, .pca = pca, .target_error = target, .diffuse = diffuse,
+                             .iterations = iterations, .threads = threads, .seed = (uint64_t)seed};
+    bool half = f.stored_half != 0;
+    bool ok = prt_app_compress_file(&f, &p, policies, half, &err);
+    prt_write_options opt = {.half = half};
+    ok = ok && prt_file_write(out_path, &f, &opt, &err);
+    if (ok)
+        fprintf(stderr, "prt: compress: wrote %s\n", out_path);
+    prt_file_free(&f);
+    return ok ? 0 : prt_report(&err);
+}

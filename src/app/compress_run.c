@@ -1,0 +1,75 @@
+/* prt_app_compress_file (compress_run.h). */
+#include "app/compress_run.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+typedef struct bar_state {
+    bool tty;
+    const char *policy;
+} bar_state;
+
+static void progress_bar(void *user, const prt_compress_progress *p)
+{
+    bar_state *b = user;
+    if (!b->tty)
+        return;
+    const int width = 30;
+    int fill = (int)(p->fraction * width + 0.5);
+    char bar[64];
+    for (int i = 0; i < width; i++)
+        bar[i] = i < fill ? '#' : '.';
+    bar[width] = 0;
+    fprintf(stderr, "\rprt: compress [%s] %3.0f%% %6.1f s  %s %-24s", bar, 100 * p->fraction, p->seconds, b->policy,
+            p->stage);
+    fflush(stderr);
+}
+
+static double peak_mib(void)
+{
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss / 1024.0 : 0; /* kilobytes on Linux */
+}
+
+static void summary(const prt_transfer *t, const char *name, const prt_cpca *c, uint32_t vb)
+{
+    if (!c)
+        return;
+    double dense = (double)c->items * c->dim * vb, bytes = (double)prt_cpca_bytes(c, vb);
+    fprintf(stderr, "prt: compress: %s %s: %u items of %u values -> K %u, P %u: relative error %.3g (worst item %.3g), "
+                    "%.0f -> %.1f B/item (%.1fx smaller)\n",
+            prt_policy_name(t->policy), name, c->items, c->dim, c->clusters, c->pca, c->rel_error, c->worst_error,
+            dense / c->items, bytes / c->items, dense / bytes);
+}
+
+bool prt_app_compress_file(prt_file *f, const prt_compress_params *p, uint32_t policies, bool half, prt_error *err)
+{
+    bar_state bar = {.tty = isatty(STDERR_FILENO) != 0};
+    prt_compress_params q = *p;
+    q.half = half;
+    if (!q.progress) {
+        q.progress = progress_bar;
+        q.progress_user = &bar;
+    }
+    for (uint32_t k = 0; k < f->transfer_count; k++) {
+        prt_transfer *t = &f->transfers[k];
+        if (policies && !(policies & (1u << (unsigned)t->policy)))
+            continue;
+        bar.policy = prt_policy_name(t->policy);
+        if (!prt_compress_expand(t, err))
+            return false;
+        prt_compress_stats st;
+        bool ok = prt_compress_transfer(t, &q, &st, err);
+        if (bar.tty)
+            fputc('\n', stderr);
+        if (!ok)
+            return false;
+        summary(t, "glossy", t->glossy_cpca, half ? 2 : 4);
+        summary(t, "diffuse", t->diffuse_cpca, half ? 2 : 4);
+        fprintf(stderr, "prt: compress: %s: %d fit%s in %.2f s on %d threads, peak memory %.0f MiB\n",
+                prt_policy_name(t->policy), st.fits, st.fits == 1 ? "" : "s", st.seconds, st.threads, peak_mib());
+    }
+    return true;
+}
