@@ -70,46 +70,54 @@ static bool fit_measured(const float *X, uint32_t n, uint32_t dim, uint32_t K, u
 }
 
 /* The smallest P at K meeting p->target_error; K doubles (up to n, where
- * P = 0 is exact) when even the cap misses. A fit at the cap gives the
- * errors of all smaller P on its clusters; the fit at the chosen P (its own
- * clusters) is then checked and P raised while it misses. */
+ * P = 0 is exact) when even the cap misses. A probe fit at some P gives the
+ * errors of every smaller P on its clusters (truncation); the probe's P
+ * doubles (up to the cap) until its truncations reach the target. Fits of
+ * their own at the estimated P are then checked, and P raised while they
+ * miss or lowered while they still meet it. */
 static bool fit_to_target(const float *X, uint32_t n, uint32_t dim, uint32_t K, uint32_t cap,
                           const prt_compress_params *p, const char *what, prt_cpca *out, prt_compress_stats *st,
                           prt_error *err)
 {
     double target = p->target_error;
+    prt_compress_params probe_params = *p;
+    int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS;
+    probe_params.iterations = iters > 3 ? iters / 3 : 1; /* an estimate only */
     for (;;) {
-        prt_cpca probe;
-        if (!fit_measured(X, n, dim, K, cap, p, what, &probe, st, err))
-            return false;
+        uint32_t probe_p = cap < 8 ? cap : 8, P = 0;
         double rel[PRT_CPCA_MAX_PCA + 1];
-        if (!truncation_errors(&probe, X, p->threads, rel)) {
+        bool reaches = false;
+        for (;;) {
+            prt_cpca probe;
+            if (!fit_measured(X, n, dim, K, probe_p, &probe_params, what, &probe, st, err))
+                return false;
+            bool ok = truncation_errors(&probe, X, p->threads, rel);
             prt_cpca_free(&probe);
-            return prt_fail(err, "compress: out of memory");
+            if (!ok)
+                return prt_fail(err, "compress: out of memory");
+            for (P = 0; P < probe_p && rel[P] > target; P++)
+                ;
+            reaches = rel[P] <= target;
+            if (reaches || probe_p == cap)
+                break;
+            probe_p = 2 * probe_p < cap ? 2 * probe_p : cap;
         }
-        uint32_t P = 0;
-        while (P < cap && rel[P] > target)
-            P++;
+        if (!reaches)
+            P = cap;
         bool found = false;
-        if (P == cap && probe.rel_error <= target) {
-            *out = probe;
-            found = true;
-        } else {
-            prt_cpca_free(&probe);
-            for (; !found && P <= cap && rel[P] <= target; P++) {
-                if (!fit_measured(X, n, dim, K, P, p, what, out, st, err))
-                    return false;
-                if (out->rel_error <= target)
-                    found = true;
-                else
-                    prt_cpca_free(out);
+        for (; P <= cap; P++) { /* up while missing */
+            if (!fit_measured(X, n, dim, K, P, p, what, out, st, err))
+                return false;
+            if (out->rel_error <= target) {
+                found = true;
+                break;
             }
-            P--;
+            prt_cpca_free(out);
+            if (!reaches)
+                break; /* even the cap's own fit misses */
         }
         if (found) {
-            /* Fits of their own at fewer directions can do better than the
-             * truncations said: go down while they still meet the target. */
-            while (P > 0) {
+            while (P > 0) { /* down while still meeting it */
                 prt_cpca less;
                 if (!fit_measured(X, n, dim, K, P - 1, p, what, &less, st, err)) {
                     prt_cpca_free(out);

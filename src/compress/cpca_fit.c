@@ -8,7 +8,14 @@
  * stops when no item moves, or after the iteration limit. A cluster left
  * empty takes the item of largest residual, so K stay in use. Loops run
  * over items or clusters in parallel; every per-item result depends on the
- * item alone, and sums over items run in item order afterwards. */
+ * item alone, and sums over items run in item order afterwards.
+ *
+ * The assignment's inner products, n K (P + 1) dim multiply-adds per
+ * iteration, are one matrix product per fixed block of ASSIGN_BLOCK items
+ * (BLAS dgemm, single-threaded: the same block always gives the same
+ * numbers, whichever thread runs it), in double so that the residual's
+ * cancellation stays far below the differences it decides on. */
+#include <cblas.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +28,7 @@
 #include "prtfile/half.h"
 
 #define BLOCK 16 /* items per parallel-for item */
+#define ASSIGN_BLOCK 64 /* items per matrix product in the assignment */
 
 typedef struct fit {
     const float *X;
@@ -30,6 +38,9 @@ typedef struct fit {
     double *mu2, *mub;      /* K, K P: |mu|^2, b_p . mu */
     uint32_t *count, *start, *members; /* members of k: members[start[k] .. start[k] + count[k]) */
     uint32_t *assign, *next;
+    double *basis_d;        /* K (P + 1) x dim: the basis in double, for dgemm */
+    double *scratch;        /* per thread: ASSIGN_BLOCK x dim items, ASSIGN_BLOCK x K (P + 1) products */
+    size_t scratch_stride;
     double *resid;          /* n: residual at next */
     /* seeding */
     double *dist;
@@ -181,31 +192,31 @@ static void update_fn(void *user, int thread, size_t item)
     cluster_dots(f, k);
 }
 
-/* Residual of item i (x, |x|^2) in cluster k. */
-static double residual(const fit *f, const float *x, uint32_t i, uint32_t k)
-{
-    const float *b = cluster_block(f, k);
-    double r = f->norm2[i] - 2 * prt_cpca_dot(x, b, f->dim) + f->mu2[k];
-    for (uint32_t q = 0; q < f->P; q++) {
-        double w = prt_cpca_dot(x, b + (size_t)(q + 1) * f->dim, f->dim) - f->mub[(size_t)k * f->P + q];
-        r -= w * w;
-    }
-    return r > 0 ? r : 0;
-}
-
 static void assign_fn(void *user, int thread, size_t item)
 {
     fit *f = user;
-    uint32_t lo, hi;
-    block_range(f, item, &lo, &hi);
+    uint32_t lo = (uint32_t)(item * ASSIGN_BLOCK), hi = lo + ASSIGN_BLOCK < f->n ? lo + ASSIGN_BLOCK : f->n;
+    uint32_t rows = hi - lo, nb = f->K * (f->P + 1);
+    double *xd = f->scratch + (size_t)thread * f->scratch_stride, *dots = xd + (size_t)ASSIGN_BLOCK * f->dim;
+    for (size_t e = 0; e < (size_t)rows * f->dim; e++)
+        xd[e] = f->X[(size_t)lo * f->dim + e];
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)rows, (int)nb, (int)f->dim, 1.0, xd, (int)f->dim,
+                f->basis_d, (int)f->dim, 0.0, dots, (int)nb);
     for (uint32_t i = lo; i < hi; i++) {
-        const float *x = f->X + (size_t)i * f->dim;
+        const double *d = dots + (size_t)(i - lo) * nb;
         uint32_t best = f->assign[i];
         double br = INFINITY;
         for (uint32_t k = 0; k < f->K; k++) {
             if (!f->count[k])
                 continue;
-            double r = residual(f, x, i, k);
+            const double *dk = d + (size_t)k * (f->P + 1);
+            double r = f->norm2[i] - 2 * dk[0] + f->mu2[k];
+            for (uint32_t q = 0; q < f->P; q++) {
+                double w = dk[1 + q] - f->mub[(size_t)k * f->P + q];
+                r -= w * w;
+            }
+            if (r < 0)
+                r = 0;
             if (r < br) {
                 br = r;
                 best = k;
@@ -286,8 +297,12 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     f.next = malloc(sizeof(uint32_t) * (n > clusters ? n : clusters));
     f.resid = malloc(sizeof(double) * n);
     f.dist = malloc(sizeof(double) * n);
+    size_t nbd = (size_t)clusters * (pca + 1) * dim;
+    f.basis_d = malloc(sizeof(double) * nbd);
+    f.scratch_stride = (size_t)ASSIGN_BLOCK * (dim + (size_t)clusters * (pca + 1));
+    f.scratch = malloc(sizeof(double) * f.scratch_stride * (size_t)threads);
     bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
-              f.dist;
+              f.dist && f.basis_d && f.scratch;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
     if (ok) {
         prt_parallel_for(threads, blocks(&f), norm_fn, &f, NULL, NULL);
@@ -296,10 +311,13 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
         for (it = 0; it < iters && !f.failed; it++) {
             gather(&f);
             prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
-            f.progress_total = blocks(&f);
+            for (size_t e = 0; e < nbd; e++)
+                f.basis_d[e] = out->basis[e];
+            size_t assign_blocks = ((size_t)n + ASSIGN_BLOCK - 1) / ASSIGN_BLOCK;
+            f.progress_total = assign_blocks;
             f.progress_base = 0.1 + 0.9 * (it + 0.2) / iters;
             f.progress_span = 0.9 * 0.8 / iters;
-            prt_parallel_for(threads, blocks(&f), assign_fn, &f, p->progress ? assign_progress : NULL, NULL);
+            prt_parallel_for(threads, assign_blocks, assign_fn, &f, p->progress ? assign_progress : NULL, NULL);
             reseed_empty(&f);
             uint32_t moved = 0;
             for (uint32_t i = 0; i < n; i++)
@@ -339,6 +357,8 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     free(f.next);
     free(f.resid);
     free(f.dist);
+    free(f.basis_d);
+    free(f.scratch);
     if (iterations)
         *iterations = it;
     if (!ok) {
