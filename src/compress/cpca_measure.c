@@ -44,8 +44,14 @@ void prt_cpca_measure(prt_cpca *c, const float *X, int threads)
         for (uint32_t i = 0; i < c->items; i++) {
             r += m.r2[i];
             x += m.x2[i];
-            /* An all-zero item counts as exact only when reproduced exactly. */
-            double e = m.x2[i] > 0 ? sqrt(m.r2[i] / m.x2[i]) : (m.r2[i] > 0 ? INFINITY : 0);
+        }
+        /* Relative to the item's norm, floored at the RMS norm: an item
+         * near zero (a vertex in full shadow) is judged by the scale of the
+         * others instead of giving an infinite ratio. */
+        double floor2 = c->items ? x / c->items : 0;
+        for (uint32_t i = 0; i < c->items; i++) {
+            double n2 = m.x2[i] > floor2 ? m.x2[i] : floor2;
+            double e = n2 > 0 ? sqrt(m.r2[i] / n2) : (m.r2[i] > 0 ? INFINITY : 0);
             if (e > worst) {
                 worst = e;
                 wi = i;

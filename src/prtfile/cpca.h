@@ -29,7 +29,8 @@ typedef struct prt_cpca {
     float *basis;             /* K * (P + 1) * dim, [k][0 mean | 1 + p][dim] */
     /* Measured when compressed, against the uncompressed items:
      * rel_error = sqrt(sum_i |x~_i - x_i|^2 / sum_i |x_i|^2) (Frobenius),
-     * worst_error = max_i |x~_i - x_i| / |x_i| at item worst_item. */
+     * worst_error = max_i |x~_i - x_i| / max(|x_i|, RMS_j |x_j|) at item
+     * worst_item (an item near zero judged by the others' scale). */
     float rel_error, worst_error;
     uint32_t worst_item;
 } prt_cpca;

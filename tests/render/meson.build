@@ -17,3 +17,8 @@ foreach c : ['teapot_unshadowed', 'teapot_shadowed', 'bunny_shadowed', 'cornell_
            'default_interreflected']
   test('render_golden_' + c, golden_exe, args : [c], env : render_env, suite : ['gpu', 'golden'], timeout : 120)
 endforeach
+# Compressed (clustered PCA) against uncompressed renders of the same bake.
+cpca_exe = executable('test_render_cpca', 'test_render_cpca.c', dependencies : test_dep)
+foreach c : ['default_order3', 'teapot_glossy_order5', 'default_exact']
+  test('render_cpca_' + c, cpca_exe, args : [c], env : render_env, suite : ['gpu'], timeout : 120)
+endforeach
