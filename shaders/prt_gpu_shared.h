@@ -31,7 +31,7 @@
  * The first stage is relight.comp run over the clusters' K (P + 1) basis
  * items; the second sums, per item, its cluster's results with its weights. */
 #define PRT_COMBINE_BIND_WEIGHTS 0  /* one chunk of (cluster id, P weights): RGBA32UI texel buffer, SoA */
-#define PRT_COMBINE_BIND_BASIS 1    /* readonly vec4[]: the first stage's output, all clusters */
+#define PRT_COMBINE_BIND_BASIS 1    /* samplerBuffer RGBA32F: the first stage's output, all clusters */
 #define PRT_COMBINE_BIND_OUT 2      /* the chunk's slice of the exit data, vec4[] */
 #define PRT_COMBINE_BINDINGS 3
 

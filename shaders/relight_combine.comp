@@ -9,6 +9,8 @@
  * is STRIDE vec4s, the layout the raster pass reads (one vec4 per vertex for
  * diffuse, GLOSSY_VEC4 per glossy slot).
  *
+ * The first stage's results are read as an RGBA32F texel buffer (one vector
+ * gather per lane on lavapipe, where storage loads go per component).
  * Work comes in chunks as in relight.comp: the chunk's (cluster id, P
  * weights) records are its own RGBA32UI texel buffer, SoA by texel (texel e
  * of item i at e * count + i; word 0 the cluster id, words 1 .. P the
@@ -23,7 +25,7 @@ layout(constant_id = PRT_SPEC_COMBINE_STRIDE) const int STRIDE = 1;
 layout(local_size_x = PRT_RELIGHT_WG) in;
 
 layout(set = 0, binding = PRT_COMBINE_BIND_WEIGHTS) uniform usamplerBuffer W;
-layout(std430, set = 0, binding = PRT_COMBINE_BIND_BASIS) readonly buffer Basis { vec4 y[]; };
+layout(set = 0, binding = PRT_COMBINE_BIND_BASIS) uniform samplerBuffer Y;
 layout(std430, set = 0, binding = PRT_COMBINE_BIND_OUT) writeonly buffer Out { vec4 o[]; };
 layout(push_constant) uniform Push { uint count; } pc;
 
@@ -42,11 +44,11 @@ void main()
         words[4 * e + 2] = u.z;
         words[4 * e + 3] = u.w;
     }
-    uint base = words[0] * uint((PCA + 1) * STRIDE);
+    int base = int(words[0]) * (PCA + 1) * STRIDE;
     for (int q = 0; q < STRIDE; q++) {
-        vec4 acc = y[base + uint(q)];
+        vec4 acc = texelFetch(Y, base + q);
         for (int p = 0; p < PCA; p++)
-            acc += uintBitsToFloat(words[p + 1]) * y[base + uint((p + 1) * STRIDE + q)];
+            acc += uintBitsToFloat(words[p + 1]) * texelFetch(Y, base + (p + 1) * STRIDE + q);
         o[i * uint(STRIDE) + uint(q)] = acc;
     }
 }

@@ -62,13 +62,14 @@ bool prt_render_combine_upload(prt_renderer *r, prt_render_combine *cb, const pr
     cb->pca = c->pca;
     cb->stride = stride;
     uint64_t basis_bytes = 16ull * stride * c->clusters * (c->pca + 1);
-    /* Stage 2 reads every cluster's results through one storage binding. */
-    if (basis_bytes > r->gpu->max_storage_range)
+    /* Stage 2 reads every cluster's results through one texel view. */
+    uint64_t texels = basis_bytes / 16, max_texels = r->gpu->props.limits.maxTexelBufferElements;
+    if (texels > max_texels)
         return prt_fail_code(err, PRT_ERROR_LIMIT,
-                             "%s: %u clusters x %u basis results (%llu bytes) exceed the storage binding limit of %llu "
-                             "bytes",
-                             what, c->clusters, c->pca + 1, (unsigned long long)basis_bytes,
-                             (unsigned long long)r->gpu->max_storage_range);
+                             "%s: %u clusters x %u basis results (%llu texels) exceed the device's %llu texel-buffer "
+                             "elements",
+                             what, c->clusters, c->pca + 1, (unsigned long long)texels,
+                             (unsigned long long)max_texels);
     uint64_t record = 16ull * record_texels(c->pca);
     if (!prt_render_plan_chunks(c->items, record, 16ull * stride, max_binding, align, &cb->chunks, &cb->chunk_count,
                                 what, err) ||
@@ -108,7 +109,7 @@ bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err)
     VkDevice dev = r->gpu->device;
     VkDescriptorSetLayoutBinding b[PRT_COMBINE_BINDINGS] = {
         {PRT_COMBINE_BIND_WEIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
-        {PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
+        {PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
     VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
                                            .bindingCount = PRT_COMBINE_BINDINGS, .pBindings = b};
@@ -130,6 +131,13 @@ static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer
     VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
                                       .descriptorPool = r->state->pool, .descriptorSetCount = 1,
                                       .pSetLayouts = &rl->combine_set_layout};
+    if (!cb->clusters)
+        return true;
+    VkBufferViewCreateInfo bvci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
+                                   .buffer = cb->basis_out.buffer, .format = VK_FORMAT_R32G32B32A32_SFLOAT,
+                                   .range = VK_WHOLE_SIZE};
+    if (!VK_CHECK(vkCreateBufferView(dev, &bvci, NULL, &cb->basis_view)))
+        return false;
     for (uint32_t q = 0; q < cb->chunk_count; q++) {
         prt_render_chunk *c = &cb->chunks[q];
         VkBufferViewCreateInfo vci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
@@ -139,15 +147,16 @@ static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer
             !VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &c->set)))
             return false;
         VkWriteDescriptorSet w[3];
-        VkDescriptorBufferInfo bi[2];
-        prt_render_write_buffer(&w[0], &bi[0], c->set, PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                cb->basis_out.buffer, 0, VK_WHOLE_SIZE);
-        prt_render_write_buffer(&w[1], &bi[1], c->set, PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+        VkDescriptorBufferInfo bi;
+        prt_render_write_buffer(&w[0], &bi, c->set, PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                 out->buffer, c->out_offset, c->out_bytes);
-        w[2] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
+        w[1] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
                                       .dstBinding = PRT_COMBINE_BIND_WEIGHTS, .descriptorCount = 1,
                                       .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                                       .pTexelBufferView = &c->view};
+        w[2] = w[1];
+        w[2].dstBinding = PRT_COMBINE_BIND_BASIS;
+        w[2].pTexelBufferView = &cb->basis_view;
         vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
     }
     return true;
@@ -189,6 +198,8 @@ void prt_render_combine_dispatch(prt_renderer *r, VkCommandBuffer cmd)
 static void destroy(prt_renderer *r, prt_render_combine *cb)
 {
     prt_render_destroy_chunks(r->gpu, cb->chunks, cb->chunk_count);
+    if (cb->basis_view)
+        vkDestroyBufferView(r->gpu->device, cb->basis_view, NULL);
     prt_gpu_buffer_destroy(r->gpu, &cb->basis_out);
     if (cb->pipeline)
         vkDestroyPipeline(r->gpu->device, cb->pipeline, NULL);

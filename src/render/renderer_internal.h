@@ -54,6 +54,7 @@ typedef struct prt_render_mesh {
 typedef struct prt_render_combine {
     uint32_t clusters, pca, stride; /* K, P, vec4s per output item */
     prt_gpu_buffer basis_out;       /* the first stage's output: K (P + 1) results */
+    VkBufferView basis_view;        /* RGBA32F view of it, read by the second stage */
     prt_render_chunk *chunks;       /* over the items: (cluster id, weights) records */
     uint32_t chunk_count;
     VkPipeline pipeline;

@@ -323,3 +323,46 @@ int prt_bench_render(int argc, char **argv)
         return prt_report(&err);
     return 0;
 }
+
+bool prt_bench_frame_times(prt_gpu *gpu, const prt_file *file, prt_policy policy, int width, int height, int frames,
+                           double *relight_ms, double *frame_ms, prt_error *err)
+{
+    prt_renderer r = {0};
+    prt_offscreen off = {0};
+    prt_image env = {0};
+    prt_render_params rp = {.policy = policy, .timestamps = true};
+    gradient_env(&env);
+    const prt_transfer *t = prt_file_find(file, policy);
+    double coeffs[3 * PRT_GPU_MAX_COEFFS];
+    bool ok = t && env.pixels && prt_renderer_create(&r, gpu, file, &rp, err) &&
+              prt_renderer_set_env_map(&r, &env, err) &&
+              prt_offscreen_create(&r, (uint32_t)width, (uint32_t)height, &off, err);
+    timing comp[256], rast[256], cs, rs;
+    if (frames > 256)
+        frames = 256;
+    if (ok) {
+        prt_sh_project_latlong(&env, t->order, coeffs);
+        prt_render_view view;
+        prt_render_view_default(&r, width, height, &view);
+        view.env_coeffs = coeffs;
+        double axis[3] = {0, 1, 0};
+        for (int k = -2; ok && k < frames; k++) {
+            prt_rot_axis_angle(axis, 5.0 * k, view.env_rotation);
+            timing a, b;
+            ok = run_pass(gpu, &r, &off, &view, PRT_RENDER_RELIGHT, &a, err) &&
+                 run_pass(gpu, &r, &off, &view, PRT_RENDER_RASTER, &b, err);
+            if (k >= 0)
+                comp[k] = a, rast[k] = b;
+        }
+    }
+    if (ok) {
+        summarize(comp, frames, &cs);
+        summarize(rast, frames, &rs);
+        *relight_ms = cs.wall_ms;
+        *frame_ms = cs.wall_ms + rs.wall_ms;
+    }
+    prt_offscreen_destroy(&r, &off);
+    prt_renderer_destroy(&r);
+    prt_image_free(&env);
+    return ok;
+}

@@ -13,6 +13,7 @@ static const char usage[] =
     "  bake    bake rays/s against a bare Embree occlusion loop on the same mesh\n"
     "  render  GPU time per frame (compute and raster) against the memory floor\n"
     "  table   speed against error: bake, frame time, size, error, reference time\n"
+    "  compress clustered PCA against uncompressed: bytes, image error, relight and frame time\n"
     "\n"
     "Each reports medians of several runs; `prt bench SECTION --help` for its flags.\n";
 
@@ -33,6 +34,8 @@ int prt_cmd_bench(int argc, char **argv)
         return prt_bench_bake(argc - 1, argv + 1);
     if (strcmp(s, "render") == 0)
         return prt_bench_render(argc - 1, argv + 1);
+    if (strcmp(s, "compress") == 0)
+        return prt_bench_compress(argc - 1, argv + 1);
     if (strcmp(s, "table") == 0)
         return prt_bench_table(argc - 1, argv + 1);
     fprintf(stderr, "prt: bench: unknown section '%s' (see 'prt bench --help')\n", s);

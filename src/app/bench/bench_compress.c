@@ -1,0 +1,242 @@
+/* prt bench compress: clustered-PCA compression against the uncompressed
+ * transfer of the same bake, in one run: transfer bytes, the image error it
+ * adds (relative RMSE over the object's pixels against the uncompressed
+ * render, two environment maps), the relight and whole-frame wall-clock
+ * times side by side, and the compression's time and the process's peak
+ * memory beside the bake's. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+
+#include "app/bench/bench.h"
+#include "app/cli.h"
+#include "bake/bake.h"
+#include "compress/compress.h"
+#include "core/rotation.h"
+#include "core/timer.h"
+#include "image/envmap.h"
+#include "render/renderer.h"
+#include "sh/sh.h"
+
+static const char usage[] =
+    "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K] [--pca P]\n"
+    "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
+    "                          [--glossy] [--device N|NAME]\n"
+    "\n"
+    "For each model and order: bakes (shadowed by default, S = 128 samples), compresses\n"
+    "the glossy matrices (K = 64, P = 8 by default), and prints side by side: transfer\n"
+    "bytes, the transfer's relative Frobenius error, the image error compression adds\n"
+    "(relative RMSE over the object's pixels, compressed against uncompressed render,\n"
+    "256 x 256, under each of two maps), the relight and frame wall-clock times at\n"
+    "512 x 512 (best of N frames, default 10), bake and compression seconds, and the\n"
+    "process's peak resident memory after each. Defaults: ../shared/assets/models/\n"
+    "newell-teapot/teapot.glb and data/default.glb, orders 3 and 5, maps data/sky.exr\n"
+    "and ../shared/assets/env/debevec/grace_latlong.hdr (paths relative to the working\n"
+    "directory). --glossy makes every material a white dielectric of roughness 0.4.\n";
+
+static double peak_mib(void)
+{
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss / 1024.0 : 0;
+}
+
+static bool render_image(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env, int order,
+                         prt_image *img, prt_error *err)
+{
+    prt_renderer r;
+    prt_offscreen off = {0};
+    double coeffs[3 * PRT_GPU_MAX_COEFFS];
+    prt_sh_project_latlong(env, order, coeffs);
+    prt_render_params rp = {.policy = policy};
+    if (!prt_renderer_create(&r, gpu, f, &rp, err))
+        return false;
+    bool ok = prt_renderer_set_env_map(&r, env, err) && prt_offscreen_create(&r, 256, 256, &off, err);
+    if (ok) {
+        prt_render_view view;
+        prt_render_view_default(&r, 256, 256, &view);
+        view.env_coeffs = coeffs;
+        ok = prt_offscreen_render(&r, &off, &view, img, err);
+    }
+    prt_offscreen_destroy(&r, &off);
+    prt_renderer_destroy(&r);
+    return ok;
+}
+
+static double relative_rmse(const prt_image *a, const prt_image *b)
+{
+    double num = 0, den = 0;
+    for (long p = 0; p < (long)a->width * a->height; p++) {
+        const float *x = a->pixels + 4 * p, *y = b->pixels + 4 * p;
+        if (x[3] != 1.0f || y[3] != 1.0f)
+            continue;
+        for (int k = 0; k < 3; k++) {
+            num += ((double)x[k] - y[k]) * ((double)x[k] - y[k]);
+            den += (double)y[k] * y[k];
+        }
+    }
+    return den > 0 ? sqrt(num / den) : NAN;
+}
+
+static uint64_t dense_bytes(const prt_transfer *t)
+{
+    uint64_t n2 = (uint64_t)t->order * t->order;
+    return 4 * ((uint64_t)t->vertex_count * t->channels * n2 + (uint64_t)t->glossy_count * t->channels * n2 * n2) +
+           (t->glossy_count ? 4ull * t->vertex_count : 0);
+}
+
+static uint64_t packed_bytes(const prt_transfer *t)
+{
+    uint64_t n2 = (uint64_t)t->order * t->order;
+    return 4ull * t->vertex_count * t->channels * n2 + (t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, 4) : 0) +
+           (t->glossy_count ? 4ull * t->vertex_count : 0);
+}
+
+typedef struct bench_opts {
+    uint32_t clusters;
+    int pca, samples, subdivide, frames;
+    prt_policy policy;
+    bool glossy;
+    prt_image env[2];
+    const char *env_name[2];
+} bench_opts;
+
+static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_opts *o, prt_error *err)
+{
+    prt_file f = {0};
+    if (!prt_scene_load_gltf(model, &f.scene, err) || !prt_scene_subdivide(&f.scene, o->subdivide, err)) {
+        prt_file_free(&f);
+        return false;
+    }
+    for (uint32_t m = 0; o->glossy && m < f.scene.material_count; m++) {
+        prt_material *mat = &f.scene.materials[m];
+        for (int c = 0; c < 3; c++)
+            mat->base_color[c] = 0.8f;
+        mat->metallic = 0;
+        mat->roughness = 0.4f;
+        mat->specular = 1;
+        prt_material_derive(mat);
+    }
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(o->policy), .order = order, .samples = o->samples,
+                          .seed = 1, .bounces = o->policy == PRT_POLICY_INTERREFLECTED ? 2 : 0};
+    f.transfer_count = 1;
+    f.transfers = calloc(1, sizeof *f.transfers);
+    prt_bake_stats bs;
+    double t0 = prt_now_seconds();
+    bool ok = f.transfers && prt_bake(&f.scene, &bp, f.transfers, &bs, err);
+    double bake_s = prt_now_seconds() - t0, bake_mib = peak_mib();
+    prt_transfer *t = f.transfers;
+    if (ok && !t->glossy_count) {
+        prt_file_free(&f);
+        return prt_fail(err, "%s: no glossy vertices to compress (try --glossy)", model);
+    }
+    prt_image dense[2] = {{0}}, packed[2] = {{0}};
+    double dense_relight = 0, dense_frame = 0, packed_relight = 0, packed_frame = 0;
+    for (int e = 0; ok && e < 2; e++)
+        ok = render_image(gpu, &f, o->policy, &o->env[e], order, &dense[e], err);
+    ok = ok && prt_bench_frame_times(gpu, &f, o->policy, 512, 512, o->frames, &dense_relight, &dense_frame, err);
+    prt_compress_params cp = {.clusters = o->clusters, .pca = o->pca};
+    prt_compress_stats cs;
+    double compress_mib = 0;
+    if (ok) {
+        ok = prt_compress_transfer(t, &cp, &cs, err);
+        compress_mib = peak_mib();
+    }
+    if (ok) {
+        /* The renderer takes the compressed form; drop the dense one to be sure. */
+        free(t->glossy);
+        t->glossy = NULL;
+    }
+    for (int e = 0; ok && e < 2; e++)
+        ok = render_image(gpu, &f, o->policy, &o->env[e], order, &packed[e], err);
+    ok = ok && prt_bench_frame_times(gpu, &f, o->policy, 512, 512, o->frames, &packed_relight, &packed_frame, err);
+    if (ok) {
+        const prt_cpca *c = t->glossy_cpca;
+        const char *slash = strrchr(model, '/');
+        printf("%-14s %d %7u %7u  %8.2f %7.2f %6.1fx  K %3u P %2u %7.4f  %7.4f%% %7.4f%%  %8.2f %7.2f %5.1fx  "
+               "%8.2f %7.2f %5.1fx  %7.2f %7.2f  %6.0f %6.0f\n",
+               slash ? slash + 1 : model, order, f.scene.vertex_count, t->glossy_count, dense_bytes(t) / 1e6,
+               packed_bytes(t) / 1e6, (double)dense_bytes(t) / packed_bytes(t), c->clusters, c->pca, c->rel_error,
+               100 * relative_rmse(&packed[0], &dense[0]), 100 * relative_rmse(&packed[1], &dense[1]), dense_relight,
+               packed_relight, dense_relight / packed_relight, dense_frame, packed_frame, dense_frame / packed_frame,
+               bake_s, cs.seconds, bake_mib, compress_mib);
+        fflush(stdout);
+    }
+    for (int e = 0; e < 2; e++) {
+        prt_image_free(&dense[e]);
+        prt_image_free(&packed[e]);
+    }
+    prt_file_free(&f);
+    return ok;
+}
+
+int prt_bench_compress(int argc, char **argv)
+{
+    const char *models = "../shared/assets/models/newell-teapot/teapot.glb,data/default.glb", *orders = "3,5";
+    const char *envs = "data/sky.exr,../shared/assets/env/debevec/grace_latlong.hdr", *policy = "shadowed";
+    const char *device = NULL;
+    int clusters = PRT_COMPRESS_DEFAULT_CLUSTERS;
+    bench_opts o = {.pca = PRT_COMPRESS_DEFAULT_PCA, .samples = 128, .frames = 10};
+    prt_cli cli = prt_cli_begin("bench compress", argc, argv, usage);
+    while (prt_cli_next(&cli)) {
+        if (prt_cli_string(&cli, "--model", &models)) {
+        } else if (prt_cli_string(&cli, "--orders", &orders)) {
+        } else if (prt_cli_int(&cli, "--clusters", 1, 1 << 24, &clusters)) {
+        } else if (prt_cli_int(&cli, "--pca", 0, PRT_CPCA_MAX_PCA, &o.pca)) {
+        } else if (prt_cli_string(&cli, "--policy", &policy)) {
+        } else if (prt_cli_int(&cli, "--samples", 1, 1 << 16, &o.samples)) {
+        } else if (prt_cli_int(&cli, "--subdivide", 0, 4, &o.subdivide)) {
+        } else if (prt_cli_int(&cli, "--frames", 1, 256, &o.frames)) {
+        } else if (prt_cli_string(&cli, "--env", &envs)) {
+        } else if (prt_cli_string(&cli, "--device", &device)) {
+        } else if (prt_cli_flag(&cli, "--glossy")) {
+            o.glossy = true;
+        } else
+            prt_cli_unknown(&cli);
+    }
+    if (cli.status >= 0)
+        return cli.status;
+    int pol = prt_policy_parse(policy);
+    if (pol < 0)
+        return prt_cli_usage_error(&cli, "--policy: unknown policy '%s'", policy);
+    o.policy = (prt_policy)pol;
+    o.clusters = (uint32_t)clusters;
+    char envbuf[2048];
+    snprintf(envbuf, sizeof envbuf, "%s", envs);
+    char *comma = strchr(envbuf, ',');
+    if (!comma)
+        return prt_cli_usage_error(&cli, "--env: two maps, A,B");
+    *comma = 0;
+    o.env_name[0] = envbuf;
+    o.env_name[1] = comma + 1;
+    prt_error err;
+    for (int e = 0; e < 2; e++)
+        if (!prt_envmap_load(o.env_name[e], &o.env[e], &err))
+            return prt_report(&err);
+    prt_gpu gpu;
+    prt_gpu_params gp = {.device = device};
+    if (!prt_gpu_create(&gpu, &gp, &err))
+        return prt_report(&err);
+    printf("device: %s; %s, %d samples; image error under %s and %s (256 x 256); times: best wall clock of %d "
+           "frames at 512 x 512\n",
+           gpu.props.deviceName, policy, o.samples, o.env_name[0], o.env_name[1], o.frames);
+    printf("%-14s %s %7s %7s  %8s %7s %7s  %-8s %7s  %8s %8s  %8s %7s %6s  %8s %7s %6s  %7s %7s  %6s %6s\n", "model",
+           "N", "verts", "glossy", "MB dense", "MB cpca", "ratio", "K, P", "T err", "img err1", "img err2",
+           "relight", "cpca", "ms", "frame", "cpca", "ms", "bake s", "cpca s", "MiB bk", "MiB cp");
+    bool ok = true;
+    char mbuf[4096];
+    snprintf(mbuf, sizeof mbuf, "%s", models);
+    char *save = NULL;
+    for (char *m = strtok_r(mbuf, ",", &save); ok && m; m = strtok_r(NULL, ",", &save)) {
+        char obuf[256];
+        snprintf(obuf, sizeof obuf, "%s", orders);
+        char *save2 = NULL;
+        for (char *n = strtok_r(obuf, ",", &save2); ok && n; n = strtok_r(NULL, ",", &save2))
+            ok = bench_one(&gpu, m, atoi(n), &o, &err);
+    }
+    for (int e = 0; e < 2; e++)
+        prt_image_free(&o.env[e]);
+    prt_gpu_destroy(&gpu);
+    return ok ? 0 : prt_report(&err);
+}
