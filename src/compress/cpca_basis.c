@@ -5,8 +5,9 @@
  * of the two with the same non-zero spectrum: the m x m Gram matrix of the
  * centred items when the cluster has fewer items than dimensions (its
  * eigenvectors u give directions Xc^T u / sqrt(lambda)), else the dim x dim
- * scatter matrix. Both are summed here in item order (cpca_kernels.h), so
- * LAPACK sees the same matrix whatever the thread count. */
+ * scatter matrix. Both come from BLAS dsyrk on the centred items in item
+ * order, on the calling thread (OpenBLAS held to one thread), so LAPACK sees
+ * the same matrix whatever the thread count. */
 #include "compress/cpca_basis.h"
 
 #include <lapacke.h>
@@ -16,7 +17,6 @@
 
 #include <cblas.h>
 
-#include "compress/cpca_kernels.h"
 
 void prt_cpca_blas_single_thread(void)
 {
@@ -109,43 +109,32 @@ bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, u
 
     bool gram = m <= dim;
     uint32_t n = gram ? m : dim, want = pca < n ? pca : n;
-    float *xc = malloc(sizeof(float) * (size_t)m * dim); /* centred: gram [a][e], scatter [e][a] */
+    double *xc = malloc(sizeof(double) * (size_t)m * dim); /* centred items, [a][e] */
     double *a = malloc(sizeof(double) * (size_t)n * n), *z = malloc(sizeof(double) * (size_t)n * want);
     double *w = malloc(sizeof(double) * want), *v = malloc(sizeof(double) * dim);
     bool ok = xc && a && z && w && v;
     if (ok) {
         for (uint32_t r = 0; r < m; r++) {
             const float *x = X + (size_t)idx[r] * dim;
-            for (uint32_t e = 0; e < dim; e++) {
-                float c = (float)((double)x[e] - (double)mean[e]);
-                xc[gram ? (size_t)r * dim + e : (size_t)e * m + r] = c;
-            }
+            for (uint32_t e = 0; e < dim; e++)
+                xc[(size_t)r * dim + e] = (double)x[e] - (double)mean[e];
         }
-        size_t len = gram ? dim : m;
+        /* Gram: Xc Xc^T (m x m); scatter: Xc^T Xc (dim x dim); upper triangles. */
+        cblas_dsyrk(CblasRowMajor, CblasUpper, gram ? CblasNoTrans : CblasTrans, (int)n, gram ? (int)dim : (int)m,
+                    1.0, xc, (int)dim, 0.0, a, (int)n);
         double trace = 0;
         for (uint32_t r = 0; r < n; r++)
-            for (uint32_t c = r; c < n; c++) {
-                a[(size_t)r * n + c] = prt_cpca_dot(xc + r * len, xc + c * len, len);
-                if (c == r)
-                    trace += a[(size_t)r * n + c];
-            }
+            trace += a[(size_t)r * n + r];
         ok = trace > 0 ? top_eigen(a, n, want, w, z) : (want = 0, true);
         uint32_t kept = 0;
         for (uint32_t j = 0; ok && j < want; j++) {
             /* Directions of no variance (rounding noise) stay zero. */
             if (!(w[j] > 1e-13 * trace))
                 break;
-            if (gram) {
-                double s = 1.0 / sqrt(w[j]);
-                for (uint32_t e = 0; e < dim; e++)
-                    v[e] = 0;
-                for (uint32_t r = 0; r < m; r++) {
-                    double u = z[(size_t)r * want + j] * s;
-                    const float *x = xc + (size_t)r * dim;
-                    for (uint32_t e = 0; e < dim; e++)
-                        v[e] += u * x[e];
-                }
-            } else
+            if (gram) /* v = Xc^T u / sqrt(lambda) */
+                cblas_dgemv(CblasRowMajor, CblasTrans, (int)m, (int)dim, 1.0 / sqrt(w[j]), xc, (int)dim, z + j,
+                            (int)want, 0.0, v, 1);
+            else
                 for (uint32_t e = 0; e < dim; e++)
                     v[e] = z[(size_t)e * want + j];
             if (!orthonormalise(v, basis, kept, dim))
