@@ -68,8 +68,10 @@ bool prt_app_compress_file(prt_file *f, const prt_compress_params *p, uint32_t p
             return false;
         summary(t, "glossy", t->glossy_cpca, half ? 2 : 4);
         summary(t, "diffuse", t->diffuse_cpca, half ? 2 : 4);
-        fprintf(stderr, "prt: compress: %s: %d fit%s in %.2f s on %d threads, peak memory %.0f MiB\n",
-                prt_policy_name(t->policy), st.fits, st.fits == 1 ? "" : "s", st.seconds, st.threads, peak_mib());
+        fprintf(stderr, "prt: compress: %s: %d fit%s (%d iterations in the last) in %.2f s on %d threads, peak memory "
+                        "%.0f MiB\n",
+                prt_policy_name(t->policy), st.fits, st.fits == 1 ? "" : "s", st.iterations, st.seconds, st.threads,
+                peak_mib());
     }
     return true;
 }

@@ -12,9 +12,15 @@
  *
  * The assignment's inner products, n K (P + 1) dim multiply-adds per
  * iteration, are one matrix product per fixed block of ASSIGN_BLOCK items
- * (BLAS dgemm, single-threaded: the same block always gives the same
- * numbers, whichever thread runs it), in double so that the residual's
- * cancellation stays far below the differences it decides on. */
+ * (BLAS sgemm, single-threaded: the same block always gives the same
+ * numbers, whichever thread runs it). Float dots carry a relative error of
+ * about 1e-6 of |x| |b|; the residuals they decide between are 1e-4 of
+ * |x|^2 and more at useful K and P, and ties go either way harmlessly (the
+ * weights and the reported errors are computed in double afterwards).
+ *
+ * Convergence: besides "no item moved", the iteration stops when the total
+ * squared residual fell by less than CONVERGED (relative) in an iteration:
+ * the later iterations move a few items for no visible gain. */
 #include <cblas.h>
 #include <math.h>
 #include <stdlib.h>
@@ -29,6 +35,7 @@
 
 #define BLOCK 16 /* items per parallel-for item */
 #define ASSIGN_BLOCK 64 /* items per matrix product in the assignment */
+#define CONVERGED 1e-3  /* relative decrease of the total residual that ends the iteration */
 
 typedef struct fit {
     const float *X;
@@ -38,8 +45,8 @@ typedef struct fit {
     double *mu2, *mub;      /* K, K P: |mu|^2, b_p . mu */
     uint32_t *count, *start, *members; /* members of k: members[start[k] .. start[k] + count[k]) */
     uint32_t *assign, *next;
-    double *basis_d;        /* K (P + 1) x dim: the basis in double, for dgemm */
-    double *scratch;        /* per thread: ASSIGN_BLOCK x dim items, ASSIGN_BLOCK x K (P + 1) products */
+    unsigned char *changed; /* K: members changed since the cluster's basis was fitted */
+    float *scratch;         /* per thread: ASSIGN_BLOCK x K (P + 1) products */
     size_t scratch_stride;
     double *resid;          /* n: residual at next */
     /* seeding */
@@ -186,6 +193,9 @@ static void update_fn(void *user, int thread, size_t item)
 {
     fit *f = user;
     uint32_t k = (uint32_t)item;
+    if (!f->changed[k]) /* the same members give the same basis: keep it */
+        return;
+    f->changed[k] = 0;
     float *b = cluster_block(f, k);
     if (!prt_cpca_cluster_basis(f->X, f->dim, f->members + f->start[k], f->count[k], f->P, b, b + f->dim))
         f->failed = true;
@@ -197,19 +207,17 @@ static void assign_fn(void *user, int thread, size_t item)
     fit *f = user;
     uint32_t lo = (uint32_t)(item * ASSIGN_BLOCK), hi = lo + ASSIGN_BLOCK < f->n ? lo + ASSIGN_BLOCK : f->n;
     uint32_t rows = hi - lo, nb = f->K * (f->P + 1);
-    double *xd = f->scratch + (size_t)thread * f->scratch_stride, *dots = xd + (size_t)ASSIGN_BLOCK * f->dim;
-    for (size_t e = 0; e < (size_t)rows * f->dim; e++)
-        xd[e] = f->X[(size_t)lo * f->dim + e];
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)rows, (int)nb, (int)f->dim, 1.0, xd, (int)f->dim,
-                f->basis_d, (int)f->dim, 0.0, dots, (int)nb);
+    float *dots = f->scratch + (size_t)thread * f->scratch_stride;
+    cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)rows, (int)nb, (int)f->dim, 1.0f,
+                f->X + (size_t)lo * f->dim, (int)f->dim, f->out->basis, (int)f->dim, 0.0f, dots, (int)nb);
     for (uint32_t i = lo; i < hi; i++) {
-        const double *d = dots + (size_t)(i - lo) * nb;
+        const float *d = dots + (size_t)(i - lo) * nb;
         uint32_t best = f->assign[i];
         double br = INFINITY;
         for (uint32_t k = 0; k < f->K; k++) {
             if (!f->count[k])
                 continue;
-            const double *dk = d + (size_t)k * (f->P + 1);
+            const float *dk = d + (size_t)k * (f->P + 1);
             double r = f->norm2[i] - 2 * dk[0] + f->mu2[k];
             for (uint32_t q = 0; q < f->P; q++) {
                 double w = dk[1 + q] - f->mub[(size_t)k * f->P + q];
@@ -297,12 +305,14 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     f.next = malloc(sizeof(uint32_t) * (n > clusters ? n : clusters));
     f.resid = malloc(sizeof(double) * n);
     f.dist = malloc(sizeof(double) * n);
-    size_t nbd = (size_t)clusters * (pca + 1) * dim;
-    f.basis_d = malloc(sizeof(double) * nbd);
-    f.scratch_stride = (size_t)ASSIGN_BLOCK * (dim + (size_t)clusters * (pca + 1));
-    f.scratch = malloc(sizeof(double) * f.scratch_stride * (size_t)threads);
+    f.changed = malloc(clusters);
+    if (f.changed)
+        memset(f.changed, 1, clusters);
+    f.scratch_stride = (size_t)ASSIGN_BLOCK * clusters * (pca + 1);
+    f.scratch = malloc(sizeof(float) * f.scratch_stride * (size_t)threads);
     bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
-              f.dist && f.basis_d && f.scratch;
+              f.dist && f.scratch && f.changed;
+    double last_total = INFINITY;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
     if (ok) {
         prt_parallel_for(threads, blocks(&f), norm_fn, &f, NULL, NULL);
@@ -311,22 +321,32 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
         for (it = 0; it < iters && !f.failed; it++) {
             gather(&f);
             prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
-            for (size_t e = 0; e < nbd; e++)
-                f.basis_d[e] = out->basis[e];
             size_t assign_blocks = ((size_t)n + ASSIGN_BLOCK - 1) / ASSIGN_BLOCK;
             f.progress_total = assign_blocks;
             f.progress_base = 0.1 + 0.9 * (it + 0.2) / iters;
             f.progress_span = 0.9 * 0.8 / iters;
             prt_parallel_for(threads, assign_blocks, assign_fn, &f, p->progress ? assign_progress : NULL, NULL);
+            double total = 0; /* before reseeding: the residual of the best clusters */
+            for (uint32_t i = 0; i < n; i++)
+                total += f.resid[i];
             reseed_empty(&f);
             uint32_t moved = 0;
             for (uint32_t i = 0; i < n; i++)
-                moved += f.next[i] != f.assign[i];
+                if (f.next[i] != f.assign[i]) {
+                    moved++;
+                    f.changed[f.next[i]] = f.changed[f.assign[i]] = 1;
+                }
             memcpy(f.assign, f.next, sizeof(uint32_t) * n);
+            bool converged = !(last_total - total > CONVERGED * last_total);
+            last_total = total;
             if (moved == 0) {
                 settled = true; /* the bases are those of this assignment */
                 it++;
                 break;
+            }
+            if (converged && it > 0) {
+                it++;
+                break; /* the update after the loop fits the bases to this assignment */
             }
         }
         if (!settled && !f.failed) {
@@ -357,8 +377,8 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     free(f.next);
     free(f.resid);
     free(f.dist);
-    free(f.basis_d);
     free(f.scratch);
+    free(f.changed);
     if (iterations)
         *iterations = it;
     if (!ok) {
