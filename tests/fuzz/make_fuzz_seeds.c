@@ -1,9 +1,10 @@
 /* Writes the generated fuzz seeds: small valid .prt files (float32 and
- * float16) and the same synthetic scene as .glb and .gltf (with an embedded
+ * float16, and one with compressed sections) and the same synthetic scene as .glb and .gltf (with an embedded
  * PNG texture, uvs and vertex colours):  make_fuzz_seeds PRT_DIR GLTF_DIR */
 #include <stdio.h>
 
 #include "../prtfile/synthetic.h"
+#include "compress/compress.h"
 
 int main(int argc, char **argv)
 {
@@ -22,6 +23,21 @@ int main(int argc, char **argv)
             fprintf(stderr, "%s\n", err.message);
             return 1;
         }
+    }
+    /* Version 2 with compressed sections: glossy (and, on the last
+     * transfer, diffuse) clustered PCA, K 2, P 1. */
+    prt_compress_params cp = {.clusters = 2, .pca = 1, .threads = 1};
+    for (uint32_t k = 0; k < f.transfer_count; k++) {
+        cp.diffuse = k + 1 == f.transfer_count;
+        if (!prt_compress_transfer(&f.transfers[k], &cp, NULL, &err)) {
+            fprintf(stderr, "%s\n", err.message);
+            return 1;
+        }
+    }
+    snprintf(path, sizeof path, "%s/seed_compressed.prt", argv[1]);
+    if (!prt_file_write(path, &f, NULL, &err)) {
+        fprintf(stderr, "%s\n", err.message);
+        return 1;
     }
     const char *ext[] = {"glb", "gltf"};
     for (int k = 0; k < 2; k++) {
