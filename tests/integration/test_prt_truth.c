@@ -10,7 +10,9 @@
  * prt bake --subdivide L; limits are relative RMSE, their
  * measured reasons in meson.build; PRT_TRUTH_SAMPLES=S overrides the bake's
  * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images, PRT_TRUTH_SIZE=W renders
- * W x W instead of 96 x 96)
+ * W x W instead of 96 x 96, PRT_TRUTH_COMPRESS=K,P renders the bake's glossy
+ * matrices compressed by clustered PCA, K clusters of P basis vectors: the
+ * same limits then bound the whole error of the compressed runtime)
  *
  * For each map, each policy (unshadowed, shadowed, interreflected with one
  * bounce; one bake at S = 4096 holds all three) it renders the default view of
@@ -35,10 +37,12 @@
  * just outside instead, by design: the shadowed and interreflected checks
  * leave them out (the unshadowed one keeps them: it is baked at the vertex). */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "compress/compress.h"
 #include "bake/bake.h"
 #include "gpu/gpu.h"
 #include "image/envmap.h"
@@ -244,6 +248,19 @@ int main(int argc, char **argv)
     }
     f.transfers = transfers;
     f.transfer_count = 3;
+    const char *c_env = getenv("PRT_TRUTH_COMPRESS");
+    int ck = 0, cp = 0;
+    if (c_env && sscanf(c_env, "%d,%d", &ck, &cp) == 2 && ck > 0 && cp >= 0) {
+        prt_compress_params cparams = {.clusters = (uint32_t)ck, .pca = cp};
+        for (int k = 0; k < 3 && ok; k++) {
+            ok = prt_compress_transfer(&transfers[k], &cparams, NULL, &err);
+            CHECK(ok, "compress: %s", err.message);
+            if (ok && transfers[k].glossy_cpca)
+                printf("%s compressed: K %u, P %u, relative error %.4f\n", prt_policy_name(transfers[k].policy),
+                       transfers[k].glossy_cpca->clusters, transfers[k].glossy_cpca->pca,
+                       transfers[k].glossy_cpca->rel_error);
+        }
+    }
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
            "bake %.1f s\n", model, f.scene.vertex_count, st.glossy_vertices, st.buried_points, st.buried_moved, order,
            samples, st.seconds);
