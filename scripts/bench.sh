@@ -1,7 +1,7 @@
 #!/bin/bash
 # Builds prt (release-like debugoptimized build/) and runs the benchmarks:
 # the section benchmarks (prt bench sh|bake|render, each with --quick when
-# given) and the speed-against-error table (prt bench table), then plots the
+# given; prt bench compress) and the speed-against-error table (prt bench table), then plots the
 # table with scripts/plot_bench.sh. Results go to DIR (default bench-out/):
 # bench.csv, bench.md, error_vs_frame_time.png, error_vs_bake_time.png, and
 # the cached references (ref_*.exr; delete them after changing the renderer
@@ -34,6 +34,14 @@ if [ $table_only = 0 ]; then
         echo "== prt bench $s $quick"
         "$prt" bench $s $quick | tee "$dir/bench_$s.txt"
     done
+    echo "== prt bench compress (teapot, default scene; and without --quick the glossy bunny at order 5)"
+    "$prt" bench compress | tee "$dir/bench_compress.txt"
+    if [ -z "$quick" ]; then
+        for p in shadowed interreflected; do
+            "$prt" bench compress --model ../shared/assets/models/stanford-bunny/bunny.glb --glossy --orders 5 \
+                --samples 64 --frames 5 --policy $p | tee -a "$dir/bench_compress.txt"
+        done
+    fi
 fi
 echo "== prt bench table $quick --out $dir"
 "$prt" bench table $quick --out "$dir" | tee "$dir/bench_table.txt"
