@@ -23,7 +23,7 @@
 static const char usage[] =
     "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K] [--pca P]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
-    "                          [--glossy] [--device N|NAME]\n"
+    "                          [--glossy] [--diffuse] [--device N|NAME]\n"
     "\n"
     "For each model and order: bakes (shadowed by default, S = 128 samples), compresses\n"
     "the glossy matrices (K = 64, P = 8 by default), and prints side by side: transfer\n"
@@ -34,7 +34,8 @@ static const char usage[] =
     "process's peak resident memory after each. Defaults: ../shared/assets/models/\n"
     "newell-teapot/teapot.glb and data/default.glb, orders 3 and 5, maps data/sky.exr\n"
     "and ../shared/assets/env/debevec/grace_latlong.hdr (paths relative to the working\n"
-    "directory). --glossy makes every material a white dielectric of roughness 0.4.\n";
+    "directory). --glossy makes every material a white dielectric of roughness 0.4;\n"
+    "--diffuse compresses the diffuse vectors too (same K and P).\n";
 
 static double peak_mib(void)
 {
@@ -89,7 +90,8 @@ static uint64_t dense_bytes(const prt_transfer *t)
 static uint64_t packed_bytes(const prt_transfer *t)
 {
     uint64_t n2 = (uint64_t)t->order * t->order;
-    return 4ull * t->vertex_count * t->channels * n2 + (t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, 4) : 0) +
+    uint64_t diffuse = t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, 4) : 4ull * t->vertex_count * t->channels * n2;
+    return diffuse + (t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, 4) : 0) +
            (t->glossy_count ? 4ull * t->vertex_count : 0);
 }
 
@@ -97,7 +99,7 @@ typedef struct bench_opts {
     uint32_t clusters;
     int pca, samples, subdivide, frames;
     prt_policy policy;
-    bool glossy;
+    bool glossy, diffuse;
     prt_image env[2];
     const char *env_name[2];
 } bench_opts;
@@ -136,7 +138,7 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
     for (int e = 0; ok && e < 2; e++)
         ok = render_image(gpu, &f, o->policy, &o->env[e], order, &dense[e], err);
     ok = ok && prt_bench_frame_times(gpu, &f, o->policy, 512, 512, o->frames, &dense_relight, &dense_frame, err);
-    prt_compress_params cp = {.clusters = o->clusters, .pca = o->pca};
+    prt_compress_params cp = {.clusters = o->clusters, .pca = o->pca, .diffuse = o->diffuse};
     prt_compress_stats cs;
     double compress_mib = 0;
     if (ok) {
@@ -192,6 +194,8 @@ int prt_bench_compress(int argc, char **argv)
         } else if (prt_cli_string(&cli, "--device", &device)) {
         } else if (prt_cli_flag(&cli, "--glossy")) {
             o.glossy = true;
+        } else if (prt_cli_flag(&cli, "--diffuse")) {
+            o.diffuse = true;
         } else
             prt_cli_unknown(&cli);
     }
