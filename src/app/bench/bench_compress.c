@@ -21,12 +21,14 @@
 #include "sh/sh.h"
 
 static const char usage[] =
-    "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K] [--pca P]\n"
+    "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K[,K...]]\n"
+    "                          [--pca P[,P...]]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
     "                          [--glossy] [--diffuse] [--device N|NAME]\n"
     "\n"
     "For each model and order: bakes (shadowed by default, S = 128 samples), compresses\n"
-    "the glossy matrices (K = 64, P = 8 by default), and prints side by side: transfer\n"
+    "the glossy matrices (K = 64, P = 8 by default; lists sweep every K x P: speed\n"
+    "against error to pick from), and prints side by side: transfer\n"
     "bytes, the transfer's relative Frobenius error, the image error compression adds\n"
     "(relative RMSE over the object's pixels, compressed against uncompressed render,\n"
     "256 x 256, under each of two maps), the relight and frame wall-clock times at\n"
@@ -95,9 +97,11 @@ static uint64_t packed_bytes(const prt_transfer *t)
            (t->glossy_count ? 4ull * t->vertex_count : 0);
 }
 
+#define MAX_SWEEP 8
+
 typedef struct bench_opts {
-    uint32_t clusters;
-    int pca, samples, subdivide, frames;
+    uint32_t clusters[MAX_SWEEP];
+    int pca[MAX_SWEEP], n_clusters, n_pca, samples, subdivide, frames;
     prt_policy policy;
     bool glossy, diffuse;
     prt_image env[2];
@@ -138,33 +142,33 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
     for (int e = 0; ok && e < 2; e++)
         ok = render_image(gpu, &f, o->policy, &o->env[e], order, &dense[e], err);
     ok = ok && prt_bench_frame_times(gpu, &f, o->policy, 512, 512, o->frames, &dense_relight, &dense_frame, err);
-    prt_compress_params cp = {.clusters = o->clusters, .pca = o->pca, .diffuse = o->diffuse};
-    prt_compress_stats cs;
-    double compress_mib = 0;
-    if (ok) {
-        ok = prt_compress_transfer(t, &cp, &cs, err);
-        compress_mib = peak_mib();
-    }
-    if (ok) {
-        /* The renderer takes the compressed form; drop the dense one to be sure. */
-        free(t->glossy);
-        t->glossy = NULL;
-    }
-    for (int e = 0; ok && e < 2; e++)
-        ok = render_image(gpu, &f, o->policy, &o->env[e], order, &packed[e], err);
-    ok = ok && prt_bench_frame_times(gpu, &f, o->policy, 512, 512, o->frames, &packed_relight, &packed_frame, err);
-    if (ok) {
-        const prt_cpca *c = t->glossy_cpca;
-        const char *slash = strrchr(model, '/');
-        printf("%-14s %d %7u %7u  %8.2f %7.2f %6.1fx  K %3u P %2u %7.4f  %7.4f%% %7.4f%%  %8.2f %7.2f %5.1fx  "
-               "%8.2f %7.2f %5.1fx  %7.2f %7.2f  %6.0f %6.0f\n",
-               slash ? slash + 1 : model, order, f.scene.vertex_count, t->glossy_count, dense_bytes(t) / 1e6,
-               packed_bytes(t) / 1e6, (double)dense_bytes(t) / packed_bytes(t), c->clusters, c->pca, c->rel_error,
-               100 * relative_rmse(&packed[0], &dense[0]), 100 * relative_rmse(&packed[1], &dense[1]), dense_relight,
-               packed_relight, dense_relight / packed_relight, dense_frame, packed_frame, dense_frame / packed_frame,
-               bake_s, cs.seconds, bake_mib, compress_mib);
-        fflush(stdout);
-    }
+    /* One row per (K, P); the dense arrays stay for the next fit (the
+     * renderer takes the compressed form when there is one). */
+    for (int ki = 0; ok && ki < o->n_clusters; ki++)
+        for (int pi = 0; ok && pi < o->n_pca; pi++) {
+            prt_compress_params cp = {.clusters = o->clusters[ki], .pca = o->pca[pi], .diffuse = o->diffuse};
+            prt_compress_stats cs;
+            ok = prt_compress_transfer(t, &cp, &cs, err);
+            double compress_mib = peak_mib();
+            for (int e = 0; ok && e < 2; e++) {
+                prt_image_free(&packed[e]);
+                ok = render_image(gpu, &f, o->policy, &o->env[e], order, &packed[e], err);
+            }
+            ok = ok &&
+                 prt_bench_frame_times(gpu, &f, o->policy, 512, 512, o->frames, &packed_relight, &packed_frame, err);
+            if (!ok)
+                break;
+            const prt_cpca *c = t->glossy_cpca;
+            const char *slash = strrchr(model, '/');
+            printf("%-14s %d %7u %7u  %8.2f %7.2f %6.1fx  K %3u P %2u %7.4f  %7.4f%% %7.4f%%  %8.2f %7.2f %5.1fx  "
+                   "%8.2f %7.2f %5.1fx  %7.2f %7.2f  %6.0f %6.0f\n",
+                   slash ? slash + 1 : model, order, f.scene.vertex_count, t->glossy_count, dense_bytes(t) / 1e6,
+                   packed_bytes(t) / 1e6, (double)dense_bytes(t) / packed_bytes(t), c->clusters, c->pca,
+                   c->rel_error, 100 * relative_rmse(&packed[0], &dense[0]), 100 * relative_rmse(&packed[1], &dense[1]),
+                   dense_relight, packed_relight, dense_relight / packed_relight, dense_frame, packed_frame,
+                   dense_frame / packed_frame, bake_s, cs.seconds, bake_mib, compress_mib);
+            fflush(stdout);
+        }
     for (int e = 0; e < 2; e++) {
         prt_image_free(&dense[e]);
         prt_image_free(&packed[e]);
@@ -178,14 +182,14 @@ int prt_bench_compress(int argc, char **argv)
     const char *models = "../shared/assets/models/newell-teapot/teapot.glb,data/default.glb", *orders = "3,5";
     const char *envs = "data/sky.exr,../shared/assets/env/debevec/grace_latlong.hdr", *policy = "shadowed";
     const char *device = NULL;
-    int clusters = PRT_COMPRESS_DEFAULT_CLUSTERS;
-    bench_opts o = {.pca = PRT_COMPRESS_DEFAULT_PCA, .samples = 128, .frames = 10};
+    const char *clusters = "64", *pcas = "8";
+    bench_opts o = {.samples = 128, .frames = 10};
     prt_cli cli = prt_cli_begin("bench compress", argc, argv, usage);
     while (prt_cli_next(&cli)) {
         if (prt_cli_string(&cli, "--model", &models)) {
         } else if (prt_cli_string(&cli, "--orders", &orders)) {
-        } else if (prt_cli_int(&cli, "--clusters", 1, 1 << 24, &clusters)) {
-        } else if (prt_cli_int(&cli, "--pca", 0, PRT_CPCA_MAX_PCA, &o.pca)) {
+        } else if (prt_cli_string(&cli, "--clusters", &clusters)) {
+        } else if (prt_cli_string(&cli, "--pca", &pcas)) {
         } else if (prt_cli_string(&cli, "--policy", &policy)) {
         } else if (prt_cli_int(&cli, "--samples", 1, 1 << 16, &o.samples)) {
         } else if (prt_cli_int(&cli, "--subdivide", 0, 4, &o.subdivide)) {
@@ -205,7 +209,19 @@ int prt_bench_compress(int argc, char **argv)
     if (pol < 0)
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s'", policy);
     o.policy = (prt_policy)pol;
-    o.clusters = (uint32_t)clusters;
+    char lb[256];
+    snprintf(lb, sizeof lb, "%s", clusters);
+    char *sv = NULL;
+    for (char *k = strtok_r(lb, ",", &sv); k && o.n_clusters < MAX_SWEEP; k = strtok_r(NULL, ",", &sv))
+        if (atoi(k) >= 1)
+            o.clusters[o.n_clusters++] = (uint32_t)atoi(k);
+    snprintf(lb, sizeof lb, "%s", pcas);
+    for (char *k = strtok_r(lb, ",", &sv); k && o.n_pca < MAX_SWEEP; k = strtok_r(NULL, ",", &sv))
+        if (atoi(k) >= 0 && atoi(k) <= PRT_CPCA_MAX_PCA)
+            o.pca[o.n_pca++] = atoi(k);
+    if (!o.n_clusters || !o.n_pca)
+        return prt_cli_usage_error(&cli, "--clusters / --pca: comma lists of K >= 1 and P in 0..%d",
+                                   PRT_CPCA_MAX_PCA);
     char envbuf[2048];
     snprintf(envbuf, sizeof envbuf, "%s", envs);
     char *comma = strchr(envbuf, ',');
