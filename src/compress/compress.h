@@ -6,8 +6,11 @@
  * then repeatedly compute each cluster's mean and first P principal
  * directions and move every item to the cluster whose affine P-dimensional
  * subspace reconstructs it best, until no item moves or the iteration limit.
- * Every item's result depends on the item and the clusters alone and every
- * sum runs in item order, so the result is the same for any thread count.
+ * Every item's result depends on the item and the clusters alone, every
+ * sum over items runs in item order, and the BLAS / LAPACK calls (the
+ * assignment's sgemm per fixed block of items, a cluster's dsyrk and
+ * dsyevr) run single-threaded on fixed inputs, so the result is the same
+ * for any thread count (on one machine: OpenBLAS picks its kernels by CPU).
  * The eigenproblems go to LAPACK (cpca_basis.c). */
 #ifndef PRT_COMPRESS_COMPRESS_H
 #define PRT_COMPRESS_COMPRESS_H
