@@ -6,7 +6,7 @@ test('view_controls', executable('test_view_controls', 'test_view_controls.c', d
 view_sh = find_program('sh')
 view_env = test_env
 view_env.set('PRT_VALIDATION', '1')
-view_modes = ['screenshot', 'rotation', 'switching', 'weights', 'window', 'panel']
+view_modes = ['screenshot', 'rotation', 'compressed', 'switching', 'weights', 'window', 'panel']
 # A helper that resizes the window from outside, as a user would (Xlib).
 x11_dep = dependency('x11', required : false)
 if x11_dep.found()

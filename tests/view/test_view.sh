@@ -3,7 +3,7 @@
 # on (PRT_VALIDATION=1: any validation message makes prt view exit 1, and the
 # test also fails on any "vulkan error/warning" line on stderr).
 #
-#   test_view.sh MODE      MODE = screenshot | rotation | switching | weights | window | panel | resize
+#   test_view.sh MODE      MODE = screenshot | rotation | compressed | switching | weights | window | panel | resize
 #                                 | no-display
 #
 # Each mode bakes the default scene (all three policies, order 3, few samples:
@@ -128,6 +128,19 @@ rotation)
     run view "$W/scene.prt" --env "$GRACE" $CAM --rotate-env 0,1,0,90 --keys $K6L --frames 6 \
         --screenshot "$W/view-back.exr"
     check "--rotate-env then LEFT x 6 is unrotated" rotated "$W/view-back.exr" "$W/render.exr"
+    ;;
+compressed)
+    # A clustered-PCA compressed file (two compute stages) needs no flag: the
+    # environment turning by keys relights both stages each frame and equals
+    # prt render of the same file; keys that change only the display
+    # (exposure) relight nothing after the first frame.
+    run compress "$W/scene.prt" -o "$W/scene-c.prt" --clusters 16 --pca 4
+    run render "$W/scene-c.prt" --env "$GRACE" $CAM --rotate-env 0,1,0,90 -o "$W/render-c90.exr"
+    K6=RIGHT,RIGHT,RIGHT,RIGHT,RIGHT,RIGHT
+    run view "$W/scene-c.prt" --env "$GRACE" $CAM --keys $K6 --frames 6 --screenshot "$W/view-c90.exr"
+    check "compressed: RIGHT x 6 equals --rotate-env 0,1,0,90" rotated "$W/view-c90.exr" "$W/render-c90.exr"
+    run view "$W/scene-c.prt" --env "$GRACE" $CAM --keys shift+E,E,shift+E,E --frames 5
+    check "compressed: display-only keys relight once (the first frame)" grep -q "(1 relit)" "$W/run.out"
     ;;
 switching)
     # A directory: its maps sorted (ennis, grace, pisa, ...); N goes to grace.
