@@ -87,11 +87,8 @@ static inline void prt_test_file_free(prt_file *f)
     free(f->scene.indices);
     free(f->scene.vertex_material);
     free(f->scene.materials);
-    for (uint32_t i = 0; i < f->transfer_count; i++) {
-        free(f->transfers[i].diffuse);
-        free(f->transfers[i].glossy);
-        free(f->transfers[i].glossy_slot);
-    }
+    for (uint32_t i = 0; i < f->transfer_count; i++)
+        prt_transfer_free(&f->transfers[i]); /* with any compressed forms */
     free(f->transfers);
     memset(f, 0, sizeof *f);
 }
