@@ -33,9 +33,10 @@ bool prt_has_suffix_nocase(const char *s, const char *suffix)
 
 const prt_transfer *prt_most_complete_transfer(const prt_file *f)
 {
-    static const prt_policy prefer[] = {PRT_POLICY_INTERREFLECTED, PRT_POLICY_SHADOWED, PRT_POLICY_UNSHADOWED};
+    static const prt_policy prefer[] = {PRT_POLICY_GLOSSY_INTERREFLECTED, PRT_POLICY_INTERREFLECTED,
+                                        PRT_POLICY_SHADOWED, PRT_POLICY_UNSHADOWED};
     const prt_transfer *t = NULL;
-    for (int i = 0; i < 3 && !t; i++)
+    for (int i = 0; i < 4 && !t; i++)
         t = prt_file_find(f, prefer[i]);
     return t;
 }

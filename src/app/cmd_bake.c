@@ -18,9 +18,12 @@ static const char usage[] =
     "                [--subdivide L]\n"
     "\n"
     "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
-    "  --policy    unshadowed, shadowed, interreflected, a comma list, or all\n"
-    "              (default shadowed); several policies share their rays\n"
-    "  --bounces   interreflected bounces of diffuse light (default 2)\n"
+    "  --policy    unshadowed, shadowed, interreflected, glossy-interreflected, a\n"
+    "              comma list, or all (default shadowed); several policies share\n"
+    "              their rays; glossy-interreflected also carries the glossy light\n"
+    "              of glossy materials in every bounce (same as interreflected in\n"
+    "              a scene without glossy material)\n"
+    "  --bounces   bounces of the interreflected policies (default 2)\n"
     "  --order     SH order N, N^2 coefficients, 1..8 (default 3)\n"
     "  --samples   rays per vertex over its hemisphere (default 256)\n"
     "  --threads   worker threads (default: every core); results do not depend on it\n"
@@ -65,7 +68,7 @@ static bool parse_policies(const char *text, uint32_t *bits, char *bad, size_t n
 {
     *bits = 0;
     if (strcmp(text, "all") == 0) {
-        *bits = PRT_BAKE_ALL_POLICIES;
+        *bits = PRT_BAKE_POLICY_MASK;
         return true;
     }
     char buf[256];
@@ -120,8 +123,9 @@ int prt_cmd_bake(int argc, char **argv)
     if (!parse_policies(policy_text, &policies, bad, sizeof bad))
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, "
                                          "interreflected, all)", bad);
-    if (bounces_set && !(policies & PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED)))
-        prt_warn("bake: --bounces applies to the interreflected policy only");
+    if (bounces_set && !(policies & (PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED) |
+                                     PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED))))
+        prt_warn("bake: --bounces applies to the interreflected policies only");
 
     prt_file f;
     memset(&f, 0, sizeof f);
@@ -140,7 +144,7 @@ int prt_cmd_bake(int argc, char **argv)
         .threads = threads, .seed = (uint32_t)seed, .progress = progress_bar, .progress_user = &bar,
     };
     int count = prt_bake_policy_count(&params);
-    prt_transfer transfers[3];
+    prt_transfer transfers[PRT_POLICY_COUNT];
     prt_bake_stats st;
     bool ok = prt_bake(&f.scene, &params, transfers, &st, &err);
     if (bar.tty)
@@ -165,7 +169,7 @@ int prt_cmd_bake(int argc, char **argv)
         for (int i = 0; i < count && n > 0 && (size_t)n < sizeof line; i++) {
             const prt_transfer *t = &transfers[i];
             char bb[32] = "";
-            if (t->policy == PRT_POLICY_INTERREFLECTED)
+            if (prt_policy_interreflects(t->policy))
                 snprintf(bb, sizeof bb, " (%d bounces)", t->bounces);
             n += snprintf(line + n, sizeof line - n, "%s %s%s %.2g/%.2g", i ? "," : "", prt_policy_name(t->policy),
                           bb, t->diffuse_stderr, t->glossy_stderr);

@@ -131,7 +131,7 @@ static void print_text(const char *path, const prt_file *f)
         mem_total += st.memory_bytes;
         printf("    %-15s order %d (%d coefficients), %d samples/vertex, seed %u", prt_policy_name(t->policy),
                t->order, t->order * t->order, t->samples, t->seed);
-        if (t->policy == PRT_POLICY_INTERREFLECTED)
+        if (prt_policy_interreflects(t->policy))
             printf(", %d bounce%s", t->bounces, t->bounces == 1 ? "" : "s");
         printf(", %d channel%s\n", t->channels, t->channels == 1 ? "" : "s");
         printf("%20sdiffuse stderr %.3g (RMS Monte Carlo standard error per entry)\n", "", t->diffuse_stderr);

@@ -22,7 +22,8 @@
 
 static const char usage[] =
     "usage: prt reference SCENE.gltf|.glb --env ENV -o OUT.exr [--spp N]\n"
-    "         [--policy unshadowed|shadowed|interreflected] [--bounces B]\n"
+    "         [--policy unshadowed|shadowed|interreflected|glossy-interreflected]\n"
+    "         [--bounces B]\n"
     "         [--width W --height H] [--camera-pos X,Y,Z --camera-target X,Y,Z --fov DEG]\n"
     "         [--rotate-env AX,AY,AZ,DEG] [--rotate-object AX,AY,AZ,DEG]\n"
     "         [--env-order N] [--pixel-centers] [--seed X] [--threads T]\n"
@@ -37,7 +38,9 @@ static const char usage[] =
     "\n"
     "  --spp N          samples per pixel (default 64); OUT is rewritten about every\n"
     "                   10 s with the samples so far (progressive)\n"
-    "  --policy P       default shadowed; --bounces B for interreflected (default 2)\n"
+    "  --policy P       default shadowed; --bounces B for the interreflected policies\n"
+    "                   (default 2); interreflected gathers the diffuse light leaving\n"
+    "                   hit points, glossy-interreflected their whole exit radiance\n"
     "  --width/--height image size (default 512 x 512)\n"
     "  camera flags     as `prt render`; default: frame the bounding box from +Z\n"
     "  --rotate-env R   L'(w) = L(R^-1 w); --rotate-object R turns the geometry by R\n"
@@ -161,10 +164,11 @@ int prt_cmd_reference(int argc, char **argv)
     }
     int policy = prt_policy_parse(policy_name);
     if (policy < 0)
-        return prt_cli_usage_error(&cli, "unknown --policy '%s' (unshadowed, shadowed, interreflected)",
+        return prt_cli_usage_error(&cli, "unknown --policy '%s' (unshadowed, shadowed, interreflected, "
+                                         "glossy-interreflected)",
                                    policy_name);
-    if (bounces >= 0 && policy != PRT_POLICY_INTERREFLECTED)
-        return prt_cli_usage_error(&cli, "--bounces needs --policy interreflected");
+    if (bounces >= 0 && !prt_policy_interreflects((prt_policy)policy))
+        return prt_cli_usage_error(&cli, "--bounces needs --policy interreflected or glossy-interreflected");
     if (bounces < 0)
         bounces = 2; /* the bake's default */
     prt_reference_sampling sampling;
@@ -200,7 +204,7 @@ int prt_cmd_reference(int argc, char **argv)
     }
     prt_reference_params params = {
         .policy = (prt_policy)policy,
-        .bounces = policy == PRT_POLICY_INTERREFLECTED ? bounces : 0,
+        .bounces = prt_policy_interreflects((prt_policy)policy) ? bounces : 0,
         .env_order = env_order,
         .rotate_env = rot_env_text ? rot_env : NULL,
         .rotate_object = rot_obj_text ? rot_obj : NULL,
@@ -242,8 +246,9 @@ int prt_cmd_reference(int argc, char **argv)
     double secs = prt_now_seconds() - ps.t0;
     double samples = (double)width * height * spp;
     char pol[64];
-    if (policy == PRT_POLICY_INTERREFLECTED)
-        snprintf(pol, sizeof pol, "interreflected, %d bounce%s", bounces, bounces == 1 ? "" : "s");
+    if (prt_policy_interreflects((prt_policy)policy))
+        snprintf(pol, sizeof pol, "%s, %d bounce%s", prt_policy_name((prt_policy)policy), bounces,
+                 bounces == 1 ? "" : "s");
     else
         snprintf(pol, sizeof pol, "%s", prt_policy_name((prt_policy)policy));
     fprintf(stderr, "prt: reference: %s: %dx%d, %d spp, %s, %.2f s, %.3g samples/s\n", out_path,

@@ -30,8 +30,9 @@ static const char usage[] =
     "  --rotate-env AX,AY,AZ,DEG    rotate the environment: L'(w) = L(R^-1 w)\n"
     "  --rotate-object AX,AY,AZ,DEG rotate the object about its box centre\n"
     "                               (lighting as if the environment turned by R^-1)\n"
-    "  --policy P                   unshadowed|shadowed|interreflected (default: the\n"
-    "                               file's most complete: interreflected, shadowed, unshadowed)\n"
+    "  --policy P                   unshadowed|shadowed|interreflected|glossy-interreflected\n"
+    "                               (default: the file's most complete: glossy-interreflected,\n"
+    "                               interreflected, shadowed, unshadowed)\n"
     "  --png PREVIEW.png            also write an sRGB 8-bit preview\n"
     "  --exposure EV                preview exposure in stops (default 0)\n"
     "  --device N|NAME              Vulkan device index or name substring (or env PRT_DEVICE)\n";
@@ -97,7 +98,8 @@ int prt_cmd_render(int argc, char **argv)
         return prt_cli_usage_error(&cli, "-o OUT.exr is required");
     int policy = -1;
     if (policy_name && (policy = prt_policy_parse(policy_name)) < 0)
-        return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, interreflected)",
+        return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, interreflected, "
+                                   "glossy-interreflected)",
                                    policy_name);
     prt_error err;
     double r_env[9], r_obj[9];

@@ -39,7 +39,8 @@ static const char usage[] =
     "  --fov DEG                    vertical field of view (default 40)\n"
     "  --rotate-env AX,AY,AZ,DEG    initial environment rotation: L'(w) = L(R^-1 w)\n"
     "  --rotate-object AX,AY,AZ,DEG initial object rotation about its box centre\n"
-    "  --policy P                   unshadowed|shadowed|interreflected to start with\n"
+    "  --policy P                   unshadowed|shadowed|interreflected|glossy-interreflected\n"
+    "                               to start with\n"
     "                               (default: the file's most complete)\n"
     "  --frames N                   render N frames, then exit (scripted runs)\n"
     "  --screenshot OUT.exr         with --frames: write the last frame as a linear\n"
@@ -70,7 +71,8 @@ static const char usage[] =
     "  Left / Right                 rotate the environment about +Y (15 degrees a press)\n"
     "  Up / Down                    tilt the environment about +X (15 degrees a press)\n"
     "  N / B                        next / previous environment map\n"
-    "  1 2 3                        policy: unshadowed, shadowed, interreflected (if stored)\n"
+    "  1 2 3 4                      policy: unshadowed, shadowed, interreflected,\n"
+    "                               glossy-interreflected (if stored)\n"
     "  G                            glossy term on / off\n"
     "  D / Shift+D                  diffuse weight -/+ 0.1\n"
     "  L / Shift+L                  glossy weight -/+ 0.1\n"
@@ -217,7 +219,8 @@ int prt_cmd_view(int argc, char **argv)
                                        vp.frames);
     }
     if (policy_name && (vp.policy = prt_policy_parse(policy_name)) < 0)
-        return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, interreflected)",
+        return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, interreflected, "
+                                         "glossy-interreflected)",
                                    policy_name);
     prt_error err;
     prt_rot_identity(vp.env_rotation);

@@ -26,10 +26,10 @@
 
 int prt_bake_policy_count(const prt_bake_params *params)
 {
-    uint32_t p = params->policies & PRT_BAKE_ALL_POLICIES;
+    uint32_t p = params->policies & PRT_BAKE_POLICY_MASK;
     if (!p)
         return 1;
-    return (p & 1) + ((p >> 1) & 1) + ((p >> 2) & 1);
+    return (p & 1) + ((p >> 1) & 1) + ((p >> 2) & 1) + ((p >> 3) & 1);
 }
 
 /* ---- Set-up -------------------------------------------------------------- */
@@ -63,6 +63,12 @@ static void ctx_free(prt_bake_ctx *c)
     free(c->back_point);
     free(c->glossy_slot);
     free(c->tri_double);
+    free(c->point_glossy);
+    free(c->tri_glossy);
+    free(c->phong_f);
+    free(c->g_direct);
+    free(c->g_prev);
+    free(c->g_cur);
     free(c->albedo);
     free(c->tsh);
     free(c->e_prev);
@@ -88,21 +94,22 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
         c->threads = PRT_PARALLEL_MAX_THREADS;
     c->seed = p->seed;
     c->hits.budget = p->hit_memory ? p->hit_memory : PRT_BAKE_DEFAULT_HIT_MEMORY;
-    uint32_t pol = p->policies & PRT_BAKE_ALL_POLICIES;
-    if (p->policies & ~PRT_BAKE_ALL_POLICIES)
+    uint32_t pol = p->policies & PRT_BAKE_POLICY_MASK;
+    if (p->policies & ~PRT_BAKE_POLICY_MASK)
         return prt_fail(err, "bake: unknown policy bits 0x%x", p->policies);
     if (!pol)
         pol = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED);
     c->want_u = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_UNSHADOWED);
     c->want_s = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED);
     c->want_i = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED);
-    c->trace = c->want_s || c->want_i;
+    c->want_g = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED);
+    c->trace = c->want_s || c->want_i || c->want_g;
     if (c->order < PRT_BAKE_MIN_ORDER || c->order > PRT_BAKE_MAX_ORDER)
         return prt_fail(err, "bake: order %d is outside %d..%d", c->order, PRT_BAKE_MIN_ORDER,
                         PRT_BAKE_MAX_ORDER);
     if (c->S < 1 || c->S > PRT_BAKE_MAX_SAMPLES)
         return prt_fail(err, "bake: %d samples is outside 1..%d", c->S, PRT_BAKE_MAX_SAMPLES);
-    if (c->want_i && (c->bounces < 1 || c->bounces > PRT_BAKE_MAX_BOUNCES))
+    if ((c->want_i || c->want_g) && (c->bounces < 1 || c->bounces > PRT_BAKE_MAX_BOUNCES))
         return prt_fail(err, "bake: %d bounces is outside 1..%d", c->bounces, PRT_BAKE_MAX_BOUNCES);
     if (!scene->positions || !scene->normals || !scene->indices || !scene->materials)
         return prt_fail(err, "bake: the scene lacks positions, normals, indices or materials");
@@ -114,7 +121,7 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
     c->V = scene->vertex_count;
     prt_bake_sh_init(&c->sh, c->order);
 
-    if (!prt_bake_materials_init(c, err))
+    if (!prt_bake_materials_init(c, err) || !prt_bake_glossy_init(c, err))
         return false;
     if (!prt_bake_device_create(&c->dev, scene, c->threads, err))
         return false;
@@ -141,11 +148,11 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
 {
     memset(t, 0, sizeof *t);
     t->policy = policy;
-    t->bounces = policy == PRT_POLICY_INTERREFLECTED ? c->bounces : 0;
+    t->bounces = prt_policy_interreflects(policy) ? c->bounces : 0;
     t->order = c->order;
     t->samples = c->S;
     t->seed = c->seed;
-    t->channels = policy == PRT_POLICY_INTERREFLECTED ? 3 : 1;
+    t->channels = prt_policy_interreflects(policy) ? 3 : 1;
     t->vertex_count = c->V;
     size_t n2 = (size_t)c->n2;
     t->diffuse = calloc((size_t)c->V * t->channels * n2 + 1, sizeof(float));
@@ -161,6 +168,58 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
 }
 
 /* ---- The bake ------------------------------------------------------------ */
+
+/* The bounces of one interreflected policy into out (glossy: the glossy
+ * chain of bake_glossy.c), from the direct transfer of pass 0; e_prev (and
+ * g_prev) stay bounce B - 1 for the error estimate. */
+static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_t chunks, double *units,
+                        double bounce_w)
+{
+    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    char stage[64];
+    c->pass.glossy = glossy;
+    c->pass.out = out;
+    prt_bake_exit_transfer(c, c->tsh, 1);
+    if (glossy)
+        prt_bake_glossy_start(c);
+    for (int b = 1; b <= c->bounces; b++) {
+        snprintf(stage, sizeof stage, "%sbounce %d/%d", glossy ? "glossy " : "", b, c->bounces);
+        c->progress.stage = stage;
+        c->pass.final_bounce = b == c->bounces;
+        prt_bake_run_pass(c, PRT_BAKE_PASS_BOUNCE, chunks, units, bounce_w * PRT_BAKE_CHUNK);
+        if (!prt_bake_fill_buried_rows(c, c->t_cur, 3 * n2, NULL, true))
+            return false;
+        if (glossy && !prt_bake_fill_buried_rows(c, c->g_cur, 3 * n2 * n2p, c->point_glossy, true))
+            return false;
+        if (c->pass.final_bounce) {
+            if (!glossy && !prt_bake_fill_buried_rows(c, out->glossy, 3 * n2 * n2, c->glossy_slot, false))
+                return false;
+            break;
+        }
+        prt_bake_exit_transfer(c, c->t_cur, 3);
+        if (glossy) {
+            float *t = c->g_prev;
+            c->g_prev = c->g_cur;
+            c->g_cur = t;
+        }
+    }
+    memcpy(out->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
+    if (glossy) /* the front sides' slots are the file's */
+        for (size_t g = 0; g < c->G; g++)
+            for (size_t r = 0; r < 3 * n2; r++)
+                memcpy(out->glossy + (g * 3 * n2 + r) * n2, c->g_cur + (g * 3 * n2 + r) * n2p, sizeof(float) * n2);
+    return true;
+}
+
+/* The error estimate's pass for the policies of c->pass (bake_variance.c). */
+static void run_variance(prt_bake_ctx *c, double *units)
+{
+    c->progress.stage = "error estimate";
+    c->pass.per_chunk = 4;
+    prt_bake_run_pass(c, PRT_BAKE_PASS_VARIANCE, (c->var.count + c->pass.per_chunk - 1) / c->pass.per_chunk,
+                      units, c->pass.per_chunk);
+    prt_bake_variance_finish(c);
+}
 
 bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfer *out,
               prt_bake_stats *stats, prt_error *err)
@@ -199,6 +258,19 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         c->out_i = &out[slot++];
         if (!transfer_alloc(c, c->out_i, PRT_POLICY_INTERREFLECTED))
             goto oom;
+    }
+    if (c->want_g) {
+        c->out_g = &out[slot++];
+        if (!transfer_alloc(c, c->out_g, PRT_POLICY_GLOSSY_INTERREFLECTED))
+            goto oom;
+        const size_t n2 = (size_t)c->n2, m = (size_t)c->GP * 3 * n2 * (size_t)c->n2p;
+        c->g_direct = calloc((size_t)c->GP * n2 * n2 + 1, sizeof(float));
+        c->g_prev = prt_bake_aligned_zalloc(sizeof(float) * m);
+        c->g_cur = prt_bake_aligned_zalloc(sizeof(float) * m);
+        if (!c->g_direct || !c->g_prev || !c->g_cur)
+            goto oom;
+    }
+    if (c->want_i || c->want_g) {
         size_t n2 = (size_t)c->n2;
         c->tsh = calloc((size_t)c->P * n2 + 1, sizeof(float));
         c->e_prev = prt_bake_aligned_zalloc(sizeof(float) * c->P * 3 * (size_t)c->n2p);
@@ -216,7 +288,9 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
      * point and bounce, one per error-estimate point. */
     uint32_t chunks = (c->P + PRT_BAKE_CHUNK - 1) / PRT_BAKE_CHUNK;
     double units = 0, bounce_w = 0.25;
-    c->progress.units_total = (double)c->P * (1 + (c->want_i ? bounce_w * c->bounces : 0)) + c->var.count;
+    const int chains = c->want_i + c->want_g;
+    c->progress.units_total = (double)c->P * (1 + bounce_w * c->bounces * chains) +
+                              (double)c->var.count * (1 + c->want_g);
     c->progress.stage = "trace";
     if (!prt_bake_find_buried(c, &units))
         goto oom;
@@ -226,36 +300,20 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         bool filled = !c->out_s ||
                       (prt_bake_fill_buried_rows(c, c->out_s->diffuse, n2, NULL, false) &&
                        prt_bake_fill_buried_rows(c, c->out_s->glossy, n2 * n2, c->glossy_slot, false));
-        if (!filled || !prt_bake_fill_buried_rows(c, c->tsh, n2, NULL, true))
+        if (!filled || !prt_bake_fill_buried_rows(c, c->tsh, n2, NULL, true) ||
+            !prt_bake_fill_buried_rows(c, c->g_direct, n2 * n2, c->point_glossy, true))
             goto oom;
     }
-
-    if (c->want_i) {
-        const size_t n2 = (size_t)c->n2;
-        char stage[64];
-        prt_bake_exit_transfer(c, c->tsh, 1);
-        for (int b = 1; b <= c->bounces; b++) {
-            snprintf(stage, sizeof stage, "bounce %d/%d", b, c->bounces);
-            c->progress.stage = stage;
-            c->pass.final_bounce = b == c->bounces;
-            prt_bake_run_pass(c, PRT_BAKE_PASS_BOUNCE, chunks, &units, bounce_w * PRT_BAKE_CHUNK);
-            if (!prt_bake_fill_buried_rows(c, c->t_cur, 3 * n2, NULL, true))
-                goto oom;
-            if (c->pass.final_bounce) {
-                if (!prt_bake_fill_buried_rows(c, c->out_i->glossy, 3 * n2 * n2, c->glossy_slot, false))
-                    goto oom;
-                break; /* e_prev stays bounce B-1 for the error estimate */
-            }
-            prt_bake_exit_transfer(c, c->t_cur, 3);
-        }
-        memcpy(c->out_i->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
+    if (c->want_g) {
+        if (!run_bounces(c, c->out_g, true, chunks, &units, bounce_w))
+            goto oom;
+        run_variance(c, &units);
     }
-
-    c->progress.stage = "error estimate";
-    c->pass.per_chunk = 4;
-    prt_bake_run_pass(c, PRT_BAKE_PASS_VARIANCE, (c->var.count + c->pass.per_chunk - 1) / c->pass.per_chunk,
-                      &units, c->pass.per_chunk);
-    prt_bake_variance_finish(c);
+    c->pass.glossy = false;
+    c->pass.out = c->out_i;
+    if (c->want_i && !run_bounces(c, c->out_i, false, chunks, &units, bounce_w))
+        goto oom;
+    run_variance(c, &units);
 
     if (stats) {
         stats->rays = atomic_load(&c->rays);

@@ -33,6 +33,21 @@
  * surface is the boundary of a closed object whose inside is unlit). Beyond
  * the hit budget, a bounce traces the rays again (same rays, same result).
  *
+ * Glossy interreflection (policy glossy-interreflected, bake_glossy.c): as
+ * interreflected, but the light leaving a hit point q toward the gatherer
+ * is q's whole exit radiance, its diffuse part plus the glossy part
+ * k_s sum_j f_j Y_j(R_q) M_q[j, :] (M_q q's matrix of the previous bounce
+ * interpolated over the hit triangle, R_q the gatherer's ray direction
+ * mirrored about q's interpolated normal, f_j the Phong lobe's zonal factors
+ * at the bake's order): glossy-to-diffuse and glossy-to-glossy paths. Every
+ * glossy point carries its matrix through every bounce (3 x N^4 per hit on a
+ * glossy triangle), including the back sides of double-sided glossy
+ * materials, which then sample uniformly like the front (so in a bake of
+ * both policies the interreflected transfer of those back sides differs by
+ * noise from an interreflected-only bake). Without glossy materials it is
+ * interreflected, bit for bit, at the same cost; baked with interreflected,
+ * it shares pass 0 and runs its own bounces.
+ *
  * Buried points (bake_buried.c): interpenetrating parts (a spout pushed into
  * a body) leave vertices inside another closed object, whose dark transfer
  * would bleed over the visible parts of their triangles. Before tracing,
@@ -52,7 +67,9 @@
  * Memory bound (bytes): Embree BVH (about 100 per triangle) + vertex rings
  * (24 per triangle + 4 per vertex, only when some point is buried) + transfers out
  * + per bake point 4 N^2 (1 + 2 x 3 for interreflection) + S / 8 (hit mask)
- * + stored hits min(8 x hits, hit_memory). */
+ * + stored hits min(8 x hits, hit_memory)
+ * + glossy-interreflected: per glossy point (front and back sides) 4 N^2 x
+ * (N^2 + 2 x 3 x N^2 rounded up to 8). */
 #ifndef PRT_BAKE_BAKE_H
 #define PRT_BAKE_BAKE_H
 
@@ -75,7 +92,10 @@
 
 /* Bit of a policy in prt_bake_params.policies. */
 #define PRT_BAKE_POLICY_BIT(p) (1u << (unsigned)(p))
+/* Unshadowed, shadowed and interreflected: the policies of diffuse bounces. */
 #define PRT_BAKE_ALL_POLICIES 7u
+/* Every policy bit, glossy-interreflected included. */
+#define PRT_BAKE_POLICY_MASK 15u
 
 /* Progress of a running bake, reported about five times a second from the
  * thread that called prt_bake. */
@@ -89,7 +109,7 @@ typedef struct prt_bake_progress {
 /* Zero means "default" everywhere. */
 typedef struct prt_bake_params {
     uint32_t policies;      /* PRT_BAKE_POLICY_BIT per transfer; 0 = shadowed */
-    int bounces;            /* interreflected: 1 .. PRT_BAKE_MAX_BOUNCES */
+    int bounces;            /* interreflected policies: 1 .. PRT_BAKE_MAX_BOUNCES */
     int order;              /* PRT_BAKE_MIN_ORDER .. PRT_BAKE_MAX_ORDER */
     int samples;            /* directions per vertex, 1 .. PRT_BAKE_MAX_SAMPLES */
     int threads;            /* 0 = every online CPU */
@@ -120,9 +140,10 @@ typedef struct prt_bake_stats {
 int prt_bake_policy_count(const prt_bake_params *params);
 
 /* Bakes every policy in params->policies, in enum order (unshadowed,
- * shadowed, interreflected), into out[0 .. prt_bake_policy_count - 1]; the
- * caller owns them (prt_transfer_free). Shadowed and interreflected share
- * their rays. On failure out is zeroed and err says why ("bake: ..."); the
+ * shadowed, interreflected, glossy-interreflected), into
+ * out[0 .. prt_bake_policy_count - 1]; the caller owns them
+ * (prt_transfer_free). The traced policies share pass 0's rays and hits;
+ * each interreflected policy runs its own bounces. On failure out is zeroed and err says why ("bake: ..."); the
  * scene is never modified. stats may be NULL. */
 bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfer *out,
               prt_bake_stats *stats, prt_error *err);

@@ -99,7 +99,12 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
     prt_bake_frame f;
     prt_bake_point_frame(c, p, &f);
     int32_t g = p < c->V ? c->glossy_slot[p] : -1;
-    const bool glossy = c->pass.final_bounce && g >= 0;
+    /* Glossy-interreflected: every glossy point's matrix in every bounce (the
+     * next bounce's hits reflect it), and the directions of all hits (their
+     * reflection about the hit's normal). */
+    const int32_t gp = c->pass.glossy ? prt_bake_point_glossy(c, p) : -1;
+    const bool glossy = c->pass.glossy ? gp >= 0 : c->pass.final_bounce && g >= 0;
+    const bool need_dir = f.uniform || c->pass.glossy;
     uint32_t n = point_hits(c, ts, p, &f);
     memset(ts->acc_i, 0, sizeof(float) * 3 * n2p);
     if (glossy)
@@ -113,12 +118,16 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
         for (int r = 0; r < nb; r++) {
             prt_bake_interpolate_exit(c, &ts->ph[h0 + r], ts->eq + (size_t)r * es);
             w[r] = 1.0f;
-            if (f.uniform) {
+            if (need_dir) {
                 float dir[3];
-                w[r] = 2.0f * prt_bake_frame_dir(&f, &c->tab, (int)ts->ps[h0 + r], dir);
+                const float cz = prt_bake_frame_dir(&f, &c->tab, (int)ts->ps[h0 + r], dir);
+                if (f.uniform)
+                    w[r] = 2.0f * cz;
                 x[r] = dir[0];
                 y[r] = dir[1];
                 z[r] = dir[2];
+                if (c->pass.glossy)
+                    prt_bake_glossy_exit(c, &ts->ph[h0 + r], dir, ts->eq + (size_t)r * es);
             }
         }
         if (glossy && f.uniform) {
@@ -133,8 +142,16 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
     for (int ch = 0; ch < 3; ch++)
         for (int i = 0; i < n2; i++)
             tc[ch * n2 + i] += ts->acc_i[ch * n2p + i] * inv;
-    if (glossy) {
-        float *m = c->out_i->glossy + (size_t)g * 3 * n2 * n2;
+    if (glossy && c->pass.glossy) {
+        float *m = c->g_cur + (size_t)gp * 3 * n2 * n2p;
+        const float *m0 = c->g_direct + (size_t)gp * n2 * n2;
+        const float ginv = (float)(2 * M_PI) / (float)S;
+        for (int ch = 0; ch < 3; ch++)
+            for (int j = 0; j < n2; j++)
+                for (int k = 0; k < n2; k++)
+                    m[(ch * n2 + j) * n2p + k] = m0[j * n2 + k] + ginv * ts->gm_i[((size_t)ch * n2 + j) * n2p + k];
+    } else if (glossy) {
+        float *m = c->pass.out->glossy + (size_t)g * 3 * n2 * n2;
         const float ginv = (float)(2 * M_PI) / (float)S;
         for (int ch = 2; ch >= 0; ch--) /* channel 0 holds the direct part: read it last */
             for (int j = 0; j < n2; j++)

@@ -241,7 +241,7 @@ typedef struct prt_bake_ctx {
     prt_bake_sh sh;
     int order, n2, n2p, S, bounces, threads;
     uint32_t seed;
-    bool want_u, want_s, want_i, trace;
+    bool want_u, want_s, want_i, want_g, trace;
     /* bake points (bake_points.c): vertices, then back sides of double-sided ones */
     uint32_t V, P, G;
     float *origin, *normal;     /* 3 per point */
@@ -251,6 +251,14 @@ typedef struct prt_bake_ctx {
     int32_t *back_point;        /* V: -1 or the back-side point */
     int32_t *glossy_slot;       /* V */
     uint8_t *tri_double;        /* per triangle: material double-sided */
+    /* glossy-interreflected only (bake_glossy.c): glossy slots of every bake
+     * point, front = glossy_slot, back sides of glossy double-sided vertices
+     * G .. GP - 1 (NULL otherwise); per triangle its material if glossy, else -1;
+     * per material the Phong lobe's zonal factors f_l (order floats) */
+    int32_t *point_glossy;      /* P */
+    uint32_t GP;
+    int32_t *tri_glossy;
+    float *phong_f;
     float *albedo;              /* 3 per vertex */
     /* buried points (bake_buried.c) */
     struct {
@@ -263,9 +271,13 @@ typedef struct prt_bake_ctx {
         prt_bake_rings rings;   /* vertex one-rings, once some point is buried */
     } buried;
     /* outputs; interreflection's transfer between bounces (bake_bounce.c) */
-    prt_transfer *out_u, *out_s, *out_i;
-    float *tsh;                 /* P * n2, interreflected only */
+    prt_transfer *out_u, *out_s, *out_i, *out_g;
+    float *tsh;                 /* P * n2, interreflected policies only */
     float *e_prev, *t_cur;      /* P * 3 * n2 */
+    /* glossy-interreflected: per glossy point (point_glossy) the direct
+     * (shadowed) matrix, n2 x n2, and the previous and current bounce's,
+     * 3 channels of n2 rows of n2p (zero padded) */
+    float *g_direct, *g_prev, *g_cur;
     /* stored hits of pass 0 (bake_trace.c), read by the bounces */
     struct {
         int mask_words;
@@ -279,6 +291,8 @@ typedef struct prt_bake_ctx {
     struct {
         int kind;               /* PRT_BAKE_PASS_* */
         bool final_bounce;
+        bool glossy;            /* bounces and error estimate of glossy-interreflected */
+        prt_transfer *out;      /* the interreflected transfer the bounces fill */
         uint32_t per_chunk;
     } pass;
     prt_bake_thread *ts;        /* threads, indexed by prt_parallel_for's thread */
@@ -369,6 +383,25 @@ void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, f
  * (1: the same row for r, g, b). */
 void prt_bake_exit_transfer(prt_bake_ctx *c, const float *t, int channels);
 void prt_bake_bounce_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
+
+/* ---- bake_glossy.c (glossy-interreflected) -------------------------------- */
+
+/* point_glossy, tri_glossy, phong_f (after prt_bake_materials_init, before
+ * prt_bake_points_init: the points' frames read point_glossy). */
+bool prt_bake_glossy_init(prt_bake_ctx *c, prt_error *err);
+/* Slot of point p in g_direct / g_prev / g_cur, -1 for none. */
+static inline int32_t prt_bake_point_glossy(const prt_bake_ctx *c, uint32_t p)
+{
+    return c->point_glossy ? c->point_glossy[p] : -1;
+}
+/* eq (3 rows of n2p) += the glossy light leaving a hit toward the ray's
+ * origin: k_s sum_j f_j Y_j(R) M[j, :] with M the previous bounce's matrix
+ * (g_prev) interpolated over the hit triangle and R the reflection of the
+ * ray direction d about the interpolated normal. Nothing on a triangle of a
+ * material without glossy lobe. */
+void prt_bake_glossy_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, const float d[3], float *eq);
+/* g_prev = g_direct in every channel (before bounce 1). */
+void prt_bake_glossy_start(prt_bake_ctx *c);
 
 /* ---- bake_variance.c ------------------------------------------------------ */
 

@@ -38,7 +38,7 @@ bool prt_bake_materials_init(prt_bake_ctx *c, prt_error *err)
         for (int k = 0; k < 3; k++)
             c->albedo[3 * v + k] = m->rho_d[k] * (scene->colors ? scene->colors[4 * v + k] : 1.0f) *
                                    (tex ? tex[k] : 1.0f);
-        c->back_point[v] = (c->want_i && m->double_sided) ? (int32_t)(V + doubles++) : -1;
+        c->back_point[v] = ((c->want_i || c->want_g) && m->double_sided) ? (int32_t)(V + doubles++) : -1;
     }
     for (uint32_t t = 0; t < scene->triangle_count; t++) {
         uint32_t i0 = scene->indices[3 * t];
@@ -176,6 +176,9 @@ bool prt_bake_points_init(prt_bake_ctx *c, prt_error *err)
 
 void prt_bake_point_frame(const prt_bake_ctx *c, uint32_t p, prt_bake_frame *f)
 {
-    int uniform = p < c->V && c->glossy_slot[p] >= 0;
+    /* Glossy points sample uniformly (their matrices have no cosine factor):
+     * the vertices of glossy materials, and with glossy-interreflected the
+     * back sides of double-sided ones too. */
+    int uniform = (p < c->V && c->glossy_slot[p] >= 0) || prt_bake_point_glossy(c, p) >= 0;
     prt_bake_frame_init(f, c->origin + 3 * (size_t)p, c->normal + 3 * (size_t)p, c->seed, p, uniform);
 }

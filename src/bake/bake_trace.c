@@ -138,7 +138,7 @@ static void record_hit(prt_bake_thread *ts, uint64_t *mask, int s, const prt_bak
 static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32_t li)
 {
     const int n2 = c->n2, n2p = c->n2p, S = c->S;
-    const bool record = c->want_i;
+    const bool record = c->want_i || c->want_g;
     uint64_t *mask = ts->tmp_mask + (size_t)li * c->hits.mask_words;
     memset(mask, 0, sizeof(uint64_t) * c->hits.mask_words);
     ts->tmp_start[li] = (uint32_t)ts->tmp_n;
@@ -149,13 +149,14 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
     prt_bake_frame f;
     prt_bake_point_frame(c, p, &f);
     int32_t g = p < c->V ? c->glossy_slot[p] : -1;
+    const int32_t gp = prt_bake_point_glossy(c, p); /* glossy-interreflected's slot */
     memset(ts->acc_u, 0, sizeof(float) * n2p);
     memset(ts->acc_s, 0, sizeof(float) * n2p);
     /* A moved buried point keeps its unshadowed transfer at the vertex
      * (it ignores geometry, and an unshadowed-only bake moves nothing). */
     const bool moved = c->buried.state[p] == 2, want_u = c->want_u && !moved;
     const bool glossy_u = g >= 0 && c->want_u;
-    const bool glossy_s = g >= 0 && (c->want_s || c->want_i);
+    const bool glossy_s = (g >= 0 && (c->want_s || c->want_i)) || gp >= 0;
     if (glossy_u)
         memset(ts->gm_u, 0, sizeof(float) * n2 * n2p);
     if (glossy_s)
@@ -228,9 +229,11 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
         if (g >= 0 && c->want_i) /* channel 0 holds the direct part until the last bounce */
             store_glossy(c, ts->gm_s, ginv, c->out_i->glossy + (size_t)g * 3 * n2 * n2);
     }
-    if (c->want_i)
+    if (c->tsh)
         for (int i = 0; i < n2; i++)
             c->tsh[(size_t)p * n2 + i] = ts->acc_s[i] * inv;
+    if (gp >= 0)
+        store_glossy(c, ts->gm_s, ginv, c->g_direct + (size_t)gp * n2 * n2);
 }
 
 void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
@@ -241,7 +244,7 @@ void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
     ts->tmp_failed = 0;
     for (uint32_t p = first; p < end; p++)
         trace_point(c, ts, p, p - first);
-    if (!c->want_i)
+    if (!c->want_i && !c->want_g)
         return;
     prt_bake_chunk_hits *ch = &c->hits.chunks[chunk];
     size_t mask_bytes = sizeof(uint64_t) * PRT_BAKE_CHUNK * (size_t)c->hits.mask_words;

@@ -56,7 +56,9 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
     if (glossy)
         memset(ts->vg, 0, sizeof(double) * 10 * n4);
     /* Entries of the wanted policies only: k0 .. k1 - 1 of (u, s, i r, g, b). */
-    const int k0 = c->want_u ? 0 : c->want_s ? 1 : 2, k1 = c->want_i ? 5 : c->want_s ? 2 : 1;
+    int k0 = c->want_u ? 0 : c->want_s ? 1 : 2, k1 = c->want_i ? 5 : c->want_s ? 2 : 1;
+    if (c->pass.glossy) /* glossy-interreflected's own pass: its entries only */
+        k0 = 2, k1 = 5;
     float dir[3];
     for (int s = 0; s < S; s++) {
         float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
@@ -64,7 +66,7 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
         prt_bake_sh_eval(&c->sh, dir, ts->y);
         int h = 0;
         prt_bake_hit rec;
-        if (c->want_i)
+        if (c->want_i || c->want_g)
             h = prt_bake_trace_hit(c, f.origin, dir, &rec);
         else if (c->want_s)
             h = prt_bake_trace_occluded(c, f.origin, dir) ? 2 : 0;
@@ -73,6 +75,8 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
         double vis = h == 0 ? 1.0 : 0.0;
         if (h == 1)
             prt_bake_interpolate_exit(c, &rec, ts->eq);
+        if (h == 1 && c->pass.glossy)
+            prt_bake_glossy_exit(c, &rec, dir, ts->eq);
         for (int i = 0; i < n2; i++) {
             double x[5];
             x[0] = w * ts->y[i];
@@ -147,7 +151,7 @@ void prt_bake_variance_finish(prt_bake_ctx *c)
         ng += c->var.glossy[i];
     }
     double ed = (double)nd * c->n2, eg = (double)ng * c->n2 * c->n2;
-    prt_transfer *ts[3] = {c->out_u, c->out_s, c->out_i};
+    prt_transfer *ts[3] = {c->pass.glossy ? NULL : c->out_u, c->pass.glossy ? NULL : c->out_s, c->pass.out};
     for (int k = 0; k < 3; k++) {
         if (!ts[k])
             continue;

@@ -319,7 +319,7 @@ static bool check_for_write(const char *path, const prt_file *f, prt_error *err)
             return prt_fail(err, "%s: cannot write: texture %u is empty", path, k);
     for (uint32_t k = 0; k < f->transfer_count; k++) {
         const prt_transfer *t = &f->transfers[k];
-        if ((unsigned)t->policy > PRT_POLICY_INTERREFLECTED || t->order < 1 || t->order > MAX_ORDER ||
+        if ((unsigned)t->policy >= PRT_POLICY_COUNT || t->order < 1 || t->order > MAX_ORDER ||
             (t->channels != 1 && t->channels != 3) || t->vertex_count != s->vertex_count || !t->diffuse ||
             t->glossy_count > t->vertex_count || (t->glossy_count && (!t->glossy || !t->glossy_slot)) ||
             !isfinite(t->diffuse_stderr) || !isfinite(t->glossy_stderr) || t->diffuse_stderr < 0 ||
@@ -489,7 +489,7 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
     t->glossy_stderr = getf(h + 36);
     t->half_max_rel_error = getf(h + 44);
     t->half_rms_rel_error = getf(h + 48);
-    if (policy > PRT_POLICY_INTERREFLECTED)
+    if (policy >= PRT_POLICY_COUNT)
         return CORRUPT(in, "transfer %u has unknown policy %u", k, policy);
     if (t->order < 1 || t->order > MAX_ORDER)
         return CORRUPT(in, "transfer %u has SH order %d (1 to %d)", k, t->order, MAX_ORDER);

@@ -20,6 +20,7 @@ const char *prt_policy_name(prt_policy p)
     case PRT_POLICY_UNSHADOWED: return "unshadowed";
     case PRT_POLICY_SHADOWED: return "shadowed";
     case PRT_POLICY_INTERREFLECTED: return "interreflected";
+    case PRT_POLICY_GLOSSY_INTERREFLECTED: return "glossy-interreflected";
     }
     return "unknown";
 }
@@ -28,7 +29,7 @@ int prt_policy_parse(const char *name)
 {
     if (!name)
         return -1;
-    for (int p = PRT_POLICY_UNSHADOWED; p <= PRT_POLICY_INTERREFLECTED; p++)
+    for (int p = PRT_POLICY_UNSHADOWED; p < PRT_POLICY_COUNT; p++)
         if (strcmp(name, prt_policy_name((prt_policy)p)) == 0)
             return p;
     return -1;

@@ -22,11 +22,22 @@ typedef enum prt_policy {
     PRT_POLICY_UNSHADOWED = 0,
     PRT_POLICY_SHADOWED = 1,
     PRT_POLICY_INTERREFLECTED = 2,
+    /* As interreflected, but the light leaving a hit point is its whole exit
+     * radiance: the diffuse part plus the glossy lobe of glossy materials. */
+    PRT_POLICY_GLOSSY_INTERREFLECTED = 3,
 } prt_policy;
+
+#define PRT_POLICY_COUNT 4
+
+/* The policies with bounces of interreflected light (3 channels). */
+static inline int prt_policy_interreflects(prt_policy p)
+{
+    return p == PRT_POLICY_INTERREFLECTED || p == PRT_POLICY_GLOSSY_INTERREFLECTED;
+}
 
 typedef struct prt_transfer {
     prt_policy policy;
-    int32_t bounces;          /* interreflected only, else 0 */
+    int32_t bounces;          /* interreflected policies only, else 0 */
     int32_t order;            /* N: N^2 coefficients */
     int32_t samples;          /* directions per vertex */
     uint32_t seed;

@@ -85,6 +85,18 @@ static double zonal_kernel(const double *f, int order, double t)
 
 /* ---- Rays ----------------------------------------------------------------- */
 
+/* The direction a hit reached along w sends its light back along: -w under
+ * glossy-interreflected (the hit's whole exit radiance, glossy lobe too), NULL
+ * under interreflected (its diffuse radiance only). */
+static const double *toward_origin(const prt_reference *ref, const double w[3], double wo[3])
+{
+    if (ref->opt.policy != PRT_POLICY_GLOSSY_INTERREFLECTED)
+        return NULL;
+    for (int i = 0; i < 3; i++)
+        wo[i] = -w[i];
+    return wo;
+}
+
 enum { RAY_ESCAPED, RAY_HIT, RAY_BLOCKED };
 
 /* Follows a secondary ray from s along w. With want_hit, a hit on a visible
@@ -158,7 +170,7 @@ static void camera_filter(const struct RTCFilterFunctionNArguments *args)
 bool prt_ref_camera_radiance(const prt_reference *ref, const double org[3], const double dir[3],
                              prt_ref_rng *rng, double out[3])
 {
-    int bounces = ref->opt.policy == PRT_POLICY_INTERREFLECTED ? ref->opt.bounces : 0;
+    int bounces = prt_policy_interreflects(ref->opt.policy) ? ref->opt.bounces : 0;
     camera_context cc;
     rtcInitIntersectContext(&cc.ctx);
     cc.ctx.filter = camera_filter;
@@ -194,7 +206,7 @@ bool prt_ref_camera_radiance(const prt_reference *ref, const double org[3], cons
 static void sh_deficit(const prt_reference *ref, const prt_ref_surface *s, const double w[3],
                        bool below, bool indirect, int bounces, prt_ref_rng *rng, double out[3])
 {
-    double ln[3];
+    double ln[3], wo[3];
     int hit = below ? RAY_BLOCKED : RAY_ESCAPED;
     prt_ref_surface q;
     if (!below)
@@ -205,7 +217,7 @@ static void sh_deficit(const prt_reference *ref, const prt_ref_surface *s, const
     }
     prt_ref_env(ref, w, true, ln);
     if (hit == RAY_HIT)
-        prt_ref_shade(ref, &q, NULL, bounces - 1, rng, out);
+        prt_ref_shade(ref, &q, toward_origin(ref, w, wo), bounces - 1, rng, out);
     else
         out[0] = out[1] = out[2] = 0;
     for (int c = 0; c < 3; c++)
@@ -224,7 +236,7 @@ static void sh_deficit(const prt_reference *ref, const prt_ref_surface *s, const
 static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const double *v,
                      int bounces, prt_ref_rng *rng, double out[3])
 {
-    bool indirect = ref->opt.policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
+    bool indirect = prt_policy_interreflects(ref->opt.policy) && bounces > 0;
     out[0] = out[1] = out[2] = 0;
     if (prt_ref_max3(s->rho) > 0) {
         double w[3], base[3], d[3];
@@ -265,7 +277,8 @@ static void shade_sh(const prt_reference *ref, const prt_ref_surface *s, const d
                 d[c] = -ln[c] * wgt;
             if (hit == RAY_HIT) {
                 double lq[3];
-                prt_ref_shade(ref, &q, NULL, bounces - 1, rng, lq);
+                double wo[3];
+                prt_ref_shade(ref, &q, toward_origin(ref, w, wo), bounces - 1, rng, lq);
                 for (int c = 0; c < 3; c++)
                     d[c] += lq[c];
             }
@@ -316,7 +329,7 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
     bool diffuse = prt_ref_max3(s->rho) > 0, glossy = v && prt_ref_max3(s->ks) > 0;
     if (!diffuse && !glossy)
         return;
-    bool indirect = ref->opt.policy == PRT_POLICY_INTERREFLECTED && bounces > 0;
+    bool indirect = prt_policy_interreflects(ref->opt.policy) && bounces > 0;
     bool env_ok = ref->env.total > 0 && ref->opt.sampling != PRT_REFERENCE_SAMPLE_LOBE;
     bool lobe_env = ref->opt.sampling != PRT_REFERENCE_SAMPLE_ENV || !(ref->env.total > 0);
     bool mirror = !(s->s <= PRT_REFERENCE_MIRROR_S);
@@ -383,7 +396,8 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         for (int c = 0; c < 3; c++)
             out[c] += s->rho[c] * wgt * (l[c] - (cv ? g[c] : 0));
         if (hit == RAY_HIT) {
-            prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
+            double wo[3];
+            prt_ref_shade(ref, &q, toward_origin(ref, w, wo), bounces - 1, rng, l);
             for (int c = 0; c < 3; c++)
                 out[c] += s->rho[c] * l[c];
         }
@@ -413,7 +427,8 @@ void prt_ref_shade(const prt_reference *ref, const prt_ref_surface *s, const dou
         for (int c = 0; c < 3; c++)
             out[c] += s->ks[c] * wgt * (l[c] - (cv_g ? g[c] : 0));
         if (hit == RAY_HIT) {
-            prt_ref_shade(ref, &q, NULL, bounces - 1, rng, l);
+            double wo[3];
+            prt_ref_shade(ref, &q, toward_origin(ref, w, wo), bounces - 1, rng, l);
             for (int c = 0; c < 3; c++)
                 out[c] += s->ks[c] * l[c];
         }
@@ -449,7 +464,7 @@ void prt_reference_exit_radiance(const prt_reference *ref, const prt_reference_p
         prt_ref_phong_factors(ref->cv.order, pt->phong_s, cv_kernel);
         s.cv_kernel = cv_kernel;
     }
-    int bounces = ref->opt.policy == PRT_POLICY_INTERREFLECTED ? ref->opt.bounces : 0;
+    int bounces = prt_policy_interreflects(ref->opt.policy) ? ref->opt.bounces : 0;
     double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
     for (int k = 0; k < samples; k++) {
         prt_ref_rng rng = prt_ref_rng_seed(seed, UINT64_MAX, (uint64_t)k);

@@ -231,7 +231,7 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
 {
     *out = NULL;
     prt_reference_params p = params ? *params : (prt_reference_params){0};
-    if (p.policy < PRT_POLICY_UNSHADOWED || p.policy > PRT_POLICY_INTERREFLECTED)
+    if (p.policy < PRT_POLICY_UNSHADOWED || p.policy >= PRT_POLICY_COUNT)
         return prt_fail(err, "reference: unknown policy %d", (int)p.policy);
     if (p.bounces < 0 || p.bounces > 1000)
         return prt_fail(err, "reference: bounces must be 0 .. 1000, not %d", p.bounces);
@@ -245,7 +245,7 @@ bool prt_reference_create(prt_reference **out, const prt_scene *scene, const prt
     if (!ref)
         return prt_fail(err, "reference: out of memory");
     ref->opt.policy = p.policy;
-    ref->opt.bounces = p.policy == PRT_POLICY_INTERREFLECTED ? p.bounces : 0;
+    ref->opt.bounces = prt_policy_interreflects(p.policy) ? p.bounces : 0;
     ref->opt.sampling = p.sampling;
     ref->opt.indirect_texture_average = p.indirect_texture_average;
     double obj_rot[9];

@@ -8,7 +8,10 @@
  * Incident radiance by policy: unshadowed (the environment where n.w > 0),
  * shadowed (the environment where n.w > 0 and the ray escapes), interreflected
  * with B bounces (shadowed, plus where the ray hits q the DIFFUSE radiance
- * leaving q computed with B - 1 bounces). Directions below the shading
+ * leaving q computed with B - 1 bounces), glossy-interreflected (the same
+ * with q's whole exit radiance toward the ray's origin, glossy lobe included:
+ * at q the lobe is sampled as at a camera hit, and with env_order its
+ * zonal truncation K_N applies at every bounce, as in the bake). Directions below the shading
  * normal's horizon (n.w <= 0) receive nothing under every policy: the surface
  * occludes itself, which is also what the glossy lobe's tail below the
  * horizon sees.
@@ -62,7 +65,7 @@ typedef enum prt_reference_sampling {
 /* Zero means default for every field. */
 typedef struct prt_reference_params {
     prt_policy policy;        /* default unshadowed (0) */
-    int bounces;              /* interreflected: B >= 0 (0 = shadowed); default 0 */
+    int bounces;              /* interreflected policies: B >= 0 (0 = shadowed); default 0 */
     /* > 0: light with the order-N SH reconstruction of the (rotated) map and
      * truncate the glossy lobe to its order-N zonal expansion K_N (see
      * prt_reference_create). */

@@ -5,6 +5,7 @@
 #include <strings.h>
 
 #include "core/rotation.h"
+#include "prtfile/transfer.h"
 
 #define ENV_STEP_DEG 15.0
 #define ORBIT_DEG_PER_PIXEL 0.4
@@ -50,7 +51,7 @@ void prt_view_state_init(prt_view_state *s, const prt_camera *cam, int env_count
 void prt_view_state_set_policies(prt_view_state *s, unsigned mask, int initial)
 {
     s->policy_mask = mask;
-    s->policy_count = 3;
+    s->policy_count = PRT_POLICY_COUNT;
     s->policy_index = initial;
 }
 
@@ -100,7 +101,8 @@ void prt_view_key(prt_view_state *s, prt_key key, bool shift)
     case PRT_KEY_B: s->env_index = wrap(s->env_index - 1, s->env_count); break;
     case PRT_KEY_1:
     case PRT_KEY_2:
-    case PRT_KEY_3: prt_view_set_policy(s, key - PRT_KEY_1); break;
+    case PRT_KEY_3:
+    case PRT_KEY_4: prt_view_set_policy(s, key - PRT_KEY_1); break;
     case PRT_KEY_G: s->glossy_on = !s->glossy_on; break;
     case PRT_KEY_D: s->diffuse_weight = weight_step(s->diffuse_weight, sign); break;
     case PRT_KEY_L: s->glossy_weight = weight_step(s->glossy_weight, sign); break;
@@ -202,7 +204,7 @@ static const struct {
     prt_key key;
 } key_names[] = {
     {"left", PRT_KEY_LEFT}, {"right", PRT_KEY_RIGHT}, {"up", PRT_KEY_UP}, {"down", PRT_KEY_DOWN},
-    {"n", PRT_KEY_N}, {"b", PRT_KEY_B}, {"1", PRT_KEY_1}, {"2", PRT_KEY_2}, {"3", PRT_KEY_3},
+    {"n", PRT_KEY_N}, {"b", PRT_KEY_B}, {"1", PRT_KEY_1}, {"2", PRT_KEY_2}, {"3", PRT_KEY_3}, {"4", PRT_KEY_4},
     {"g", PRT_KEY_G}, {"d", PRT_KEY_D}, {"l", PRT_KEY_L}, {"e", PRT_KEY_E}, {"v", PRT_KEY_V},
     {"p", PRT_KEY_P}, {"r", PRT_KEY_R}, {"q", PRT_KEY_Q}, {"escape", PRT_KEY_ESCAPE},
     {"w", PRT_KEY_W}, {"tab", PRT_KEY_TAB}, {"f1", PRT_KEY_F1},

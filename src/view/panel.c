@@ -47,7 +47,7 @@ static void shading(const prt_panel_model *m, prt_view_state *s)
     if (!prt_ui_section("Shading", true))
         return;
     prt_ui_label("Policy");
-    for (int p = 0; p < 3; p++) {
+    for (int p = 0; p < PRT_POLICY_COUNT; p++) {
         prt_ui_same_line(-1);
         prt_ui_disabled_begin(!(m->stored >> p & 1u));
         if (prt_ui_radio(prt_policy_name((prt_policy)p), s->policy_index == p))
@@ -219,7 +219,7 @@ static void file(const prt_panel_model *m)
         format_bytes(value * t->channels * n2 * ((double)t->vertex_count + (double)t->glossy_count * n2), bytes,
                      sizeof bytes);
         char bounces[32] = "";
-        if (t->policy == PRT_POLICY_INTERREFLECTED)
+        if (prt_policy_interreflects(t->policy))
             snprintf(bounces, sizeof bounces, ", %d bounce%s", t->bounces, t->bounces == 1 ? "" : "s");
         prt_ui_text("%s: order %d, %s, %d samples%s", prt_policy_name(t->policy), t->order,
                     t->channels == 3 ? "RGB" : "1 channel", t->samples, bounces);

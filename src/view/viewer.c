@@ -51,7 +51,7 @@ typedef struct viewer {
     prt_gpu gpu;
     prt_window win;
     prt_view_state state;
-    prt_renderer renderers[3]; /* by prt_policy; one per stored transfer */
+    prt_renderer renderers[PRT_POLICY_COUNT]; /* by prt_policy; one per stored transfer */
     unsigned stored;           /* bit p: renderers[p] exists */
     int first;                 /* a stored policy (owner of the offscreen target) */
     prt_env_loader envs;
@@ -83,7 +83,7 @@ typedef struct viewer {
         bool valid;
         int env, window;
         double env_rot[9], obj_rot[9];
-    } relit[3];
+    } relit[PRT_POLICY_COUNT];
     long relights;
 } viewer;
 
@@ -139,11 +139,11 @@ static bool recreate(viewer *v, bool vsync, prt_error *err)
 
 static bool create_renderers(viewer *v, prt_error *err)
 {
-    /* One renderer per stored policy, created up front so that 1 2 3 switch
+    /* One renderer per stored policy, created up front so that 1 2 3 4 switch
      * instantly: each holds its own copy of the mesh buffers and of the
      * background image (memory for speed, fine for a demo). */
     v->first = -1;
-    for (int p = 0; p < 3; p++) {
+    for (int p = 0; p < PRT_POLICY_COUNT; p++) {
         if (!prt_file_find(&v->file, (prt_policy)p))
             continue;
         prt_render_params rp = {.policy = (prt_policy)p};
@@ -204,7 +204,7 @@ static void destroy_all(viewer *v)
         for (int i = 0; i < PRT_WINDOW_MAX_IMAGES; i++)
             if (v->rendered[i])
                 vkDestroySemaphore(dev, v->rendered[i], NULL);
-        for (int p = 0; p < 3; p++)
+        for (int p = 0; p < PRT_POLICY_COUNT; p++)
             prt_renderer_destroy(&v->renderers[p]);
         prt_window_swapchain_destroy(&v->win);
     }
@@ -238,7 +238,7 @@ static bool switch_env(viewer *v, bool scripted, prt_error *err)
         slot->reported = true;
         return true;
     }
-    for (int p = 0; p < 3; p++)
+    for (int p = 0; p < PRT_POLICY_COUNT; p++)
         if ((v->stored >> p & 1u) && !prt_renderer_set_env_map(&v->renderers[p], &slot->image, err))
             return false;
     v->shown_env = want;
@@ -407,7 +407,7 @@ static bool write_captures(viewer *v, int requests, bool last, prt_error *err)
 
 static int default_policy(unsigned stored)
 {
-    for (int p = 2; p >= 0; p--) /* interreflected, shadowed, unshadowed */
+    for (int p = PRT_POLICY_COUNT - 1; p >= 0; p--) /* the most complete first */
         if (stored >> p & 1u)
             return p;
     return -1;

@@ -36,6 +36,7 @@ static prt_key map_key(int key)
     case GLFW_KEY_1: case GLFW_KEY_KP_1: return PRT_KEY_1;
     case GLFW_KEY_2: case GLFW_KEY_KP_2: return PRT_KEY_2;
     case GLFW_KEY_3: case GLFW_KEY_KP_3: return PRT_KEY_3;
+    case GLFW_KEY_4: case GLFW_KEY_KP_4: return PRT_KEY_4;
     case GLFW_KEY_G: return PRT_KEY_G;
     case GLFW_KEY_D: return PRT_KEY_D;
     case GLFW_KEY_L: return PRT_KEY_L;

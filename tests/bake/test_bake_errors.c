@@ -34,7 +34,7 @@ int main(void)
     q.bounces = -1;
     expect_fail(&s, &q, "bounces");
     q = p;
-    q.policies = 8;
+    q.policies = PRT_BAKE_POLICY_MASK + 1; /* the first unknown bit */
     expect_fail(&s, &q, "policy");
 
     s.indices[4] = 1000;

@@ -98,7 +98,7 @@ static bench_result run_child(const prt_scene *scene, const bench_config *cfg, i
                     fprintf(stderr, "prt: bench bake: %s\n", err.message);
             } else {
                 set_glossy(&s, cfg->glossy);
-                prt_transfer t[3];
+                prt_transfer t[PRT_POLICY_COUNT];
                 prt_bake_stats st;
                 if (prt_bake(&s, &p, t, &st, &err)) {
                     c.ok = 1;

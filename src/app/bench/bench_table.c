@@ -418,7 +418,7 @@ int prt_bench_table(int argc, char **argv)
         double coeffs[3 * PRT_SH_MAX_ORDER * PRT_SH_MAX_ORDER];
         prt_sh_project_latlong(&env, order, coeffs);
         for (int si = 0; si < o.n_samples; si++) {
-            prt_transfer transfers[3];
+            prt_transfer transfers[PRT_POLICY_COUNT];
             prt_bake_params bp = {.policies = PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order,
                                   .samples = o.samples[si]};
             prt_bake_stats st;
