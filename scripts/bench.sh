@@ -50,4 +50,16 @@ if [ $truth = 1 ]; then
         build/tests/integration/test_prt_truth models/stanford-bunny/bunny.glb@2 5 512 0.01 0.01 0.01 \
         env/debevec/grace_latlong.hdr env/polyhaven-1k/studio_small_03_1k.hdr \
         | grep -E "rel RMSE|vertices \(|checks|FAIL" | tee -a "$dir/truth.txt"
+    # glossy-interreflected beyond the suite's default@1 order 3 (issue 18):
+    # the knot at order 5 and the teapot (k_s 0.04 from its glTF, s = 0) at 3 and 5.
+    for c in "default@1 5 0.015" "models/newell-teapot/teapot.glb@2 3 0.01" \
+             "models/newell-teapot/teapot.glb@2 5 0.012"; do
+        set -- $c
+        echo "== glossy-interreflected $1 order $2 at 256 x 256"
+        PRT_TRUTH_SIZE=256 PRT_TRUTH_POLICY=glossy-interreflected \
+            PRT_ASSETS="${PRT_ASSETS:-$(cd .. && pwd)/shared/assets}" \
+            build/tests/integration/test_prt_truth "$1" "$2" 512 0.01 "$3" 0.01 \
+            env/debevec/grace_latlong.hdr env/polyhaven-1k/studio_small_03_1k.hdr \
+            | grep -E "rel RMSE|vertices \(|checks|FAIL" | tee -a "$dir/truth.txt"
+    done
 fi

@@ -27,7 +27,12 @@ static transfer_stats stats_of(const prt_transfer *t, bool half)
     uint64_t nd = (uint64_t)t->vertex_count * (uint64_t)t->channels * n2;
     uint64_t ng = (uint64_t)t->glossy_count * (uint64_t)t->channels * n2 * n2;
     uint64_t slots = t->glossy_count ? (uint64_t)t->vertex_count * 4 : 0;
-    return (transfer_stats){(nd + ng) * vb + slots, (nd + ng) * 4 + (uint64_t)t->vertex_count * 4};
+    /* back sides: their rows, vertex and glossy slot indices, a 16-byte header */
+    nd += (uint64_t)t->back_count * (uint64_t)t->channels * n2;
+    ng += (uint64_t)t->back_glossy_count * (uint64_t)t->channels * n2 * n2;
+    uint64_t back = t->back_count ? 16 + 8ull * t->back_count : 0;
+    return (transfer_stats){(nd + ng) * vb + slots + back,
+                            (nd + ng) * 4 + (uint64_t)t->vertex_count * 4 + back};
 }
 
 static uint64_t mesh_bytes(const prt_scene *s)
@@ -81,11 +86,13 @@ static void print_json(const char *path, const prt_file *f)
         printf("%s\n  {\"policy\": \"%s\", \"order\": %d, \"coefficients\": %d, \"samples\": %d, \"seed\": %u, "
                "\"bounces\": %d, \"channels\": %d, \"diffuse_stderr\": %.6g, \"glossy_vertices\": %u, "
                "\"glossy_stderr\": %.6g, \"file_bytes\": %llu, \"memory_bytes\": %llu, "
-               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g}",
+               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g, "
+               "\"back_sides\": %u, \"back_glossy\": %u}",
                k ? "," : "", prt_policy_name(t->policy), t->order, t->order * t->order, t->samples, t->seed,
                t->bounces, t->channels, t->diffuse_stderr, t->glossy_count, t->glossy_stderr,
                (unsigned long long)st.file_bytes, (unsigned long long)st.memory_bytes,
-               (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error);
+               (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error,
+               t->back_count, t->back_glossy_count);
     }
     printf("],\n \"materials\": [");
     for (uint32_t m = 0; m < s->material_count; m++) {
@@ -140,6 +147,9 @@ static void print_text(const char *path, const prt_file *f)
                    t->order * t->order, t->order * t->order, t->glossy_stderr);
         else
             printf("%20sglossy: none stored\n", "");
+        if (t->back_count)
+            printf("%20sback sides of double-sided materials: %u vertices (%u with a glossy matrix)\n", "",
+                   t->back_count, t->back_glossy_count);
         printf("%20s%.2f MB in the file (%.1f B/vertex), %.2f MB in memory as float32\n", "",
                st.file_bytes / 1e6, (double)st.file_bytes / t->vertex_count, st.memory_bytes / 1e6);
         if (f->stored_half)

@@ -169,6 +169,37 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
 
 /* ---- The bake ------------------------------------------------------------ */
 
+/* The back sides' rows of out (transfer.h): every back point's transfer,
+ * and with the glossy chain the matrices of the glossy ones. */
+static bool store_back_sides(prt_bake_ctx *c, prt_transfer *out, bool glossy)
+{
+    const uint32_t B = c->P - c->V;
+    if (!B)
+        return true;
+    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    const uint32_t GB = glossy ? c->GP - c->G : 0;
+    out->back_count = B;
+    out->back_glossy_count = GB;
+    out->back_vertex = malloc(sizeof(uint32_t) * B);
+    out->back_glossy_slot = malloc(sizeof(int32_t) * B);
+    out->back_diffuse = malloc(sizeof(float) * B * 3 * n2);
+    out->back_glossy = GB ? malloc(sizeof(float) * GB * 3 * n2 * n2) : NULL;
+    if (!out->back_vertex || !out->back_glossy_slot || !out->back_diffuse || (GB && !out->back_glossy))
+        return false;
+    for (uint32_t b = 0; b < B; b++) {
+        const uint32_t p = c->V + b;
+        const int32_t gp = glossy ? prt_bake_point_glossy(c, p) : -1;
+        out->back_vertex[b] = c->point_vertex[p];
+        out->back_glossy_slot[b] = gp >= 0 ? gp - (int32_t)c->G : -1;
+        memcpy(out->back_diffuse + (size_t)b * 3 * n2, c->t_cur + (size_t)p * 3 * n2, sizeof(float) * 3 * n2);
+        if (gp >= 0)
+            for (size_t r = 0; r < 3 * n2; r++)
+                memcpy(out->back_glossy + ((size_t)(gp - c->G) * 3 * n2 + r) * n2,
+                       c->g_cur + ((size_t)gp * 3 * n2 + r) * n2p, sizeof(float) * n2);
+    }
+    return true;
+}
+
 /* The bounces of one interreflected policy into out (glossy: the glossy
  * chain of bake_glossy.c), from the direct transfer of pass 0; e_prev (and
  * g_prev) stay bounce B - 1 for the error estimate. */
@@ -208,7 +239,7 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
         for (size_t g = 0; g < c->G; g++)
             for (size_t r = 0; r < 3 * n2; r++)
                 memcpy(out->glossy + (g * 3 * n2 + r) * n2, c->g_cur + (g * 3 * n2 + r) * n2p, sizeof(float) * n2);
-    return true;
+    return store_back_sides(c, out, glossy);
 }
 
 /* The error estimate's pass for the policies of c->pass (bake_variance.c). */

@@ -20,7 +20,11 @@
  * u32 0[3]} then w*h*4 RGBA8 sRGB bytes; per transfer k: 'XFER' k a 64-byte header
  * (see write_transfer_header), 'DIFF' k diffuse values [v][c][i], 'GSLT' k i32[V]
  * glossy slots, 'GLOS' k glossy values [g][c][j][k]; values are f32, or f16 when the
- * header's value size is 2. */
+ * header's value size is 2. Optional, per transfer k with back sides
+ * (transfer.h): 'BACK' k {u32 back count B, u32 back glossy count GB, u32 0[2]},
+ * u32[B] vertices (increasing), i32[B] back glossy slots, then the back
+ * diffuse values [b][c][i] and back glossy values [g][c][j][k] in the
+ * transfer's value size. Readers that predate it skip the section. */
 #include "prtfile/prtfile.h"
 
 #include <math.h>
@@ -62,7 +66,9 @@ enum {
     TAG_DIFF = TAG('D', 'I', 'F', 'F'),
     TAG_GSLT = TAG('G', 'S', 'L', 'T'),
     TAG_GLOS = TAG('G', 'L', 'O', 'S'),
+    TAG_BACK = TAG('B', 'A', 'C', 'K'),
 };
+#define BACK_HEADER_SIZE 16u
 
 static uint64_t fnv1a64(const unsigned char *p, size_t n)
 {
@@ -101,6 +107,16 @@ static uint64_t glossy_count(const prt_transfer *t)
     return (uint64_t)t->glossy_count * (uint64_t)t->channels * coeffs(t->order) * coeffs(t->order);
 }
 
+static uint64_t back_diffuse_count(const prt_transfer *t)
+{
+    return (uint64_t)t->back_count * (uint64_t)t->channels * coeffs(t->order);
+}
+
+static uint64_t back_glossy_count(const prt_transfer *t)
+{
+    return (uint64_t)t->back_glossy_count * (uint64_t)t->channels * coeffs(t->order) * coeffs(t->order);
+}
+
 static void half_error_of(const float *v, uint64_t n, double *max_rel, double *sum_sq)
 {
     for (uint64_t i = 0; i < n; i++) {
@@ -126,8 +142,13 @@ void prt_transfer_half_error(const prt_transfer *t, double *max_rel, double *rms
         half_error_of(t->diffuse, nd, &mx, &sq);
     if (ng)
         half_error_of(t->glossy, ng, &mx, &sq);
+    uint64_t nb = t->back_diffuse ? back_diffuse_count(t) : 0, nbg = t->back_glossy ? back_glossy_count(t) : 0;
+    if (nb)
+        half_error_of(t->back_diffuse, nb, &mx, &sq);
+    if (nbg)
+        half_error_of(t->back_glossy, nbg, &mx, &sq);
     *max_rel = mx;
-    *rms_rel = nd + ng ? sqrt(sq / (double)(nd + ng)) : 0;
+    *rms_rel = nd + ng + nb + nbg ? sqrt(sq / (double)(nd + ng + nb + nbg)) : 0;
 }
 
 static void round_half(float *v, uint64_t n)
@@ -142,6 +163,10 @@ void prt_transfer_round_half(prt_transfer *t)
         round_half(t->diffuse, diffuse_count(t));
     if (t->glossy)
         round_half(t->glossy, glossy_count(t));
+    if (t->back_diffuse)
+        round_half(t->back_diffuse, back_diffuse_count(t));
+    if (t->back_glossy)
+        round_half(t->back_glossy, back_glossy_count(t));
 }
 
 static bool all_finite(const float *v, uint64_t n)
@@ -292,6 +317,20 @@ static void lay_out(out_file *o, const prt_file *f, bool half)
             p = add_section(o, TAG_GLOS, k, glossy_count(t) * vb);
             write_floats(p, t->glossy, glossy_count(t), half);
         }
+        if (t->back_count) {
+            const uint64_t nb = back_diffuse_count(t), nbg = back_glossy_count(t);
+            p = add_section(o, TAG_BACK, k, BACK_HEADER_SIZE + 8ull * t->back_count + (nb + nbg) * vb);
+            if (p) {
+                put32(p, t->back_count);
+                put32(p + 4, t->back_glossy_count);
+                memcpy(p + BACK_HEADER_SIZE, t->back_vertex, 4ull * t->back_count);
+                memcpy(p + BACK_HEADER_SIZE + 4ull * t->back_count, t->back_glossy_slot, 4ull * t->back_count);
+                p += BACK_HEADER_SIZE + 8ull * t->back_count;
+                write_floats(p, t->back_diffuse, nb, half);
+                if (nbg)
+                    write_floats(p + nb * vb, t->back_glossy, nbg, half);
+            }
+        }
     }
 }
 
@@ -335,6 +374,16 @@ static bool check_for_write(const char *path, const prt_file *f, prt_error *err)
                 if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
                     return prt_fail(err, "%s: cannot write: glossy slot %d of vertex %u out of range", path,
                                     t->glossy_slot[v], v);
+        if (t->back_count) {
+            bool bad = t->back_count > t->vertex_count || t->back_glossy_count > t->back_count || !t->back_vertex ||
+                       !t->back_diffuse || !t->back_glossy_slot || (t->back_glossy_count && !t->back_glossy);
+            for (uint32_t b = 0; !bad && b < t->back_count; b++)
+                bad = t->back_vertex[b] >= t->vertex_count || (b && t->back_vertex[b] <= t->back_vertex[b - 1]) ||
+                      t->back_glossy_slot[b] < -1 || t->back_glossy_slot[b] >= (int32_t)t->back_glossy_count;
+            if (bad || !all_finite(t->back_diffuse, back_diffuse_count(t)) ||
+                (t->back_glossy_count && !all_finite(t->back_glossy, back_glossy_count(t))))
+                return prt_fail(err, "%s: cannot write: the back sides of transfer %u are inconsistent", path, k);
+        }
     }
     return true;
 }
@@ -471,6 +520,43 @@ static float *read_values(const unsigned char *p, uint64_t n, uint32_t value_byt
     return v;
 }
 
+/* The optional back sides of transfer k (section 'BACK'). */
+static bool read_back(in_file *in, uint32_t k, uint32_t value_bytes, prt_transfer *t)
+{
+    const unsigned char *p;
+    uint64_t size;
+    if (!find_section(in, TAG_BACK, k, UINT64_MAX, false, &p, &size))
+        return false;
+    if (!p)
+        return true;
+    if (size < BACK_HEADER_SIZE)
+        return CORRUPT(in, "transfer %u: back-side section too short", k);
+    t->back_count = get32(p);
+    t->back_glossy_count = get32(p + 4);
+    if (t->back_count == 0 || t->back_count > t->vertex_count || t->back_glossy_count > t->back_count)
+        return CORRUPT(in, "transfer %u has %u back sides (%u glossy) for %u vertices", k, t->back_count,
+                       t->back_glossy_count, t->vertex_count);
+    const uint64_t nb = back_diffuse_count(t), nbg = back_glossy_count(t);
+    if (size != BACK_HEADER_SIZE + 8ull * t->back_count + (nb + nbg) * value_bytes)
+        return CORRUPT(in, "transfer %u: back-side section has %llu bytes", k, (unsigned long long)size);
+    p += BACK_HEADER_SIZE;
+    if (!(t->back_vertex = dup_bytes(p, 4ull * t->back_count)) ||
+        !(t->back_glossy_slot = dup_bytes(p + 4ull * t->back_count, 4ull * t->back_count)))
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    for (uint32_t b = 0; b < t->back_count; b++)
+        if (t->back_vertex[b] >= t->vertex_count || (b && t->back_vertex[b] <= t->back_vertex[b - 1]) ||
+            t->back_glossy_slot[b] < -1 || t->back_glossy_slot[b] >= (int32_t)t->back_glossy_count)
+            return CORRUPT(in, "transfer %u: back side %u has vertex %u and glossy slot %d", k, b, t->back_vertex[b],
+                           t->back_glossy_slot[b]);
+    p += 8ull * t->back_count;
+    if (!(t->back_diffuse = read_values(p, nb, value_bytes)) ||
+        (nbg && !(t->back_glossy = read_values(p + nb * value_bytes, nbg, value_bytes))))
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    if (!all_finite(t->back_diffuse, nb) || (nbg && !all_finite(t->back_glossy, nbg)))
+        return CORRUPT(in, "transfer %u has NaN or infinite back-side values", k);
+    return true;
+}
+
 static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, prt_transfer *t)
 {
     const unsigned char *h, *p;
@@ -538,7 +624,7 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
         for (uint32_t v = 0; v < nv; v++)
             t->glossy_slot[v] = -1;
     }
-    return true;
+    return read_back(in, k, value_bytes, t);
 }
 
 static bool read_material(in_file *in, const unsigned char *p, uint32_t index, uint32_t texture_count,

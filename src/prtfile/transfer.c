@@ -11,6 +11,10 @@ void prt_transfer_free(prt_transfer *t)
     free(t->diffuse);
     free(t->glossy_slot);
     free(t->glossy);
+    free(t->back_vertex);
+    free(t->back_diffuse);
+    free(t->back_glossy_slot);
+    free(t->back_glossy);
     memset(t, 0, sizeof *t);
 }
 

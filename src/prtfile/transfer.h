@@ -12,7 +12,16 @@
  * major, row j = output coefficient) mapping the environment's coefficients
  * to those of the incident radiance L_in(p, w); the Phong lobe is applied at
  * shading time as a zonal kernel evaluated at the reflection direction.
- * Channels as for diffuse. */
+ * Channels as for diffuse.
+ *
+ * Back sides (interreflected policies, double-sided materials only): a
+ * double-sided vertex is also baked on its back side (flipped normal), and
+ * its transfer there is kept too, so that back faces shade with the light
+ * their own side receives: back_count rows for the vertices back_vertex
+ * (increasing), diffuse [b][c][i] as above, and glossy matrices for the
+ * back sides of glossy materials where the policy bakes them
+ * (glossy-interreflected). Absent (0, NULL) otherwise: back faces then use
+ * the front's transfer. */
 #ifndef PRT_PRTFILE_TRANSFER_H
 #define PRT_PRTFILE_TRANSFER_H
 
@@ -49,6 +58,12 @@ typedef struct prt_transfer {
     int32_t *glossy_slot;     /* vertex_count entries: index into glossy, -1 for none */
     float *glossy;            /* glossy_count * channels * N^2 * N^2, layout [g][c][j][k] */
     float glossy_stderr;
+    uint32_t back_count;          /* back sides stored (0: none) */
+    uint32_t *back_vertex;        /* back_count vertex indices, increasing */
+    float *back_diffuse;          /* back_count * channels * N^2, layout [b][c][i] */
+    uint32_t back_glossy_count;   /* back sides with a glossy matrix */
+    int32_t *back_glossy_slot;    /* back_count entries: index into back_glossy, -1 for none */
+    float *back_glossy;           /* back_glossy_count * channels * N^2 * N^2 */
     /* Set by prt_file_read (0 when stored as float32): the float16 rounding
      * error measured when the file was written, |half(x) - x| / max(|x|, 2^-14)
      * over all diffuse and glossy entries. */

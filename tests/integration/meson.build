@@ -55,3 +55,17 @@ foreach c : [
     args : [c[1], c[2], '512', c[3], c[4], c[5]] + truth_maps,
     env : truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 endforeach
+
+# glossy-interreflected (issue 18): the same harness with PRT_TRUTH_POLICY,
+# the policy alone (one bounce). The default scene's knot (19200 of 30663
+# vertices glossy) reflects itself and lights the backdrop. Measured
+# 2026-12-17 (2-core EPYC, shared): grace 0.49% +- 0.18, studio 0.00% +- 1.0
+# (the reference's noise, as default_order3 above: limit 1.5% for it),
+# vertices 0.37% / 0.87%. About 110 s of CPU time (bake 4096 samples: the
+# glossy chain's N^4 per hit on the knot). The teapot, the bunny and order 5
+# with this policy are longer: scripts/bench.sh --truth runs them.
+glossy_truth_env = truth_env
+glossy_truth_env.set('PRT_TRUTH_POLICY', 'glossy-interreflected')
+test('prt_truth_default_glossy_order3', truth_exe,
+  args : ['default@1', '3', '512', '0.01', '0.015', '0.01'] + truth_maps,
+  env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1200)

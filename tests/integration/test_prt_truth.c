@@ -10,7 +10,8 @@
  * prt bake --subdivide L; limits are relative RMSE, their
  * measured reasons in meson.build; PRT_TRUTH_SAMPLES=S overrides the bake's
  * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images, PRT_TRUTH_SIZE=W renders
- * W x W instead of 96 x 96)
+ * W x W instead of 96 x 96, PRT_TRUTH_POLICY=P bakes and checks policy P
+ * alone, with the interreflected policies' one bounce)
  *
  * For each map, each policy (unshadowed, shadowed, interreflected with one
  * bounce; one bake at S = 4096 holds all three) it renders the default view of
@@ -223,9 +224,11 @@ int main(int argc, char **argv)
     const char *s_env = getenv("PRT_TRUTH_SAMPLES");
     int samples = s_env && atoi(s_env) > 0 ? atoi(s_env) : BAKE_SAMPLES;
     prt_transfer transfers[3];
+    const int only = getenv("PRT_TRUTH_POLICY") ? prt_policy_parse(getenv("PRT_TRUTH_POLICY")) : -1;
+    CHECK(!getenv("PRT_TRUTH_POLICY") || only >= 0, "PRT_TRUTH_POLICY: unknown policy");
     uint8_t *buried = calloc(f.scene.vertex_count + 1, 1);
     prt_bake_params bp = {
-        .policies = PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order, .samples = samples, .buried = buried,
+        .policies = only >= 0 ? PRT_BAKE_POLICY_BIT(only) : PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order, .samples = samples, .buried = buried,
     };
     prt_bake_stats st;
     ok = ok && prt_bake(&f.scene, &bp, transfers, &st, &err);
@@ -243,7 +246,7 @@ int main(int argc, char **argv)
         return prt_test_end("prt_truth");
     }
     f.transfers = transfers;
-    f.transfer_count = 3;
+    f.transfer_count = (uint32_t)prt_bake_policy_count(&bp);
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
            "bake %.1f s\n", model, f.scene.vertex_count, st.glossy_vertices, st.buried_points, st.buried_moved, order,
            samples, st.seconds);
@@ -257,14 +260,16 @@ int main(int argc, char **argv)
             continue;
         double coeffs[3 * PRT_SH_MAX_ORDER * PRT_SH_MAX_ORDER];
         prt_sh_project_latlong(&env, order, coeffs);
-        for (int p = 0; p < 3; p++) {
+        for (int p = 0; p < PRT_POLICY_COUNT; p++) {
             prt_policy policy = (prt_policy)p;
+            if (!prt_file_find(&f, policy))
+                continue;
             prt_image a = {0}, r1 = {0}, r2 = {0};
             prt_camera cam;
             prt_reference *ref = NULL;
             prt_reference_params rpar = {
                 .policy = policy,
-                .bounces = policy == PRT_POLICY_INTERREFLECTED ? 1 : 0,
+                .bounces = prt_policy_interreflects(policy) ? 1 : 0,
                 .env_order = order,
             };
             float *vdiff = malloc(16 * (size_t)f.scene.vertex_count);
@@ -294,7 +299,7 @@ int main(int argc, char **argv)
                  * previous bounce's exit transfer interpolated at the hit
                  * points (bake.h), which the reference does not: measured
                  * 0.3-0.7% above shadowed at the vertices (max 1.13%). */
-                double lv = policy == PRT_POLICY_INTERREFLECTED ? limit_v + 0.005 : limit_v;
+                double lv = prt_policy_interreflects(policy) ? limit_v + 0.005 : limit_v;
                 CHECK(verr <= lv, "%s %s order %d: relative RMSE at the vertices %.4f > %.3f", argv[e],
                       prt_policy_name(policy), order, verr, lv);
             }
@@ -306,7 +311,7 @@ int main(int argc, char **argv)
         }
         prt_image_free(&env);
     }
-    for (int i = 0; i < 3; i++)
+    for (uint32_t i = 0; i < f.transfer_count; i++)
         prt_transfer_free(&transfers[i]);
     free(buried);
     free(drawn);
