@@ -6,7 +6,8 @@
  * compilation for scenes with glossy materials) also writes which glossy
  * triangle this pixel shows (prt_gpu_shared.h);
  * the draw's stencil reference marks the pixel glossy or not.
- * Back faces reach here only for double-sided materials. */
+ * Back faces reach here only for double-sided materials; they show their
+ * own side's transfer where the file stores it (shade.vert). */
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
@@ -18,6 +19,7 @@ layout(push_constant) uniform Push { prt_gpu_material m; } pc;
 
 layout(location = 0) in vec4 i_dif_u;
 layout(location = 1) in float i_v;
+layout(location = 3) in vec3 i_dif_back;
 #if PRT_VISIBILITY
 layout(location = 2) flat in uint i_tri;
 layout(location = 1) out uint o_vis;
@@ -30,7 +32,7 @@ void main()
     vec3 rho = m.rho_d.rgb;
     if (m.info.x >= 0)
         rho *= texture(tex[m.info.x], vec2(i_dif_u.w, i_v)).rgb;
-    o_color = vec4(frame.weights.x * rho * i_dif_u.rgb, 1.0);
+    o_color = vec4(frame.weights.x * rho * (gl_FrontFacing ? i_dif_u.rgb : i_dif_back), 1.0);
 #if PRT_VISIBILITY
     o_vis = m.info.z != 0 ? i_tri + 1u : 0u;
 #endif

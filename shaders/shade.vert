@@ -8,7 +8,10 @@
  * varying; gl_PrimitiveID would need the geometryShader feature and costs
  * lavapipe ~4 ms a frame on the bunny. Otherwise the draw is indexed, so
  * that lavapipe's vertex cache shades each shared vertex once. Positions go
- * to the world through the model matrix (object rotation). */
+ * to the world through the model matrix (object rotation). A vertex with a
+ * back side of its own (double-sided materials, interreflected policies;
+ * the row in the position's w, -1 for none) also passes the back side's
+ * diffuse exit, which back faces show (shade.frag). */
 #extension GL_GOOGLE_include_directive : require
 #include "prt_gpu_shared.h"
 
@@ -25,6 +28,7 @@ layout(set = 0, binding = PRT_SHADE_BIND_DIFFUSE) uniform samplerBuffer diffuse;
 /* Diffuse exit times vertex colour (which only scales rho_d), and the uv. */
 layout(location = 0) out vec4 o_dif_u;
 layout(location = 1) out float o_v;
+layout(location = 3) out vec3 o_dif_back;
 #if PRT_VISIBILITY
 layout(location = 2) flat out uint o_tri;
 #endif
@@ -39,10 +43,13 @@ void main()
 #endif
     vec3 col = HAS_COLORS ? texelFetch(colors, v).rgb : vec3(1.0);
     vec2 uv = HAS_UVS ? texelFetch(uvs, v).xy : vec2(0.0);
-    o_dif_u = vec4(texelFetch(diffuse, v).rgb * col, uv.x);
+    vec4 pos = texelFetch(positions, v);
+    vec3 front = texelFetch(diffuse, v).rgb;
+    o_dif_u = vec4(front * col, uv.x);
+    o_dif_back = (pos.w >= 0.0 ? texelFetch(diffuse, int(pos.w)).rgb : front) * col;
     o_v = uv.y;
 #if PRT_VISIBILITY
     o_tri = tri;
 #endif
-    gl_Position = frame.proj * (frame.view * (frame.model * vec4(texelFetch(positions, v).xyz, 1.0)));
+    gl_Position = frame.proj * (frame.view * (frame.model * vec4(pos.xyz, 1.0)));
 }

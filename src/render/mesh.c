@@ -35,8 +35,10 @@ static bool upload_storage(prt_renderer *r, prt_gpu_buffer *buf, const void *dat
            prt_gpu_buffer_upload(r->gpu, buf, 0, data, size, err);
 }
 
-/* Positions (and normals, read only by glossy.frag, with the glossy slot in
- * w) padded to RGBA32F: texel buffers need no RGB32F support. */
+/* Positions (with the vertex's back-side row of the diffuse output in w, -1
+ * for none: shade.vert) and normals (read only by glossy.frag, with the
+ * glossy slot in w) padded to RGBA32F: texel buffers need no RGB32F support.
+ * Row and slot indices are below 2^24, exact in a float. */
 static bool upload_points(prt_renderer *r, const prt_scene *s, const prt_transfer *t, prt_error *err)
 {
     prt_render_mesh *m = &r->state->mesh;
@@ -52,7 +54,11 @@ static bool upload_points(prt_renderer *r, const prt_scene *s, const prt_transfe
                 p4[4 * v + c] = src[3 * v + c];
             if (k)
                 p4[4 * v + 3] = t->glossy_slot ? (float)t->glossy_slot[v] : -1.0f;
+            else
+                p4[4 * v + 3] = -1.0f;
         }
+        for (uint32_t b = 0; k == 0 && b < t->back_count; b++)
+            p4[4 * t->back_vertex[b] + 3] = (float)(s->vertex_count + b);
         bool ok4 = upload_storage(r, k ? &m->normals4 : &m->positions4, p4, 16ull * n, k ? "normals" : "positions",
                                   err);
         free(p4);

@@ -125,20 +125,34 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
     uint64_t gv4 = PRT_GPU_GLOSSY_VEC4(r->order);
     uint32_t kt = ((uint32_t)nc + texel_values(r->half) - 1) / texel_values(r->half);
     uint64_t ditem = 16ull * t->channels * kt, gitem = 16ull * t->channels * nc * kt;
-    if (!plan_chunks(r->vertex_count, ditem, 16, max_binding, align, &rl->diffuse_chunks, &r->diffuse_chunk_count,
-                     "diffuse", err) ||
+    /* The back sides' rows follow the vertices' (one upload of both). */
+    const uint32_t rows = r->vertex_count + r->back_count;
+    const float *diffuse = t->diffuse;
+    float *merged = NULL;
+    if (r->back_count) {
+        size_t front = (size_t)r->vertex_count * t->channels * nc, back = (size_t)r->back_count * t->channels * nc;
+        if (!(merged = malloc(sizeof(float) * (front + back))))
+            return prt_fail(err, "out of memory");
+        memcpy(merged, t->diffuse, sizeof(float) * front);
+        memcpy(merged + front, t->back_diffuse, sizeof(float) * back);
+        diffuse = merged;
+    }
+    bool ok = plan_chunks(rows, ditem, 16, max_binding, align, &rl->diffuse_chunks, &r->diffuse_chunk_count,
+                          "diffuse", err) &&
+              upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, diffuse, (uint32_t)t->channels,
+                            (uint32_t)nc, r->half, err);
+    free(merged);
+    if (!ok ||
         !plan_chunks(t->glossy_count, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
                      &r->glossy_chunk_count, "glossy", err))
         return false;
-    r->transfer_bytes = ditem * r->vertex_count + gitem * t->glossy_count;
-    if (!upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, t->diffuse, (uint32_t)t->channels,
-                       (uint32_t)nc, r->half, err) ||
-        !upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, t->glossy, (uint32_t)(t->channels * nc),
+    r->transfer_bytes = ditem * rows + gitem * t->glossy_count;
+    if (!upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, t->glossy, (uint32_t)(t->channels * nc),
                        (uint32_t)nc, r->half, err))
         return false;
 
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
-    return prt_render_device_buffer(r, 16ull * r->vertex_count, &rl->diffuse_out, "per-vertex diffuse output",
+    return prt_render_device_buffer(r, 16ull * rows, &rl->diffuse_out, "per-vertex diffuse output",
                                     err) &&
            prt_render_device_buffer(r, 16 * gv4 * (t->glossy_count ? t->glossy_count : 1), &rl->glossy_out,
                                     "glossy output", err) &&

@@ -57,6 +57,10 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     r->channels = t->channels;
     r->vertex_count = s->vertex_count;
     r->glossy_count = t->glossy_count;
+    r->back_count = t->back_count;
+    for (uint32_t b = 0; b < t->back_count; b++)
+        if (!t->back_vertex || !t->back_diffuse || t->back_vertex[b] >= s->vertex_count)
+            return prt_fail(err, "back side %u of the transfer has no vertex of the mesh", b);
     r->visibility = t->glossy_count > 0; /* glossy matrices exist only for glossy materials */
     if (r->visibility && s->triangle_count > PRT_VIS_MAX_TRIANGLES)
         return prt_fail(err, "%u triangles: glossy scenes are limited to %u", s->triangle_count,
@@ -89,7 +93,7 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
      * must fit. */
     uint64_t max_texels = gpu->props.limits.maxTexelBufferElements;
     uint64_t glossy_texels = (uint64_t)t->glossy_count * PRT_GPU_GLOSSY_VEC4(t->order);
-    if (s->vertex_count > max_texels || s->triangle_count > max_texels || glossy_texels > max_texels) {
+    if ((uint64_t)s->vertex_count + t->back_count > max_texels || s->triangle_count > max_texels || glossy_texels > max_texels) {
         prt_fail_code(err, PRT_ERROR_LIMIT, "%s: %u vertices, %u triangles (%llu glossy output texels) exceed "
                                             "the device's %llu texel-buffer elements",
                  gpu->props.deviceName, s->vertex_count, s->triangle_count, (unsigned long long)glossy_texels,

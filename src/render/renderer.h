@@ -76,6 +76,10 @@ typedef struct prt_renderer {
     prt_gpu *gpu;
     int order, channels;
     uint32_t vertex_count, glossy_count, material_count, texture_count;
+    /* Back sides of double-sided vertices with their own transfer
+     * (transfer.h): relit as rows vertex_count .. + back_count - 1 of the
+     * diffuse output, which back faces read (shade.frag). */
+    uint32_t back_count;
     prt_render_params params;
     float center[3];                /* object rotation pivot: box centre */
     float bounds_min[3], bounds_max[3];

@@ -7,6 +7,8 @@ test('render_analytic', executable('test_render_analytic', 'test_render_analytic
   env : render_env, suite : ['gpu'], timeout : 120)
 test('render_pixels', executable('test_render_pixels', 'test_render_pixels.c', dependencies : test_dep),
   env : render_env, suite : ['gpu'], timeout : 120)
+test('render_back_sides', executable('test_render_back_sides', 'test_render_back_sides.c',
+  dependencies : test_dep), env : render_env, suite : ['gpu'], timeout : 120)
 test('render_rotation', executable('test_render_rotation', 'test_render_rotation.c', dependencies : test_dep),
   env : render_env, suite : ['gpu'], timeout : 120)
 test('render_cli', executable('test_render_cli', 'test_render_cli.c', dependencies : test_dep),
