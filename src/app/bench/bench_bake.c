@@ -5,9 +5,12 @@
  * (ru_maxrss from wait4) is its own. Configurations: the bare loop; diffuse
  * order 3 shadowed (materials forced diffuse-only); the bare loop again with
  * the uniform rays of glossy vertices; glossy order 5 shadowed (every vertex
- * glossy); interreflected B = 2 at orders 3 (diffuse) and 5 (glossy). Each row
- * is compared with the bare loop above it. Each is run K times; medians are
- * printed. */
+ * glossy); interreflected B = 2 at orders 3 (diffuse) and 5 (glossy);
+ * glossy-interreflected B = 2 against interreflected on every vertex glossy
+ * (orders 3 and 5) and with the model's own materials (orders 3 and 5: a
+ * scene's mix of glossy and diffuse parts, the default scene's knot over its
+ * plate). Each row is compared with the bare loop above it. Each is run K
+ * times; medians are printed. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,13 +26,16 @@
 #include "scene/scene.h"
 
 static const char usage[] =
-    "usage: prt bench bake [MODEL.glb] [--samples S] [--runs K] [--threads T]\n"
+    "usage: prt bench bake [MODEL.glb] [--samples S] [--runs K] [--threads T] [--match TEXT]\n"
     "\n"
     "Bakes MODEL (default ../shared/assets/models/stanford-bunny/bunny.glb) with\n"
     "S rays per vertex (default 1024): diffuse order 3 shadowed, glossy order 5\n"
     "shadowed, interreflected 2 bounces at orders 3 and 5, and times a bare\n"
     "rtcOccluded1 loop over the same rays. Prints the median of K runs (default 3)\n"
-    "of time, rays/s, the ratio to the bare loop, and the peak memory of each run.\n";
+    "of time, rays/s, the ratio to the bare loop, and the peak memory of each run.\n"
+    "Also glossy-interreflected against interreflected (2 bounces, orders 3 and 5)\n"
+    "with every material glossy and with the model's own materials. --match TEXT\n"
+    "runs only the configurations whose name contains TEXT (and the bare loops).\n";
 
 typedef struct bench_result {
     double seconds, cpu_seconds, rays, rays_per_second;
@@ -41,11 +47,13 @@ typedef struct bench_config {
     const char *name;
     uint32_t policies;
     int order;
-    int glossy; /* 1: every material glossy, 0: every material diffuse-only */
+    int glossy; /* 1: every material glossy, 0: every material diffuse-only, -1: the model's own */
 } bench_config;
 
 static void set_glossy(prt_scene *s, int glossy)
 {
+    if (glossy < 0)
+        return;
     for (uint32_t i = 0; i < s->material_count; i++) {
         prt_material *m = &s->materials[i];
         for (int k = 0; k < 3; k++) {
@@ -137,13 +145,14 @@ static bench_result run_child(const prt_scene *scene, const bench_config *cfg, i
 int prt_bench_bake(int argc, char **argv)
 {
     const char *model = "../shared/assets/models/stanford-bunny/bunny.glb";
-    const char *given = NULL;
+    const char *given = NULL, *match = NULL;
     int samples = 1024, runs = 3, threads = 0;
     prt_cli cli = prt_cli_begin("bench bake", argc, argv, usage);
     while (prt_cli_next(&cli)) {
         if (prt_cli_int(&cli, "--samples", 1, PRT_BAKE_MAX_SAMPLES, &samples)) {
         } else if (prt_cli_int(&cli, "--runs", 1, 100, &runs)) {
         } else if (prt_cli_int(&cli, "--threads", 1, 256, &threads)) {
+        } else if (prt_cli_string(&cli, "--match", &match)) {
         } else if (prt_cli_positional(&cli, &given)) {
         } else
             prt_cli_unknown(&cli);
@@ -164,6 +173,7 @@ int prt_bench_bake(int argc, char **argv)
     uint64_t total = (uint64_t)scene.vertex_count * samples;
     uint32_t stride = (uint32_t)(total / (2u << 20) + 1);
     const uint32_t sh = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), ir = PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED);
+    const uint32_t gi = PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED);
     const bench_config cfgs[] = {
         {"bare rtcOccluded1 loop, cosine rays", 0, 3, 0},
         {"diffuse order 3 shadowed", sh, 3, 0},
@@ -171,13 +181,23 @@ int prt_bench_bake(int argc, char **argv)
         {"bare loop, uniform (glossy) rays", 0, 5, 1},
         {"glossy order 5 shadowed", sh, 5, 1},
         {"glossy order 5 interreflected B=2", ir, 5, 1},
+        {"glossy order 3 interreflected B=2", ir, 3, 1},
+        {"glossy order 3 glossy-interreflected B=2", gi, 3, 1},
+        {"glossy order 5 glossy-interreflected B=2", gi, 5, 1},
+        {"bare loop, own materials", 0, 3, -1},
+        {"own order 3 interreflected B=2", ir, 3, -1},
+        {"own order 3 glossy-interreflected B=2", gi, 3, -1},
+        {"own order 5 interreflected B=2", ir, 5, -1},
+        {"own order 5 glossy-interreflected B=2", gi, 5, -1},
     };
     const int ncfg = (int)(sizeof cfgs / sizeof cfgs[0]);
     double bare_rate = 0, bare_cpu_rate = 0;
-    printf("%-37s %7s %7s %9s %7s %11s %7s %8s %11s\n", "configuration", "time s", "M rays", "M rays/s",
+    printf("%-41s %7s %7s %9s %7s %11s %7s %8s %11s\n", "configuration", "time s", "M rays", "M rays/s",
            "vs bare", "M rays/cpu-s", "vs bare", "peak MiB", "stderr d/g");
     int status = 0;
     for (int c = 0; c < ncfg; c++) {
+        if (match && cfgs[c].policies && !strstr(cfgs[c].name, match))
+            continue;
         double secs[100], rates[100], cpurates[100], rays = 0, dse = 0, gse = 0;
         long peak = 0;
         int good = 0;
@@ -195,7 +215,7 @@ int prt_bench_bake(int argc, char **argv)
             peak = rss > peak ? rss : peak;
         }
         if (!good) {
-            printf("%-37s failed\n", cfgs[c].name);
+            printf("%-41s failed\n", cfgs[c].name);
             status = 1;
             continue;
         }
@@ -207,7 +227,7 @@ int prt_bench_bake(int argc, char **argv)
         char se[32] = "";
         if (cfgs[c].policies)
             snprintf(se, sizeof se, "%.2g/%.2g", dse, gse);
-        printf("%-37s %7.2f %7.2f %9.2f %6.0f%% %11.2f %6.0f%% %8.0f %11s\n", cfgs[c].name, t, rays / 1e6,
+        printf("%-41s %7.2f %7.2f %9.2f %6.0f%% %11.2f %6.0f%% %8.0f %11s\n", cfgs[c].name, t, rays / 1e6,
                rate / 1e6, bare_rate > 0 ? 100 * rate / bare_rate : 0, cpurate / 1e6,
                bare_cpu_rate > 0 ? 100 * cpurate / bare_cpu_rate : 0, peak / 1024.0, se);
         fflush(stdout);
