@@ -4,7 +4,9 @@
  *   k_s sum_lm f_l c_lm(p) Y_lm(R),  R = 2 (n.v) n - v,
  * in object space, f_l the Phong lobe's zonal factors, c(p) and n(p) the
  * blends of the triangle's corners' c = M L (relight.comp's output, by
- * glossy slot) and normals.
+ * glossy slot) and normals. Back faces (the ray meets the triangle from
+ * behind: Moeller-Trumbore's det < 0) read their own side's c where the
+ * file stores it (slot + BACK_GLOSSY).
  *
  * The visibility attachment names the glossy triangle this pixel shows
  * (shade.frag). p is where the pixel centre's camera ray meets that
@@ -24,6 +26,7 @@
 
 layout(early_fragment_tests) in;
 layout(constant_id = PRT_SPEC_SHADE_ORDER) const int SH_ORDER = 3;
+layout(constant_id = PRT_SPEC_SHADE_BACK_GLOSSY) const int BACK_GLOSSY = 0;
 
 PRT_FRAME_BLOCK(PRT_SHADE_BIND_FRAME)
 layout(set = 0, binding = PRT_SHADE_BIND_TRIANGLES) uniform usamplerBuffer triangles;
@@ -76,6 +79,9 @@ void main()
             fy[l * (l + 1) + k] = m.phong[l / 4][l % 4] * prt_sh_y[l * (l + 1) + k];
     /* Corners without a glossy slot (w = -1) have c = 0. */
     ivec3 slot = ivec3(n0.w, n1.w, n2.w);
+    if (BACK_GLOSSY > 0 && det < 0.0)
+        slot = ivec3(slot.x >= 0 ? slot.x + BACK_GLOSSY : -1, slot.y >= 0 ? slot.y + BACK_GLOSSY : -1,
+                     slot.z >= 0 ? slot.z + BACK_GLOSSY : -1);
     vec3 bc = vec3(slot.x >= 0 ? b.x : 0.0, slot.y >= 0 ? b.y : 0.0, slot.z >= 0 ? b.z : 0.0);
     ivec3 g = max(slot, ivec3(0)) * GV4;
     vec4 acc[3] = vec4[3](vec4(0.0), vec4(0.0), vec4(0.0));

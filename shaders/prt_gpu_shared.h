@@ -72,7 +72,8 @@
 #define PRT_SPEC_SHADE_ORDER 1      /* int: SH order N (glossy.frag) */
 #define PRT_SPEC_SHADE_HAS_UVS 2    /* bool: the mesh has texture coordinates */
 #define PRT_SPEC_SHADE_HAS_COLORS 3 /* bool: the mesh has vertex colours */
-#define PRT_SPEC_SHADE_COUNT 4
+#define PRT_SPEC_SHADE_BACK_GLOSSY 4 /* int: > 0, back faces read glossy slot + this (glossy.frag) */
+#define PRT_SPEC_SHADE_COUNT 5
 /* prt view's display pass (view_display.frag; src/view/display.c). */
 #define PRT_SPEC_DISPLAY_ENCODE_SRGB 0 /* bool: sRGB-encode in the shader (UNORM swapchain) */
 #define PRT_SPEC_DISPLAY_COUNT 1

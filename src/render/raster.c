@@ -160,7 +160,8 @@ static bool create_graphics(prt_renderer *r, pipeline_kind kind, VkCullModeFlags
         int32_t values[PRT_SPEC_SHADE_COUNT] = {[PRT_SPEC_SHADE_TEXTURES] = (int32_t)r->texture_count,
                                                 [PRT_SPEC_SHADE_ORDER] = r->order,
                                                 [PRT_SPEC_SHADE_HAS_UVS] = r->state->mesh.has_uvs,
-                                                [PRT_SPEC_SHADE_HAS_COLORS] = r->state->mesh.has_colors};
+                                                [PRT_SPEC_SHADE_HAS_COLORS] = r->state->mesh.has_colors,
+                                                [PRT_SPEC_SHADE_BACK_GLOSSY] = (int32_t)r->back_glossy_offset};
         VkSpecializationMapEntry entries[PRT_SPEC_SHADE_COUNT];
         VkSpecializationInfo spec = prt_render_spec_info(PRT_SPEC_SHADE_COUNT, entries, values);
         /* Subpass 0 of a glossy scene also writes the visibility attachment.

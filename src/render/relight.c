@@ -143,18 +143,38 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
                             (uint32_t)nc, r->half, err);
     free(merged);
     if (!ok ||
-        !plan_chunks(t->glossy_count, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
-                     &r->glossy_chunk_count, "glossy", err))
+        !plan_chunks(t->glossy_count + r->back_glossy_offset, gitem, 16 * gv4, max_binding, align,
+                     &rl->glossy_chunks, &r->glossy_chunk_count, "glossy", err))
         return false;
-    r->transfer_bytes = ditem * rows + gitem * t->glossy_count;
-    if (!upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, t->glossy, (uint32_t)(t->channels * nc),
-                       (uint32_t)nc, r->half, err))
+    /* Back sides' matrices: slot g + G holds the back side of front slot g's
+     * vertex, or a copy of the front's where it has none. */
+    const float *gsrc = t->glossy;
+    float *gmerged = NULL;
+    if (r->back_glossy_offset) {
+        const size_t per = (size_t)t->channels * nc * nc, G = t->glossy_count;
+        if (!(gmerged = malloc(sizeof(float) * 2 * G * per)))
+            return prt_fail(err, "out of memory");
+        memcpy(gmerged, t->glossy, sizeof(float) * G * per);
+        memcpy(gmerged + G * per, t->glossy, sizeof(float) * G * per);
+        for (uint32_t b = 0; b < t->back_count; b++) {
+            int32_t fs = t->glossy_slot[t->back_vertex[b]], bs = t->back_glossy_slot[b];
+            if (fs >= 0 && bs >= 0)
+                memcpy(gmerged + (G + (size_t)fs) * per, t->back_glossy + (size_t)bs * per, sizeof(float) * per);
+        }
+        gsrc = gmerged;
+    }
+    r->transfer_bytes = ditem * rows + gitem * (t->glossy_count + r->back_glossy_offset);
+    ok = upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, gsrc, (uint32_t)(t->channels * nc),
+                       (uint32_t)nc, r->half, err);
+    free(gmerged);
+    if (!ok)
         return false;
 
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
     return prt_render_device_buffer(r, 16ull * rows, &rl->diffuse_out, "per-vertex diffuse output",
                                     err) &&
-           prt_render_device_buffer(r, 16 * gv4 * (t->glossy_count ? t->glossy_count : 1), &rl->glossy_out,
+           prt_render_device_buffer(r, 16 * gv4 * (t->glossy_count ? t->glossy_count + r->back_glossy_offset : 1),
+                                    &rl->glossy_out,
                                     "glossy output", err) &&
            zero_buffer(r->gpu, &rl->glossy_out, err);
 }

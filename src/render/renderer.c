@@ -58,6 +58,11 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     r->vertex_count = s->vertex_count;
     r->glossy_count = t->glossy_count;
     r->back_count = t->back_count;
+    r->back_glossy_offset = t->back_glossy_count && t->back_glossy ? t->glossy_count : 0;
+    for (uint32_t b = 0; r->back_glossy_offset && b < t->back_count; b++)
+        if (!t->back_glossy_slot || t->back_glossy_slot[b] >= (int32_t)t->back_glossy_count)
+            return prt_fail(err, "back side %u has glossy slot %d of %u", b,
+                            t->back_glossy_slot ? t->back_glossy_slot[b] : -2, t->back_glossy_count);
     for (uint32_t b = 0; b < t->back_count; b++)
         if (!t->back_vertex || !t->back_diffuse || t->back_vertex[b] >= s->vertex_count)
             return prt_fail(err, "back side %u of the transfer has no vertex of the mesh", b);
@@ -65,7 +70,7 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
     if (r->visibility && s->triangle_count > PRT_VIS_MAX_TRIANGLES)
         return prt_fail(err, "%u triangles: glossy scenes are limited to %u", s->triangle_count,
                         PRT_VIS_MAX_TRIANGLES);
-    if (t->glossy_count > PRT_GPU_MAX_GLOSSY)
+    if ((uint64_t)t->glossy_count + r->back_glossy_offset > PRT_GPU_MAX_GLOSSY)
         return prt_fail(err, "%u glossy vertices: the renderer takes at most %u", t->glossy_count,
                         PRT_GPU_MAX_GLOSSY);
     r->state = calloc(1, sizeof *r->state);
@@ -92,7 +97,7 @@ bool prt_renderer_create(prt_renderer *r, prt_gpu *gpu, const prt_file *file,
      * raster pass (the relight works chunk by chunk): their element counts
      * must fit. */
     uint64_t max_texels = gpu->props.limits.maxTexelBufferElements;
-    uint64_t glossy_texels = (uint64_t)t->glossy_count * PRT_GPU_GLOSSY_VEC4(t->order);
+    uint64_t glossy_texels = ((uint64_t)t->glossy_count + r->back_glossy_offset) * PRT_GPU_GLOSSY_VEC4(t->order);
     if ((uint64_t)s->vertex_count + t->back_count > max_texels || s->triangle_count > max_texels || glossy_texels > max_texels) {
         prt_fail_code(err, PRT_ERROR_LIMIT, "%s: %u vertices, %u triangles (%llu glossy output texels) exceed "
                                             "the device's %llu texel-buffer elements",

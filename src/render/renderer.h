@@ -80,6 +80,10 @@ typedef struct prt_renderer {
      * (transfer.h): relit as rows vertex_count .. + back_count - 1 of the
      * diffuse output, which back faces read (shade.frag). */
     uint32_t back_count;
+    /* > 0 (= glossy_count): the glossy output holds after the front slots one
+     * per slot for the back sides (their own matrix, or the front's copy
+     * where a vertex has none), which back faces read (glossy.frag). */
+    uint32_t back_glossy_offset;
     prt_render_params params;
     float center[3];                /* object rotation pivot: box centre */
     float bounds_min[3], bounds_max[3];

@@ -17,7 +17,13 @@
  *    the range of the back sides' values over the vertices (interpolation is
  *    a convex combination; 1e-4 relative for float rounding), and from +Z
  *    within the front's; the ranges are disjoint, so showing the front's
- *    transfer on back faces fails. */
+ *    transfer on back faces fails.
+ * 4. The glossy term of back faces (glossy-interreflected stores back-side
+ *    matrices): a hand-built transfer on the same sheet, glossy (k_s 0.5,
+ *    Phong 10), no diffuse transfer, front matrices 0 and back matrices I,
+ *    under a constant sky c = 1: a back face shows k_s sum f_l L_lm Y_lm(R)
+ *    = k_s f_0 L_00 Y_00 = k_s c = 0.5 exactly (f_0 = 1) and a front face 0;
+ *    relative 1e-4 for float rounding. */
 #include "../reference/ref_scenes.h"
 #include "bake/bake.h"
 #include "gpu/gpu_test.h"
@@ -185,6 +191,93 @@ static void render_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, c
     prt_renderer_destroy(&r);
 }
 
+/* Every covered pixel of a render from (0.1, 0.2, z) equals want. */
+static void render_glossy_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, double z, double want)
+{
+    prt_renderer r = {0};
+    prt_offscreen off = {0};
+    prt_render_params rp = {.policy = PRT_POLICY_GLOSSY_INTERREFLECTED};
+    prt_error err;
+    prt_image img = {0};
+    double coeffs[3 * N2] = {0};
+    for (int c = 0; c < 3; c++)
+        coeffs[c] = 1.0 * sqrt(4 * M_PI); /* L_00 of a constant sky of 1 */
+    bool ok = prt_renderer_create(&r, gpu, f, &rp, &err) && prt_renderer_set_env_map(&r, env, &err) &&
+              prt_offscreen_create(&r, 48, 48, &off, &err);
+    if (ok) {
+        CHECK(r.back_glossy_offset == f->transfers[0].glossy_count, "back glossy offset %u", r.back_glossy_offset);
+        prt_render_view view;
+        prt_render_view_default(&r, 48, 48, &view);
+        view.env_coeffs = coeffs;
+        view.camera.pos[0] = 0.1;
+        view.camera.pos[1] = 0.2;
+        view.camera.pos[2] = z;
+        for (int i = 0; i < 3; i++)
+            view.camera.target[i] = 0;
+        prt_camera_update(&view.camera);
+        ok = prt_offscreen_render(&r, &off, &view, &img, &err);
+    }
+    CHECK(ok, "render: %s", err.message);
+    long covered = 0, off_by = 0;
+    for (int i = 0; ok && i < img.width * img.height; i++) {
+        const float *px = img.pixels + 4 * (size_t)i;
+        if (px[3] < 0.999f)
+            continue;
+        covered++;
+        for (int c = 0; c < 3; c++)
+            if (fabs(px[c] - want) > 1e-4 * 0.5 && off_by++ < 3)
+                fprintf(stderr, "glossy, z = %g: pixel %d channel %d: %.6f, want %.6f\n", z, i, c, px[c], want);
+    }
+    CHECK(covered > 500 && off_by == 0, "glossy, seen from z = %g: %ld values of %ld pixels off", z, off_by,
+          covered);
+    prt_image_free(&img);
+    prt_offscreen_destroy(&r, &off);
+    prt_renderer_destroy(&r);
+}
+
+static void glossy_back_faces(prt_gpu *gpu)
+{
+    prt_file f = {0};
+    sheet(&f.scene);
+    f.scene.materials[0].k_s[0] = f.scene.materials[0].k_s[1] = f.scene.materials[0].k_s[2] = 0.5f;
+    f.scene.materials[0].phong_s = 10;
+    for (int c = 0; c < 3; c++)
+        f.scene.materials[0].rho_d[c] = 0;
+    prt_scene_update_bounds(&f.scene);
+    const uint32_t V = f.scene.vertex_count;
+    prt_transfer t = {.policy = PRT_POLICY_GLOSSY_INTERREFLECTED, .bounces = 1, .order = ORDER, .samples = 1,
+                      .channels = 3, .vertex_count = V, .glossy_count = V, .back_count = V, .back_glossy_count = V};
+    t.diffuse = calloc((size_t)V * 3 * N2, sizeof(float));
+    t.glossy_slot = malloc(sizeof(int32_t) * V);
+    t.glossy = calloc((size_t)V * 3 * N2 * N2, sizeof(float));
+    t.back_vertex = malloc(sizeof(uint32_t) * V);
+    t.back_glossy_slot = malloc(sizeof(int32_t) * V);
+    t.back_diffuse = calloc((size_t)V * 3 * N2, sizeof(float));
+    t.back_glossy = calloc((size_t)V * 3 * N2 * N2, sizeof(float));
+    CHECK(t.diffuse && t.glossy_slot && t.glossy && t.back_vertex && t.back_glossy_slot && t.back_diffuse &&
+              t.back_glossy, "out of memory");
+    for (uint32_t v = 0; t.back_glossy && v < V; v++) {
+        t.glossy_slot[v] = (int32_t)(V - 1 - v); /* slots in another order than vertices */
+        t.back_vertex[v] = v;
+        t.back_glossy_slot[v] = (int32_t)v;
+        for (int c = 0; c < 3; c++)
+            for (int j = 0; j < N2; j++)
+                t.back_glossy[(((size_t)v * 3 + c) * N2 + j) * N2 + j] = 1.0f;
+    }
+    f.transfers = &t;
+    f.transfer_count = 1;
+    prt_image env = ref_constant_env(16, 8, 1.0);
+    if (t.back_glossy) {
+        render_glossy_side(gpu, &f, &env, 3.0, 0.0);
+        render_glossy_side(gpu, &f, &env, -3.0, 0.5);
+    }
+    f.transfers = NULL;
+    f.transfer_count = 0;
+    prt_transfer_free(&t);
+    prt_file_free(&f);
+    prt_image_free(&env);
+}
+
 int main(void)
 {
     prt_gpu gpu = {0};
@@ -233,6 +326,7 @@ int main(void)
     prt_transfer_free(&t);
     prt_file_free(&f);
     prt_image_free(&env);
+    glossy_back_faces(&gpu);
     prt_test_gpu_close(&gpu);
     return prt_test_end("test_render_back_sides");
 }
