@@ -242,6 +242,27 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
     return store_back_sides(c, out, glossy);
 }
 
+/* dst (allocated as glossy-interreflected, no glossy slots) = src's values. */
+static bool copy_chain(const prt_transfer *src, prt_transfer *dst)
+{
+    const size_t row = (size_t)src->channels * src->order * src->order;
+    memcpy(dst->diffuse, src->diffuse, sizeof(float) * src->vertex_count * row);
+    dst->diffuse_stderr = src->diffuse_stderr;
+    dst->glossy_stderr = src->glossy_stderr;
+    if (!src->back_count)
+        return true;
+    dst->back_count = src->back_count;
+    dst->back_vertex = malloc(sizeof(uint32_t) * src->back_count);
+    dst->back_glossy_slot = malloc(sizeof(int32_t) * src->back_count);
+    dst->back_diffuse = malloc(sizeof(float) * src->back_count * row);
+    if (!dst->back_vertex || !dst->back_glossy_slot || !dst->back_diffuse)
+        return false;
+    memcpy(dst->back_vertex, src->back_vertex, sizeof(uint32_t) * src->back_count);
+    memcpy(dst->back_glossy_slot, src->back_glossy_slot, sizeof(int32_t) * src->back_count);
+    memcpy(dst->back_diffuse, src->back_diffuse, sizeof(float) * src->back_count * row);
+    return true;
+}
+
 /* The error estimate's pass for the policies of c->pass (bake_variance.c). */
 static void run_variance(prt_bake_ctx *c, double *units)
 {
@@ -319,7 +340,7 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
      * point and bounce, one per error-estimate point. */
     uint32_t chunks = (c->P + PRT_BAKE_CHUNK - 1) / PRT_BAKE_CHUNK;
     double units = 0, bounce_w = 0.25;
-    const int chains = c->want_i + c->want_g;
+    const int chains = c->want_i + (c->want_g && !(c->want_i && c->GP == 0));
     c->progress.units_total = (double)c->P * (1 + bounce_w * c->bounces * chains) +
                               (double)c->var.count * (1 + c->want_g);
     c->progress.stage = "trace";
@@ -335,7 +356,10 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
             !prt_bake_fill_buried_rows(c, c->g_direct, n2 * n2, c->point_glossy, true))
             goto oom;
     }
-    if (c->want_g) {
+    /* Without glossy points both chains are the same: baked with
+     * interreflected, glossy-interreflected is its copy. */
+    const bool same = c->want_g && c->want_i && c->GP == 0;
+    if (c->want_g && !same) {
         if (!run_bounces(c, c->out_g, true, chunks, &units, bounce_w))
             goto oom;
         run_variance(c, &units);
@@ -345,6 +369,8 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
     if (c->want_i && !run_bounces(c, c->out_i, false, chunks, &units, bounce_w))
         goto oom;
     run_variance(c, &units);
+    if (same && !copy_chain(c->out_i, c->out_g))
+        goto oom;
 
     if (stats) {
         stats->rays = atomic_load(&c->rays);

@@ -45,8 +45,9 @@
  * materials, which then sample uniformly like the front (so in a bake of
  * both policies the interreflected transfer of those back sides differs by
  * noise from an interreflected-only bake). Without glossy materials it is
- * interreflected, bit for bit, at the same cost; baked with interreflected,
- * it shares pass 0 and runs its own bounces.
+ * interreflected, bit for bit, at the same cost (baked with interreflected it
+ * is then a copy); with glossy materials, baked with interreflected, it
+ * shares pass 0 and runs its own bounces.
  *
  * Buried points (bake_buried.c): interpenetrating parts (a spout pushed into
  * a body) leave vertices inside another closed object, whose dark transfer
