@@ -341,8 +341,9 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
     uint32_t chunks = (c->P + PRT_BAKE_CHUNK - 1) / PRT_BAKE_CHUNK;
     double units = 0, bounce_w = 0.25;
     const int chains = c->want_i + (c->want_g && !(c->want_i && c->GP == 0));
+    const int var_passes = (c->want_u || c->want_s || c->want_i) + (chains > c->want_i);
     c->progress.units_total = (double)c->P * (1 + bounce_w * c->bounces * chains) +
-                              (double)c->var.count * (1 + c->want_g);
+                              (double)c->var.count * var_passes;
     c->progress.stage = "trace";
     if (!prt_bake_find_buried(c, &units))
         goto oom;
@@ -368,7 +369,8 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
     c->pass.out = c->out_i;
     if (c->want_i && !run_bounces(c, c->out_i, false, chunks, &units, bounce_w))
         goto oom;
-    run_variance(c, &units);
+    if (c->want_u || c->want_s || c->want_i)
+        run_variance(c, &units);
     if (same && !copy_chain(c->out_i, c->out_g))
         goto oom;
 
