@@ -1,9 +1,12 @@
 # tests for src/bake (analytic scenes from test_meshes.h)
 foreach t : ['sh', 'unshadowed', 'furnace', 'sphere_plane', 'glossy', 'threads', 'double_sided',
-             'errors', 'buried', 'kernels', 'glossy_interreflect']
+             'errors', 'buried', 'kernels']
   test('bake_' + t, executable('test_bake_' + t, 'test_bake_' + t + '.c', dependencies : test_dep),
     env : test_env, suite : ['cpu'], timeout : 60)
 endforeach
+# ~12 s, ~30 s of CPU under ASan (the reference's samples, one thread)
+test('bake_glossy_interreflect', executable('test_bake_glossy_interreflect', 'test_bake_glossy_interreflect.c',
+  dependencies : test_dep), env : test_env, suite : ['cpu'], timeout : 120)
 foreach t : ['scale', 'isa']
   test('bake_' + t, executable('test_bake_' + t, 'test_bake_' + t + '.c', dependencies : test_dep),
     env : test_env, suite : ['cpu', 'hard'], timeout : 60)

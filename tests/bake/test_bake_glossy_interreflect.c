@@ -38,7 +38,8 @@
 #define N2 (ORDER * ORDER)
 #define BOUNCES 2
 #define SAMPLES 2048
-#define REF_SAMPLES 6000
+#define REF_SAMPLES 24000
+#define BITS_SAMPLES 256 /* the bit-for-bit checks need no accuracy */
 #define LIMIT 0.01
 
 /* A (n + 1)^2 grid in the plane y = 0, facing +Y. */
@@ -119,9 +120,9 @@ static void prt_exit(const prt_scene *s, const prt_transfer *t, const double *co
     }
 }
 
-static bool bake(const prt_scene *s, uint32_t policies, int threads, prt_transfer *out)
+static bool bake(const prt_scene *s, uint32_t policies, int threads, int samples, prt_transfer *out)
 {
-    prt_bake_params p = {.policies = policies, .bounces = BOUNCES, .order = ORDER, .samples = SAMPLES,
+    prt_bake_params p = {.policies = policies, .bounces = BOUNCES, .order = ORDER, .samples = samples,
                          .threads = threads, .seed = 7};
     prt_error err;
     bool ok = prt_bake(s, &p, out, NULL, &err);
@@ -129,15 +130,17 @@ static bool bake(const prt_scene *s, uint32_t policies, int threads, prt_transfe
     return ok;
 }
 
-/* The checked vertices: the plate within 1.2 of the sphere's foot, and the
- * sphere's lower half (what sees the other object). */
+/* The checked vertices: every 8th of the plate within 1.2 of the sphere's
+ * foot, every 12th of the sphere's lower half (what sees the other object).
+ * Fewer vertices with more samples each: the bound's sigma falls as
+ * 1 / (samples sqrt(vertices)) at a cost of samples x vertices. */
 static bool checked(const prt_scene *s, uint32_t v, bool *on_plate)
 {
     const float *p = s->positions + 3 * (size_t)v;
     *on_plate = s->vertex_material[v] == 1;
     if (*on_plate)
-        return p[0] * p[0] + p[2] * p[2] < 1.44 && ((v * 7) % 3 == 0);
-    return p[1] < 0.8 && (v % 5 == 0);
+        return p[0] * p[0] + p[2] * p[2] < 1.44 && ((v * 7) % 8 == 0);
+    return p[1] < 0.8 && (v % 12 == 0);
 }
 
 static void against_reference(void)
@@ -150,7 +153,7 @@ static void against_reference(void)
     const uint32_t both = PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED) |
                           PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED);
     prt_transfer t[2] = {{0}};
-    if (!bake(&s, both, 0, t)) {
+    if (!bake(&s, both, 0, SAMPLES, t)) {
         ref_scene_free(&s);
         prt_image_free(&env);
         return;
@@ -205,7 +208,7 @@ static void against_reference(void)
             printf("v %5u %s: PRT %.4f %.4f %.4f  reference %.4f %.4f %.4f (+- %.4f)  interreflected %.4f\n", v,
                    on_plate ? "plate " : "sphere", got[0], got[1], got[2], want[0], want[1], want[2], se[0], old[0]);
     }
-    CHECK(count > 40 && plate_count > 20, "%d vertices checked (%d on the plate)", count, plate_count);
+    CHECK(count > 40 && plate_count > 15, "%d vertices checked (%d on the plate)", count, plate_count);
     double e2 = (d2 - se2) / r2, sigma = sqrt(var4) / r2, added = sqrt(add2 / plate_r2);
     double rel = sqrt(fmax(0.0, e2)), bound = sqrt(fmax(0.0, e2 + 3 * sigma));
     printf("glossy-interreflected vs reference: relative RMSE %.4f (noise-corrected; 3 sigma bound %.4f), "
@@ -229,7 +232,8 @@ static void bits(void)
     const uint32_t both = PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED) |
                           PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED);
     prt_transfer t[2] = {{0}}, g[1] = {{0}};
-    if (bake(&s, both, 2, t) && bake(&s, PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED), 1, g)) {
+    if (bake(&s, both, 2, BITS_SAMPLES, t) &&
+        bake(&s, PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED), 1, BITS_SAMPLES, g)) {
         size_t n = (size_t)s.vertex_count * 3 * N2 * sizeof(float);
         CHECK(t[1].glossy_count == 0 && memcmp(t[0].diffuse, t[1].diffuse, n) == 0,
               "diffuse-only scene: glossy-interreflected differs from interreflected");
@@ -243,7 +247,7 @@ static void bits(void)
     build_scene(&s, true);
     prt_transfer a[1] = {{0}}, b[1] = {{0}};
     const uint32_t gi = PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED);
-    if (bake(&s, gi, 1, a) && bake(&s, gi, 2, b)) {
+    if (bake(&s, gi, 1, BITS_SAMPLES, a) && bake(&s, gi, 2, BITS_SAMPLES, b)) {
         size_t nd = (size_t)s.vertex_count * 3 * N2 * sizeof(float);
         size_t ng = (size_t)a[0].glossy_count * 3 * N2 * N2 * sizeof(float);
         CHECK(a[0].glossy_count > 0 && b[0].glossy_count == a[0].glossy_count, "glossy vertices");
