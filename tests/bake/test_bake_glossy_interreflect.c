@@ -2,11 +2,12 @@
  * vertices (bake.h "Glossy interreflection", reference.h).
  *
  * Scene: a glossy sphere (rho 0.2, k_s 0.7, Phong 12; radius 0.6 at y = 0.8)
- * over a glossy plate (rho 0.5, k_s 0.3, Phong 6; a 24 x 24 grid, half-size
- * 2), under a sky brighter above than below with a warm patch toward +X.
- * Both surfaces are glossy, so every kind of path the policy adds is here:
- * glossy-to-diffuse (the sphere's lobe lighting the plate), glossy-to-glossy
- * (the plate seen in the sphere's lobe and back). Order 3, 2 bounces.
+ * over a plate (4 x 4, two 12 x 24 grids of their own vertices: x < 0
+ * Lambertian, rho 0.5; x > 0 glossy, rho 0.5, k_s 0.3, Phong 6), under a sky
+ * brighter above than below with a warm patch toward +X. So every kind of
+ * path the policy adds is here: glossy-to-diffuse (the sphere's lobe
+ * lighting the diffuse half: a caustic), glossy-to-glossy (the glossy half
+ * seen in the sphere's lobe and back). Order 3, 2 bounces.
  *
  * PRT at a vertex: rho_d T.L + k_s sum_j f_j Y_j(R) (M L)_j toward a view
  * direction v, L the map's order-3 coefficients. The reference with
@@ -24,8 +25,8 @@
  * bound), so the check is e^2 + 3 sigma <= 1%^2: a measurement that cannot
  * resolve the limit fails. The check only means something where the policy
  * changes the answer, so the glossy light it adds (glossy-interreflected
- * minus interreflected, RMS over the plate's vertices) must be at least 3x
- * the limit.
+ * minus interreflected, RMS over the plate's vertices, and over its
+ * Lambertian half alone) must be at least 3x the limit.
  *
  * Also: without glossy materials the policy equals interreflected bit for
  * bit, and its bake does not depend on the thread count. */
@@ -42,19 +43,20 @@
 #define BITS_SAMPLES 256 /* the bit-for-bit checks need no accuracy */
 #define LIMIT 0.01
 
-/* A (n + 1)^2 grid in the plane y = 0, facing +Y. */
-static void plate(prt_scene *s, double half, int n, uint32_t material)
+/* An (nx + 1) x (nz + 1) grid over [x0, x1] x [-2, 2] in the plane y = 0,
+ * facing +Y. */
+static void plate(prt_scene *s, double x0, double x1, int nx, int nz, uint32_t material)
 {
     const uint32_t first = s->vertex_count;
     const double up[3] = {0, 1, 0};
-    for (int i = 0; i <= n; i++)
-        for (int k = 0; k <= n; k++) {
-            double p[3] = {-half + 2 * half * i / n, 0, -half + 2 * half * k / n};
+    for (int i = 0; i <= nx; i++)
+        for (int k = 0; k <= nz; k++) {
+            double p[3] = {x0 + (x1 - x0) * i / nx, 0, -2.0 + 4.0 * k / nz};
             ref_scene_vertex(s, p, up, material);
         }
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < n; k++) {
-            uint32_t a = first + i * (n + 1) + k, b = a + 1, c = a + (n + 1) + 1, d = a + (n + 1);
+    for (int i = 0; i < nx; i++)
+        for (int k = 0; k < nz; k++) {
+            uint32_t a = first + i * (nz + 1) + k, b = a + 1, c = a + (nz + 1) + 1, d = a + (nz + 1);
             ref_scene_triangle(s, a, b, c);
             ref_scene_triangle(s, a, c, d);
         }
@@ -63,10 +65,12 @@ static void plate(prt_scene *s, double half, int n, uint32_t material)
 static void build_scene(prt_scene *s, bool glossy)
 {
     uint32_t ms = ref_scene_material(s, 0.2, glossy ? 0.7 : 0, 12, 0);
-    uint32_t mp = ref_scene_material(s, 0.5, glossy ? 0.3 : 0, 6, 0);
+    uint32_t md = ref_scene_material(s, 0.5, 0, 0, 0);
+    uint32_t mg = ref_scene_material(s, 0.5, glossy ? 0.3 : 0, 6, 0);
     double c[3] = {0, 0.8, 0};
     ref_scene_sphere(s, c, 0.6, 32, 16, 1, ms);
-    plate(s, 2.0, 24, mp);
+    plate(s, -2.0, 0.0, 12, 24, md);
+    plate(s, 0.0, 2.0, 12, 24, mg);
 }
 
 /* Sky 2 above, 0.2 below, a warm patch around +X. */
@@ -137,7 +141,7 @@ static bool bake(const prt_scene *s, uint32_t policies, int threads, int samples
 static bool checked(const prt_scene *s, uint32_t v, bool *on_plate)
 {
     const float *p = s->positions + 3 * (size_t)v;
-    *on_plate = s->vertex_material[v] == 1;
+    *on_plate = s->vertex_material[v] >= 1;
     if (*on_plate)
         return p[0] * p[0] + p[2] * p[2] < 1.44 && ((v * 7) % 8 == 0);
     return p[1] < 0.8 && (v % 12 == 0);
@@ -165,7 +169,7 @@ static void against_reference(void)
     prt_reference_params rp = {.policy = PRT_POLICY_GLOSSY_INTERREFLECTED, .bounces = BOUNCES, .env_order = ORDER};
     bool ok = prt_reference_create(&ref, &s, &env, &rp, &err);
     CHECK(ok, "reference: %s", err.message);
-    double se2 = 0, d2 = 0, r2 = 0, add2 = 0, plate_r2 = 0, var4 = 0;
+    double se2 = 0, d2 = 0, r2 = 0, add2 = 0, plate_r2 = 0, var4 = 0, add2_d = 0, diffuse_r2 = 0;
     int count = 0, plate_count = 0;
     const double view_plate[3] = {0.36, 0.9, 0.24};
     for (uint32_t v = 0; ok && v < s.vertex_count; v++) {
@@ -200,6 +204,10 @@ static void against_reference(void)
                 add2 += (got[c] - old[c]) * (got[c] - old[c]);
                 plate_r2 += want[c] * want[c];
             }
+            if (on_plate && m->k_s[c] == 0) { /* the Lambertian half: the sphere's caustic */
+                add2_d += (got[c] - old[c]) * (got[c] - old[c]);
+                diffuse_r2 += want[c] * want[c];
+            }
         }
         var4 += 2 * vse2 * vse2;
         count++;
@@ -210,12 +218,14 @@ static void against_reference(void)
     }
     CHECK(count > 40 && plate_count > 15, "%d vertices checked (%d on the plate)", count, plate_count);
     double e2 = (d2 - se2) / r2, sigma = sqrt(var4) / r2, added = sqrt(add2 / plate_r2);
+    double caustic = diffuse_r2 > 0 ? sqrt(add2_d / diffuse_r2) : 0;
     double rel = sqrt(fmax(0.0, e2)), bound = sqrt(fmax(0.0, e2 + 3 * sigma));
     printf("glossy-interreflected vs reference: relative RMSE %.4f (noise-corrected; 3 sigma bound %.4f), "
-           "reference noise %.4f per vertex, glossy light added on the plate %.4f (%d vertices)\n", rel, bound,
-           sqrt(se2 / r2), added, count);
+           "reference noise %.4f per vertex, glossy light added on the plate %.4f (on its Lambertian half %.4f; "
+           "%d vertices)\n", rel, bound, sqrt(se2 / r2), added, caustic, count);
     CHECK(e2 + 3 * sigma <= LIMIT * LIMIT, "relative RMSE %.4f, with 3 sigma %.4f > %.3f", rel, bound, LIMIT);
     CHECK(added >= 3 * LIMIT, "the policy adds only %.4f on the plate: the check cannot tell it apart", added);
+    CHECK(caustic >= 3 * LIMIT, "the policy adds only %.4f on the Lambertian half", caustic);
     prt_reference_destroy(&ref);
     prt_transfer_free(&t[0]);
     prt_transfer_free(&t[1]);
