@@ -86,11 +86,39 @@ static void crafted(const char tag[4], uint32_t index, size_t at, const void *va
     free(d);
 }
 
+/* Back sides (transfer.h) for the double-sided material's vertices of t,
+ * every other one with a glossy matrix. */
+static void add_back_sides(prt_transfer *t, const prt_scene *s)
+{
+    const size_t n2 = (size_t)t->order * t->order, row = (size_t)t->channels * n2;
+    uint32_t nb = 0;
+    for (uint32_t v = 0; v < s->vertex_count; v++)
+        nb += s->vertex_material[v] == 1;
+    t->back_count = nb;
+    t->back_vertex = malloc(sizeof(uint32_t) * nb);
+    t->back_glossy_slot = malloc(sizeof(int32_t) * nb);
+    t->back_diffuse = malloc(sizeof(float) * nb * row);
+    t->back_glossy = malloc(sizeof(float) * nb * row * n2);
+    uint32_t b = 0, seed = 99;
+    for (uint32_t v = 0; v < s->vertex_count; v++)
+        if (s->vertex_material[v] == 1) {
+            t->back_vertex[b] = v;
+            t->back_glossy_slot[b] = b % 2 ? -1 : (int32_t)t->back_glossy_count++;
+            b++;
+        }
+    for (size_t i = 0; i < nb * row; i++)
+        t->back_diffuse[i] = synth_value(&seed, 1.0f);
+    for (size_t i = 0; i < t->back_glossy_count * row * n2; i++)
+        t->back_glossy[i] = synth_value(&seed, 2.0f);
+}
+
 int main(void)
 {
     prt_file f;
     prt_error err;
     synth_file(&f, 3, 6);
+    add_back_sides(&f.transfers[2], &f.scene);
+    const size_t nback = f.transfers[2].back_count;
     const char *path = prt_test_tmp("corrupt_good.prt");
     prt_write_options opt = {0};
     CHECK(prt_file_write(path, &f, &opt, &err), "write: %s", err.message);
@@ -174,6 +202,13 @@ int main(void)
     crafted("XFER", 1, 40, &half_bytes, 4, "float32", "value size disagrees with the flags");
     int32_t dup = 0;
     crafted("XFER", 1, 0, &dup, 4, "two unshadowed", "duplicate policy");
+    /* The optional back sides: {count, glossy count, 0, 0}, vertices, slots, values. */
+    crafted("BACK", 2, 0, &big, 4, "back sides", "huge back-side count");
+    crafted("BACK", 2, 4, &big, 4, "back sides", "huge back glossy count");
+    crafted("BACK", 2, 16, &nv, 4, "back side", "back-side vertex out of range");
+    crafted("BACK", 2, 20, &dup, 4, "back side", "back-side vertices not increasing");
+    crafted("BACK", 2, 16 + 4 * nback, &slot, 4, "back side", "back glossy slot out of range");
+    crafted("BACK", 2, 16 + 8 * nback, &nan, 4, "NaN", "NaN back-side value");
 
     /* Not a .prt at all, and a missing file. */
     expect_reject((const unsigned char *)"glTF....", 8, "not a .prt", "a glb");
