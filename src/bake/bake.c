@@ -176,7 +176,7 @@ static bool store_back_sides(prt_bake_ctx *c, prt_transfer *out, bool glossy)
     const uint32_t B = c->P - c->V;
     if (!B)
         return true;
-    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    const size_t n2 = (size_t)c->n2;
     const uint32_t GB = glossy ? c->GP - c->G : 0;
     out->back_count = B;
     out->back_glossy_count = GB;
@@ -192,12 +192,24 @@ static bool store_back_sides(prt_bake_ctx *c, prt_transfer *out, bool glossy)
         out->back_vertex[b] = c->point_vertex[p];
         out->back_glossy_slot[b] = gp >= 0 ? gp - (int32_t)c->G : -1;
         memcpy(out->back_diffuse + (size_t)b * 3 * n2, c->t_cur + (size_t)p * 3 * n2, sizeof(float) * 3 * n2);
-        if (gp >= 0)
-            for (size_t r = 0; r < 3 * n2; r++)
-                memcpy(out->back_glossy + ((size_t)(gp - c->G) * 3 * n2 + r) * n2,
-                       c->g_cur + ((size_t)gp * 3 * n2 + r) * n2p, sizeof(float) * n2);
     }
-    return true;
+    return true; /* the glossy matrices follow in store_glossy_chain */
+}
+
+/* The glossy chain's matrices into out (front slots, then back sides), once
+ * its error estimate has read g_prev: g_prev and g_direct are freed first,
+ * so that the output is never held beside all three. */
+static void store_glossy_chain(prt_bake_ctx *c, prt_transfer *out)
+{
+    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    free(c->g_prev);
+    free(c->g_direct);
+    c->g_prev = c->g_direct = NULL;
+    for (size_t g = 0; g < c->GP; g++) {
+        float *dst = g < c->G ? out->glossy + g * 3 * n2 * n2 : out->back_glossy + (g - c->G) * 3 * n2 * n2;
+        for (size_t r = 0; r < 3 * n2; r++)
+            memcpy(dst + r * n2, c->g_cur + (g * 3 * n2 + r) * n2p, sizeof(float) * n2);
+    }
 }
 
 /* The bounces of one interreflected policy into out (glossy: the glossy
@@ -235,11 +247,7 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
         }
     }
     memcpy(out->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
-    if (glossy) /* the front sides' slots are the file's */
-        for (size_t g = 0; g < c->G; g++)
-            for (size_t r = 0; r < 3 * n2; r++)
-                memcpy(out->glossy + (g * 3 * n2 + r) * n2, c->g_cur + (g * 3 * n2 + r) * n2p, sizeof(float) * n2);
-    return store_back_sides(c, out, glossy);
+    return store_back_sides(c, out, glossy); /* the glossy matrices: store_glossy_chain */
 }
 
 /* dst (allocated as glossy-interreflected, no glossy slots) = src's values. */
@@ -364,6 +372,7 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         if (!run_bounces(c, c->out_g, true, chunks, &units, bounce_w))
             goto oom;
         run_variance(c, &units);
+        store_glossy_chain(c, c->out_g);
     }
     c->pass.glossy = false;
     c->pass.out = c->out_i;

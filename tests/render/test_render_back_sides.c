@@ -23,7 +23,13 @@
  *    Phong 10), no diffuse transfer, front matrices 0 and back matrices I,
  *    under a constant sky c = 1: a back face shows k_s sum f_l L_lm Y_lm(R)
  *    = k_s f_0 L_00 Y_00 = k_s c = 0.5 exactly (f_0 = 1) and a front face 0;
- *    relative 1e-4 for float rounding. */
+ *    relative 1e-4 for float rounding.
+ * 5. The bake's back-side matrices (glossy-interreflected, the sheet made
+ *    glossy): alone, the sheet's sides see their own hemispheres, so entry
+ *    (Y_00, Y_00) of M is int_H Y_00^2 = 1/2 on both and (Y_10, Y_00) is
+ *    int_H Y_10 Y_00 = +-sqrt(3) / 4 (z > 0 in front, z < 0 behind), within
+ *    5 of the bake's iid standard-error estimates (an upper estimate,
+ *    bake.h). */
 #include "../reference/ref_scenes.h"
 #include "bake/bake.h"
 #include "gpu/gpu_test.h"
@@ -278,6 +284,36 @@ static void glossy_back_faces(prt_gpu *gpu)
     prt_image_free(&env);
 }
 
+static void baked_back_matrices(void)
+{
+    prt_scene s = {0};
+    sheet(&s);
+    s.materials[0].k_s[0] = s.materials[0].k_s[1] = s.materials[0].k_s[2] = 0.2f;
+    s.materials[0].phong_s = 20;
+    prt_transfer t = {0};
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED), .bounces = 1,
+                          .order = ORDER, .samples = 1024, .seed = 3};
+    prt_error err;
+    bool ok = prt_bake(&s, &bp, &t, NULL, &err);
+    CHECK(ok, "bake: %s", err.message);
+    CHECK(!ok || (t.back_count == s.vertex_count && t.back_glossy_count == s.vertex_count &&
+                  t.glossy_count == s.vertex_count),
+          "%u back sides, %u with a matrix, %u glossy fronts", t.back_count, t.back_glossy_count, t.glossy_count);
+    const double tol = 5 * t.glossy_stderr, want10 = sqrt(3.0) / 4;
+    for (uint32_t b = 0; ok && b < t.back_count && t.back_glossy_count == t.back_count; b += 7) {
+        const float *mf = t.glossy + (size_t)t.glossy_slot[t.back_vertex[b]] * 3 * N2 * N2;
+        const float *mb = t.back_glossy + (size_t)t.back_glossy_slot[b] * 3 * N2 * N2;
+        for (int c = 0; c < 3; c++) {
+            CHECK_NEAR(mf[c * N2 * N2 + 0], 0.5, tol, "front M_00,00");
+            CHECK_NEAR(mb[c * N2 * N2 + 0], 0.5, tol, "back M_00,00");
+            CHECK_NEAR(mf[c * N2 * N2 + 2 * N2], want10, tol, "front M_10,00");
+            CHECK_NEAR(mb[c * N2 * N2 + 2 * N2], -want10, tol, "back M_10,00");
+        }
+    }
+    prt_transfer_free(&t);
+    ref_scene_free(&s);
+}
+
 int main(void)
 {
     prt_gpu gpu = {0};
@@ -327,6 +363,7 @@ int main(void)
     prt_file_free(&f);
     prt_image_free(&env);
     glossy_back_faces(&gpu);
+    baked_back_matrices();
     prt_test_gpu_close(&gpu);
     return prt_test_end("test_render_back_sides");
 }
