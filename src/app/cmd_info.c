@@ -30,12 +30,17 @@ static transfer_stats stats_of(const prt_transfer *t, bool half)
     uint64_t nd = (uint64_t)t->vertex_count * (uint64_t)t->channels * n2;
     uint64_t ng = (uint64_t)t->glossy_count * (uint64_t)t->channels * n2 * n2;
     uint64_t slots = t->glossy_count ? (uint64_t)t->vertex_count * 4 : 0;
+    /* back sides: their rows, vertex and glossy slot indices, a 16-byte header */
+    uint64_t nbd = (uint64_t)t->back_count * (uint64_t)t->channels * n2;
+    uint64_t nbg = (uint64_t)t->back_glossy_count * (uint64_t)t->channels * n2 * n2;
+    uint64_t back = t->back_count ? 16 + 8ull * t->back_count : 0;
     /* A compressed array is stored and held (glossy) in its compressed form. */
     uint64_t dfile = t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, (uint32_t)vb) : nd * vb;
     uint64_t gfile = t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, (uint32_t)vb) : ng * vb;
     uint64_t dmem = nd * 4 + (t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, 4) : 0);
     uint64_t gmem = t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, 4) : ng * 4;
-    return (transfer_stats){dfile + gfile + slots, dmem + gmem + (uint64_t)t->vertex_count * 4};
+    return (transfer_stats){dfile + gfile + (nbd + nbg) * vb + slots + back,
+                            dmem + gmem + (nbd + nbg) * 4 + (uint64_t)t->vertex_count * 4 + back};
 }
 
 /* What prt info says of a compressed array: K, P, bytes per item against
@@ -131,11 +136,13 @@ static void print_json(const char *path, const prt_file *f)
         printf("%s\n  {\"policy\": \"%s\", \"order\": %d, \"coefficients\": %d, \"samples\": %d, \"seed\": %u, "
                "\"bounces\": %d, \"channels\": %d, \"diffuse_stderr\": %.6g, \"glossy_vertices\": %u, "
                "\"glossy_stderr\": %.6g, \"file_bytes\": %llu, \"memory_bytes\": %llu, "
-               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g",
+               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g, "
+               "\"back_sides\": %u, \"back_glossy\": %u",
                k ? "," : "", prt_policy_name(t->policy), t->order, t->order * t->order, t->samples, t->seed,
                t->bounces, t->channels, t->diffuse_stderr, t->glossy_count, t->glossy_stderr,
                (unsigned long long)st.file_bytes, (unsigned long long)st.memory_bytes,
-               (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error);
+               (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error,
+               t->back_count, t->back_glossy_count);
         print_cpca_json("glossy", t->glossy_cpca, f->stored_half);
         print_cpca_json("diffuse", t->diffuse_cpca, f->stored_half);
         printf("}");
@@ -185,7 +192,7 @@ static void print_text(const char *path, const prt_file *f)
         mem_total += st.memory_bytes;
         printf("    %-15s order %d (%d coefficients), %d samples/vertex, seed %u", prt_policy_name(t->policy),
                t->order, t->order * t->order, t->samples, t->seed);
-        if (t->policy == PRT_POLICY_INTERREFLECTED)
+        if (prt_policy_interreflects(t->policy))
             printf(", %d bounce%s", t->bounces, t->bounces == 1 ? "" : "s");
         printf(", %d channel%s\n", t->channels, t->channels == 1 ? "" : "s");
         printf("%20sdiffuse stderr %.3g (RMS Monte Carlo standard error per entry)\n", "", t->diffuse_stderr);
@@ -194,6 +201,9 @@ static void print_text(const char *path, const prt_file *f)
                    t->order * t->order, t->order * t->order, t->glossy_stderr);
         else
             printf("%20sglossy: none stored\n", "");
+        if (t->back_count)
+            printf("%20sback sides of double-sided materials: %u vertices (%u with a glossy matrix)\n", "",
+                   t->back_count, t->back_glossy_count);
         print_cpca_text("glossy", t->glossy_cpca, f->stored_half);
         print_cpca_text("diffuse", t->diffuse_cpca, f->stored_half);
         printf("%20s%.2f MB in the file (%.1f B/vertex), %.2f MB in memory as float32\n", "",

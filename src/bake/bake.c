@@ -26,10 +26,10 @@
 
 int prt_bake_policy_count(const prt_bake_params *params)
 {
-    uint32_t p = params->policies & PRT_BAKE_ALL_POLICIES;
+    uint32_t p = params->policies & PRT_BAKE_POLICY_MASK;
     if (!p)
         return 1;
-    return (p & 1) + ((p >> 1) & 1) + ((p >> 2) & 1);
+    return (p & 1) + ((p >> 1) & 1) + ((p >> 2) & 1) + ((p >> 3) & 1);
 }
 
 /* ---- Set-up -------------------------------------------------------------- */
@@ -63,6 +63,12 @@ static void ctx_free(prt_bake_ctx *c)
     free(c->back_point);
     free(c->glossy_slot);
     free(c->tri_double);
+    free(c->point_glossy);
+    free(c->tri_glossy);
+    free(c->phong_f);
+    free(c->g_direct);
+    free(c->g_prev);
+    free(c->g_cur);
     free(c->albedo);
     free(c->tsh);
     free(c->e_prev);
@@ -88,21 +94,22 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
         c->threads = PRT_PARALLEL_MAX_THREADS;
     c->seed = p->seed;
     c->hits.budget = p->hit_memory ? p->hit_memory : PRT_BAKE_DEFAULT_HIT_MEMORY;
-    uint32_t pol = p->policies & PRT_BAKE_ALL_POLICIES;
-    if (p->policies & ~PRT_BAKE_ALL_POLICIES)
+    uint32_t pol = p->policies & PRT_BAKE_POLICY_MASK;
+    if (p->policies & ~PRT_BAKE_POLICY_MASK)
         return prt_fail(err, "bake: unknown policy bits 0x%x", p->policies);
     if (!pol)
         pol = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED);
     c->want_u = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_UNSHADOWED);
     c->want_s = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED);
     c->want_i = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED);
-    c->trace = c->want_s || c->want_i;
+    c->want_g = pol & PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED);
+    c->trace = c->want_s || c->want_i || c->want_g;
     if (c->order < PRT_BAKE_MIN_ORDER || c->order > PRT_BAKE_MAX_ORDER)
         return prt_fail(err, "bake: order %d is outside %d..%d", c->order, PRT_BAKE_MIN_ORDER,
                         PRT_BAKE_MAX_ORDER);
     if (c->S < 1 || c->S > PRT_BAKE_MAX_SAMPLES)
         return prt_fail(err, "bake: %d samples is outside 1..%d", c->S, PRT_BAKE_MAX_SAMPLES);
-    if (c->want_i && (c->bounces < 1 || c->bounces > PRT_BAKE_MAX_BOUNCES))
+    if ((c->want_i || c->want_g) && (c->bounces < 1 || c->bounces > PRT_BAKE_MAX_BOUNCES))
         return prt_fail(err, "bake: %d bounces is outside 1..%d", c->bounces, PRT_BAKE_MAX_BOUNCES);
     if (!scene->positions || !scene->normals || !scene->indices || !scene->materials)
         return prt_fail(err, "bake: the scene lacks positions, normals, indices or materials");
@@ -114,7 +121,7 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
     c->V = scene->vertex_count;
     prt_bake_sh_init(&c->sh, c->order);
 
-    if (!prt_bake_materials_init(c, err))
+    if (!prt_bake_materials_init(c, err) || !prt_bake_glossy_init(c, err))
         return false;
     if (!prt_bake_device_create(&c->dev, scene, c->threads, err))
         return false;
@@ -141,11 +148,11 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
 {
     memset(t, 0, sizeof *t);
     t->policy = policy;
-    t->bounces = policy == PRT_POLICY_INTERREFLECTED ? c->bounces : 0;
+    t->bounces = prt_policy_interreflects(policy) ? c->bounces : 0;
     t->order = c->order;
     t->samples = c->S;
     t->seed = c->seed;
-    t->channels = policy == PRT_POLICY_INTERREFLECTED ? 3 : 1;
+    t->channels = prt_policy_interreflects(policy) ? 3 : 1;
     t->vertex_count = c->V;
     size_t n2 = (size_t)c->n2;
     t->diffuse = calloc((size_t)c->V * t->channels * n2 + 1, sizeof(float));
@@ -161,6 +168,118 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
 }
 
 /* ---- The bake ------------------------------------------------------------ */
+
+/* The back sides' rows of out (transfer.h): every back point's transfer,
+ * and with the glossy chain the matrices of the glossy ones. */
+static bool store_back_sides(prt_bake_ctx *c, prt_transfer *out, bool glossy)
+{
+    const uint32_t B = c->P - c->V;
+    if (!B)
+        return true;
+    const size_t n2 = (size_t)c->n2;
+    const uint32_t GB = glossy ? c->GP - c->G : 0;
+    out->back_count = B;
+    out->back_glossy_count = GB;
+    out->back_vertex = malloc(sizeof(uint32_t) * B);
+    out->back_glossy_slot = malloc(sizeof(int32_t) * B);
+    out->back_diffuse = malloc(sizeof(float) * B * 3 * n2);
+    out->back_glossy = GB ? malloc(sizeof(float) * GB * 3 * n2 * n2) : NULL;
+    if (!out->back_vertex || !out->back_glossy_slot || !out->back_diffuse || (GB && !out->back_glossy))
+        return false;
+    for (uint32_t b = 0; b < B; b++) {
+        const uint32_t p = c->V + b;
+        const int32_t gp = glossy ? prt_bake_point_glossy(c, p) : -1;
+        out->back_vertex[b] = c->point_vertex[p];
+        out->back_glossy_slot[b] = gp >= 0 ? gp - (int32_t)c->G : -1;
+        memcpy(out->back_diffuse + (size_t)b * 3 * n2, c->t_cur + (size_t)p * 3 * n2, sizeof(float) * 3 * n2);
+    }
+    return true; /* the glossy matrices follow in store_glossy_chain */
+}
+
+/* The glossy chain's matrices into out (front slots, then back sides), once
+ * its error estimate has read g_prev: g_prev and g_direct are freed first,
+ * so that the output is never held beside all three. */
+static void store_glossy_chain(prt_bake_ctx *c, prt_transfer *out)
+{
+    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    free(c->g_prev);
+    free(c->g_direct);
+    c->g_prev = c->g_direct = NULL;
+    for (size_t g = 0; g < c->GP; g++) {
+        float *dst = g < c->G ? out->glossy + g * 3 * n2 * n2 : out->back_glossy + (g - c->G) * 3 * n2 * n2;
+        for (size_t r = 0; r < 3 * n2; r++)
+            memcpy(dst + r * n2, c->g_cur + (g * 3 * n2 + r) * n2p, sizeof(float) * n2);
+    }
+}
+
+/* The bounces of one interreflected policy into out (glossy: the glossy
+ * chain of bake_glossy.c), from the direct transfer of pass 0; e_prev (and
+ * g_prev) stay bounce B - 1 for the error estimate. */
+static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_t chunks, double *units,
+                        double bounce_w)
+{
+    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    char stage[64];
+    c->pass.glossy = glossy;
+    c->pass.out = out;
+    prt_bake_exit_transfer(c, c->tsh, 1);
+    if (glossy)
+        prt_bake_glossy_start(c);
+    for (int b = 1; b <= c->bounces; b++) {
+        snprintf(stage, sizeof stage, "%sbounce %d/%d", glossy ? "glossy " : "", b, c->bounces);
+        c->progress.stage = stage;
+        c->pass.final_bounce = b == c->bounces;
+        prt_bake_run_pass(c, PRT_BAKE_PASS_BOUNCE, chunks, units, bounce_w * PRT_BAKE_CHUNK);
+        if (!prt_bake_fill_buried_rows(c, c->t_cur, 3 * n2, NULL, true))
+            return false;
+        if (glossy && !prt_bake_fill_buried_rows(c, c->g_cur, 3 * n2 * n2p, c->point_glossy, true))
+            return false;
+        if (c->pass.final_bounce) {
+            if (!glossy && !prt_bake_fill_buried_rows(c, out->glossy, 3 * n2 * n2, c->glossy_slot, false))
+                return false;
+            break;
+        }
+        prt_bake_exit_transfer(c, c->t_cur, 3);
+        if (glossy) {
+            float *t = c->g_prev;
+            c->g_prev = c->g_cur;
+            c->g_cur = t;
+        }
+    }
+    memcpy(out->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
+    return store_back_sides(c, out, glossy); /* the glossy matrices: store_glossy_chain */
+}
+
+/* dst (allocated as glossy-interreflected, no glossy slots) = src's values. */
+static bool copy_chain(const prt_transfer *src, prt_transfer *dst)
+{
+    const size_t row = (size_t)src->channels * src->order * src->order;
+    memcpy(dst->diffuse, src->diffuse, sizeof(float) * src->vertex_count * row);
+    dst->diffuse_stderr = src->diffuse_stderr;
+    dst->glossy_stderr = src->glossy_stderr;
+    if (!src->back_count)
+        return true;
+    dst->back_count = src->back_count;
+    dst->back_vertex = malloc(sizeof(uint32_t) * src->back_count);
+    dst->back_glossy_slot = malloc(sizeof(int32_t) * src->back_count);
+    dst->back_diffuse = malloc(sizeof(float) * src->back_count * row);
+    if (!dst->back_vertex || !dst->back_glossy_slot || !dst->back_diffuse)
+        return false;
+    memcpy(dst->back_vertex, src->back_vertex, sizeof(uint32_t) * src->back_count);
+    memcpy(dst->back_glossy_slot, src->back_glossy_slot, sizeof(int32_t) * src->back_count);
+    memcpy(dst->back_diffuse, src->back_diffuse, sizeof(float) * src->back_count * row);
+    return true;
+}
+
+/* The error estimate's pass for the policies of c->pass (bake_variance.c). */
+static void run_variance(prt_bake_ctx *c, double *units)
+{
+    c->progress.stage = "error estimate";
+    c->pass.per_chunk = 4;
+    prt_bake_run_pass(c, PRT_BAKE_PASS_VARIANCE, (c->var.count + c->pass.per_chunk - 1) / c->pass.per_chunk,
+                      units, c->pass.per_chunk);
+    prt_bake_variance_finish(c);
+}
 
 bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfer *out,
               prt_bake_stats *stats, prt_error *err)
@@ -199,6 +318,19 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         c->out_i = &out[slot++];
         if (!transfer_alloc(c, c->out_i, PRT_POLICY_INTERREFLECTED))
             goto oom;
+    }
+    if (c->want_g) {
+        c->out_g = &out[slot++];
+        if (!transfer_alloc(c, c->out_g, PRT_POLICY_GLOSSY_INTERREFLECTED))
+            goto oom;
+        const size_t n2 = (size_t)c->n2, m = (size_t)c->GP * 3 * n2 * (size_t)c->n2p;
+        c->g_direct = calloc((size_t)c->GP * n2 * n2 + 1, sizeof(float));
+        c->g_prev = prt_bake_aligned_zalloc(sizeof(float) * m);
+        c->g_cur = prt_bake_aligned_zalloc(sizeof(float) * m);
+        if (!c->g_direct || !c->g_prev || !c->g_cur)
+            goto oom;
+    }
+    if (c->want_i || c->want_g) {
         size_t n2 = (size_t)c->n2;
         c->tsh = calloc((size_t)c->P * n2 + 1, sizeof(float));
         c->e_prev = prt_bake_aligned_zalloc(sizeof(float) * c->P * 3 * (size_t)c->n2p);
@@ -216,7 +348,10 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
      * point and bounce, one per error-estimate point. */
     uint32_t chunks = (c->P + PRT_BAKE_CHUNK - 1) / PRT_BAKE_CHUNK;
     double units = 0, bounce_w = 0.25;
-    c->progress.units_total = (double)c->P * (1 + (c->want_i ? bounce_w * c->bounces : 0)) + c->var.count;
+    const int chains = c->want_i + (c->want_g && !(c->want_i && c->GP == 0));
+    const int var_passes = (c->want_u || c->want_s || c->want_i) + (chains > c->want_i);
+    c->progress.units_total = (double)c->P * (1 + bounce_w * c->bounces * chains) +
+                              (double)c->var.count * var_passes;
     c->progress.stage = "trace";
     if (!prt_bake_find_buried(c, &units))
         goto oom;
@@ -226,36 +361,27 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         bool filled = !c->out_s ||
                       (prt_bake_fill_buried_rows(c, c->out_s->diffuse, n2, NULL, false) &&
                        prt_bake_fill_buried_rows(c, c->out_s->glossy, n2 * n2, c->glossy_slot, false));
-        if (!filled || !prt_bake_fill_buried_rows(c, c->tsh, n2, NULL, true))
+        if (!filled || !prt_bake_fill_buried_rows(c, c->tsh, n2, NULL, true) ||
+            !prt_bake_fill_buried_rows(c, c->g_direct, n2 * n2, c->point_glossy, true))
             goto oom;
     }
-
-    if (c->want_i) {
-        const size_t n2 = (size_t)c->n2;
-        char stage[64];
-        prt_bake_exit_transfer(c, c->tsh, 1);
-        for (int b = 1; b <= c->bounces; b++) {
-            snprintf(stage, sizeof stage, "bounce %d/%d", b, c->bounces);
-            c->progress.stage = stage;
-            c->pass.final_bounce = b == c->bounces;
-            prt_bake_run_pass(c, PRT_BAKE_PASS_BOUNCE, chunks, &units, bounce_w * PRT_BAKE_CHUNK);
-            if (!prt_bake_fill_buried_rows(c, c->t_cur, 3 * n2, NULL, true))
-                goto oom;
-            if (c->pass.final_bounce) {
-                if (!prt_bake_fill_buried_rows(c, c->out_i->glossy, 3 * n2 * n2, c->glossy_slot, false))
-                    goto oom;
-                break; /* e_prev stays bounce B-1 for the error estimate */
-            }
-            prt_bake_exit_transfer(c, c->t_cur, 3);
-        }
-        memcpy(c->out_i->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
+    /* Without glossy points both chains are the same: baked with
+     * interreflected, glossy-interreflected is its copy. */
+    const bool same = c->want_g && c->want_i && c->GP == 0;
+    if (c->want_g && !same) {
+        if (!run_bounces(c, c->out_g, true, chunks, &units, bounce_w))
+            goto oom;
+        run_variance(c, &units);
+        store_glossy_chain(c, c->out_g);
     }
-
-    c->progress.stage = "error estimate";
-    c->pass.per_chunk = 4;
-    prt_bake_run_pass(c, PRT_BAKE_PASS_VARIANCE, (c->var.count + c->pass.per_chunk - 1) / c->pass.per_chunk,
-                      &units, c->pass.per_chunk);
-    prt_bake_variance_finish(c);
+    c->pass.glossy = false;
+    c->pass.out = c->out_i;
+    if (c->want_i && !run_bounces(c, c->out_i, false, chunks, &units, bounce_w))
+        goto oom;
+    if (c->want_u || c->want_s || c->want_i)
+        run_variance(c, &units);
+    if (same && !copy_chain(c->out_i, c->out_g))
+        goto oom;
 
     if (stats) {
         stats->rays = atomic_load(&c->rays);

@@ -13,6 +13,10 @@ void prt_transfer_free(prt_transfer *t)
     free(t->glossy);
     prt_cpca_destroy(&t->glossy_cpca);
     prt_cpca_destroy(&t->diffuse_cpca);
+    free(t->back_vertex);
+    free(t->back_diffuse);
+    free(t->back_glossy_slot);
+    free(t->back_glossy);
     memset(t, 0, sizeof *t);
 }
 
@@ -22,6 +26,7 @@ const char *prt_policy_name(prt_policy p)
     case PRT_POLICY_UNSHADOWED: return "unshadowed";
     case PRT_POLICY_SHADOWED: return "shadowed";
     case PRT_POLICY_INTERREFLECTED: return "interreflected";
+    case PRT_POLICY_GLOSSY_INTERREFLECTED: return "glossy-interreflected";
     }
     return "unknown";
 }
@@ -30,7 +35,7 @@ int prt_policy_parse(const char *name)
 {
     if (!name)
         return -1;
-    for (int p = PRT_POLICY_UNSHADOWED; p <= PRT_POLICY_INTERREFLECTED; p++)
+    for (int p = PRT_POLICY_UNSHADOWED; p < PRT_POLICY_COUNT; p++)
         if (strcmp(name, prt_policy_name((prt_policy)p)) == 0)
             return p;
     return -1;

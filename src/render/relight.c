@@ -126,20 +126,73 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
     uint32_t kt = ((uint32_t)nc + texel_values(r->half) - 1) / texel_values(r->half);
     uint64_t ditem = 16ull * t->channels * kt, gitem = 16ull * t->channels * nc * kt;
     /* Compressed arrays: relight.comp runs over the clusters' basis items
-     * (relight_cpca.c adds the second stage). */
+     * (relight_cpca.c adds the second stage). Back sides are stored dense,
+     * with no cluster: a transfer with both is relit dense, its glossy
+     * matrices expanded here (the diffuse rows are always read dense). */
     const prt_cpca *dc = t->diffuse_cpca, *gc = t->glossy_cpca;
-    uint32_t ditems = dc ? dc->clusters * (dc->pca + 1) : r->vertex_count;
-    uint32_t gitems = gc ? gc->clusters * (gc->pca + 1) : t->glossy_count;
-    if (!prt_render_plan_chunks(ditems, ditem, 16, max_binding, align, &rl->diffuse_chunks,
-                                &r->diffuse_chunk_count, "diffuse", err) ||
-        !prt_render_plan_chunks(gitems, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
-                                &r->glossy_chunk_count, "glossy", err))
+    const float *front_glossy = t->glossy;
+    float *expanded = NULL;
+    if (r->back_count && (dc || gc)) {
+        if (gc) {
+            if (!(expanded = malloc(sizeof(float) * (size_t)gc->items * gc->dim)))
+                return prt_fail(err, "out of memory");
+            prt_cpca_reconstruct_all(gc, expanded);
+            front_glossy = expanded;
+        }
+        dc = gc = NULL;
+    }
+    /* The back sides' rows follow the vertices' (one upload of both). */
+    const uint32_t rows = dc ? dc->clusters * (dc->pca + 1) : r->vertex_count + r->back_count;
+    const float *diffuse = dc ? dc->basis : t->diffuse;
+    float *merged = NULL;
+    bool ok = true;
+    if (r->back_count) {
+        size_t front = (size_t)r->vertex_count * t->channels * nc, back = (size_t)r->back_count * t->channels * nc;
+        if ((ok = (merged = malloc(sizeof(float) * (front + back))) != NULL)) {
+            memcpy(merged, t->diffuse, sizeof(float) * front);
+            memcpy(merged + front, t->back_diffuse, sizeof(float) * back);
+            diffuse = merged;
+        } else {
+            prt_fail(err, "out of memory");
+        }
+    }
+    ok = ok &&
+         prt_render_plan_chunks(rows, ditem, 16, max_binding, align, &rl->diffuse_chunks, &r->diffuse_chunk_count,
+                                "diffuse", err) &&
+         upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, diffuse, (uint32_t)t->channels,
+                       (uint32_t)nc, r->half, err);
+    free(merged);
+    const uint32_t gitems = gc ? gc->clusters * (gc->pca + 1) : t->glossy_count + r->back_glossy_offset;
+    if (!ok || !prt_render_plan_chunks(gitems, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
+                                       &r->glossy_chunk_count, "glossy", err)) {
+        free(expanded);
         return false;
-    r->transfer_bytes = ditem * ditems + gitem * gitems;
-    if (!upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, dc ? dc->basis : t->diffuse,
-                       (uint32_t)t->channels, (uint32_t)nc, r->half, err) ||
-        !upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, gc ? gc->basis : t->glossy,
-                       (uint32_t)(t->channels * nc), (uint32_t)nc, r->half, err))
+    }
+    /* Back sides' matrices: slot g + G holds the back side of front slot g's
+     * vertex, or a copy of the front's where it has none. */
+    const float *gsrc = gc ? gc->basis : front_glossy;
+    float *gmerged = NULL;
+    if (r->back_glossy_offset) {
+        const size_t per = (size_t)t->channels * nc * nc, G = t->glossy_count;
+        if (!(gmerged = malloc(sizeof(float) * 2 * G * per))) {
+            free(expanded);
+            return prt_fail(err, "out of memory");
+        }
+        memcpy(gmerged, front_glossy, sizeof(float) * G * per);
+        memcpy(gmerged + G * per, front_glossy, sizeof(float) * G * per);
+        for (uint32_t b = 0; b < t->back_count; b++) {
+            int32_t fs = t->glossy_slot[t->back_vertex[b]], bs = t->back_glossy_slot[b];
+            if (fs >= 0 && bs >= 0)
+                memcpy(gmerged + (G + (size_t)fs) * per, t->back_glossy + (size_t)bs * per, sizeof(float) * per);
+        }
+        gsrc = gmerged;
+    }
+    r->transfer_bytes = ditem * rows + gitem * gitems;
+    ok = upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, gsrc, (uint32_t)(t->channels * nc),
+                       (uint32_t)nc, r->half, err);
+    free(gmerged);
+    free(expanded);
+    if (!ok)
         return false;
     if ((dc && !prt_render_combine_upload(r, &rl->diffuse_combine, dc, 1, max_binding, align, "compressed diffuse",
                                           err)) ||
@@ -148,9 +201,10 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
         return false;
 
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
-    return prt_render_device_buffer(r, 16ull * r->vertex_count, &rl->diffuse_out, "per-vertex diffuse output",
+    return prt_render_device_buffer(r, 16ull * (r->vertex_count + r->back_count), &rl->diffuse_out, "per-vertex diffuse output",
                                     err) &&
-           prt_render_device_buffer(r, 16 * gv4 * (t->glossy_count ? t->glossy_count : 1), &rl->glossy_out,
+           prt_render_device_buffer(r, 16 * gv4 * (t->glossy_count ? t->glossy_count + r->back_glossy_offset : 1),
+                                    &rl->glossy_out,
                                     "glossy output", err) &&
            zero_buffer(r->gpu, &rl->glossy_out, err);
 }

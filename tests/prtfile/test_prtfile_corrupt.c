@@ -3,7 +3,7 @@
  * section boundary, inside data), single bit flips (caught by the checksum or
  * the header checks), and crafted files whose checksum is right but whose
  * content is not (bad indices, materials, slots, counts, offsets), for a
- * plain file and one with compressed sections (version 2). */
+ * plain file (with back sides) and one with compressed sections (version 2). */
 #include <stdio.h>
 
 #include "core/fileio.h"
@@ -142,13 +142,44 @@ static void damage_everywhere(void)
     }
 }
 
-/* The good file: the synthetic one, with compress = true its shadowed glossy
+/* Back sides (transfer.h) for the double-sided material's vertices of t,
+ * every other one with a glossy matrix. */
+static void add_back_sides(prt_transfer *t, const prt_scene *s)
+{
+    const size_t n2 = (size_t)t->order * t->order, row = (size_t)t->channels * n2;
+    uint32_t nb = 0;
+    for (uint32_t v = 0; v < s->vertex_count; v++)
+        nb += s->vertex_material[v] == 1;
+    t->back_count = nb;
+    t->back_vertex = malloc(sizeof(uint32_t) * nb);
+    t->back_glossy_slot = malloc(sizeof(int32_t) * nb);
+    t->back_diffuse = malloc(sizeof(float) * nb * row);
+    t->back_glossy = malloc(sizeof(float) * nb * row * n2);
+    uint32_t b = 0, seed = 99;
+    for (uint32_t v = 0; v < s->vertex_count; v++)
+        if (s->vertex_material[v] == 1) {
+            t->back_vertex[b] = v;
+            t->back_glossy_slot[b] = b % 2 ? -1 : (int32_t)t->back_glossy_count++;
+            b++;
+        }
+    for (size_t i = 0; i < nb * row; i++)
+        t->back_diffuse[i] = synth_value(&seed, 1.0f);
+    for (size_t i = 0; i < t->back_glossy_count * row * n2; i++)
+        t->back_glossy[i] = synth_value(&seed, 2.0f);
+}
+
+/* The good file: the synthetic one, with back sides on its interreflected
+ * transfer, with compress = true its shadowed glossy
  * and its interreflected glossy and diffuse arrays clustered-PCA compressed. */
+static size_t nback;
+
 static void make_good(const char *name, bool compress)
 {
     prt_file f;
     prt_error err;
     synth_file(&f, 3, 6);
+    add_back_sides(&f.transfers[2], &f.scene);
+    nback = f.transfers[2].back_count;
     if (compress) {
         prt_compress_params cp = {.clusters = 3, .pca = 2, .threads = 1};
         CHECK(prt_compress_transfer(&f.transfers[1], &cp, NULL, &err), "compress: %s", err.message);
@@ -203,6 +234,13 @@ int main(void)
     uint32_t bits = 1, bad_bits = 8;
     crafted("XFER", 0, 52, &bad_bits, 4, "compression bits", "unknown compression bits");
     crafted("XFER", 0, 52, &bits, 4, "missing", "compressed bit without its section");
+    /* The optional back sides: {count, glossy count, 0, 0}, vertices, slots, values. */
+    crafted("BACK", 2, 0, &big, 4, "back sides", "huge back-side count");
+    crafted("BACK", 2, 4, &big, 4, "back sides", "huge back glossy count");
+    crafted("BACK", 2, 16, &nv, 4, "back side", "back-side vertex out of range");
+    crafted("BACK", 2, 20, &dup, 4, "back side", "back-side vertices not increasing");
+    crafted("BACK", 2, 16 + 4 * nback, &slot, 4, "back side", "back glossy slot out of range");
+    crafted("BACK", 2, 16 + 8 * nback, &nan, 4, "NaN", "NaN back-side value");
 
     /* Version 2's compressed sections ('GCPC', 'DCPC'). */
     make_good("corrupt_good_compressed.prt", true);
