@@ -9,13 +9,15 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "bake/bake.h"
+#include "bake/bake_fit.h"
 #include "prtfile/prtfile.h"
 #include "scene/scene.h"
 
 static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
-    "                [--subdivide L]\n"
+    "                [--subdivide L] [--fit vertex|least-squares] [--smoothness W]\n"
+    "                [--adaptive THRESHOLD [--max-depth D]]\n"
     "\n"
     "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
     "  --policy    unshadowed, shadowed, interreflected, a comma list, or all\n"
@@ -29,6 +31,15 @@ static const char usage[] =
     "  --subdivide split every triangle into 4 at its edge midpoints, L times\n"
     "              (0..4, default 0): the surface is unchanged, the vertices 4^L\n"
     "              times denser where transfer varies within a triangle\n"
+    "  --fit       vertex: each vertex keeps its own baked transfer (default);\n"
+    "              least-squares: also bake points inside the triangles (one\n"
+    "              midpoint subdivision) and store the vertex values whose\n"
+    "              interpolation fits them best (same bytes, 4x the bake)\n"
+    "  --smoothness  least squares: weight of the edge regulariser (default 0)\n"
+    "  --adaptive  split only edges whose baked midpoint differs from the mean\n"
+    "              of their ends by more than THRESHOLD x the largest transfer\n"
+    "              (e.g. 0.01), crack-free, up to --max-depth rounds (default 2);\n"
+    "              the refined mesh is what the .prt stores\n"
     "Glossy matrices are baked only for vertices of glossy materials.\n";
 
 typedef struct bar_state {
@@ -92,6 +103,9 @@ int prt_cmd_bake(int argc, char **argv)
     int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
     int seed = 0, subdivide = 0;
     bool half = false, bounces_set = false;
+    const char *fit_text = "vertex";
+    double adaptive = 0, smoothness = 0;
+    int max_depth = 0;
     prt_cli cli = prt_cli_begin("bake", argc, argv, usage);
     while (prt_cli_next(&cli)) {
         if (prt_cli_string(&cli, "-o", &out_path)) {
@@ -103,6 +117,10 @@ int prt_cmd_bake(int argc, char **argv)
         } else if (prt_cli_int(&cli, "--threads", 1, 256, &threads)) {
         } else if (prt_cli_int(&cli, "--seed", 0, INT_MAX, &seed)) {
         } else if (prt_cli_int(&cli, "--subdivide", 0, 4, &subdivide)) {
+        } else if (prt_cli_string(&cli, "--fit", &fit_text)) {
+        } else if (prt_cli_double(&cli, "--smoothness", 0, 1e6, &smoothness)) {
+        } else if (prt_cli_double(&cli, "--adaptive", 1e-6, 10, &adaptive)) {
+        } else if (prt_cli_int(&cli, "--max-depth", 1, PRT_FIT_MAX_DEPTH, &max_depth)) {
         } else if (prt_cli_flag(&cli, "--half")) {
             half = true;
         } else if (prt_cli_positional(&cli, &in_path)) {
@@ -120,6 +138,13 @@ int prt_cmd_bake(int argc, char **argv)
     if (!parse_policies(policy_text, &policies, bad, sizeof bad))
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, "
                                          "interreflected, all)", bad);
+    int fit = prt_fit_parse(fit_text);
+    if (fit < 0)
+        return prt_cli_usage_error(&cli, "--fit: unknown fit '%s' (vertex, least-squares)", fit_text);
+    if (max_depth && adaptive <= 0)
+        prt_warn("bake: --max-depth applies to --adaptive only");
+    if (smoothness > 0 && fit != PRT_FIT_LEAST_SQUARES)
+        prt_warn("bake: --smoothness applies to --fit least-squares only");
     if (bounces_set && !(policies & PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED)))
         prt_warn("bake: --bounces applies to the interreflected policy only");
 
@@ -142,7 +167,10 @@ int prt_cmd_bake(int argc, char **argv)
     int count = prt_bake_policy_count(&params);
     prt_transfer transfers[3];
     prt_bake_stats st;
-    bool ok = prt_bake(&f.scene, &params, transfers, &st, &err);
+    prt_bake_fit_params fp = {.fit = fit, .smoothness = (float)smoothness, .adaptive = (float)adaptive,
+                              .max_depth = max_depth};
+    prt_bake_fit_stats fst = {0};
+    bool ok = prt_bake_fitted(&f.scene, &params, &fp, transfers, &st, &fst, &err);
     if (bar.tty)
         fputc('\n', stderr);
     if (!ok) {
@@ -179,6 +207,12 @@ int prt_cmd_bake(int argc, char **argv)
             n += snprintf(line + n, sizeof line - n, "; %u bake points inside closed geometry (%u baked just "
                           "outside, %u filled from neighbours)", st.buried_points, st.buried_moved,
                           st.buried_points - st.buried_moved);
+        if ((fit != PRT_FIT_VERTEX || adaptive > 0) && n > 0 && (size_t)n < sizeof line)
+            n += snprintf(line + n, sizeof line - n, "; fit %s from %u sample points (%d CG iterations at most, "
+                          "%.2f s)", prt_fit_name(fit), fst.sample_points, fst.cg_iterations, fst.fit_seconds);
+        if (adaptive > 0 && n > 0 && (size_t)n < sizeof line)
+            n += snprintf(line + n, sizeof line - n, "; refinement added %u vertices to %u in %d round%s",
+                          fst.added_vertices, fst.input_vertices, fst.depth, fst.depth == 1 ? "" : "s");
         if (st.loose_vertices && n > 0 && (size_t)n < sizeof line)
             snprintf(line + n, sizeof line - n, "; %u vertices of no triangle left unbaked", st.loose_vertices);
         fprintf(stderr, "%s\n", line);

@@ -81,11 +81,13 @@ static void print_json(const char *path, const prt_file *f)
         printf("%s\n  {\"policy\": \"%s\", \"order\": %d, \"coefficients\": %d, \"samples\": %d, \"seed\": %u, "
                "\"bounces\": %d, \"channels\": %d, \"diffuse_stderr\": %.6g, \"glossy_vertices\": %u, "
                "\"glossy_stderr\": %.6g, \"file_bytes\": %llu, \"memory_bytes\": %llu, "
-               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g}",
+               "\"file_bytes_per_vertex\": %.1f, \"half_max_rel_error\": %.6g, \"half_rms_rel_error\": %.6g, "
+               "\"fit\": \"%s\", \"refined_vertices\": %u, \"refine_threshold\": %.6g}",
                k ? "," : "", prt_policy_name(t->policy), t->order, t->order * t->order, t->samples, t->seed,
                t->bounces, t->channels, t->diffuse_stderr, t->glossy_count, t->glossy_stderr,
                (unsigned long long)st.file_bytes, (unsigned long long)st.memory_bytes,
-               (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error);
+               (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error,
+               prt_fit_name(t->fit), t->refined_vertices, t->refine_threshold);
     }
     printf("],\n \"materials\": [");
     for (uint32_t m = 0; m < s->material_count; m++) {
@@ -134,6 +136,12 @@ static void print_text(const char *path, const prt_file *f)
         if (t->policy == PRT_POLICY_INTERREFLECTED)
             printf(", %d bounce%s", t->bounces, t->bounces == 1 ? "" : "s");
         printf(", %d channel%s\n", t->channels, t->channels == 1 ? "" : "s");
+        printf("%20sfit: %s", "", t->fit == PRT_FIT_LEAST_SQUARES ? "least squares to samples inside the triangles"
+                                                                    : "vertex sampling");
+        if (t->refine_threshold > 0)
+            printf("; adaptive refinement (threshold %.3g) added %u vertices", t->refine_threshold,
+                   t->refined_vertices);
+        printf("\n");
         printf("%20sdiffuse stderr %.3g (RMS Monte Carlo standard error per entry)\n", "", t->diffuse_stderr);
         if (t->glossy_count)
             printf("%20sglossy: %u vertices, %dx%d matrix per channel, stderr %.3g\n", "", t->glossy_count,

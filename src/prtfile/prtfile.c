@@ -243,6 +243,10 @@ static void write_transfer_header(unsigned char *p, const prt_transfer *t, bool 
         prt_transfer_half_error(t, &mx, &rms);
     putf(p + 44, (float)mx);
     putf(p + 48, (float)rms);
+    /* Fit and refinement (zero in files written before them: vertex sampling). */
+    put32(p + 52, (uint32_t)t->fit);
+    put32(p + 56, t->refined_vertices);
+    putf(p + 60, t->refine_threshold);
 }
 
 static void lay_out(out_file *o, const prt_file *f, bool half)
@@ -489,8 +493,15 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
     t->glossy_stderr = getf(h + 36);
     t->half_max_rel_error = getf(h + 44);
     t->half_rms_rel_error = getf(h + 48);
+    t->fit = (int32_t)get32(h + 52);
+    t->refined_vertices = get32(h + 56);
+    t->refine_threshold = getf(h + 60);
     if (policy > PRT_POLICY_INTERREFLECTED)
         return CORRUPT(in, "transfer %u has unknown policy %u", k, policy);
+    if (t->fit != PRT_FIT_VERTEX && t->fit != PRT_FIT_LEAST_SQUARES)
+        return CORRUPT(in, "transfer %u has unknown fit %d", k, t->fit);
+    if (t->refined_vertices > nv || !(t->refine_threshold >= 0) || !isfinite(t->refine_threshold))
+        return CORRUPT(in, "transfer %u has bad refinement figures", k);
     if (t->order < 1 || t->order > MAX_ORDER)
         return CORRUPT(in, "transfer %u has SH order %d (1 to %d)", k, t->order, MAX_ORDER);
     if (t->channels != 1 && t->channels != 3)

@@ -33,3 +33,12 @@ int prt_policy_parse(const char *name)
             return p;
     return -1;
 }
+
+const char *prt_fit_name(int fit)
+{
+    switch (fit) {
+    case PRT_FIT_VERTEX: return "vertex";
+    case PRT_FIT_LEAST_SQUARES: return "least-squares";
+    default: return "unknown";
+    }
+}

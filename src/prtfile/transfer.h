@@ -24,6 +24,12 @@ typedef enum prt_policy {
     PRT_POLICY_INTERREFLECTED = 2,
 } prt_policy;
 
+/* How the vertex values were chosen (bake/bake_fit.h). */
+typedef enum prt_fit {
+    PRT_FIT_VERTEX = 0,        /* each vertex's own sample */
+    PRT_FIT_LEAST_SQUARES = 1, /* least-squares fit to samples inside the triangles */
+} prt_fit;
+
 typedef struct prt_transfer {
     prt_policy policy;
     int32_t bounces;          /* interreflected only, else 0 */
@@ -38,6 +44,9 @@ typedef struct prt_transfer {
     int32_t *glossy_slot;     /* vertex_count entries: index into glossy, -1 for none */
     float *glossy;            /* glossy_count * channels * N^2 * N^2, layout [g][c][j][k] */
     float glossy_stderr;
+    int32_t fit;              /* prt_fit (files before it: vertex) */
+    uint32_t refined_vertices; /* vertices adaptive refinement added to the input mesh */
+    float refine_threshold;   /* its threshold, 0 for none */
     /* Set by prt_file_read (0 when stored as float32): the float16 rounding
      * error measured when the file was written, |half(x) - x| / max(|x|, 2^-14)
      * over all diffuse and glossy entries. */
@@ -48,5 +57,7 @@ void prt_transfer_free(prt_transfer *t);
 const char *prt_policy_name(prt_policy p);
 /* Returns -1 for an unknown name. */
 int prt_policy_parse(const char *name);
+/* "vertex", "least-squares" (or "unknown"). */
+const char *prt_fit_name(int fit);
 
 #endif

@@ -14,3 +14,5 @@ test('bake_cli', find_program('sh'), args : [files('test_bake_cli.sh')], env : t
   depends : prt_exe, suite : ['cli'], timeout : 120)
 test('bake_large', executable('test_bake_large', 'test_bake_large.c', dependencies : test_dep),
   env : test_env, suite : ['hard'], timeout : 180)
+test('bake_fit', executable('test_bake_fit', 'test_bake_fit.c', dependencies : test_dep),
+  env : test_env, suite : ['cpu'], timeout : 180)

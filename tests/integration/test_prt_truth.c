@@ -4,10 +4,12 @@
  * lighting PRT is exact up to the bake's Monte Carlo noise and vertex
  * interpolation, so the two must agree closely.
  *
- * usage: test_prt_truth MODEL[@L] ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED
+ * usage: test_prt_truth MODEL[@L][:FIT...] ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED
  *        LIMIT_VERTEX ENV... (MODEL relative to the shared assets, or "default"
  * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
- * prt bake --subdivide L; limits are relative RMSE, their
+ * prt bake --subdivide L; :least-squares, :adaptive=T, :depth=D, :smoothness=W
+ * bake it as prt bake --fit least-squares, --adaptive T, --max-depth D,
+ * --smoothness W do, bake/bake_fit.h; limits are relative RMSE, their
  * measured reasons in meson.build; PRT_TRUTH_SAMPLES=S overrides the bake's
  * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images, PRT_TRUTH_SIZE=W renders
  * W x W instead of 96 x 96)
@@ -40,6 +42,7 @@
 #include <string.h>
 
 #include "bake/bake.h"
+#include "bake/bake_fit.h"
 #include "gpu/gpu.h"
 #include "image/envmap.h"
 #include "image/image.h"
@@ -196,6 +199,26 @@ int main(int argc, char **argv)
     }
     char model[512];
     snprintf(model, sizeof model, "%s", argv[1]);
+    /* :options after the model: how the bake fits and refines (bake_fit.h). */
+    prt_bake_fit_params fp = {0};
+    char *opt = strchr(model, ':');
+    if (opt) {
+        *opt++ = 0;
+        for (char *save = NULL, *tok = strtok_r(opt, ":", &save); tok; tok = strtok_r(NULL, ":", &save)) {
+            if (strcmp(tok, "least-squares") == 0)
+                fp.fit = PRT_FIT_LEAST_SQUARES;
+            else if (strncmp(tok, "adaptive=", 9) == 0)
+                fp.adaptive = (float)atof(tok + 9);
+            else if (strncmp(tok, "depth=", 6) == 0)
+                fp.max_depth = atoi(tok + 6);
+            else if (strncmp(tok, "smoothness=", 11) == 0)
+                fp.smoothness = (float)atof(tok + 11);
+            else {
+                fprintf(stderr, "test_prt_truth: unknown model option '%s'\n", tok);
+                return 2;
+            }
+        }
+    }
     char *at = strchr(model, '@');
     int levels = at ? atoi(at + 1) : 0;
     if (at)
@@ -223,18 +246,20 @@ int main(int argc, char **argv)
     const char *s_env = getenv("PRT_TRUTH_SAMPLES");
     int samples = s_env && atoi(s_env) > 0 ? atoi(s_env) : BAKE_SAMPLES;
     prt_transfer transfers[3];
-    uint8_t *buried = calloc(f.scene.vertex_count + 1, 1);
     prt_bake_params bp = {
-        .policies = PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order, .samples = samples, .buried = buried,
+        .policies = PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order, .samples = samples,
     };
     prt_bake_stats st;
-    ok = ok && prt_bake(&f.scene, &bp, transfers, &st, &err);
+    prt_bake_fit_stats fst = {.want_buried = true};
+    uint32_t input_vertices = f.scene.vertex_count;
+    ok = ok && prt_bake_fitted(&f.scene, &bp, &fp, transfers, &st, &fst, &err);
     CHECK(ok, "%s", err.message);
+    uint8_t *buried = fst.buried;
     /* Vertices of no triangle are not baked (zero transfer) and never drawn. */
     uint8_t *drawn = calloc(f.scene.vertex_count + 1, 1);
     for (size_t i = 0; ok && drawn && i < 3 * (size_t)f.scene.triangle_count; i++)
         drawn[f.scene.indices[i]] = 1;
-    ok = ok && drawn;
+    ok = ok && drawn && buried;
     if (!ok) {
         free(drawn);
         free(buried);
@@ -245,8 +270,9 @@ int main(int argc, char **argv)
     f.transfers = transfers;
     f.transfer_count = 3;
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
-           "bake %.1f s\n", model, f.scene.vertex_count, st.glossy_vertices, st.buried_points, st.buried_moved, order,
-           samples, st.seconds);
+           "bake %.1f s; fit %s, %u vertices in, %u added by refinement\n", model, f.scene.vertex_count,
+           st.glossy_vertices, st.buried_points, st.buried_moved, order, samples, st.seconds, prt_fit_name(fp.fit),
+           input_vertices, fst.added_vertices);
 
     for (int e = 7; e < argc; e++) {
         const char *env_path = prt_test_asset(argv[e]);

@@ -1,0 +1,800 @@
+/* The fitted bake (bake_fit.h): the driver (sample bakes, refinement rounds,
+ * progress) and the least-squares fit of the vertex values to the samples.
+ *
+ * The fit, per field (diffuse rows, or glossy matrices of the glossy
+ * vertices), with the unknowns u numbered over the field's vertices:
+ * - A = M + smoothness R + mu D, M the mass matrix of the hat functions over
+ *   the visible sample triangles, R the edge regulariser, D the lumped
+ *   areas; CSR over each vertex's one-ring (plus the far corners of its
+ *   edges' neighbour triangles when R is on).
+ * - b = M_fs f + mu D y, with M_fs the exact integrals of hat function times
+ *   sample hat function, per sample triangle: int phi_i psi_a =
+ *   area / 12 (beta_a(i) + sum_a' beta_a'(i)), beta_a the coarse barycentric
+ *   coordinates of sample corner a (the P1 product rule
+ *   int g h = area / 12 (sum g_a h_a + sum g_a sum h_a)).
+ * - Jacobi PCG on blocks of FIT_BLOCK right-hand sides, the blocks spread
+ *   over the threads (each column's iteration is its own: the same bits on
+ *   any thread count), from x0 = 0. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bake/bake_fit.h"
+#include "bake/bake_fit_internal.h"
+#include "core/parallel.h"
+#include "core/timer.h"
+
+#define FIT_BLOCK 8
+
+int prt_fit_parse(const char *name)
+{
+    if (strcmp(name, "vertex") == 0)
+        return PRT_FIT_VERTEX;
+    if (strcmp(name, "least-squares") == 0)
+        return PRT_FIT_LEAST_SQUARES;
+    return -1;
+}
+
+/* ---- Sample triangles ----------------------------------------------------- */
+
+void prt_fit_child_bary(int levels, uint32_t local, double bary[3][3])
+{
+    double p[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int l = levels - 1; l >= 0; l--) {
+        int k = (int)(local >> (2 * l)) & 3;
+        double m[3][3]; /* m01, m12, m20 */
+        for (int i = 0; i < 3; i++)
+            for (int c = 0; c < 3; c++)
+                m[i][c] = 0.5 * (p[i][c] + p[(i + 1) % 3][c]);
+        double q[3][3];
+        const double *src[4][3] = {{p[0], m[0], m[2]}, {m[0], p[1], m[1]}, {m[2], m[1], p[2]}, {m[0], m[1], m[2]}};
+        for (int i = 0; i < 3; i++)
+            memcpy(q[i], src[k][i], sizeof q[i]);
+        memcpy(p, q, sizeof p);
+    }
+    memcpy(bary, p, sizeof p);
+}
+
+uint32_t prt_fit_midpoint_child(int levels, int corner)
+{
+    /* Child 3 holds the three midpoints as corners 0, 1, 2; its child
+     * `corner`, and so on, keeps that corner. */
+    uint32_t local = 3;
+    for (int l = 1; l < levels; l++)
+        local = 4 * local + (uint32_t)corner;
+    return local;
+}
+
+static double tri_area(const float *pos, const uint32_t *c)
+{
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = (double)pos[3 * c[1] + k] - pos[3 * c[0] + k];
+        e2[k] = (double)pos[3 * c[2] + k] - pos[3 * c[0] + k];
+    }
+    double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2], z = e1[0] * e2[1] - e1[1] * e2[0];
+    return 0.5 * sqrt(x * x + y * y + z * z);
+}
+
+/* ---- Sparse matrix -------------------------------------------------------- */
+
+typedef struct fit_csr {
+    uint32_t n;
+    uint32_t *start; /* n + 1 */
+    uint32_t *col;
+    double *val;
+} fit_csr;
+
+static void csr_free(fit_csr *m)
+{
+    free(m->start);
+    free(m->col);
+    free(m->val);
+    memset(m, 0, sizeof *m);
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* CSR pattern of the given (row << 32 | col) pairs (sorted, duplicates merged). */
+static bool csr_from_pairs(fit_csr *m, uint32_t n, uint64_t *pairs, size_t count)
+{
+    qsort(pairs, count, sizeof *pairs, cmp_u64);
+    size_t u = 0;
+    for (size_t i = 0; i < count; i++)
+        if (!u || pairs[i] != pairs[u - 1])
+            pairs[u++] = pairs[i];
+    m->n = n;
+    m->start = calloc((size_t)n + 1, sizeof *m->start);
+    m->col = malloc(sizeof *m->col * (u ? u : 1));
+    m->val = calloc(u ? u : 1, sizeof *m->val);
+    if (!m->start || !m->col || !m->val)
+        return false;
+    for (size_t i = 0; i < u; i++) {
+        m->start[(pairs[i] >> 32) + 1]++;
+        m->col[i] = (uint32_t)pairs[i];
+    }
+    for (uint32_t i = 0; i < n; i++)
+        m->start[i + 1] += m->start[i];
+    return true;
+}
+
+static double *csr_at(fit_csr *m, uint32_t i, uint32_t j)
+{
+    uint32_t lo = m->start[i], hi = m->start[i + 1];
+    while (lo < hi) {
+        uint32_t mid = (lo + hi) / 2;
+        if (m->col[mid] < j)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return &m->val[lo]; /* the pattern holds every pair added */
+}
+
+/* ---- One field's system --------------------------------------------------- */
+
+/* Rows of a transfer array: row of vertex v at data + slot[v] * len (slot
+ * NULL: v; -1: none). */
+typedef struct fit_rows {
+    const float *data;
+    const int32_t *slot;
+    size_t len;
+} fit_rows;
+
+static const float *row_of(const fit_rows *r, uint32_t v)
+{
+    if (!r->slot)
+        return r->data + (size_t)v * r->len;
+    return r->slot[v] >= 0 ? r->data + (size_t)r->slot[v] * r->len : NULL;
+}
+
+/* A sample triangle's part of b: b_u[i] += sum_a w[i][a] f(sample[a]). */
+typedef struct fit_sample_tri {
+    uint32_t u[3];      /* unknowns of the coarse corners */
+    uint32_t sample[3]; /* sample vertices */
+    double w[3][3];
+} fit_sample_tri;
+
+typedef struct fit_system {
+    fit_csr a;
+    double *diag_inv;
+    uint32_t n;                 /* unknowns */
+    uint32_t *vertex;           /* unknown -> coarse vertex */
+    double *anchor;             /* mu m_v per unknown */
+    fit_sample_tri *tris;
+    size_t tri_count;
+    fit_rows fine;              /* samples */
+    size_t len;
+    float *out;                 /* n rows of len */
+    int iterations;
+    double residual;
+    int threads;
+    double *scratch;            /* per thread: 6 blocks of n x FIT_BLOCK */
+} fit_system;
+
+static void system_free(fit_system *s)
+{
+    csr_free(&s->a);
+    free(s->diag_inv);
+    free(s->vertex);
+    free(s->anchor);
+    free(s->tris);
+    free(s->scratch);
+}
+
+/* Unfolded extrapolation across edge (i, j) from triangle (i, j, k) to the
+ * far corner l of the other: coefficients (ci, cj, ck) with
+ * x_l ~ ci x_i + cj x_j + ck x_k for linear signals. False for degenerate
+ * edges. */
+static bool unfold(const float *pos, uint32_t i, uint32_t j, uint32_t k, uint32_t l, double coef[3])
+{
+    double e[3], dk[3], dl[3];
+    for (int c = 0; c < 3; c++) {
+        e[c] = (double)pos[3 * j + c] - pos[3 * i + c];
+        dk[c] = (double)pos[3 * k + c] - pos[3 * i + c];
+        dl[c] = (double)pos[3 * l + c] - pos[3 * i + c];
+    }
+    double el = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    if (!(el > 0))
+        return false;
+    double xk = (dk[0] * e[0] + dk[1] * e[1] + dk[2] * e[2]) / el;
+    double xl = (dl[0] * e[0] + dl[1] * e[1] + dl[2] * e[2]) / el;
+    double yk = sqrt(fmax(dk[0] * dk[0] + dk[1] * dk[1] + dk[2] * dk[2] - xk * xk, 0));
+    double yl = -sqrt(fmax(dl[0] * dl[0] + dl[1] * dl[1] + dl[2] * dl[2] - xl * xl, 0));
+    if (!(yk > 1e-12 * el))
+        return false;
+    /* l = i + a (j - i) + g (k - i) in the plane: g = yl / yk, a el = xl - g xk. */
+    double g = yl / yk, a = (xl - g * xk) / el;
+    coef[0] = 1 - a - g;
+    coef[1] = a;
+    coef[2] = g;
+    return true;
+}
+
+typedef struct fit_edge {
+    uint64_t key;
+    uint32_t tri, corner; /* edge (corner, corner + 1) of tri */
+} fit_edge;
+
+static int cmp_edge(const void *a, const void *b)
+{
+    const fit_edge *x = a, *y = b;
+    if (x->key != y->key)
+        return x->key < y->key ? -1 : 1;
+    return x->tri < y->tri ? -1 : x->tri > y->tri;
+}
+
+/* Builds A and the sample triangles of one field. uidx: coarse vertex ->
+ * unknown or -1; tri_in: coarse triangle in the field; sample_ok: sample
+ * vertex visible and in the field. */
+static bool system_build(fit_system *s, const prt_scene *mesh, const prt_fit_samples *sm, const int32_t *uidx,
+                         const uint8_t *tri_in, const uint8_t *sample_ok, float smoothness)
+{
+    const uint32_t T = mesh->triangle_count;
+    const uint32_t per = 1u << (2 * sm->levels);
+    /* Regulariser stencils: interior edges by vertex index. */
+    fit_edge *edges = NULL;
+    size_t ne = 0;
+    if (smoothness > 0) {
+        edges = malloc(sizeof *edges * 3 * (size_t)(T ? T : 1));
+        if (!edges)
+            return false;
+        for (uint32_t t = 0; t < T; t++) {
+            if (!tri_in[t])
+                continue;
+            for (uint32_t e = 0; e < 3; e++) {
+                uint32_t a = mesh->indices[3 * t + e], b = mesh->indices[3 * t + (e + 1) % 3];
+                edges[ne++] = (fit_edge){(uint64_t)(a < b ? a : b) << 32 | (a < b ? b : a), t, e};
+            }
+        }
+        qsort(edges, ne, sizeof *edges, cmp_edge);
+    }
+    size_t np = 9 * (size_t)T + 16 * ne / 2 + s->n;
+    uint64_t *pairs = malloc(sizeof *pairs * (np ? np : 1));
+    if (!pairs) {
+        free(edges);
+        return false;
+    }
+    size_t k = 0;
+    for (uint32_t u = 0; u < s->n; u++)
+        pairs[k++] = (uint64_t)u << 32 | u;
+    for (uint32_t t = 0; t < T; t++) {
+        if (!tri_in[t])
+            continue;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                pairs[k++] = (uint64_t)uidx[mesh->indices[3 * t + i]] << 32 | (uint32_t)uidx[mesh->indices[3 * t + j]];
+    }
+    /* Stencil q of edge pair e: vertices (i, j, k, l). */
+    for (size_t e = 0; e + 1 < ne; e++) {
+        if (edges[e].key != edges[e + 1].key || (e + 2 < ne && edges[e + 2].key == edges[e].key) ||
+            (e > 0 && edges[e - 1].key == edges[e].key))
+            continue; /* boundary or non-manifold edge */
+        const uint32_t *t1 = &mesh->indices[3 * edges[e].tri], *t2 = &mesh->indices[3 * edges[e + 1].tri];
+        uint32_t q[2] = {t1[(edges[e].corner + 2) % 3], t2[(edges[e + 1].corner + 2) % 3]};
+        uint32_t v[4] = {t1[edges[e].corner], t1[(edges[e].corner + 1) % 3], q[0], q[1]};
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                pairs[k++] = (uint64_t)uidx[v[i]] << 32 | (uint32_t)uidx[v[j]];
+    }
+    bool ok = csr_from_pairs(&s->a, s->n, pairs, k);
+    free(pairs);
+    s->anchor = calloc(s->n ? s->n : 1, sizeof *s->anchor);
+    s->diag_inv = malloc(sizeof *s->diag_inv * (s->n ? s->n : 1));
+    size_t nst = 0;
+    for (uint32_t t = 0; t < T; t++)
+        if (tri_in[t])
+            nst += per;
+    s->tris = malloc(sizeof *s->tris * (nst ? nst : 1));
+    if (!ok || !s->anchor || !s->diag_inv || !s->tris) {
+        free(edges);
+        return false;
+    }
+    /* Mass over the visible sample triangles, in triangle order. */
+    for (uint32_t t = 0; t < T; t++) {
+        if (!tri_in[t])
+            continue;
+        const uint32_t *c = &mesh->indices[3 * t];
+        uint32_t u[3] = {(uint32_t)uidx[c[0]], (uint32_t)uidx[c[1]], (uint32_t)uidx[c[2]]};
+        double area = tri_area(mesh->positions, c);
+        for (int i = 0; i < 3; i++)
+            s->anchor[u[i]] += PRT_FIT_ANCHOR * area / 3;
+        for (uint32_t local = 0; local < per; local++) {
+            const uint32_t *f = &sm->mesh.indices[3 * ((size_t)t * per + local)];
+            if (!sample_ok[f[0]] || !sample_ok[f[1]] || !sample_ok[f[2]])
+                continue;
+            double beta[3][3]; /* beta[a][i]: corner a, coarse vertex i */
+            prt_fit_child_bary(sm->levels, local, beta);
+            double fa = tri_area(sm->mesh.positions, f) / 12;
+            fit_sample_tri *st = &s->tris[s->tri_count++];
+            for (int i = 0; i < 3; i++) {
+                st->u[i] = u[i];
+                st->sample[i] = f[i];
+                double si = beta[0][i] + beta[1][i] + beta[2][i];
+                for (int a = 0; a < 3; a++)
+                    st->w[i][a] = fa * (beta[a][i] + si);
+                for (int j = 0; j < 3; j++) {
+                    double sj = beta[0][j] + beta[1][j] + beta[2][j];
+                    double d = beta[0][i] * beta[0][j] + beta[1][i] * beta[1][j] + beta[2][i] * beta[2][j];
+                    *csr_at(&s->a, u[i], u[j]) += fa * (d + si * sj);
+                }
+            }
+        }
+    }
+    /* Regulariser: weight (area1 + area2) / 3 per interior edge. */
+    for (size_t e = 0; e + 1 < ne; e++) {
+        if (edges[e].key != edges[e + 1].key || (e + 2 < ne && edges[e + 2].key == edges[e].key) ||
+            (e > 0 && edges[e - 1].key == edges[e].key))
+            continue;
+        const uint32_t *t1 = &mesh->indices[3 * edges[e].tri], *t2 = &mesh->indices[3 * edges[e + 1].tri];
+        uint32_t v[4] = {t1[edges[e].corner], t1[(edges[e].corner + 1) % 3], t1[(edges[e].corner + 2) % 3],
+                         t2[(edges[e + 1].corner + 2) % 3]};
+        double coef[3];
+        if (!unfold(mesh->positions, v[0], v[1], v[2], v[3], coef))
+            continue;
+        double w = smoothness * (tri_area(mesh->positions, t1) + tri_area(mesh->positions, t2)) / 3;
+        double cv[4] = {-coef[0], -coef[1], -coef[2], 1};
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                *csr_at(&s->a, (uint32_t)uidx[v[i]], (uint32_t)uidx[v[j]]) += w * cv[i] * cv[j];
+    }
+    free(edges);
+    for (uint32_t u = 0; u < s->n; u++) {
+        double *d = csr_at(&s->a, u, u);
+        if (!(s->anchor[u] > 0) && !(*d > 0))
+            s->anchor[u] = 1; /* a vertex of no triangle keeps its sample */
+        *d += s->anchor[u];
+        s->diag_inv[u] = 1 / *d;
+    }
+    return true;
+}
+
+/* q = A p for FIT_BLOCK columns. */
+static void matvec(const fit_csr *a, const double *p, double *q)
+{
+    for (uint32_t i = 0; i < a->n; i++) {
+        double acc[FIT_BLOCK] = {0};
+        for (uint32_t k = a->start[i]; k < a->start[i + 1]; k++) {
+            const double v = a->val[k], *pc = p + (size_t)a->col[k] * FIT_BLOCK;
+            for (int c = 0; c < FIT_BLOCK; c++)
+                acc[c] += v * pc[c];
+        }
+        memcpy(q + (size_t)i * FIT_BLOCK, acc, sizeof acc);
+    }
+}
+
+typedef struct fit_block_result {
+    int iterations;
+    double residual;
+} fit_block_result;
+
+/* Solves columns [FIT_BLOCK block, +FIT_BLOCK) of one field. */
+static void solve_block(void *user, int thread, size_t block)
+{
+    fit_system *s = user;
+    const size_t n = s->n, W = FIT_BLOCK, c0 = block * W;
+    const int nc = (int)(s->len - c0 < W ? s->len - c0 : W);
+    double *x = s->scratch + (size_t)thread * 6 * n * W, *b = x + n * W, *r = b + n * W, *z = r + n * W,
+           *p = z + n * W, *q = p + n * W;
+    memset(b, 0, sizeof *b * n * W);
+    memset(x, 0, sizeof *x * n * W);
+    /* x0 = 0 (the result leans on no start); b = M_fs f + anchor y. */
+    for (size_t u = 0; u < n; u++) {
+        const float *y = row_of(&s->fine, s->vertex[u]);
+        for (int c = 0; c < nc; c++)
+            b[u * W + c] = s->anchor[u] * y[c0 + c];
+    }
+    for (size_t k = 0; k < s->tri_count; k++) {
+        const fit_sample_tri *t = &s->tris[k];
+        const float *f[3] = {row_of(&s->fine, t->sample[0]), row_of(&s->fine, t->sample[1]),
+                             row_of(&s->fine, t->sample[2])};
+        for (int i = 0; i < 3; i++)
+            for (int c = 0; c < nc; c++)
+                b[t->u[i] * W + c] += t->w[i][0] * f[0][c0 + c] + t->w[i][1] * f[1][c0 + c] + t->w[i][2] * f[2][c0 + c];
+    }
+    matvec(&s->a, x, q);
+    double bb[FIT_BLOCK] = {0}, rz[FIT_BLOCK] = {0}, rr[FIT_BLOCK] = {0};
+    for (size_t u = 0; u < n; u++)
+        for (int c = 0; c < FIT_BLOCK; c++) {
+            size_t i = u * W + c;
+            r[i] = b[i] - q[i];
+            z[i] = s->diag_inv[u] * r[i];
+            p[i] = z[i];
+            bb[c] += b[i] * b[i];
+            rz[c] += r[i] * z[i];
+            rr[c] += r[i] * r[i];
+        }
+    bool done[FIT_BLOCK];
+    int iters = 0;
+    for (int c = 0; c < FIT_BLOCK; c++)
+        done[c] = c >= nc || rr[c] <= PRT_FIT_CG_TOLERANCE * PRT_FIT_CG_TOLERANCE * bb[c];
+    for (; iters < PRT_FIT_CG_MAX_ITERATIONS; iters++) {
+        bool all = true;
+        for (int c = 0; c < FIT_BLOCK; c++)
+            all = all && done[c];
+        if (all)
+            break;
+        matvec(&s->a, p, q);
+        double pq[FIT_BLOCK] = {0};
+        for (size_t u = 0; u < n; u++)
+            for (int c = 0; c < FIT_BLOCK; c++)
+                pq[c] += p[u * W + c] * q[u * W + c];
+        double alpha[FIT_BLOCK], rz2[FIT_BLOCK] = {0};
+        for (int c = 0; c < FIT_BLOCK; c++)
+            alpha[c] = done[c] || !(pq[c] > 0) ? 0 : rz[c] / pq[c];
+        for (int c = 0; c < FIT_BLOCK; c++)
+            rr[c] = 0;
+        for (size_t u = 0; u < n; u++)
+            for (int c = 0; c < FIT_BLOCK; c++) {
+                size_t i = u * W + c;
+                x[i] += alpha[c] * p[i];
+                r[i] -= alpha[c] * q[i];
+                z[i] = s->diag_inv[u] * r[i];
+                rz2[c] += r[i] * z[i];
+                rr[c] += r[i] * r[i];
+            }
+        double beta[FIT_BLOCK];
+        for (int c = 0; c < FIT_BLOCK; c++) {
+            if (!done[c] && (rr[c] <= PRT_FIT_CG_TOLERANCE * PRT_FIT_CG_TOLERANCE * bb[c] || alpha[c] == 0))
+                done[c] = true;
+            beta[c] = done[c] || !(rz[c] > 0) ? 0 : rz2[c] / rz[c];
+            rz[c] = rz2[c];
+        }
+        for (size_t u = 0; u < n; u++)
+            for (int c = 0; c < FIT_BLOCK; c++)
+                p[u * W + c] = z[u * W + c] + beta[c] * p[u * W + c];
+    }
+    double worst = 0;
+    for (int c = 0; c < nc; c++)
+        if (bb[c] > 0 && sqrt(rr[c] / bb[c]) > worst)
+            worst = sqrt(rr[c] / bb[c]);
+    for (size_t u = 0; u < n; u++)
+        for (int c = 0; c < nc; c++)
+            s->out[u * s->len + c0 + c] = (float)x[u * W + c];
+    /* Per-block figures, combined by the caller (max: order-free). */
+    fit_block_result *res = (fit_block_result *)(s->scratch + (size_t)s->threads * 6 * n * W) + block;
+    res->iterations = iters;
+    res->residual = worst;
+}
+
+/* Fits one field: out rows (slot, len as fine's) of the coarse vertices
+ * with uidx >= 0. */
+static bool fit_field(const prt_scene *mesh, const prt_fit_samples *sm, const fit_rows *fine, const int32_t *uidx,
+                      uint32_t n, const uint8_t *tri_in, const uint8_t *sample_ok, float smoothness, int threads,
+                      float *out, int *iterations, double *residual)
+{
+    fit_system s = {.n = n, .fine = *fine, .len = fine->len, .out = out, .threads = threads};
+    s.vertex = malloc(sizeof *s.vertex * (n ? n : 1));
+    if (!s.vertex)
+        return false;
+    for (uint32_t v = 0; v < mesh->vertex_count; v++)
+        if (uidx[v] >= 0)
+            s.vertex[uidx[v]] = v;
+    bool ok = system_build(&s, mesh, sm, uidx, tri_in, sample_ok, smoothness);
+    size_t blocks = (s.len + FIT_BLOCK - 1) / FIT_BLOCK;
+    if (ok && n) {
+        size_t words = (size_t)threads * 6 * n * FIT_BLOCK;
+        s.scratch = malloc(sizeof(double) * words + sizeof(fit_block_result) * blocks);
+        ok = s.scratch != NULL;
+        if (ok) {
+            prt_parallel_for(threads, blocks, solve_block, &s, NULL, NULL);
+            const fit_block_result *res = (const fit_block_result *)(s.scratch + words);
+            for (size_t k = 0; k < blocks; k++) {
+                if (res[k].iterations > *iterations)
+                    *iterations = res[k].iterations;
+                if (res[k].residual > *residual)
+                    *residual = res[k].residual;
+            }
+        }
+    }
+    system_free(&s);
+    return ok;
+}
+
+bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, const prt_bake_fit_params *fp,
+                           int threads, prt_transfer *out, prt_bake_fit_stats *fs)
+{
+    const uint32_t V = mesh->vertex_count, T = mesh->triangle_count, Vs = sm->mesh.vertex_count;
+    int32_t *uidx = malloc(sizeof *uidx * (V ? V : 1));
+    uint8_t *tri_in = malloc(T ? T : 1), *ok_s = malloc(Vs ? Vs : 1);
+    bool ok = uidx && tri_in && ok_s;
+    for (int k = 0; ok && k < sm->count; k++) {
+        const prt_transfer *ft = &sm->t[k];
+        prt_transfer *t = &out[k];
+        *t = *ft;
+        t->diffuse = NULL;
+        t->glossy = NULL;
+        t->glossy_slot = NULL;
+        t->vertex_count = V;
+        const size_t n2 = (size_t)ft->order * ft->order, dl = (size_t)ft->channels * n2, gl = dl * n2;
+        t->glossy_count = 0;
+        t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
+        ok = t->glossy_slot != NULL;
+        for (uint32_t v = 0; ok && v < V; v++)
+            t->glossy_slot[v] = ft->glossy_slot[v] >= 0 ? (int32_t)t->glossy_count++ : -1;
+        t->diffuse = malloc(sizeof(float) * V * dl + 1);
+        t->glossy = t->glossy_count ? malloc(sizeof(float) * t->glossy_count * gl) : NULL;
+        ok = ok && t->diffuse && (!t->glossy_count || t->glossy);
+        /* Diffuse: every vertex, every triangle, samples not buried. */
+        for (uint32_t v = 0; ok && v < V; v++)
+            uidx[v] = (int32_t)v;
+        if (ok) {
+            memset(tri_in, 1, T);
+            for (uint32_t v = 0; v < Vs; v++)
+                ok_s[v] = sm->buried[v] == 0;
+            fit_rows rows = {ft->diffuse, NULL, dl};
+            ok = fit_field(mesh, sm, &rows, uidx, V, tri_in, ok_s, fp->smoothness, threads, t->diffuse,
+                           &fs->cg_iterations, &fs->cg_residual);
+        }
+        if (ok && t->glossy_count) {
+            for (uint32_t v = 0; v < V; v++)
+                uidx[v] = t->glossy_slot[v];
+            for (uint32_t f = 0; f < T; f++) {
+                const uint32_t *c = &mesh->indices[3 * f];
+                tri_in[f] = uidx[c[0]] >= 0 && uidx[c[1]] >= 0 && uidx[c[2]] >= 0;
+            }
+            for (uint32_t v = 0; v < Vs; v++)
+                ok_s[v] = sm->buried[v] == 0 && ft->glossy_slot[v] >= 0;
+            fit_rows rows = {ft->glossy, ft->glossy_slot, gl};
+            ok = fit_field(mesh, sm, &rows, uidx, t->glossy_count, tri_in, ok_s, fp->smoothness, threads,
+                           t->glossy, &fs->cg_iterations, &fs->cg_residual);
+        }
+    }
+    free(uidx);
+    free(tri_in);
+    free(ok_s);
+    return ok;
+}
+
+/* Vertex sampling from samples: the coarse vertices' own rows. */
+static bool take_vertices(const prt_scene *mesh, const prt_fit_samples *sm, prt_transfer *out)
+{
+    const uint32_t V = mesh->vertex_count;
+    for (int k = 0; k < sm->count; k++) {
+        const prt_transfer *ft = &sm->t[k];
+        prt_transfer *t = &out[k];
+        *t = *ft;
+        t->vertex_count = V;
+        const size_t n2 = (size_t)ft->order * ft->order, dl = (size_t)ft->channels * n2, gl = dl * n2;
+        t->glossy_count = 0;
+        t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
+        t->diffuse = malloc(sizeof(float) * V * dl + 1);
+        if (!t->glossy_slot || !t->diffuse)
+            return false;
+        for (uint32_t v = 0; v < V; v++)
+            t->glossy_slot[v] = ft->glossy_slot[v] >= 0 ? (int32_t)t->glossy_count++ : -1;
+        memcpy(t->diffuse, ft->diffuse, sizeof(float) * V * dl);
+        t->glossy = t->glossy_count ? malloc(sizeof(float) * t->glossy_count * gl) : NULL;
+        if (t->glossy_count && !t->glossy)
+            return false;
+        for (uint32_t v = 0; v < V; v++)
+            if (t->glossy_slot[v] >= 0)
+                memcpy(t->glossy + t->glossy_slot[v] * gl, ft->glossy + ft->glossy_slot[v] * gl, sizeof(float) * gl);
+    }
+    return true;
+}
+
+/* ---- The driver ----------------------------------------------------------- */
+
+/* Maps one sub-bake's progress into its share of the whole. */
+typedef struct fit_progress {
+    const prt_bake_params *outer;
+    double base, span;
+    char stage[64];
+    const char *prefix;
+} fit_progress;
+
+static void forward_progress(void *user, const prt_bake_progress *p)
+{
+    fit_progress *fp = user;
+    prt_bake_progress q = *p;
+    q.fraction = fp->base + fp->span * p->fraction;
+    snprintf(fp->stage, sizeof fp->stage, "%s%s", fp->prefix, p->stage);
+    q.stage = fp->stage;
+    fp->outer->progress(fp->outer->progress_user, &q);
+}
+
+static void samples_free(prt_fit_samples *s)
+{
+    prt_fit_mesh_free(&s->mesh);
+    for (int k = 0; k < s->count; k++)
+        prt_transfer_free(&s->t[k]);
+    free(s->buried);
+    memset(s, 0, sizeof *s);
+}
+
+static void add_stats(prt_bake_stats *sum, const prt_bake_stats *st)
+{
+    sum->rays += st->rays;
+    sum->build_seconds += st->build_seconds;
+    sum->bake_points = st->bake_points;
+    sum->glossy_vertices = st->glossy_vertices;
+    if (st->hit_bytes > sum->hit_bytes)
+        sum->hit_bytes = st->hit_bytes;
+    sum->retraced = sum->retraced || st->retraced;
+    sum->threads = st->threads;
+    sum->buried_points = st->buried_points;
+    sum->buried_moved = st->buried_moved;
+    sum->loose_vertices = st->loose_vertices;
+}
+
+/* Bakes mesh subdivided `levels` times into s. */
+static bool bake_samples(const prt_scene *mesh, int levels, const prt_bake_params *params, fit_progress *prog,
+                         prt_fit_samples *s, prt_bake_stats *sum, prt_error *err)
+{
+    memset(s, 0, sizeof *s);
+    s->levels = levels;
+    if (!prt_fit_mesh_clone(&s->mesh, mesh, err) || !prt_scene_subdivide(&s->mesh, levels, err))
+        return false;
+    s->buried = calloc(s->mesh.vertex_count + 1, 1);
+    if (!s->buried)
+        return prt_fail(err, "bake: out of memory");
+    prt_bake_params p = *params;
+    p.buried = s->buried;
+    if (params->progress) {
+        p.progress = forward_progress;
+        p.progress_user = prog;
+    }
+    prt_bake_stats st;
+    if (!prt_bake(&s->mesh, &p, s->t, &st, err))
+        return false;
+    s->count = prt_bake_policy_count(params);
+    add_stats(sum, &st);
+    return true;
+}
+
+bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_bake_fit_params *fit,
+                     prt_transfer *out, prt_bake_stats *stats, prt_bake_fit_stats *fstats, prt_error *err)
+{
+    prt_bake_params defaults = {0};
+    prt_bake_fit_params fdef = {0};
+    prt_bake_fit_stats fsdummy = {0};
+    if (!params)
+        params = &defaults;
+    if (!fit)
+        fit = &fdef;
+    if (!fstats)
+        fstats = &fsdummy;
+    bool want_buried = fstats->want_buried;
+    memset(fstats, 0, sizeof *fstats);
+    prt_bake_stats sum = {0};
+    const int nout = prt_bake_policy_count(params);
+    for (int i = 0; i < nout; i++)
+        memset(&out[i], 0, sizeof out[i]);
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    if (fit->fit != PRT_FIT_VERTEX && fit->fit != PRT_FIT_LEAST_SQUARES)
+        return prt_fail(err, "bake: unknown fit %d", fit->fit);
+    const int levels = fit->sample_levels ? fit->sample_levels : PRT_FIT_DEFAULT_SAMPLE_LEVELS;
+    const int depth_max = fit->adaptive > 0 ? (fit->max_depth ? fit->max_depth : PRT_FIT_DEFAULT_DEPTH) : 0;
+    if (levels < 1 || levels > PRT_FIT_MAX_SAMPLE_LEVELS)
+        return prt_fail(err, "bake: %d sample levels is outside 1..%d", levels, PRT_FIT_MAX_SAMPLE_LEVELS);
+    if (depth_max < 0 || depth_max > PRT_FIT_MAX_DEPTH)
+        return prt_fail(err, "bake: refinement depth %d is outside 1..%d", depth_max, PRT_FIT_MAX_DEPTH);
+    if (!(fit->adaptive >= 0) || !(fit->smoothness >= 0) || !isfinite(fit->adaptive) || !isfinite(fit->smoothness))
+        return prt_fail(err, "bake: the refinement threshold and smoothness must be finite and >= 0");
+    const bool ls = fit->fit == PRT_FIT_LEAST_SQUARES;
+    const int threads = params->threads > 0 ? params->threads : prt_parallel_default_threads();
+    double t0 = prt_now_seconds();
+    fstats->input_vertices = scene->vertex_count;
+
+    if (!ls && depth_max == 0) {
+        /* Plain vertex sampling: the bake as it is. */
+        bool ok;
+        if (want_buried) {
+            fstats->buried = calloc(scene->vertex_count + 1, 1);
+            if (!fstats->buried)
+                return prt_fail(err, "bake: out of memory");
+        }
+        prt_bake_params p = *params;
+        p.buried = fstats->buried;
+        ok = prt_bake(scene, &p, out, stats, err);
+        fstats->sample_points = scene->vertex_count;
+        if (!ok) {
+            free(fstats->buried);
+            fstats->buried = NULL;
+        }
+        return ok;
+    }
+
+    prt_scene mesh = {0};
+    prt_fit_samples sm = {0};
+    bool ok = prt_fit_mesh_clone(&mesh, scene, err);
+    fit_progress prog = {.outer = params};
+    char prefix[48] = "";
+    /* Progress: each round's bake an equal share (the last one two). */
+    const double rounds = depth_max + 1;
+    for (int round = 0; ok; round++) {
+        bool last = round == depth_max;
+        int lv = ls ? levels : last ? 0 : 1;
+        if (depth_max)
+            snprintf(prefix, sizeof prefix, "refine %d/%d: %s", round + 1, depth_max + 1, lv ? "samples, " : "");
+        else
+            snprintf(prefix, sizeof prefix, "samples: ");
+        prog.prefix = prefix;
+        prog.base = round / rounds;
+        prog.span = last ? 1 - prog.base : 1 / rounds;
+        if (!bake_samples(&mesh, lv, params, &prog, &sm, &sum, err)) {
+            ok = false;
+            break;
+        }
+        fstats->sample_points = sm.mesh.vertex_count;
+        uint32_t split = 0;
+        if (!last) {
+            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, &split, err)) {
+                ok = false;
+                break;
+            }
+            if (split)
+                fstats->depth = round + 1;
+            else
+                last = true; /* nothing to split: these samples serve the fit */
+        }
+        if (last) {
+            /* The refined mesh has its samples in sm (or, vertex fit at the
+             * last round, is itself sm's mesh at level 0). */
+            double tf = prt_now_seconds();
+            ok = ls ? prt_fit_least_squares(&mesh, &sm, fit, threads, out, fstats) : take_vertices(&mesh, &sm, out);
+            fstats->fit_seconds = prt_now_seconds() - tf;
+            if (!ok)
+                prt_fail(err, "bake: out of memory fitting %u vertices", mesh.vertex_count);
+            if (ok && want_buried) {
+                fstats->buried = malloc(mesh.vertex_count + 1);
+                ok = fstats->buried != NULL;
+                if (ok)
+                    memcpy(fstats->buried, sm.buried, mesh.vertex_count);
+                else
+                    prt_fail(err, "bake: out of memory");
+            }
+            break;
+        }
+        samples_free(&sm);
+    }
+    samples_free(&sm);
+    if (!ok) {
+        for (int i = 0; i < nout; i++)
+            prt_transfer_free(&out[i]);
+        prt_fit_mesh_free(&mesh);
+        return false;
+    }
+    fstats->added_vertices = mesh.vertex_count - scene->vertex_count;
+    for (int i = 0; i < nout; i++) {
+        out[i].fit = fit->fit;
+        out[i].refined_vertices = fstats->added_vertices;
+        out[i].refine_threshold = depth_max ? fit->adaptive : 0;
+    }
+    /* The refined mesh replaces the scene's (materials and textures stay). */
+    if (fstats->added_vertices || mesh.triangle_count != scene->triangle_count) {
+        prt_scene old = {0};
+        old.positions = scene->positions;
+        old.normals = scene->normals;
+        old.uvs = scene->uvs;
+        old.colors = scene->colors;
+        old.indices = scene->indices;
+        old.vertex_material = scene->vertex_material;
+        scene->vertex_count = mesh.vertex_count;
+        scene->triangle_count = mesh.triangle_count;
+        scene->positions = mesh.positions;
+        scene->normals = mesh.normals;
+        scene->uvs = mesh.uvs;
+        scene->colors = mesh.colors;
+        scene->indices = mesh.indices;
+        scene->vertex_material = mesh.vertex_material;
+        mesh.positions = mesh.normals = mesh.uvs = mesh.colors = NULL;
+        mesh.indices = mesh.vertex_material = NULL;
+        prt_fit_mesh_free(&old);
+    }
+    prt_fit_mesh_free(&mesh);
+    if (stats) {
+        *stats = sum;
+        stats->seconds = prt_now_seconds() - t0;
+        stats->rays_per_second = stats->seconds > 0 ? stats->rays / stats->seconds : 0;
+        stats->glossy_vertices = out[0].glossy_count;
+    }
+    return true;
+}

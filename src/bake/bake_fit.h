@@ -1,0 +1,102 @@
+/* How vertex values are chosen and where vertices go (issue 17): on top of
+ * the per-point bake (bake.h).
+ *
+ * Vertex sampling (PRT_FIT_VERTEX) keeps each vertex's own baked transfer,
+ * which the renderer interpolates linearly across triangles: right at the
+ * vertices, wrong between them where transfer varies inside a triangle.
+ *
+ * Least squares (PRT_FIT_LEAST_SQUARES; Kavan, Bargteil and Sloan, "Least
+ * Squares Vertex Baking", EGSR 2011) bakes sample points inside the
+ * triangles too: the points of the mesh subdivided `sample_levels` times
+ * (prt_scene_subdivide: flat midpoints, interpolated normals, so every
+ * sample is baked like a vertex, with the same ray offsets and buried-point
+ * handling), and picks the vertex values x minimising
+ *     int_S (f_x - f)^2 dA + smoothness E_edge(x) + mu sum_v m_v (x_v - y_v)^2
+ * f_x the linear interpolation of x over the triangles (the renderer's), f
+ * the piecewise-linear interpolation of the samples, y_v the vertex's own
+ * sample, m_v its lumped area (a third of its triangles'), mu =
+ * PRT_FIT_ANCHOR. The integral is exact (products of linear functions on
+ * each sample triangle): the normal equations are A x = b with A the mass
+ * matrix of the vertex hat functions (7 non-zeros a row), one right-hand
+ * side per transfer entry, all sharing A. E_edge (the paper's regulariser)
+ * sums over interior edges the squared difference between a vertex and the
+ * linear extrapolation of its neighbour triangle across the shared edge
+ * (unfolded into one plane), weighted by a third of the two triangles'
+ * area: zero for a linear signal, so the fit still reproduces one exactly.
+ * Sample triangles with a buried corner (bake.h, "Buried points": inside
+ * other geometry, invisible) are left out of the integral, so they never
+ * pull the visible part of a triangle; the anchor ties a vertex with no
+ * visible samples to its own (moved or filled) bake and keeps A
+ * well-conditioned. Solved by Jacobi-preconditioned conjugate gradients per
+ * right-hand side (Wathen 1987: the Jacobi-scaled mass matrix of linear
+ * triangles has its eigenvalues in [1/2, 2] whatever the mesh, so a few
+ * tens of iterations reach 1e-8). Glossy matrices are fitted the same way
+ * over the glossy vertices' triangles.
+ *
+ * Adaptive refinement (adaptive > 0) bakes the mesh's edge midpoints
+ * (one subdivision's samples) and compares each with the mean of its edge's
+ * ends: an edge whose midpoint differs by more than `adaptive` times the
+ * largest transfer norm of the scene (L2 over the entries of a vertex; per
+ * transfer, diffuse and glossy apart) is split. A triangle with two or three
+ * split edges is split into four at its midpoints, one with one split edge
+ * is halved (the split-edge rule: an edge is split for both of its
+ * triangles, so there are no T-junctions). Edges are matched by position, so
+ * seams (vertices duplicated for normals or uvs) split on both sides too.
+ * Repeated up to max_depth rounds or until no edge is split; the refined
+ * mesh replaces the scene's, so it is what the .prt stores and renders.
+ *
+ * The result depends on the scene and parameters only, never on the thread
+ * count: the bakes are deterministic, assembly runs in triangle order, each
+ * right-hand side's solve is independent of the others. */
+#ifndef PRT_BAKE_BAKE_FIT_H
+#define PRT_BAKE_BAKE_FIT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "bake/bake.h"
+
+#define PRT_FIT_DEFAULT_SAMPLE_LEVELS 1
+#define PRT_FIT_MAX_SAMPLE_LEVELS 3
+#define PRT_FIT_DEFAULT_DEPTH 2
+#define PRT_FIT_MAX_DEPTH 8
+/* Weight of the anchor to each vertex's own sample, relative to the mass. */
+#define PRT_FIT_ANCHOR 1e-3
+/* Conjugate gradients: relative residual and iteration cap. */
+#define PRT_FIT_CG_TOLERANCE 1e-8
+#define PRT_FIT_CG_MAX_ITERATIONS 500
+
+typedef struct prt_bake_fit_params {
+    int fit;               /* PRT_FIT_VERTEX or PRT_FIT_LEAST_SQUARES (prtfile/transfer.h) */
+    int sample_levels;     /* least squares: subdivisions of the samples; 0 = default */
+    float smoothness;      /* least squares: weight of E_edge; 0 = none */
+    float adaptive;        /* refinement threshold, relative; 0 = no refinement */
+    int max_depth;         /* refinement rounds at most; 0 = default */
+} prt_bake_fit_params;
+
+typedef struct prt_bake_fit_stats {
+    uint32_t input_vertices;
+    uint32_t added_vertices;   /* by refinement */
+    int depth;                 /* refinement rounds that split something */
+    uint32_t sample_points;    /* vertices of the last bake (samples included) */
+    int cg_iterations;         /* most over all right-hand sides */
+    double cg_residual;        /* largest relative residual left */
+    double fit_seconds;        /* assembly and solves */
+    uint8_t *buried;           /* final vertex count entries as prt_bake_params.buried
+                                  (caller frees), when asked for (want_buried) */
+    bool want_buried;
+} prt_bake_fit_stats;
+
+/* Bakes like prt_bake (same params, outputs and ownership; params->buried
+ * is ignored, see fstats->buried), fitting the vertex values and refining
+ * the mesh as fit asks. On success with refinement the scene's mesh
+ * (positions, normals, uvs, colours, indices, vertex materials) is replaced
+ * by the refined one (materials and textures untouched); on failure the
+ * scene is unchanged. fit and fstats may be NULL (vertex sampling). */
+bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_bake_fit_params *fit,
+                     prt_transfer *out, prt_bake_stats *stats, prt_bake_fit_stats *fstats, prt_error *err);
+
+/* "vertex" / "least-squares"; -1 for an unknown name. */
+int prt_fit_parse(const char *name);
+
+#endif

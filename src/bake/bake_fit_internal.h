@@ -1,0 +1,54 @@
+/* What bake_fit.c (the driver and the least-squares fit) and bake_refine.c
+ * (adaptive refinement) share. Not a public header. */
+#ifndef PRT_BAKE_BAKE_FIT_INTERNAL_H
+#define PRT_BAKE_BAKE_FIT_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "bake/bake_fit.h"
+#include "core/error.h"
+#include "prtfile/transfer.h"
+#include "scene/scene.h"
+
+/* A scene whose mesh arrays (positions, normals, uvs, colours, indices,
+ * vertex materials) are its own and whose materials and textures are
+ * another's: the meshes the fit bakes and refines. */
+bool prt_fit_mesh_clone(prt_scene *dst, const prt_scene *src, prt_error *err);
+/* Frees the mesh arrays only and zeroes the struct. */
+void prt_fit_mesh_free(prt_scene *s);
+
+/* The samples of a mesh M: M subdivided `levels` times (prt_scene_subdivide,
+ * which keeps M's vertices first and puts triangle t's 4^levels children at
+ * t 4^levels .. (t + 1) 4^levels - 1, child k of a triangle (c0 c1 c2) being
+ * (c0 m01 m20), (m01 c1 m12), (m20 m12 c2), (m01 m12 m20) for k = 0 .. 3),
+ * baked: transfers, and the buried state of every sample vertex. */
+typedef struct prt_fit_samples {
+    int levels;
+    prt_scene mesh;
+    prt_transfer t[3];
+    int count;
+    uint8_t *buried;
+} prt_fit_samples;
+
+/* Barycentric coordinates (with respect to its coarse triangle) of the
+ * corners of local child `local` (0 .. 4^levels - 1) of a coarse triangle. */
+void prt_fit_child_bary(int levels, uint32_t local, double bary[3][3]);
+/* Local child whose corner `corner` is the midpoint of the coarse edge
+ * (c_corner, c_corner+1). */
+uint32_t prt_fit_midpoint_child(int levels, int corner);
+
+/* Least squares (bake_fit.h): out[0 .. s->count - 1] for mesh from its
+ * samples s (metadata copied, glossy slots renumbered in vertex order);
+ * fs gets the solver's iterations and residual. False when out of memory
+ * (out partly filled: the caller frees it). */
+bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *s, const prt_bake_fit_params *fp,
+                           int threads, prt_transfer *out, prt_bake_fit_stats *fs);
+
+/* Adaptive refinement of mesh from its samples (bake_refine.c): splits the
+ * edges whose midpoints' samples differ from the mean of their ends by more
+ * than threshold (relative), closes the split (bake_fit.h), and replaces
+ * mesh's arrays. *split is the number of edges split (0: mesh unchanged). */
+bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint32_t *split, prt_error *err);
+
+#endif

@@ -1,0 +1,320 @@
+/* The fitted bake (bake/bake_fit.h):
+ * - least squares reproduces a linear signal exactly (any mesh without the
+ *   regulariser, a flat one with it), even with buried samples holding
+ *   garbage (they must not pull the visible vertices);
+ * - adaptive refinement of closed meshes is crack-free: every edge of a
+ *   non-degenerate triangle is shared by exactly two of them (matched by
+ *   position, across the box's unshared face vertices too), the area is
+ *   unchanged, and the vertices went to the shadow boundary;
+ * - the same bits on 1 and 2 threads (least squares + refinement);
+ * - sphere over a plane (test_bake_sphere_plane.c's analytic exit radiance
+ *   a (1 - r^2 h / D^3)) sampled between the vertices: least squares and
+ *   refinement are never worse than vertex sampling, and better. */
+#include "bake/bake_fit.h"
+#include "bake/bake_fit_internal.h"
+#include "test.h"
+#include "test_meshes.h"
+
+/* Linear signal per entry i: c_i + g_i . p. */
+static double linear(int i, const float *p)
+{
+    return 0.3 * i - 0.1 + (0.5 + 0.1 * i) * p[0] - 0.2 * i * p[1] + (1.0 - 0.05 * i) * p[2];
+}
+
+/* Samples of a linear signal on mesh subdivided `levels` times; every
+ * sample flagged in `bury` (a function of the sample index) buried and set
+ * to garbage. */
+static void linear_samples(const prt_scene *mesh, int levels, int n2, bool bury_midpoints, prt_fit_samples *sm)
+{
+    prt_error err;
+    memset(sm, 0, sizeof *sm);
+    sm->levels = levels;
+    CHECK(prt_fit_mesh_clone(&sm->mesh, mesh, &err) && prt_scene_subdivide(&sm->mesh, levels, &err), "%s",
+          err.message);
+    uint32_t V = sm->mesh.vertex_count;
+    sm->count = 1;
+    prt_transfer *t = &sm->t[0];
+    t->order = (int)lround(sqrt(n2));
+    t->channels = 1;
+    t->vertex_count = V;
+    t->diffuse = malloc(sizeof(float) * V * n2);
+    t->glossy_slot = malloc(sizeof(int32_t) * V);
+    sm->buried = calloc(V, 1);
+    for (uint32_t v = 0; v < V; v++) {
+        t->glossy_slot[v] = -1;
+        /* Every third sample that is not a mesh vertex: buried, garbage. */
+        bool bad = bury_midpoints && v >= mesh->vertex_count && v % 3 == 0;
+        sm->buried[v] = bad ? 1 : 0;
+        for (int i = 0; i < n2; i++)
+            t->diffuse[(size_t)v * n2 + i] = bad ? 1e3f : (float)linear(i, &sm->mesh.positions[3 * v]);
+    }
+}
+
+static void samples_free(prt_fit_samples *sm)
+{
+    prt_fit_mesh_free(&sm->mesh);
+    prt_transfer_free(&sm->t[0]);
+    free(sm->buried);
+}
+
+static void check_linear(const char *what, const prt_scene *mesh, int levels, float smoothness, bool bury)
+{
+    const int n2 = 9;
+    prt_fit_samples sm;
+    linear_samples(mesh, levels, n2, bury, &sm);
+    prt_bake_fit_params fp = {.fit = PRT_FIT_LEAST_SQUARES, .smoothness = smoothness};
+    prt_bake_fit_stats fs = {0};
+    prt_transfer out = {0};
+    CHECK(prt_fit_least_squares(mesh, &sm, &fp, 2, &out, &fs), "%s: fit", what);
+    double worst = 0;
+    for (uint32_t v = 0; out.diffuse && v < mesh->vertex_count; v++)
+        for (int i = 0; i < n2; i++) {
+            double want = linear(i, &mesh->positions[3 * v]);
+            double e = fabs(out.diffuse[(size_t)v * n2 + i] - want) / (1 + fabs(want));
+            worst = fmax(worst, e);
+        }
+    printf("%s: worst relative error %.3g, %d CG iterations, residual %.2g\n", what, worst, fs.cg_iterations,
+           fs.cg_residual);
+    /* Exact in exact arithmetic. Left: float storage (6e-8) and the CG
+     * tolerance (1e-8 relative residual) times the condition number of the
+     * Jacobi-scaled system, at most ~2 / PRT_FIT_ANCHOR = 2000 (the anchor
+     * bounds the smallest eigenvalue, Wathen's bound the largest): 2e-5. */
+    CHECK(worst < 1e-4, "%s: linear signal reproduced (worst %.3g)", what, worst);
+    CHECK(fs.cg_iterations > 0 && fs.cg_iterations < PRT_FIT_CG_MAX_ITERATIONS, "%s: CG converged (%d)", what,
+          fs.cg_iterations);
+    prt_transfer_free(&out);
+    samples_free(&sm);
+}
+
+/* A closed scene: a sphere (radius 1, centre height 2) over a box whose top
+ * face is the plane y = 0. */
+static void sphere_over_box(prt_scene *s, int cells)
+{
+    tm_begin(s, 2);
+    tm_material(s, 0, 0.8f, 0, 0);
+    tm_material(s, 1, 0.3f, 0, 0);
+    double bc[3] = {0, -5, 0};
+    tm_box(s, bc, 5, 0, cells, 0);
+    double c[3] = {0, 2, 0};
+    tm_sphere(s, c, 1, 0, 12, 24, 0, 1);
+    /* Close the sphere's seam exactly: sin(2 pi) leaves -2e-16, not 0. */
+    for (size_t k = 0; k < 3 * (size_t)s->vertex_count; k++)
+        if (fabsf(s->positions[k]) < 1e-6f)
+            s->positions[k] = 0;
+    tm_bounds(s);
+}
+
+static double tri_area3(const float *p, const uint32_t *c)
+{
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = (double)p[3 * c[1] + k] - p[3 * c[0] + k];
+        e2[k] = (double)p[3 * c[2] + k] - p[3 * c[0] + k];
+    }
+    double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2], z = e1[0] * e2[1] - e1[1] * e2[0];
+    return 0.5 * sqrt(x * x + y * y + z * z);
+}
+
+typedef struct pos_edge {
+    float a[3], b[3];
+} pos_edge;
+
+static int cmp_pos_edge(const void *x, const void *y)
+{
+    return memcmp(x, y, sizeof(pos_edge));
+}
+
+/* Every edge of a non-degenerate triangle, as a pair of positions, is
+ * shared by exactly two such triangles. Returns the edges used once or
+ * more than twice. */
+static long unshared_edges(const prt_scene *s)
+{
+    pos_edge *e = calloc(3 * (size_t)s->triangle_count + 1, sizeof *e);
+    size_t n = 0;
+    for (uint32_t t = 0; t < s->triangle_count; t++) {
+        const uint32_t *c = &s->indices[3 * t];
+        if (!(tri_area3(s->positions, c) > 1e-12))
+            continue;
+        for (int k = 0; k < 3; k++) {
+            const float *p = &s->positions[3 * c[k]], *q = &s->positions[3 * c[(k + 1) % 3]];
+            bool swap = memcmp(p, q, 12) > 0;
+            memcpy(e[n].a, swap ? q : p, 12);
+            memcpy(e[n].b, swap ? p : q, 12);
+            for (int j = 0; j < 3; j++) { /* -0 = +0 for memcmp */
+                e[n].a[j] += 0.0f;
+                e[n].b[j] += 0.0f;
+            }
+            n++;
+        }
+    }
+    qsort(e, n, sizeof *e, cmp_pos_edge);
+    long bad = 0;
+    for (size_t i = 0; i < n;) {
+        size_t j = i;
+        while (j < n && cmp_pos_edge(&e[i], &e[j]) == 0)
+            j++;
+        bad += j - i != 2;
+        i = j;
+    }
+    free(e);
+    return bad;
+}
+
+static double total_area(const prt_scene *s)
+{
+    double a = 0;
+    for (uint32_t t = 0; t < s->triangle_count; t++)
+        a += tri_area3(s->positions, &s->indices[3 * t]);
+    return a;
+}
+
+/* Shadowed exit radiance under a constant environment 1 at plane point q
+ * (y = 0), from the transfer interpolated in the box-top triangle holding
+ * q; NAN where none does. */
+static double interpolated_exit(const prt_scene *s, const prt_transfer *t, double x, double z)
+{
+    int n2 = t->order * t->order;
+    for (uint32_t f = 0; f < s->triangle_count; f++) {
+        const uint32_t *c = &s->indices[3 * f];
+        const float *p0 = &s->positions[3 * c[0]], *p1 = &s->positions[3 * c[1]], *p2 = &s->positions[3 * c[2]];
+        if (p0[1] != 0 || p1[1] != 0 || p2[1] != 0 || s->vertex_material[c[0]] != 0)
+            continue;
+        double d = (p1[0] - p0[0]) * (p2[2] - p0[2]) - (p2[0] - p0[0]) * (p1[2] - p0[2]);
+        if (d == 0)
+            continue;
+        double u = ((x - p0[0]) * (p2[2] - p0[2]) - (p2[0] - p0[0]) * (z - p0[2])) / d;
+        double v = ((p1[0] - p0[0]) * (z - p0[2]) - (x - p0[0]) * (p1[2] - p0[2])) / d;
+        if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9)
+            continue;
+        double w[3] = {1 - u - v, u, v}, e = 0;
+        for (int k = 0; k < 3; k++)
+            e += w[k] * t->diffuse[(size_t)c[k] * n2];
+        return 0.8 * e * 2 * sqrt(M_PI);
+    }
+    return NAN;
+}
+
+/* RMS error of the shadowed exit radiance on a 41 x 41 grid of plane points
+ * within |x|, |z| <= 4 (the shadow and its edge), against the analytic value. */
+static double plane_rms(const prt_scene *s, const prt_transfer *t)
+{
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i <= 40; i++)
+        for (int j = 0; j <= 40; j++) {
+            double x = -4 + 0.2 * i + 0.0123, z = -4 + 0.2 * j + 0.0071; /* off the vertices */
+            double D2 = x * x + 4 + z * z, want = 0.8 * (1 - 2 / (D2 * sqrt(D2)));
+            double got = interpolated_exit(s, t, x, z);
+            if (isnan(got))
+                continue;
+            sum += (got - want) * (got - want);
+            n++;
+        }
+    CHECK(n == 41 * 41, "every grid point lies on the plane (%d)", n);
+    return sqrt(sum / (n ? n : 1));
+}
+
+static bool same_bits(const prt_transfer *a, const prt_transfer *b)
+{
+    size_t n2 = (size_t)a->order * a->order;
+    return a->vertex_count == b->vertex_count && a->glossy_count == b->glossy_count &&
+           memcmp(a->diffuse, b->diffuse, sizeof(float) * a->vertex_count * a->channels * n2) == 0 &&
+           (!a->glossy_count ||
+            memcmp(a->glossy, b->glossy, sizeof(float) * a->glossy_count * a->channels * n2 * n2) == 0);
+}
+
+int main(void)
+{
+    /* Linear reproduction. */
+    prt_scene flat;
+    tm_begin(&flat, 1);
+    double o[3] = {-1, 0, -1}, u[3] = {0, 0, 2}, v[3] = {2, 0.5, 0};
+    tm_quad(&flat, o, u, v, 6, 0);
+    tm_bounds(&flat);
+    check_linear("flat, L = 1", &flat, 1, 0, false);
+    check_linear("flat, L = 2, smoothness 1", &flat, 2, 1.0f, false);
+    check_linear("flat, L = 1, buried garbage samples", &flat, 1, 0, true);
+    check_linear("flat, L = 2, smoothness 0.1, buried garbage samples", &flat, 2, 0.1f, true);
+    tm_free(&flat);
+    prt_scene sph;
+    tm_begin(&sph, 1);
+    double c0[3] = {0, 0, 0};
+    tm_sphere(&sph, c0, 1, 0, 8, 16, 0, 0);
+    tm_bounds(&sph);
+    check_linear("sphere, L = 2, buried garbage samples", &sph, 2, 0, true);
+    tm_free(&sph);
+
+    /* Sphere over a box: vertex sampling, least squares, refinement. */
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), .order = 3, .samples = 512,
+                          .threads = 2, .seed = 5};
+    prt_error err;
+    double rms[4] = {0};
+    const char *name[4] = {"vertex", "least squares", "adaptive", "adaptive + least squares"};
+    const prt_bake_fit_params fits[4] = {
+        {.fit = PRT_FIT_VERTEX},
+        {.fit = PRT_FIT_LEAST_SQUARES},
+        {.fit = PRT_FIT_VERTEX, .adaptive = 0.03f, .max_depth = 2},
+        {.fit = PRT_FIT_LEAST_SQUARES, .adaptive = 0.03f, .max_depth = 2},
+    };
+    uint32_t verts[4] = {0};
+    for (int k = 0; k < 4; k++) {
+        prt_scene s;
+        sphere_over_box(&s, 8);
+        uint32_t v0 = s.vertex_count;
+        double area0 = total_area(&s);
+        long bad0 = unshared_edges(&s);
+        prt_transfer t;
+        prt_bake_fit_stats fs = {0};
+        bool ok = prt_bake_fitted(&s, &bp, &fits[k], &t, NULL, &fs, &err);
+        CHECK(ok, "%s: %s", name[k], err.message);
+        if (!ok) {
+            tm_free(&s);
+            continue;
+        }
+        verts[k] = s.vertex_count;
+        rms[k] = plane_rms(&s, &t);
+        printf("%s: %u vertices (%u added), plane RMS error %.5f\n", name[k], s.vertex_count, fs.added_vertices,
+               rms[k]);
+        CHECK(t.fit == fits[k].fit && t.refined_vertices == s.vertex_count - v0, "%s: fit recorded", name[k]);
+        if (fits[k].adaptive > 0) {
+            CHECK(bad0 == 0, "the input is closed (%ld unshared edges)", bad0);
+            long bad = unshared_edges(&s);
+            CHECK(bad == 0, "%s: crack-free, %ld edges not shared by exactly two triangles", name[k], bad);
+            CHECK(fabs(total_area(&s) - area0) < 1e-5 * area0, "%s: area unchanged", name[k]);
+            CHECK(fs.added_vertices > 0 && s.vertex_count < 2 * v0, "%s: refined, and only in places (%u -> %u)",
+                  name[k], v0, s.vertex_count);
+            /* The added vertices are near the shadow, not on the box's sides. */
+            uint32_t near = 0;
+            for (uint32_t w = v0; w < s.vertex_count; w++) {
+                const float *p = &s.positions[3 * w];
+                near += p[1] > -0.01f && p[0] * p[0] + p[2] * p[2] < 25;
+            }
+            CHECK(near * 2 > fs.added_vertices, "%s: %u of %u added vertices on the shadowed top", name[k], near,
+                  fs.added_vertices);
+            /* Determinism: 1 thread gives the same bits. */
+            prt_scene s1;
+            sphere_over_box(&s1, 8);
+            prt_bake_params b1 = bp;
+            b1.threads = 1;
+            prt_transfer t1;
+            CHECK(prt_bake_fitted(&s1, &b1, &fits[k], &t1, NULL, NULL, &err), "%s", err.message);
+            CHECK(s1.vertex_count == s.vertex_count &&
+                      memcmp(s1.positions, s.positions, 12 * (size_t)s.vertex_count) == 0 &&
+                      memcmp(s1.indices, s.indices, 12 * (size_t)s.triangle_count) == 0,
+                  "%s: the same mesh on 1 and 2 threads", name[k]);
+            CHECK(s1.vertex_count == s.vertex_count && same_bits(&t, &t1), "%s: the same bits on 1 and 2 threads",
+                  name[k]);
+            prt_transfer_free(&t1);
+            tm_free(&s1);
+        }
+        prt_transfer_free(&t);
+        tm_free(&s);
+    }
+    /* The interpolation error at the shadow's edge dominates the 512-sample
+     * noise (~0.003 here) on 1 m cells: each method must beat vertex
+     * sampling outright, not within noise. */
+    for (int k = 1; k < 4; k++)
+        CHECK(rms[k] < rms[0], "%s (RMS %.5f) never worse than vertex sampling (%.5f)", name[k], rms[k], rms[0]);
+    CHECK(verts[1] == verts[0], "least squares keeps the vertices");
+    return prt_test_end("test_bake_fit");
+}
