@@ -146,7 +146,8 @@ typedef struct fit_field_view {
     const float *data;
     const int32_t *slot; /* NULL: row = vertex */
     size_t len;
-    double scale;        /* 1 / largest row norm */
+    double scale;        /* 1 / the smallest disagreement that splits */
+    double stderr_;      /* the transfer's RMS standard error per entry */
 } fit_field_view;
 
 static const float *view_row(const fit_field_view *f, uint32_t v)
@@ -156,7 +157,8 @@ static const float *view_row(const fit_field_view *f, uint32_t v)
     return f->slot[v] >= 0 ? f->data + (size_t)f->slot[v] * f->len : NULL;
 }
 
-/* Largest relative disagreement of midpoint m with the mean of a and b. */
+/* Largest disagreement of midpoint m with the mean of a and b, in units of
+ * the smallest that splits (> 1: split). */
 static double midpoint_error(const fit_field_view *fv, int nf, uint32_t a, uint32_t b, uint32_t m)
 {
     double worst = 0;
@@ -204,7 +206,8 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
     for (int k = 0; k < s->count; k++) {
         const prt_transfer *t = &s->t[k];
         size_t n2 = (size_t)t->order * t->order, dl = (size_t)t->channels * n2;
-        fit_field_view d = {t->diffuse, NULL, dl, 0}, g = {t->glossy, t->glossy_slot, dl * n2, 0};
+        fit_field_view d = {t->diffuse, NULL, dl, 0, t->diffuse_stderr},
+                       g = {t->glossy, t->glossy_slot, dl * n2, 0, t->glossy_stderr};
         for (int w = 0; w < 2; w++) {
             fit_field_view f = w ? g : d;
             if (w && !t->glossy_count)
@@ -219,7 +222,12 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
                     e += (double)r[i] * r[i];
                 big = fmax(big, e);
             }
-            f.scale = big > 0 ? 1 / sqrt(big) : 0;
+            /* threshold x the largest row norm, and never less than the
+             * Monte Carlo noise of the difference (variance
+             * (1 + 1/4 + 1/4) sigma^2 per entry; sigma the bake's iid
+             * estimate, an upper one): refinement must not chase noise. */
+            double limit = fmax(threshold * sqrt(big), sqrt(1.5 * (double)f.len) * f.stderr_);
+            f.scale = limit > 0 ? 1 / limit : 0;
             fv[nf++] = f;
         }
     }
@@ -237,7 +245,7 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
             uint32_t m = s->mesh.indices[3 * ((size_t)t * per + prt_fit_midpoint_child(s->levels, e)) + e];
             if (s->buried[a] || s->buried[b] || s->buried[m] || wid[a] == wid[b])
                 continue;
-            if (midpoint_error(fv, nf, a, b, m) > threshold) {
+            if (midpoint_error(fv, nf, a, b, m) > 1) {
                 bool found;
                 map_slot(&marked, pair_key(wid[a], wid[b]), &found);
             }

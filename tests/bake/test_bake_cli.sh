@@ -71,5 +71,19 @@ if [ -z "$b16" ] || [ "$1" -le 0 ] || [ "$1" != $(($2 + $3)) ] || [ "$b16" != "$
 fi
 expect 0 "bake the box again" -- "$prt" bake "$box" -o "$tmp/box.prt" --samples 16
 grep -q "inside closed geometry" "$tmp/err.txt" && { echo "FAIL: the box reports buried points"; fail=1; }
+# --fit and --adaptive: usage errors; least squares keeps the vertices and
+# says so in the summary and in prt info; the box's faces are flat and
+# unshadowed (transfer constant on each), so refinement splits nothing.
+expect 2 "bad fit" -- "$prt" bake "$box" -o "$tmp/a.prt" --fit nearest
+one_line "nearest"
+expect 2 "adaptive 0" -- "$prt" bake "$box" -o "$tmp/a.prt" --adaptive 0
+expect 0 "bake --fit least-squares" -- "$prt" bake "$box" -o "$tmp/boxls.prt" --samples 16 --fit least-squares
+one_line "wrote .*boxls.prt: 24 vertices.*fit least-squares from 54 sample points"
+"$prt" info "$tmp/boxls.prt" | grep -q "fit: least squares" || { echo "FAIL: prt info lacks the fit"; fail=1; }
+"$prt" info "$tmp/box.prt" | grep -q "fit: vertex sampling" || { echo "FAIL: prt info lacks vertex sampling"; fail=1; }
+expect 0 "bake --adaptive" -- "$prt" bake "$box" -o "$tmp/boxad.prt" --samples 16 --adaptive 0.01 --max-depth 3
+one_line "refinement added 0 vertices to 24 in 0 rounds"
+"$prt" info --json "$tmp/boxad.prt" | grep -q '"fit": "vertex", "refined_vertices": 0, "refine_threshold": 0.01' ||
+    { echo "FAIL: prt info --json lacks the refinement"; "$prt" info --json "$tmp/boxad.prt"; fail=1; }
 ls -a "$tmp" | grep -q '\.tmp' && { echo "FAIL: temporary file left behind"; fail=1; }
 exit $fail

@@ -245,7 +245,7 @@ int main(void)
     tm_free(&sph);
 
     /* Sphere over a box: vertex sampling, least squares, refinement. */
-    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), .order = 3, .samples = 512,
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), .order = 3, .samples = 2048,
                           .threads = 2, .seed = 5};
     prt_error err;
     double rms[4] = {0};
@@ -253,8 +253,8 @@ int main(void)
     const prt_bake_fit_params fits[4] = {
         {.fit = PRT_FIT_VERTEX},
         {.fit = PRT_FIT_LEAST_SQUARES},
-        {.fit = PRT_FIT_VERTEX, .adaptive = 0.03f, .max_depth = 2},
-        {.fit = PRT_FIT_LEAST_SQUARES, .adaptive = 0.03f, .max_depth = 2},
+        {.fit = PRT_FIT_VERTEX, .adaptive = 0.01f, .max_depth = 2},
+        {.fit = PRT_FIT_LEAST_SQUARES, .adaptive = 0.01f, .max_depth = 2},
     };
     uint32_t verts[4] = {0};
     for (int k = 0; k < 4; k++) {
@@ -310,9 +310,10 @@ int main(void)
         prt_transfer_free(&t);
         tm_free(&s);
     }
-    /* The interpolation error at the shadow's edge dominates the 512-sample
-     * noise (~0.003 here) on 1 m cells: each method must beat vertex
-     * sampling outright, not within noise. */
+    /* On 1.25 m cells the interpolation error at the shadow's edge (vertex
+     * sampling: ~0.0056 RMS) is several times the 2048-sample bake's noise
+     * (stratified, ~1e-3 on the exit radiance): each method must beat vertex
+     * sampling outright. */
     for (int k = 1; k < 4; k++)
         CHECK(rms[k] < rms[0], "%s (RMS %.5f) never worse than vertex sampling (%.5f)", name[k], rms[k], rms[0]);
     CHECK(verts[1] == verts[0], "least squares keeps the vertices");

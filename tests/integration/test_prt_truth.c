@@ -321,7 +321,10 @@ int main(int argc, char **argv)
                  * points (bake.h), which the reference does not: measured
                  * 0.3-0.7% above shadowed at the vertices (max 1.13%). */
                 double lv = policy == PRT_POLICY_INTERREFLECTED ? limit_v + 0.005 : limit_v;
-                CHECK(verr <= lv, "%s %s order %d: relative RMSE at the vertices %.4f > %.3f", argv[e],
+                /* A least-squares fit moves the vertex values off the
+                 * vertices' own transfer on purpose (to fit the triangles'
+                 * insides): the vertex check is printed, not checked. */
+                CHECK(fp.fit != PRT_FIT_VERTEX || verr <= lv, "%s %s order %d: relative RMSE at the vertices %.4f > %.3f", argv[e],
                       prt_policy_name(policy), order, verr, lv);
             }
             free(vdiff);
