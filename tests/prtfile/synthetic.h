@@ -100,6 +100,9 @@ static void synth_file(prt_file *f, int order, int grid)
         t->vertex_count = nv;
         t->diffuse_stderr = 0.001f * (float)(p + 1);
         t->glossy_stderr = 0.002f * (float)(p + 1);
+        t->fit = p & 1 ? PRT_FIT_LEAST_SQUARES : PRT_FIT_VERTEX;
+        t->refined_vertices = (uint32_t)p;
+        t->refine_threshold = 0.01f * (float)p;
         size_t nd = (size_t)nv * (size_t)t->channels * (size_t)n2;
         t->diffuse = malloc(nd * sizeof(float));
         for (size_t i = 0; i < nd; i++)

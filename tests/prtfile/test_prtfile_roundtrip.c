@@ -30,7 +30,8 @@ static void compare_header(const prt_transfer *a, const prt_transfer *b)
     CHECK(a->policy == b->policy && a->order == b->order && a->bounces == b->bounces && a->samples == b->samples &&
               a->seed == b->seed && a->channels == b->channels && a->vertex_count == b->vertex_count &&
               a->glossy_count == b->glossy_count && a->diffuse_stderr == b->diffuse_stderr &&
-              a->glossy_stderr == b->glossy_stderr,
+              a->glossy_stderr == b->glossy_stderr && a->fit == b->fit &&
+              a->refined_vertices == b->refined_vertices && a->refine_threshold == b->refine_threshold,
           "transfer header of policy %d", (int)a->policy);
     CHECK(!memcmp(a->glossy_slot, b->glossy_slot, a->vertex_count * 4), "glossy slots");
 }
