@@ -31,10 +31,10 @@ static const char usage[] =
     "  --subdivide split every triangle into 4 at its edge midpoints, L times\n"
     "              (0..4, default 0): the surface is unchanged, the vertices 4^L\n"
     "              times denser where transfer varies within a triangle\n"
-    "  --fit       vertex: each vertex keeps its own baked transfer (default);\n"
-    "              least-squares: also bake points inside the triangles (one\n"
-    "              midpoint subdivision) and store the vertex values whose\n"
-    "              interpolation fits them best (same bytes, 4x the bake)\n"
+    "  --fit       least-squares (default): also bake points inside the triangles\n"
+    "              (one midpoint subdivision) and store the vertex values whose\n"
+    "              interpolation fits them best (the same bytes, 4x the bake);\n"
+    "              vertex: each vertex keeps its own baked transfer\n"
     "  --smoothness  least squares: weight of the edge regulariser (default 0)\n"
     "  --adaptive  split only edges whose baked midpoint differs from the mean\n"
     "              of their ends by more than THRESHOLD x the largest transfer\n"
@@ -103,7 +103,9 @@ int prt_cmd_bake(int argc, char **argv)
     int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
     int seed = 0, subdivide = 0;
     bool half = false, bounces_set = false;
-    const char *fit_text = "vertex";
+    /* Least squares by default: at the same bytes it had the lower image
+     * error in every measured case (README "Accuracy", issue 17). */
+    const char *fit_text = "least-squares";
     double adaptive = 0, smoothness = 0;
     int max_depth = 0;
     prt_cli cli = prt_cli_begin("bake", argc, argv, usage);

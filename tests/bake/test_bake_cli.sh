@@ -80,8 +80,11 @@ expect 2 "adaptive 0" -- "$prt" bake "$box" -o "$tmp/a.prt" --adaptive 0
 expect 0 "bake --fit least-squares" -- "$prt" bake "$box" -o "$tmp/boxls.prt" --samples 16 --fit least-squares
 one_line "wrote .*boxls.prt: 24 vertices.*fit least-squares from 54 sample points"
 "$prt" info "$tmp/boxls.prt" | grep -q "fit: least squares" || { echo "FAIL: prt info lacks the fit"; fail=1; }
-"$prt" info "$tmp/box.prt" | grep -q "fit: vertex sampling" || { echo "FAIL: prt info lacks vertex sampling"; fail=1; }
-expect 0 "bake --adaptive" -- "$prt" bake "$box" -o "$tmp/boxad.prt" --samples 16 --adaptive 0.01 --max-depth 3
+"$prt" info "$tmp/box.prt" | grep -q "fit: least squares" || { echo "FAIL: least squares is not the default"; fail=1; }
+expect 0 "bake --fit vertex" -- "$prt" bake "$box" -o "$tmp/boxv.prt" --samples 16 --fit vertex
+grep -q "fit " "$tmp/err.txt" && { echo "FAIL: vertex sampling reports a fit"; fail=1; }
+"$prt" info "$tmp/boxv.prt" | grep -q "fit: vertex sampling" || { echo "FAIL: prt info lacks vertex sampling"; fail=1; }
+expect 0 "bake --adaptive" -- "$prt" bake "$box" -o "$tmp/boxad.prt" --samples 16 --adaptive 0.01 --max-depth 3 --fit vertex
 one_line "refinement added 0 vertices to 24 in 0 rounds"
 "$prt" info --json "$tmp/boxad.prt" | grep -q '"fit": "vertex", "refined_vertices": 0, "refine_threshold": 0.01' ||
     { echo "FAIL: prt info --json lacks the refinement"; "$prt" info --json "$tmp/boxad.prt"; fail=1; }

@@ -270,9 +270,9 @@ int main(int argc, char **argv)
     f.transfers = transfers;
     f.transfer_count = 3;
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
-           "bake %.1f s; fit %s, %u vertices in, %u added by refinement\n", model, f.scene.vertex_count,
-           st.glossy_vertices, st.buried_points, st.buried_moved, order, samples, st.seconds, prt_fit_name(fp.fit),
-           input_vertices, fst.added_vertices);
+           "bake %.1f s; fit %s (%.1f s, %d CG iterations), %u vertices in, %u added by refinement\n", model,
+           f.scene.vertex_count, st.glossy_vertices, st.buried_points, st.buried_moved, order, samples, st.seconds,
+           prt_fit_name(fp.fit), fst.fit_seconds, fst.cg_iterations, input_vertices, fst.added_vertices);
 
     for (int e = 7; e < argc; e++) {
         const char *env_path = prt_test_asset(argv[e]);
