@@ -26,6 +26,8 @@
 #include "core/timer.h"
 
 #define FIT_BLOCK 8
+/* The solver threads' scratch at most (fewer threads on huge meshes). */
+#define FIT_SCRATCH_BYTES ((size_t)1 << 30)
 
 int prt_fit_parse(const char *name)
 {
@@ -468,6 +470,16 @@ static bool fit_field(const prt_scene *mesh, const prt_fit_samples *sm, const fi
                       uint32_t n, const uint8_t *tri_in, const uint8_t *sample_ok, float smoothness, int threads,
                       float *out, int *iterations, double *residual)
 {
+    /* Threads: no more than blocks, and scratch (6 blocks of n x FIT_BLOCK
+     * doubles each) within FIT_SCRATCH_BYTES. */
+    size_t blocks = (fine->len + FIT_BLOCK - 1) / FIT_BLOCK, per_thread = 6 * sizeof(double) * FIT_BLOCK * (size_t)n;
+    size_t cap = per_thread ? FIT_SCRATCH_BYTES / per_thread : (size_t)threads;
+    if ((size_t)threads > blocks)
+        threads = (int)blocks;
+    if ((size_t)threads > cap)
+        threads = cap ? (int)cap : 1;
+    if (threads < 1)
+        threads = 1;
     fit_system s = {.n = n, .fine = *fine, .len = fine->len, .out = out, .threads = threads};
     s.vertex = malloc(sizeof *s.vertex * (n ? n : 1));
     if (!s.vertex)
@@ -476,7 +488,6 @@ static bool fit_field(const prt_scene *mesh, const prt_fit_samples *sm, const fi
         if (uidx[v] >= 0)
             s.vertex[uidx[v]] = v;
     bool ok = system_build(&s, mesh, sm, uidx, tri_in, sample_ok, smoothness);
-    size_t blocks = (s.len + FIT_BLOCK - 1) / FIT_BLOCK;
     if (ok && n) {
         size_t words = (size_t)threads * 6 * n * FIT_BLOCK;
         s.scratch = malloc(sizeof(double) * words + sizeof(fit_block_result) * blocks);
