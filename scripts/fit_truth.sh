@@ -30,6 +30,8 @@ wait
 # diffuse V x (1 + 1 + 3) x N^2 floats, glossy G x 5 x N^4, slots 3 x 4 V.
 printf '%-60s %5s %8s %10s %7s %s\n' case order vertices bytes bake_s "U/S/I grace | U/S/I studio (rel. RMSE %)"
 for f in "$out"/*.txt; do
+    [ "$(basename "$f")" = table.txt ] && continue
+    grep -q 'rel RMSE' "$f" || continue # failed or unfinished
     awk -v file="$(basename "$f" .txt)" '
         /vertices \(/ { v = $2; g = substr($4, 2); split($0, a, "order "); o = a[2] + 0;
                         match($0, /bake [0-9.]+ s/); t = substr($0, RSTART + 5, RLENGTH - 7) }
