@@ -1,8 +1,6 @@
-/* The fitted bake (bake_fit.h): the driver (sample bakes, refinement rounds,
- * progress) and the least-squares fit of the vertex values to the samples.
- *
- * The fit, per field (diffuse rows, or glossy matrices of the glossy
- * vertices), with the unknowns u numbered over the field's vertices:
+/* The least-squares fit of the vertex values to baked samples (bake_fit.h).
+ * Per field (diffuse rows, or glossy matrices of the glossy vertices), with
+ * the unknowns u numbered over the field's vertices:
  * - A = M + smoothness R + mu D, M the mass matrix of the hat functions over
  *   the visible sample triangles, R the edge regulariser, D the lumped
  *   areas; CSR over each vertex's one-ring (plus the far corners of its
@@ -14,7 +12,8 @@
  *   int g h = area / 12 (sum g_a h_a + sum g_a sum h_a)).
  * - Jacobi PCG on blocks of FIT_BLOCK right-hand sides, the blocks spread
  *   over the threads (each column's iteration is its own: the same bits on
- *   any thread count), from x0 = 0. */
+ *   any thread count), from x0 = 0.
+ * The driver (sample bakes, refinement rounds) is bake_fitted.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,20 +22,10 @@
 #include "bake/bake_fit.h"
 #include "bake/bake_fit_internal.h"
 #include "core/parallel.h"
-#include "core/timer.h"
 
 #define FIT_BLOCK 8
 /* The solver threads' scratch at most (fewer threads on huge meshes). */
 #define FIT_SCRATCH_BYTES ((size_t)1 << 30)
-
-int prt_fit_parse(const char *name)
-{
-    if (strcmp(name, "vertex") == 0)
-        return PRT_FIT_VERTEX;
-    if (strcmp(name, "least-squares") == 0)
-        return PRT_FIT_LEAST_SQUARES;
-    return -1;
-}
 
 /* ---- Sample triangles ----------------------------------------------------- */
 
@@ -560,252 +549,4 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
     free(tri_in);
     free(ok_s);
     return ok;
-}
-
-/* Vertex sampling from samples: the coarse vertices' own rows. */
-static bool take_vertices(const prt_scene *mesh, const prt_fit_samples *sm, prt_transfer *out)
-{
-    const uint32_t V = mesh->vertex_count;
-    for (int k = 0; k < sm->count; k++) {
-        const prt_transfer *ft = &sm->t[k];
-        prt_transfer *t = &out[k];
-        *t = *ft;
-        t->vertex_count = V;
-        const size_t n2 = (size_t)ft->order * ft->order, dl = (size_t)ft->channels * n2, gl = dl * n2;
-        t->glossy_count = 0;
-        t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
-        t->diffuse = malloc(sizeof(float) * V * dl + 1);
-        if (!t->glossy_slot || !t->diffuse)
-            return false;
-        for (uint32_t v = 0; v < V; v++)
-            t->glossy_slot[v] = ft->glossy_slot[v] >= 0 ? (int32_t)t->glossy_count++ : -1;
-        memcpy(t->diffuse, ft->diffuse, sizeof(float) * V * dl);
-        t->glossy = t->glossy_count ? malloc(sizeof(float) * t->glossy_count * gl) : NULL;
-        if (t->glossy_count && !t->glossy)
-            return false;
-        for (uint32_t v = 0; v < V; v++)
-            if (t->glossy_slot[v] >= 0)
-                memcpy(t->glossy + t->glossy_slot[v] * gl, ft->glossy + ft->glossy_slot[v] * gl, sizeof(float) * gl);
-    }
-    return true;
-}
-
-/* ---- The driver ----------------------------------------------------------- */
-
-/* Maps one sub-bake's progress into its share of the whole. */
-typedef struct fit_progress {
-    const prt_bake_params *outer;
-    double base, span;
-    char stage[64];
-    const char *prefix;
-} fit_progress;
-
-static void forward_progress(void *user, const prt_bake_progress *p)
-{
-    fit_progress *fp = user;
-    prt_bake_progress q = *p;
-    q.fraction = fp->base + fp->span * p->fraction;
-    snprintf(fp->stage, sizeof fp->stage, "%s%s", fp->prefix, p->stage);
-    q.stage = fp->stage;
-    fp->outer->progress(fp->outer->progress_user, &q);
-}
-
-static void samples_free(prt_fit_samples *s)
-{
-    prt_fit_mesh_free(&s->mesh);
-    for (int k = 0; k < s->count; k++)
-        prt_transfer_free(&s->t[k]);
-    free(s->buried);
-    memset(s, 0, sizeof *s);
-}
-
-static void add_stats(prt_bake_stats *sum, const prt_bake_stats *st)
-{
-    sum->rays += st->rays;
-    sum->build_seconds += st->build_seconds;
-    sum->bake_points = st->bake_points;
-    sum->glossy_vertices = st->glossy_vertices;
-    if (st->hit_bytes > sum->hit_bytes)
-        sum->hit_bytes = st->hit_bytes;
-    sum->retraced = sum->retraced || st->retraced;
-    sum->threads = st->threads;
-    sum->buried_points = st->buried_points;
-    sum->buried_moved = st->buried_moved;
-    sum->loose_vertices = st->loose_vertices;
-}
-
-/* Bakes mesh subdivided `levels` times into s. */
-static bool bake_samples(const prt_scene *mesh, int levels, const prt_bake_params *params, fit_progress *prog,
-                         prt_fit_samples *s, prt_bake_stats *sum, prt_error *err)
-{
-    memset(s, 0, sizeof *s);
-    s->levels = levels;
-    if (!prt_fit_mesh_clone(&s->mesh, mesh, err) || !prt_scene_subdivide(&s->mesh, levels, err))
-        return false;
-    s->buried = calloc(s->mesh.vertex_count + 1, 1);
-    if (!s->buried)
-        return prt_fail(err, "bake: out of memory");
-    prt_bake_params p = *params;
-    p.buried = s->buried;
-    if (params->progress) {
-        p.progress = forward_progress;
-        p.progress_user = prog;
-    }
-    prt_bake_stats st;
-    if (!prt_bake(&s->mesh, &p, s->t, &st, err))
-        return false;
-    s->count = prt_bake_policy_count(params);
-    add_stats(sum, &st);
-    return true;
-}
-
-bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_bake_fit_params *fit,
-                     prt_transfer *out, prt_bake_stats *stats, prt_bake_fit_stats *fstats, prt_error *err)
-{
-    prt_bake_params defaults = {0};
-    prt_bake_fit_params fdef = {0};
-    prt_bake_fit_stats fsdummy = {0};
-    if (!params)
-        params = &defaults;
-    if (!fit)
-        fit = &fdef;
-    if (!fstats)
-        fstats = &fsdummy;
-    bool want_buried = fstats->want_buried;
-    memset(fstats, 0, sizeof *fstats);
-    prt_bake_stats sum = {0};
-    const int nout = prt_bake_policy_count(params);
-    for (int i = 0; i < nout; i++)
-        memset(&out[i], 0, sizeof out[i]);
-    if (stats)
-        memset(stats, 0, sizeof *stats);
-    if (fit->fit != PRT_FIT_VERTEX && fit->fit != PRT_FIT_LEAST_SQUARES)
-        return prt_fail(err, "bake: unknown fit %d", fit->fit);
-    const int levels = fit->sample_levels ? fit->sample_levels : PRT_FIT_DEFAULT_SAMPLE_LEVELS;
-    const int depth_max = fit->adaptive > 0 ? (fit->max_depth ? fit->max_depth : PRT_FIT_DEFAULT_DEPTH) : 0;
-    if (levels < 1 || levels > PRT_FIT_MAX_SAMPLE_LEVELS)
-        return prt_fail(err, "bake: %d sample levels is outside 1..%d", levels, PRT_FIT_MAX_SAMPLE_LEVELS);
-    if (depth_max < 0 || depth_max > PRT_FIT_MAX_DEPTH)
-        return prt_fail(err, "bake: refinement depth %d is outside 1..%d", depth_max, PRT_FIT_MAX_DEPTH);
-    if (!(fit->adaptive >= 0) || !(fit->smoothness >= 0) || !isfinite(fit->adaptive) || !isfinite(fit->smoothness))
-        return prt_fail(err, "bake: the refinement threshold and smoothness must be finite and >= 0");
-    const bool ls = fit->fit == PRT_FIT_LEAST_SQUARES;
-    const int threads = params->threads > 0 ? params->threads : prt_parallel_default_threads();
-    double t0 = prt_now_seconds();
-    fstats->input_vertices = scene->vertex_count;
-
-    if (!ls && depth_max == 0) {
-        /* Plain vertex sampling: the bake as it is. */
-        bool ok;
-        if (want_buried) {
-            fstats->buried = calloc(scene->vertex_count + 1, 1);
-            if (!fstats->buried)
-                return prt_fail(err, "bake: out of memory");
-        }
-        prt_bake_params p = *params;
-        p.buried = fstats->buried;
-        ok = prt_bake(scene, &p, out, stats, err);
-        fstats->sample_points = scene->vertex_count;
-        if (!ok) {
-            free(fstats->buried);
-            fstats->buried = NULL;
-        }
-        return ok;
-    }
-
-    prt_scene mesh = {0};
-    prt_fit_samples sm = {0};
-    bool ok = prt_fit_mesh_clone(&mesh, scene, err);
-    fit_progress prog = {.outer = params};
-    char prefix[48] = "";
-    /* Progress: each round's bake an equal share (the last one two). */
-    const double rounds = depth_max + 1;
-    for (int round = 0; ok; round++) {
-        bool last = round == depth_max;
-        int lv = ls ? levels : last ? 0 : 1;
-        if (depth_max)
-            snprintf(prefix, sizeof prefix, "refine %d/%d: %s", round + 1, depth_max + 1, lv ? "samples, " : "");
-        else
-            snprintf(prefix, sizeof prefix, "samples: ");
-        prog.prefix = prefix;
-        prog.base = round / rounds;
-        prog.span = last ? 1 - prog.base : 1 / rounds;
-        if (!bake_samples(&mesh, lv, params, &prog, &sm, &sum, err)) {
-            ok = false;
-            break;
-        }
-        fstats->sample_points = sm.mesh.vertex_count;
-        uint32_t split = 0;
-        if (!last) {
-            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, &split, err)) {
-                ok = false;
-                break;
-            }
-            if (split)
-                fstats->depth = round + 1;
-            else
-                last = true; /* nothing to split: these samples serve the fit */
-        }
-        if (last) {
-            /* The refined mesh has its samples in sm (or, vertex fit at the
-             * last round, is itself sm's mesh at level 0). */
-            double tf = prt_now_seconds();
-            ok = ls ? prt_fit_least_squares(&mesh, &sm, fit, threads, out, fstats) : take_vertices(&mesh, &sm, out);
-            fstats->fit_seconds = prt_now_seconds() - tf;
-            if (!ok)
-                prt_fail(err, "bake: out of memory fitting %u vertices", mesh.vertex_count);
-            if (ok && want_buried) {
-                fstats->buried = malloc(mesh.vertex_count + 1);
-                ok = fstats->buried != NULL;
-                if (ok)
-                    memcpy(fstats->buried, sm.buried, mesh.vertex_count);
-                else
-                    prt_fail(err, "bake: out of memory");
-            }
-            break;
-        }
-        samples_free(&sm);
-    }
-    samples_free(&sm);
-    if (!ok) {
-        for (int i = 0; i < nout; i++)
-            prt_transfer_free(&out[i]);
-        prt_fit_mesh_free(&mesh);
-        return false;
-    }
-    fstats->added_vertices = mesh.vertex_count - scene->vertex_count;
-    for (int i = 0; i < nout; i++) {
-        out[i].fit = fit->fit;
-        out[i].refined_vertices = fstats->added_vertices;
-        out[i].refine_threshold = depth_max ? fit->adaptive : 0;
-    }
-    /* The refined mesh replaces the scene's (materials and textures stay). */
-    if (fstats->added_vertices || mesh.triangle_count != scene->triangle_count) {
-        prt_scene old = {0};
-        old.positions = scene->positions;
-        old.normals = scene->normals;
-        old.uvs = scene->uvs;
-        old.colors = scene->colors;
-        old.indices = scene->indices;
-        old.vertex_material = scene->vertex_material;
-        scene->vertex_count = mesh.vertex_count;
-        scene->triangle_count = mesh.triangle_count;
-        scene->positions = mesh.positions;
-        scene->normals = mesh.normals;
-        scene->uvs = mesh.uvs;
-        scene->colors = mesh.colors;
-        scene->indices = mesh.indices;
-        scene->vertex_material = mesh.vertex_material;
-        mesh.positions = mesh.normals = mesh.uvs = mesh.colors = NULL;
-        mesh.indices = mesh.vertex_material = NULL;
-        prt_fit_mesh_free(&old);
-    }
-    prt_fit_mesh_free(&mesh);
-    if (stats) {
-        *stats = sum;
-        stats->seconds = prt_now_seconds() - t0;
-        stats->rays_per_second = stats->seconds > 0 ? stats->rays / stats->seconds : 0;
-        stats->glossy_vertices = out[0].glossy_count;
-    }
-    return true;
 }

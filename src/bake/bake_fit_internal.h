@@ -1,5 +1,5 @@
-/* What bake_fit.c (the driver and the least-squares fit) and bake_refine.c
- * (adaptive refinement) share. Not a public header. */
+/* What bake_fitted.c (the driver), bake_fit.c (the least-squares fit) and
+ * bake_refine.c (adaptive refinement) share. Not a public header. */
 #ifndef PRT_BAKE_BAKE_FIT_INTERNAL_H
 #define PRT_BAKE_BAKE_FIT_INTERNAL_H
 
