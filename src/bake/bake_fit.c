@@ -15,7 +15,6 @@
  *   any thread count), from x0 = 0.
  * The driver (sample bakes, refinement rounds) is bake_fitted.c. */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
