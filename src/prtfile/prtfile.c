@@ -293,7 +293,12 @@ static void write_transfer_header(unsigned char *p, const prt_transfer *t, bool 
         prt_transfer_half_error(t, &mx, &rms);
     putf(p + 44, (float)mx);
     putf(p + 48, (float)rms);
-    put32(p + 52, compressed_bits(t));
+    /* u16 at 52: which arrays are compressed (version 2); u16 at 54: the fit;
+     * then the vertices refinement added and its threshold (zero in files
+     * written before them: vertex sampling, no refinement). */
+    put32(p + 52, compressed_bits(t) | (uint32_t)t->fit << 16);
+    put32(p + 56, t->refined_vertices);
+    putf(p + 60, t->refine_threshold);
 }
 
 static void write_cpca(unsigned char *p, const prt_cpca *c, bool half)
@@ -697,7 +702,7 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
     if (!find_section(in, TAG_XFER, k, TRANSFER_HEADER_SIZE, true, &h, NULL))
         return false;
     uint32_t policy = get32(h), value_bytes = get32(h + 40);
-    uint32_t compressed = in->version >= 2 ? get32(h + 52) : 0;
+    uint32_t compressed = in->version >= 2 ? get32(h + 52) & 0xffffu : 0;
     t->policy = (prt_policy)policy;
     t->bounces = (int32_t)get32(h + 4);
     t->order = (int32_t)get32(h + 8);
@@ -710,8 +715,15 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
     t->glossy_stderr = getf(h + 36);
     t->half_max_rel_error = getf(h + 44);
     t->half_rms_rel_error = getf(h + 48);
+    t->fit = (int32_t)(get32(h + 52) >> 16);
+    t->refined_vertices = get32(h + 56);
+    t->refine_threshold = getf(h + 60);
     if (policy >= PRT_POLICY_COUNT)
         return CORRUPT(in, "transfer %u has unknown policy %u", k, policy);
+    if (t->fit != PRT_FIT_VERTEX && t->fit != PRT_FIT_LEAST_SQUARES)
+        return CORRUPT(in, "transfer %u has unknown fit %d", k, t->fit);
+    if (t->refined_vertices > nv || !(t->refine_threshold >= 0) || !isfinite(t->refine_threshold))
+        return CORRUPT(in, "transfer %u has bad refinement figures", k);
     if (t->order < 1 || t->order > MAX_ORDER)
         return CORRUPT(in, "transfer %u has SH order %d (1 to %d)", k, t->order, MAX_ORDER);
     if (t->channels != 1 && t->channels != 3)
