@@ -14,11 +14,14 @@ typedef struct render_job {
     const prt_camera *cam;
     const prt_reference_render_params *rp;
     double *accum;           /* width * height * 4 */
+    /* With variance_out: per pixel RGB, the sum of squared deviations of the
+     * samples from the pixel's first sample (shifted sums: no cancellation). */
+    double *accum_sq, *shift;
     int sample_begin, sample_end;
     long samples_total;
 } render_job;
 
-static void render_pixel(const render_job *job, int x, int y, double acc[4])
+static void render_pixel(const render_job *job, int x, int y, double acc[4], double *sq, double *shift)
 {
     const prt_reference *ref = job->ref;
     const prt_camera *cam = job->cam;
@@ -39,6 +42,13 @@ static void render_pixel(const render_job *job, int x, int y, double acc[4])
             acc[3] += 1;
         for (int c = 0; c < 3; c++)
             acc[c] += l[c];
+        if (sq) {
+            if (k == 0)
+                for (int c = 0; c < 3; c++)
+                    shift[c] = l[c];
+            for (int c = 0; c < 3; c++)
+                sq[c] += (l[c] - shift[c]) * (l[c] - shift[c]);
+        }
     }
 }
 
@@ -47,8 +57,11 @@ static void render_row(void *user, int thread, size_t row)
     (void)thread;
     const render_job *job = user;
     int y = (int)row, width = job->cam->width;
-    for (int x = 0; x < width; x++)
-        render_pixel(job, x, y, job->accum + ((size_t)y * width + x) * 4);
+    for (int x = 0; x < width; x++) {
+        size_t i = (size_t)y * width + x;
+        render_pixel(job, x, y, job->accum + i * 4, job->accum_sq ? job->accum_sq + i * 3 : NULL,
+                     job->shift ? job->shift + i * 3 : NULL);
+    }
 }
 
 static void report_progress(void *user, size_t rows_done)
@@ -82,6 +95,20 @@ bool prt_reference_render(const prt_reference *ref, const prt_camera *cam,
     }
     render_job job = {.ref = ref, .cam = cam, .rp = &rp, .accum = accum,
                       .samples_total = (long)npix * rp.spp};
+    if (rp.variance_out) {
+        *rp.variance_out = (prt_image){0};
+        job.accum_sq = calloc(npix * 6, sizeof(double));
+        job.shift = job.accum_sq ? job.accum_sq + npix * 3 : NULL;
+        if (!job.accum_sq || !prt_image_create(rp.variance_out, cam->width, cam->height, 4, err)) {
+            if (!job.accum_sq)
+                prt_fail(err, "reference: out of memory for a %dx%d variance image", cam->width, cam->height);
+            free(job.accum_sq);
+            free(accum);
+            prt_image_free(out);
+            return false;
+        }
+    }
+    int done = 0;
     for (int begin = 0; begin < rp.spp;) {
         int end = begin + rp.pass_spp < rp.spp ? begin + rp.pass_spp : rp.spp;
         job.sample_begin = begin;
@@ -89,11 +116,24 @@ bool prt_reference_render(const prt_reference *ref, const prt_camera *cam,
         prt_parallel_for(threads, (size_t)cam->height, render_row, &job,
                          rp.on_progress ? report_progress : NULL, NULL);
         begin = end;
+        done = end;
         double inv = 1.0 / end;
         for (size_t k = 0; k < npix * 4; k++)
             out->pixels[k] = (float)(accum[k] * inv);
         if (rp.on_pass && !rp.on_pass(rp.user, out, end))
             break;
+    }
+    if (rp.variance_out) {
+        /* Sample variance about the shifted mean m - shift: (sum d^2 - n m'^2) / (n - 1), over n. */
+        for (size_t i = 0; i < npix; i++) {
+            for (int c = 0; c < 3; c++) {
+                double mean_d = accum[4 * i + c] / done - job.shift[3 * i + c];
+                double var = done > 1 ? (job.accum_sq[3 * i + c] - done * mean_d * mean_d) / (done - 1) : 0;
+                rp.variance_out->pixels[4 * i + c] = (float)(var > 0 ? var / done : 0);
+            }
+            rp.variance_out->pixels[4 * i + 3] = 0;
+        }
+        free(job.accum_sq);
     }
     free(accum);
     return true;

@@ -149,6 +149,11 @@ typedef struct prt_reference_render_params {
     prt_reference_pass_fn on_pass;
     prt_reference_progress_fn on_progress;
     void *user;
+    /* Optional (NULL = not wanted): allocated and filled like out, RGB = the
+     * variance of each pixel's mean radiance (the unbiased sample variance of
+     * its samples over their count, every sample being independent), A = 0.
+     * It is the noise of the image itself, for tests that take it out. */
+    prt_image *variance_out;
 } prt_reference_render_params;
 
 /* Renders through cam (prt_camera_ray, pixel centres at +0.5) into out, which

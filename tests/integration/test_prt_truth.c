@@ -50,6 +50,7 @@
 #include "sh/sh.h"
 #include "gpu/gpu_test.h"
 #include "image/compare.h"
+#include "image/compare_noisy.h"
 #include "test.h"
 
 /* Image side: 96 in the tests; PRT_TRUTH_SIZE=W renders W x W (the
@@ -60,62 +61,78 @@ static int image_size(void)
     int w = e ? atoi(e) : 0;
     return w >= 16 && w <= 4096 ? w : 96;
 }
-/* Samples per vertex of the vertex-level check: its noise (printed) must be
- * well below the limit, since subtracting the variance is only as good as the
- * variance estimate (2048 left +-2% at order 5 under the studio map). */
+/* Samples per vertex of the vertex-level checks: their noise must be well
+ * below the limit (2048 left +-2% at order 5 under the studio map). */
 #define VERTEX_SAMPLES 16384
 #define BAKE_SAMPLES 4096
-/* Relative RMS noise of one reference at most: measured 4-12% at 512 spp;
- * the estimate's own uncertainty (printed as +-) grows with its square. */
-#define MAX_REF_NOISE 0.15
+/* The reference's noise bound: its resolution (compare_noisy.h: the error it
+ * can tell from zero at 2 sd) at most half the limit, so that a PRT within
+ * sqrt(1 - 1/4) = 0.87 of the limit passes (B + 2 sd <= L^2 T) and one above
+ * it fails, each with probability >= 97.7%. Above the limit itself the case
+ * is unresolved and fails; between the two it fails as too noisy (raise SPP). */
+#define MAX_RESOLUTION_FRACTION 0.5
 
-typedef struct truth_stats {
-    double rel_bias;    /* noise-corrected relative RMSE of PRT */
-    double rel_raw;     /* plain relative RMSE against the mean of both references */
-    double rel_noise;   /* relative RMS noise of one reference */
-    double rel_sd;      /* standard deviation of rel_bias from the references' noise (delta method) */
-    long pixels;
-} truth_stats;
-
-static void truth_compare(const prt_image *a, const prt_image *r1, const prt_image *r2, truth_stats *s)
+/* Vertex values (n of them, RGB) as a one-row image with alpha 1, so that the
+ * vertex checks use the same noise-corrected metric as the images. */
+static bool vertex_row(const double *rgb, long n, prt_image *img, prt_error *err)
 {
-    double d1 = 0, d2 = 0, d12 = 0, dm = 0, ref = 0, var4 = 0;
-    long n = 0;
-    for (int i = 0; i < a->width * a->height; i++) {
-        const float *pa = a->pixels + 4 * i, *p1 = r1->pixels + 4 * i, *p2 = r2->pixels + 4 * i;
-        if (pa[3] <= PRT_COMPARE_COVERED || p1[3] <= PRT_COMPARE_COVERED || p2[3] <= PRT_COMPARE_COVERED)
-            continue;
-        n++;
-        for (int c = 0; c < 3; c++) {
-            double m = 0.5 * ((double)p1[c] + p2[c]);
-            d1 += ((double)pa[c] - p1[c]) * ((double)pa[c] - p1[c]);
-            d2 += ((double)pa[c] - p2[c]) * ((double)pa[c] - p2[c]);
-            double q = ((double)p1[c] - p2[c]) * ((double)p1[c] - p2[c]);
-            d12 += q;
-            var4 += 0.25 * q * q; /* (s^2)^2 per element, s^2 ~ q / 2 */
-            dm += (pa[c] - m) * (pa[c] - m);
-            ref += m * m;
-        }
+    if (!prt_image_create(img, (int)(n > 0 ? n : 1), 1, 4, err))
+        return false;
+    for (long i = 0; i < n; i++) {
+        for (int c = 0; c < 3; c++)
+            img->pixels[4 * i + c] = (float)rgb[3 * i + c];
+        img->pixels[4 * i + 3] = 1;
     }
-    double bias2 = 0.5 * (d1 + d2) - 0.5 * d12;
-    s->pixels = n;
-    s->rel_bias = ref > 0 ? sqrt(fmax(bias2, 0) / ref) : INFINITY;
-    s->rel_raw = ref > 0 ? sqrt(dm / ref) : INFINITY;
-    s->rel_noise = ref > 0 ? sqrt(0.5 * d12 / ref) : INFINITY;
-    /* The estimate is |b|^2 + b.(e1 + e2) + e1.e2: its noise is dominated by
-     * e1.e2 (variance sum s^4) when b is small; in relative-RMSE units. */
-    double sd2 = sqrt(var4) / ref;
-    s->rel_sd = sqrt(fmax(bias2, 0) / ref + sd2) - s->rel_bias;
+    return true;
 }
 
-/* PRT_TRUTH_DUMP=DIR keeps the images (prt_O_M_P_{prt,ref1,ref2}.exr) for a look. */
-static void dump(const prt_image *a, const prt_image *r1, const prt_image *r2, int order, int map, prt_policy p)
+/* The noise-corrected comparison of vertex values a against reference means
+ * m with standard errors se (VERTEX_SAMPLES samples each). */
+static bool compare_vertices(const double *a, const double *m, const double *se, long n, prt_noisy_compare *out,
+                             prt_error *err)
+{
+    double *var = malloc(sizeof(double) * 3 * (size_t)(n > 0 ? n : 1));
+    prt_image ia = {0}, im = {0}, iv = {0};
+    bool ok = var != NULL;
+    for (long i = 0; ok && i < 3 * n; i++)
+        var[i] = se[i] * se[i];
+    ok = ok && vertex_row(a, n, &ia, err) && vertex_row(m, n, &im, err) && vertex_row(var, n, &iv, err) &&
+         prt_image_compare_noisy(&ia, &im, &iv, VERTEX_SAMPLES, out, err);
+    if (!var)
+        prt_fail(err, "out of memory");
+    free(var);
+    prt_image_free(&ia);
+    prt_image_free(&im);
+    prt_image_free(&iv);
+    return ok;
+}
+
+/* One line per measurement, and the checks: resolvable (resolution <= limit),
+ * within the noise bound, and B + 2 sd <= limit^2 T. */
+static void check_measure(const char *what, const prt_noisy_compare *c, double limit, bool bound_noise)
+{
+    printf("  %-44s rel RMSE %+.4f (+2sd: %.4f, resolution %.4f; raw %.4f, reference noise %.4f, %ld px)"
+           " limit %.4f\n", what, c->rel, c->rel_upper, c->resolution, c->rel_raw, c->rel_noise, c->compared,
+           limit);
+    fflush(stdout);
+    CHECK(c->resolution <= limit, "%s: unresolved: the reference's noise allows only %.4f, limit %.4f", what,
+          c->resolution, limit);
+    if (bound_noise)
+        CHECK(c->resolution <= MAX_RESOLUTION_FRACTION * limit,
+              "%s: reference too noisy: resolution %.4f > %.2f x limit %.4f (raise SPP)", what, c->resolution,
+              MAX_RESOLUTION_FRACTION, limit);
+    CHECK(c->rel_upper <= limit, "%s: relative RMSE %+.4f + 2 sd = %.4f > %.4f", what, c->rel, c->rel_upper,
+          limit);
+}
+
+/* PRT_TRUTH_DUMP=DIR keeps the images (truth_oO_mM_P_{prt,ref,ref_var}.exr) for a look. */
+static void dump(const prt_image *a, const prt_image *r, const prt_image *rv, int order, int map, prt_policy p)
 {
     const char *dir = getenv("PRT_TRUTH_DUMP");
     if (!dir || !*dir)
         return;
-    const prt_image *im[3] = {a, r1, r2};
-    const char *tag[3] = {"prt", "ref1", "ref2"};
+    const prt_image *im[3] = {a, r, rv};
+    const char *tag[3] = {"prt", "ref", "ref_var"};
     for (int k = 0; k < 3; k++) {
         char path[4096];
         prt_error err;
@@ -147,44 +164,202 @@ static bool render_prt(prt_gpu *gpu, const prt_file *f, prt_policy policy, const
     return ok;
 }
 
+/* One reference image (pixel centres, as the rasteriser sees) and the
+ * variance of each pixel's mean from its own samples. */
 static bool render_reference(const prt_reference *ref, const prt_camera *cam, int spp, uint64_t seed,
-                             prt_image *img, prt_error *err)
+                             prt_image *img, prt_image *var, prt_error *err)
 {
-    prt_reference_render_params rp = {.spp = spp, .seed = seed, .pixel_centers = true};
+    prt_reference_render_params rp = {.spp = spp, .seed = seed, .pixel_centers = true, .variance_out = var};
     return prt_reference_render(ref, cam, &rp, img, err);
 }
 
-/* Diagnostic without vertex interpolation: the diffuse integral
- * 1/pi int L_in max(n.w, 0) dw at the vertices themselves (every step-th),
- * PRT (the relight pass's per-vertex output, before rho_d) against the
- * reference at the vertex (rho_d = 1, k_s = 0), noise-corrected with the
- * reference's own standard errors. What is left is the bake's Monte Carlo
- * noise and any disagreement of the two implementations. */
-static double vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse,
-                           const uint8_t *skip, const uint8_t *drawn, int samples, double *rel_noise)
+/* The reference against `a` with its noise under the bound: starts with SPP
+ * samples per pixel and, while the resolution is above
+ * MAX_RESOLUTION_FRACTION x limit, adds an independent render (the next
+ * seed) as large as all before (so the resolution falls by about 1/sqrt(2)
+ * each round), up to MAX_SPP_FACTOR x SPP. Independent means of n1 and n2
+ * samples combine as (n1 m1 + n2 m2) / n with variance
+ * (n1^2 v1 + n2^2 v2) / n^2. Stopping looks at the noise alone, never at the
+ * error. Returns the samples per pixel used (0 on error). */
+#define MAX_SPP_FACTOR 8
+static int reference_within_bound(const prt_reference *ref, const prt_camera *cam, int spp, const prt_image *a,
+                                  double limit, prt_image *r, prt_image *rv, prt_noisy_compare *cmp,
+                                  prt_error *err)
+{
+    int total = spp;
+    if (!render_reference(ref, cam, spp, 1, r, rv, err) || !prt_image_compare_noisy(a, r, rv, total, cmp, err))
+        return 0;
+    for (uint64_t seed = 2; cmp->resolution > MAX_RESOLUTION_FRACTION * limit && 2 * total <= MAX_SPP_FACTOR * spp;
+         seed++) {
+        prt_image r2 = {0}, v2 = {0};
+        if (!render_reference(ref, cam, total, seed, &r2, &v2, err))
+            return 0;
+        size_t n = 4 * (size_t)r->width * r->height;
+        for (size_t k = 0; k < n; k++) {
+            r->pixels[k] = 0.5f * (r->pixels[k] + r2.pixels[k]);
+            rv->pixels[k] = 0.25f * (rv->pixels[k] + v2.pixels[k]);
+        }
+        prt_image_free(&r2);
+        prt_image_free(&v2);
+        total *= 2;
+        if (!prt_image_compare_noisy(a, r, rv, total, cmp, err))
+            return 0;
+    }
+    return total;
+}
+
+/* The vertices of the vertex-level checks: every step-th drawn vertex, less
+ * the skipped ones. Returns their count. */
+static long pick_vertices(const prt_scene *sc, const uint8_t *skip, const uint8_t *drawn, uint32_t *out)
 {
     uint32_t step = sc->vertex_count / 400 + 1;
-    double diff = 0, var = 0, sum = 0;
-    for (uint32_t v = 0; v < sc->vertex_count; v += step) {
-        if ((skip && skip[v]) || !drawn[v])
-            continue;
-        prt_reference_point pt = {.rho_d = {1, 1, 1}};
-        for (int k = 0; k < 3; k++) {
-            pt.p[k] = sc->positions[3 * v + k];
-            pt.n[k] = sc->normals[3 * v + k];
-            pt.ng[k] = pt.n[k];
-        }
-        double mean[3], se[3];
-        prt_reference_exit_radiance(ref, &pt, pt.n, samples, 1000 + v, mean, se);
-        for (int c = 0; c < 3; c++) {
-            double d = prt_diffuse[4 * v + c] - mean[c];
-            diff += d * d;
-            var += se[c] * se[c];
-            sum += mean[c] * mean[c];
+    long n = 0;
+    for (uint32_t v = 0; v < sc->vertex_count; v += step)
+        if (!(skip && skip[v]) && drawn[v])
+            out[n++] = v;
+    return n;
+}
+
+/* The reference's diffuse integral 1/pi int L_in max(n.w, 0) dw at vertex v
+ * (rho_d = 1, k_s = 0): mean and standard error. */
+static void reference_at_vertex(const prt_reference *ref, const prt_scene *sc, uint32_t v, double mean[3],
+                                double se[3])
+{
+    prt_reference_point pt = {.rho_d = {1, 1, 1}};
+    for (int k = 0; k < 3; k++) {
+        pt.p[k] = sc->positions[3 * v + k];
+        pt.n[k] = sc->normals[3 * v + k];
+        pt.ng[k] = pt.n[k];
+    }
+    prt_reference_exit_radiance(ref, &pt, pt.n, VERTEX_SAMPLES, 1000 + v, mean, se);
+}
+
+/* Diagnostic without vertex interpolation: the diffuse integral at the
+ * vertices themselves, PRT (the relight pass's per-vertex output, before
+ * rho_d) against the reference at the vertex, noise-corrected with the
+ * reference's own standard errors. What is left is the bake's Monte Carlo
+ * noise and any disagreement of the two implementations. */
+static bool vertex_error(const prt_reference *ref, const prt_scene *sc, const float *prt_diffuse,
+                         const uint8_t *skip, const uint8_t *drawn, prt_noisy_compare *out, prt_error *err)
+{
+    uint32_t *vs = malloc(sizeof(uint32_t) * (sc->vertex_count + 1));
+    double *a = malloc(sizeof(double) * 9 * (sc->vertex_count / (sc->vertex_count / 400 + 1) + 2));
+    bool ok = vs && a;
+    long n = ok ? pick_vertices(sc, skip, drawn, vs) : 0;
+    double *m = a + 3 * n, *se = m + 3 * n;
+    for (long i = 0; ok && i < n; i++) {
+        reference_at_vertex(ref, sc, vs[i], m + 3 * i, se + 3 * i);
+        for (int c = 0; c < 3; c++)
+            a[3 * i + c] = prt_diffuse[4 * vs[i] + c];
+    }
+    ok = ok ? compare_vertices(a, m, se, n, out, err) : prt_fail(err, "out of memory");
+    free(vs);
+    free(a);
+    return ok;
+}
+
+/* Under the full map (NOT band-limited light): a basis or projection error
+ * in PRT's orders below N that the SH library shares with the reference's
+ * order-N light would cancel in the checks above; here the reference sees
+ * the map itself and no SH at all. Unshadowed diffuse at a vertex with
+ * normal n (rho_d = 1):
+ *   E(n) = int L(w) K(n.w) dw,  K(t) = max(t, 0) / pi,
+ * and PRT at order N holds the truncation K_N(t) = sum_(l<N) k_l (2l + 1) /
+ * (4 pi) P_l(t) (addition theorem: sum_m Y_lm(n) Y_lm(w) = (2l + 1) / (4 pi)
+ * P_l(n.w)), k_l = A_l / pi = 2 I_l, I_0 = 1/2, I_1 = 1/3,
+ * I_l = (3 - l) / (l + 2) I_(l-2) (sh.h's clamped-cosine factors over pi).
+ * The light's band-limit error at the vertex,
+ *   R_N(n) = E(n) - E_N(n) = sum over texels L dw (K - K_N)(n.w_texel),
+ * is a quadrature of the map with Legendre polynomials alone (no Y_lm, no
+ * projection; texel centres, as prt_sh_project_latlong sums), so
+ * PRT + R_N must meet the full-map reference as PRT meets E_N: within the
+ * vertex limit. The size of R_N (the stated band-limit error, printed) is
+ * what a test under band-limited light cannot see. */
+static double legendre_kernel_tail(int order, double t)
+{
+    double k = t > 0 ? t / M_PI : 0, p_prev = 1, p = t, i_prev2 = 0.5, i_prev = 1.0 / 3;
+    k -= 2 * i_prev2 * 1 / (4 * M_PI) * p_prev; /* l = 0 */
+    if (order > 1)
+        k -= 2 * i_prev * 3 / (4 * M_PI) * p;   /* l = 1 */
+    for (int l = 2; l < order; l++) {
+        double pl = ((2 * l - 1) * t * p - (l - 1) * p_prev) / l;
+        double il = (3.0 - l) / (l + 2.0) * i_prev2;
+        k -= 2 * il * (2 * l + 1) / (4 * M_PI) * pl;
+        p_prev = p;
+        p = pl;
+        i_prev2 = i_prev;
+        i_prev = il;
+    }
+    return k;
+}
+
+static bool full_map_check(const prt_scene *sc, const prt_image *env, const char *map_name, int order,
+                           const float *prt_diffuse, const uint8_t *drawn, double limit_v, prt_error *err)
+{
+    /* Texel directions and L dw, once. */
+    size_t texels = (size_t)env->width * env->height;
+    double *tex = malloc(sizeof(double) * 6 * texels);
+    if (!tex)
+        return prt_fail(err, "out of memory");
+    for (int y = 0; y < env->height; y++) {
+        double dw = prt_latlong_pixel_solid_angle(y, env->width, env->height);
+        for (int x = 0; x < env->width; x++) {
+            double *t = tex + 6 * ((size_t)y * env->width + x);
+            prt_latlong_to_dir((x + 0.5) / env->width, (y + 0.5) / env->height, t);
+            const float *px = prt_image_pixel(env, x, y);
+            for (int c = 0; c < 3; c++)
+                t[3 + c] = px[c] * dw;
         }
     }
-    *rel_noise = sum > 0 ? sqrt(var / sum) : INFINITY;
-    return sum > 0 ? sqrt(fmax(diff - var, 0) / sum) : INFINITY;
+    prt_reference *ref = NULL;
+    prt_reference_params rpar = {.policy = PRT_POLICY_UNSHADOWED}; /* env_order 0: the map itself */
+    uint32_t *vs = malloc(sizeof(uint32_t) * (sc->vertex_count + 1));
+    double *a = malloc(sizeof(double) * 12 * (sc->vertex_count / (sc->vertex_count / 400 + 1) + 2));
+    bool ok = vs && a ? prt_reference_create(&ref, sc, env, &rpar, err) : prt_fail(err, "out of memory");
+    long n = ok ? pick_vertices(sc, NULL, drawn, vs) : 0;
+    double *m = a + 3 * n, *se = m + 3 * n, *rn = se + 3 * n, r2 = 0;
+    for (long i = 0; ok && i < n; i++) {
+        uint32_t v = vs[i];
+        reference_at_vertex(ref, sc, v, m + 3 * i, se + 3 * i);
+        const float *nv = sc->normals + 3 * v;
+        double rsum[3] = {0, 0, 0};
+        for (size_t k = 0; k < texels; k++) {
+            const double *t = tex + 6 * k;
+            double w = legendre_kernel_tail(order, nv[0] * t[0] + nv[1] * t[1] + nv[2] * t[2]);
+            for (int c = 0; c < 3; c++)
+                rsum[c] += w * t[3 + c];
+        }
+        for (int c = 0; c < 3; c++) {
+            rn[3 * i + c] = rsum[c];
+            r2 += rsum[c] * rsum[c];
+            a[3 * i + c] = prt_diffuse[4 * v + c] + rsum[c];
+        }
+    }
+    prt_noisy_compare cmp;
+    ok = ok && compare_vertices(a, m, se, n, &cmp, err);
+    if (ok) {
+        char what[256];
+        snprintf(what, sizeof what, "full map (not band-limited), at vertices");
+        printf("  full map: its band-limit error at order %d, at the vertices: %.4f relative (RMS of R_N)\n",
+               order, sqrt(r2 / cmp.sum_t2));
+        check_measure(what, &cmp, limit_v, false);
+        /* Without R_N the same comparison must see the band-limit error
+         * (the check has power), unless the light has none to speak of. */
+        for (long i = 0; i < 3 * n; i++)
+            a[i] -= rn[i];
+        prt_noisy_compare bare;
+        ok = compare_vertices(a, m, se, n, &bare, err);
+        if (ok) {
+            printf("  full map, PRT alone (no R_N): rel RMSE %+.4f\n", bare.rel);
+            if (sqrt(r2 / cmp.sum_t2) > 2 * limit_v)
+                CHECK(bare.rel > limit_v, "full map: PRT alone should miss the band-limit error (%.4f)", bare.rel);
+        }
+    }
+    prt_reference_destroy(&ref);
+    free(tex);
+    free(vs);
+    free(a);
+    return ok;
 }
 
 int main(int argc, char **argv)
@@ -202,8 +377,7 @@ int main(int argc, char **argv)
         *at = 0;
     int order = atoi(argv[2]), spp = atoi(argv[3]);
     /* Relative RMSE limits, image (unshadowed; shadowed and interreflected)
-     * and at the vertices; tests/integration/meson.build gives each its
-     * measured reason. */
+     * and at the vertices; tests/integration/meson.build derives each. */
     double limit_u = atof(argv[4]), limit_s = atof(argv[5]), limit_v = atof(argv[6]);
     prt_error err;
     /* Every asset resolved before the first check (a missing one skips or fails, test.h). */
@@ -245,8 +419,8 @@ int main(int argc, char **argv)
     f.transfers = transfers;
     f.transfer_count = 3;
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
-           "bake %.1f s\n", model, f.scene.vertex_count, st.glossy_vertices, st.buried_points, st.buried_moved, order,
-           samples, st.seconds);
+           "bake %.1f s; reference %d spp at %d x %d\n", model, f.scene.vertex_count, st.glossy_vertices,
+           st.buried_points, st.buried_moved, order, samples, st.seconds, spp, image_size(), image_size());
 
     for (int e = 7; e < argc; e++) {
         const char *env_path = prt_test_asset(argv[e]);
@@ -259,7 +433,7 @@ int main(int argc, char **argv)
         prt_sh_project_latlong(&env, order, coeffs);
         for (int p = 0; p < 3; p++) {
             prt_policy policy = (prt_policy)p;
-            prt_image a = {0}, r1 = {0}, r2 = {0};
+            prt_image a = {0}, r = {0}, rv = {0};
             prt_camera cam;
             prt_reference *ref = NULL;
             prt_reference_params rpar = {
@@ -268,41 +442,40 @@ int main(int argc, char **argv)
                 .env_order = order,
             };
             float *vdiff = malloc(16 * (size_t)f.scene.vertex_count);
+            double limit = policy == PRT_POLICY_UNSHADOWED ? limit_u : limit_s;
+            prt_noisy_compare img, vert;
+            int spp_used = 0;
             ok = vdiff && render_prt(&gpu, &f, policy, &env, coeffs, &a, &cam, vdiff, &err) &&
                  prt_reference_create(&ref, &f.scene, &env, &rpar, &err) &&
-                 render_reference(ref, &cam, spp, 1, &r1, &err) && render_reference(ref, &cam, spp, 2, &r2, &err);
+                 (spp_used = reference_within_bound(ref, &cam, spp, &a, limit, &r, &rv, &img, &err)) > 0;
+            CHECK(ok, "%s", err.message);
+            const uint8_t *skip = policy == PRT_POLICY_UNSHADOWED ? NULL : buried;
+            ok = ok && vertex_error(ref, &f.scene, vdiff, skip, drawn, &vert, &err);
             CHECK(ok, "%s", err.message);
             if (ok) {
-                double vnoise;
-                const uint8_t *skip = policy == PRT_POLICY_UNSHADOWED ? NULL : buried;
-                double verr = vertex_error(ref, &f.scene, vdiff, skip, drawn, VERTEX_SAMPLES, &vnoise);
-                truth_stats s;
-                truth_compare(&a, &r1, &r2, &s);
-                dump(&a, &r1, &r2, order, e - 7, policy);
-                printf("%s %s order %d %-14s rel RMSE %.4f +- %.4f (raw %.4f, reference noise %.4f, %ld px); "
-                       "at vertices, diffuse only: %.4f (reference noise %.4f)\n",
-                       model, argv[e], order, prt_policy_name(policy), s.rel_bias, s.rel_sd, s.rel_raw,
-                       s.rel_noise, s.pixels, verr, vnoise);
-                fflush(stdout);
-                CHECK(s.pixels >= 200, "only %ld object pixels compared", s.pixels);
-                CHECK(s.rel_noise <= MAX_REF_NOISE, "%s %s: reference noise %.4f > %.2f: raise SPP",
-                      argv[e], prt_policy_name(policy), s.rel_noise, MAX_REF_NOISE);
-                double limit = policy == PRT_POLICY_UNSHADOWED ? limit_u : limit_s;
-                CHECK(s.rel_bias <= limit, "%s %s order %d: PRT relative RMSE %.4f > %.3f", argv[e],
-                      prt_policy_name(policy), order, s.rel_bias, limit);
+                dump(&a, &r, &rv, order, e - 7, policy);
+                printf("%s %s order %d %s:\n", model, argv[e], order, prt_policy_name(policy));
+                CHECK(img.compared >= 200, "only %ld object pixels compared", img.compared);
+                char what[256];
+                snprintf(what, sizeof what, "image, reference %d spp", spp_used);
+                check_measure(what, &img, limit, true);
                 /* Interreflection: the bake gathers each bounce from the
                  * previous bounce's exit transfer interpolated at the hit
                  * points (bake.h), which the reference does not: measured
                  * 0.3-0.7% above shadowed at the vertices (max 1.13%). */
                 double lv = policy == PRT_POLICY_INTERREFLECTED ? limit_v + 0.005 : limit_v;
-                CHECK(verr <= lv, "%s %s order %d: relative RMSE at the vertices %.4f > %.3f", argv[e],
-                      prt_policy_name(policy), order, verr, lv);
+                snprintf(what, sizeof what, "at vertices, diffuse only");
+                check_measure(what, &vert, lv, false);
+                if (policy == PRT_POLICY_UNSHADOWED) {
+                    ok = full_map_check(&f.scene, &env, argv[e], order, vdiff, drawn, limit_v, &err);
+                    CHECK(ok, "%s", err.message);
+                }
             }
             free(vdiff);
             prt_reference_destroy(&ref);
             prt_image_free(&a);
-            prt_image_free(&r1);
-            prt_image_free(&r2);
+            prt_image_free(&r);
+            prt_image_free(&rv);
         }
         prt_image_free(&env);
     }
