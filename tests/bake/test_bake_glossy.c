@@ -7,7 +7,9 @@
  *    solid angle 2 pi sqrt(1 - r^2 / D^2) (the hidden cap is a cone);
  *  - shadowed M symmetric and positive semi-definite (a sum of V y y^T);
  *  - interreflected, one bounce, sphere albedo (0.2, 0.5, 0.8): the added
- *    light is linear in the sphere's albedo, so blue gains 4x red, green 2.5x. */
+ *    light is linear in the sphere's albedo, so blue gains 4x red, green 2.5x;
+ *  - the bounce's magnitude in closed form: a glossy integrating sphere
+ *    (integrating_sphere below). */
 #include "sh/sh_util.h"
 #include "test.h"
 #include "test_meshes.h"
@@ -136,6 +138,75 @@ static void every_entry(const prt_scene *s)
     free(sq);
 }
 
+/* Inside an open sphere (a hole of area fraction f) under a constant sky of
+ * radiance 1, every wall point gets the same direct irradiance: from any
+ * point on a sphere the cosine-weighted form factor to a region is its
+ * fraction of the area, so the DIFFUSE light leaving the wall after B
+ * bounces is E_B = rho f sum_(k<B) (rho (1 - f))^k (test_bake_furnace). A
+ * glossy vertex on the wall then sees E_B wherever its rays hit the wall,
+ * the sky where they leave through the hole, so column 0 of its matrices
+ * (the constant light Y_00) obeys, for every row j,
+ *   (M_I - M_S)_j0 = E_(B) (M_U - M_S)_j0     (interreflected with B bounces)
+ * with no free constant: the magnitude of the bounce, per channel. E is the
+ * least-squares slope over every row and glossy vertex. Tolerance: the
+ * furnace's faceting bound for bounced light on a 24 x 48 sphere (1.5% of
+ * the value, test_bake_furnace) plus 3 standard deviations of the walls' own
+ * Monte Carlo noise (binomial escape counts, S cosine samples per wall
+ * vertex, averaged over the walls the rays hit: 0.56% here). Measured
+ * -0.25% in every channel at B = 1 and 2. */
+static void integrating_sphere(void)
+{
+    const double f = 0.25, rho[3] = {0.2, 0.5, 0.8};
+    const int samples = 1024;
+    prt_scene s;
+    tm_begin(&s, 1);
+    tm_material(&s, 0, 0.5f, 0.5f, 0);
+    for (int c = 0; c < 3; c++)
+        s.materials[0].rho_d[c] = (float)rho[c];
+    double c0[3] = {0, 0, 0};
+    tm_sphere(&s, c0, 1.0, 1, 24, 48, 60, 0); /* hole of half-angle 60 degrees: f = (1 - cos 60) / 2 */
+    tm_bounds(&s);
+    for (int bounces = 1; bounces <= 2; bounces++) {
+        prt_transfer t[3];
+        prt_error err;
+        prt_bake_params p = {.policies = PRT_BAKE_ALL_POLICIES, .bounces = bounces, .order = ORDER,
+                             .samples = samples, .threads = 2, .seed = 5};
+        bool ok = prt_bake(&s, &p, t, NULL, &err);
+        CHECK(ok, "bake: %s", err.message);
+        if (!ok)
+            break;
+        size_t n4 = (size_t)N2 * N2;
+        double num[3] = {0, 0, 0}, den = 0;
+        for (uint32_t v = 0; v < s.vertex_count; v++) {
+            int gu = t[0].glossy_slot[v], gs = t[1].glossy_slot[v], gi = t[2].glossy_slot[v];
+            if (gu < 0 || gs < 0 || gi < 0)
+                continue;
+            const float *mu = t[0].glossy + gu * n4, *ms = t[1].glossy + gs * n4, *mi = t[2].glossy + gi * 3 * n4;
+            for (int j = 0; j < N2; j++) {
+                double hidden = (double)mu[j * N2] - ms[j * N2];
+                den += hidden * hidden;
+                for (int c = 0; c < 3; c++)
+                    num[c] += ((double)mi[c * n4 + j * N2] - ms[j * N2]) * hidden;
+            }
+        }
+        /* Relative sd of one wall vertex's direct light sqrt((1 - f) / (f S)) = 5.4%, of
+         * the mean over the walls' vertices 1 / sqrt(count) of it: 3 sd = 0.56%. */
+        double noise = 3 * sqrt((1 - f) / (f * samples)) / sqrt((double)s.vertex_count);
+        for (int c = 0; c < 3; c++) {
+            double want = 0, term = rho[c] * f;
+            for (int k = 0; k < bounces; k++, term *= rho[c] * (1 - f))
+                want += term;
+            double got = den > 0 ? num[c] / den : 0;
+            printf("integrating sphere, B = %d, channel %d: bounce light %.5f want %.5f (%+.2f%%, tol %.2f%%)\n",
+                   bounces, c, got, want, 100 * (got / want - 1), 100 * (0.015 + noise));
+            CHECK_NEAR(got, want, (0.015 + noise) * want, "glossy bounce = the walls' closed-form exit radiance");
+        }
+        for (int k = 0; k < 3; k++)
+            prt_transfer_free(&t[k]);
+    }
+    tm_free(&s);
+}
+
 int main(void)
 {
     prt_error err;
@@ -162,6 +233,7 @@ int main(void)
         prt_transfer_free(&t[k]);
     every_entry(&s);
     tm_free(&s);
+    integrating_sphere();
 
     /* Glossy plane under a sphere of albedo (0.2, 0.5, 0.8). */
     const double r = 1, h = 2;
