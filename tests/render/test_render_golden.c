@@ -17,11 +17,28 @@
  * alpha = coverage mismatch) go to the build directory.
  *
  * Regenerate after an intended change: scripts/update-goldens.sh (runs this
- * test with PRT_UPDATE_GOLDENS=1, which writes the goldens instead). */
+ * test with PRT_UPDATE_GOLDENS=1, which writes the goldens instead).
+ *
+ * Each golden is also known right, not just unchanged: with
+ * PRT_VALIDATE_GOLDENS=1 (scripts/validate-goldens.sh) the test renders the
+ * reference path tracer for the case (same camera, pixel centres, rotations,
+ * materials and policy, lit by the map's order-N reconstruction with the
+ * glossy lobe truncated to order N, prt_reference_params.env_order: the
+ * band-limited truth PRT approximates) and compares the golden file with the
+ * integration suite's metric (image/compare_noisy.h: relative RMSE with the
+ * reference's noise taken out; B + 2 sd <= bound^2 T). `truth` below is that
+ * bound, set when the golden was validated: a golden is a cheap
+ * configuration (original tessellation, S = 64-128), so its error against the
+ * truth is the method's at that configuration (vertex interpolation across
+ * the original triangles, 1.3-5.3% on the teapot, tests/integration/
+ * meson.build, and the bake's noise at 64-128 samples), far above the
+ * 2e-3 that the golden check itself holds. */
 #include "bake/bake.h"
 #include "core/rotation.h"
 #include "gpu/gpu_test.h"
+#include "image/compare_noisy.h"
 #include "image/envmap.h"
+#include "reference/reference.h"
 
 #define SIZE 128
 
@@ -31,22 +48,37 @@ typedef struct golden_case {
     int order, samples, bounces;
     int glossy;                 /* 1: every material a white-ish dielectric, roughness 0.4 */
     const char *rotate_env, *rotate_object;
+    double truth;               /* validated bound on the relative RMSE against the band-limited truth */
 } golden_case;
+
+/* The bound every golden meets against the band-limited truth: the
+ * method's own error at the goldens' configuration, dominated by vertex
+ * interpolation across the original triangles (1.3-5.3% measured on the
+ * teapot at orders 3-5, tests/integration/meson.build), so 5.5%: a golden
+ * outside it records a renderer or bake that is wrong, not merely coarse.
+ * Validated 2026-12-17 (1024 spp; noise-corrected relative RMSE, +2 sd):
+ *   teapot_unshadowed       0.95% (0.95%)     spot_glossy             2.12% (2.15%)
+ *   teapot_shadowed         1.00% (1.07%)     default_interreflected  1.15% (1.18%)
+ *   bunny_shadowed          1.29% (1.31%)
+ *   cornell_interreflected  214%: FAILS. PRT and the reference disagree on
+ *     this scene (every material double-sided) already unshadowed (73%), so
+ *     one of them shades double-sided faces wrongly; open (notes/issue20). */
+#define GOLDEN_TRUTH_BOUND 0.055
 
 static const golden_case cases[] = {
     {"teapot_unshadowed", "models/newell-teapot/teapot.glb", "env/debevec/grace_latlong.hdr",
-     PRT_POLICY_UNSHADOWED, 3, 64, 0, 0, NULL, NULL},
+     PRT_POLICY_UNSHADOWED, 3, 64, 0, 0, NULL, NULL, GOLDEN_TRUTH_BOUND},
     {"teapot_shadowed", "models/newell-teapot/teapot.glb", "env/polyhaven-1k/venice_sunset_1k.hdr",
-     PRT_POLICY_SHADOWED, 4, 128, 0, 0, "0,1,0,60", NULL},
+     PRT_POLICY_SHADOWED, 4, 128, 0, 0, "0,1,0,60", NULL, GOLDEN_TRUTH_BOUND},
     {"bunny_shadowed", "models/stanford-bunny/bunny.glb", "env/debevec/stpeters_latlong.hdr",
-     PRT_POLICY_SHADOWED, 3, 64, 0, 0, NULL, "1,0,0,-20"},
+     PRT_POLICY_SHADOWED, 3, 64, 0, 0, NULL, "1,0,0,-20", GOLDEN_TRUTH_BOUND},
     {"cornell_interreflected", "models/cornellbox-suzanne/cornellbox_suzanne.glb",
-     "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL},
+     "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL, GOLDEN_TRUTH_BOUND},
     {"spot_glossy", "models/spot/spot.glb", "env/polyhaven-1k/rooitou_park_1k.hdr", PRT_POLICY_SHADOWED, 5,
-     128, 0, 1, "0,1,0,-90", NULL},
+     128, 0, 1, "0,1,0,-90", NULL, GOLDEN_TRUTH_BOUND},
     /* The glossy knot (deferred glossy pass) over the Lambertian plate and backdrop. */
     {"default_interreflected", "data/default.glb", "data/sky.exr", PRT_POLICY_INTERREFLECTED, 3, 128, 1, 0,
-     "0,1,0,30", NULL},
+     "0,1,0,30", NULL, GOLDEN_TRUTH_BOUND},
 };
 
 /* A case's file: the project's data/ (from PRT_SOURCE_ROOT) or a shared
@@ -136,6 +168,58 @@ static void compare(const golden_case *c, const prt_image *img)
     prt_image_free(&ref);
 }
 
+static bool validation_wanted(void)
+{
+    const char *v = getenv("PRT_VALIDATE_GOLDENS");
+    return v && *v && strcmp(v, "0") != 0;
+}
+
+/* PRT_VALIDATE_GOLDENS=1: the golden file against the reference's
+ * band-limited truth (PRT_VALIDATE_SPP samples per pixel, default 1024). */
+static void validate(const golden_case *c, const prt_scene *scene, const prt_image *env, const prt_render_view *view)
+{
+    char golden_path[4096];
+    const char *root = getenv("PRT_SOURCE_ROOT"), *spp_env = getenv("PRT_VALIDATE_SPP");
+    snprintf(golden_path, sizeof golden_path, "%s/tests/render/goldens/%s.exr", root ? root : ".", c->name);
+    int spp = spp_env && atoi(spp_env) > 1 ? atoi(spp_env) : 1024;
+    prt_error err;
+    prt_image golden = {0}, truth = {0}, var = {0};
+    prt_reference *ref = NULL;
+    prt_reference_params rpar = {
+        .policy = c->policy, .bounces = c->bounces, .env_order = c->order,
+        .rotate_env = c->rotate_env ? view->env_rotation : NULL,
+        .rotate_object = c->rotate_object ? view->object_rotation : NULL,
+        .indirect_texture_average = true, /* what the bake does for bounced light */
+    };
+    prt_reference_render_params rp = {.spp = spp, .seed = 1, .pixel_centers = true, .variance_out = &var};
+    prt_noisy_compare cmp;
+    bool ok = prt_image_read(golden_path, 4, &golden, &err) &&
+              prt_reference_create(&ref, scene, env, &rpar, &err) &&
+              prt_reference_render(ref, &view->camera, &rp, &truth, &err) &&
+              prt_image_compare_noisy(&golden, &truth, &var, spp, &cmp, &err);
+    CHECK(ok, "%s: validate: %s", c->name, err.message);
+    const char *dump = getenv("PRT_VALIDATE_DUMP"); /* DIR: keep CASE_truth.exr there for a look */
+    if (ok && dump && *dump) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s_truth.exr", dump, c->name);
+        if (!prt_image_write(path, &truth, &err))
+            fprintf(stderr, "%s\n", err.message);
+    }
+    if (ok) {
+        printf("%s: golden against the band-limited truth (%d spp): relative RMSE %+.4f (+2sd %.4f, "
+               "resolution %.4f, raw %.4f, reference noise %.4f, %ld px), bound %.3f\n", c->name, spp, cmp.rel,
+               cmp.rel_upper, cmp.resolution, cmp.rel_raw, cmp.rel_noise, cmp.compared, c->truth);
+        CHECK(cmp.resolution <= c->truth, "%s: unresolved: resolution %.4f > bound %.3f (raise PRT_VALIDATE_SPP)",
+              c->name, cmp.resolution, c->truth);
+        CHECK(cmp.rel_upper <= c->truth, "%s: golden %.4f (+2sd) from the truth > bound %.3f", c->name,
+              cmp.rel_upper, c->truth);
+    }
+    prt_reference_destroy(&ref);
+    prt_image_free(&golden);
+    prt_image_free(&truth);
+    prt_image_free(&var);
+}
+
 static void run_case(prt_gpu *gpu, const golden_case *c)
 {
     const char *model = case_file(c->model), *env_path = case_file(c->env);
@@ -176,6 +260,8 @@ static void run_case(prt_gpu *gpu, const golden_case *c)
         CHECK(ok, "%s: render: %s", c->name, err.message);
         if (ok)
             compare(c, &img);
+        if (ok && validation_wanted())
+            validate(c, &f.scene, &env, &view);
     }
     prt_image_free(&img);
     prt_offscreen_destroy(&r, &off);
