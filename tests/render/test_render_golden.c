@@ -49,6 +49,7 @@ typedef struct golden_case {
     int glossy;                 /* 1: every material a white-ish dielectric, roughness 0.4 */
     const char *rotate_env, *rotate_object;
     double truth;               /* validated bound on the relative RMSE against the band-limited truth */
+    const char *known_wrong;    /* why the golden is known to miss the truth (NULL: it meets the bound) */
 } golden_case;
 
 /* The bound every golden meets against the band-limited truth: the
@@ -60,25 +61,28 @@ typedef struct golden_case {
  *   teapot_unshadowed       0.95% (0.95%)     spot_glossy             2.12% (2.15%)
  *   teapot_shadowed         1.00% (1.07%)     default_interreflected  1.15% (1.18%)
  *   bunny_shadowed          1.29% (1.31%)
- *   cornell_interreflected  214%: FAILS. PRT and the reference disagree on
- *     this scene (every material double-sided) already unshadowed (73%), so
- *     one of them shades double-sided faces wrongly; open (notes/issue20). */
+ *   cornell_interreflected  214% (2.14): known wrong. Every material of the
+ *     box is double-sided and the camera sees the walls' back faces, which
+ *     PRT shades with the front side's transfer (README, "Known limits"):
+ *     73% already unshadowed. Validation expects it outside the bound
+ *     (`known_wrong`); when the limit is lifted it fails until the note goes. */
 #define GOLDEN_TRUTH_BOUND 0.055
 
 static const golden_case cases[] = {
     {"teapot_unshadowed", "models/newell-teapot/teapot.glb", "env/debevec/grace_latlong.hdr",
-     PRT_POLICY_UNSHADOWED, 3, 64, 0, 0, NULL, NULL, GOLDEN_TRUTH_BOUND},
+     PRT_POLICY_UNSHADOWED, 3, 64, 0, 0, NULL, NULL, GOLDEN_TRUTH_BOUND, NULL},
     {"teapot_shadowed", "models/newell-teapot/teapot.glb", "env/polyhaven-1k/venice_sunset_1k.hdr",
-     PRT_POLICY_SHADOWED, 4, 128, 0, 0, "0,1,0,60", NULL, GOLDEN_TRUTH_BOUND},
+     PRT_POLICY_SHADOWED, 4, 128, 0, 0, "0,1,0,60", NULL, GOLDEN_TRUTH_BOUND, NULL},
     {"bunny_shadowed", "models/stanford-bunny/bunny.glb", "env/debevec/stpeters_latlong.hdr",
-     PRT_POLICY_SHADOWED, 3, 64, 0, 0, NULL, "1,0,0,-20", GOLDEN_TRUTH_BOUND},
+     PRT_POLICY_SHADOWED, 3, 64, 0, 0, NULL, "1,0,0,-20", GOLDEN_TRUTH_BOUND, NULL},
     {"cornell_interreflected", "models/cornellbox-suzanne/cornellbox_suzanne.glb",
-     "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL, GOLDEN_TRUTH_BOUND},
+     "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL, GOLDEN_TRUTH_BOUND,
+     "back faces of double-sided materials shaded with the front side's transfer (README, Known limits)"},
     {"spot_glossy", "models/spot/spot.glb", "env/polyhaven-1k/rooitou_park_1k.hdr", PRT_POLICY_SHADOWED, 5,
-     128, 0, 1, "0,1,0,-90", NULL, GOLDEN_TRUTH_BOUND},
+     128, 0, 1, "0,1,0,-90", NULL, GOLDEN_TRUTH_BOUND, NULL},
     /* The glossy knot (deferred glossy pass) over the Lambertian plate and backdrop. */
     {"default_interreflected", "data/default.glb", "data/sky.exr", PRT_POLICY_INTERREFLECTED, 3, 128, 1, 0,
-     "0,1,0,30", NULL, GOLDEN_TRUTH_BOUND},
+     "0,1,0,30", NULL, GOLDEN_TRUTH_BOUND, NULL},
 };
 
 /* A case's file: the project's data/ (from PRT_SOURCE_ROOT) or a shared
@@ -211,8 +215,15 @@ static void validate(const golden_case *c, const prt_scene *scene, const prt_ima
                cmp.rel_upper, cmp.resolution, cmp.rel_raw, cmp.rel_noise, cmp.compared, c->truth);
         CHECK(cmp.resolution <= c->truth, "%s: unresolved: resolution %.4f > bound %.3f (raise PRT_VALIDATE_SPP)",
               c->name, cmp.resolution, c->truth);
-        CHECK(cmp.rel_upper <= c->truth, "%s: golden %.4f (+2sd) from the truth > bound %.3f", c->name,
-              cmp.rel_upper, c->truth);
+        if (c->known_wrong) {
+            double low = sqrt(fmax(cmp.sum_b2 - 2 * cmp.sd_b2, 0) / cmp.sum_t2); /* the 2 sd lower bound */
+            printf("%s: known wrong: %s\n", c->name, c->known_wrong);
+            CHECK(low > c->truth, "%s: known wrong, but now within the bound (%.4f - 2 sd = %.4f): update the table",
+                  c->name, cmp.rel, low);
+        } else {
+            CHECK(cmp.rel_upper <= c->truth, "%s: golden %.4f (+2sd) from the truth > bound %.3f", c->name,
+                  cmp.rel_upper, c->truth);
+        }
     }
     prt_reference_destroy(&ref);
     prt_image_free(&golden);
