@@ -8,6 +8,7 @@ foreach t : [
     ['ref_determinism', ['cpu']],
     ['ref_sh_crosscheck', ['cpu']],
     ['ref_isa', ['cpu', 'hard']],
+    ['ref_variance', ['cpu']],
   ]
   test(t[0], executable('test_' + t[0], 'test_' + t[0] + '.c', dependencies : test_dep),
     env : test_env, suite : t[1], timeout : 60)
