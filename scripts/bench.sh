@@ -6,10 +6,9 @@
 # bench.csv, bench.md, error_vs_frame_time.png, error_vs_bake_time.png, and
 # the cached references (ref_*.exr; delete them after changing the renderer
 # or the reference).
-# With --truth it also runs the accuracy cases of tests/integration (PRT
-# against the band-limited reference) at full size, 256 x 256 instead of the
-# tests' 96 x 96 (PRT_TRUTH_SIZE), and the bunny subdivided twice at order
-# 5, into DIR/truth.txt.
+# With --truth it also runs scripts/truth-full.sh (the accuracy cases of
+# tests/integration at full size, 256 x 256, and those the CI suite cannot
+# carry), into DIR/truth/ and DIR/truth.txt.
 # usage: scripts/bench.sh [--quick] [--table-only] [--truth] [DIR]
 # The full table takes about 12-20 minutes on 2 cores; --quick about 2;
 # --truth adds two to three hours.
@@ -39,15 +38,8 @@ echo "== prt bench table $quick --out $dir"
 "$prt" bench table $quick --out "$dir" | tee "$dir/bench_table.txt"
 sh scripts/plot_bench.sh "$dir"
 if [ $truth = 1 ]; then
-    echo "== accuracy at 256 x 256 (tests/integration, PRT_TRUTH_SIZE=256)"
-    PRT_TRUTH_SIZE=256 meson test -C build --suite integration --timeout-multiplier 10 --verbose \
-        | grep -E "rel RMSE|vertices \(|checks|OK|FAIL" | tee "$dir/truth.txt"
-    # The bunny at order 5 needs a second subdivision level at full size
-    # (README, Accuracy): 557k vertices, a 15-20 minute bake and ~12 GB, too
-    # much for the test suite, so it runs here only, to the issue's 1%.
-    echo "== bunny@2 order 5 at 256 x 256"
-    PRT_TRUTH_SIZE=256 PRT_ASSETS="${PRT_ASSETS:-$(cd .. && pwd)/shared/assets}" \
-        build/tests/integration/test_prt_truth models/stanford-bunny/bunny.glb@2 5 512 0.01 0.01 0.01 \
-        env/debevec/grace_latlong.hdr env/polyhaven-1k/studio_small_03_1k.hdr \
-        | grep -E "rel RMSE|vertices \(|checks|FAIL" | tee -a "$dir/truth.txt"
+    # The accuracy cases at full size and those the CI suite cannot carry
+    # (scripts/truth-full.sh, README "Accuracy").
+    echo "== accuracy (scripts/truth-full.sh $dir/truth)"
+    bash scripts/truth-full.sh "$dir/truth" | tee "$dir/truth.txt"
 fi

@@ -1,0 +1,49 @@
+#!/bin/bash
+# The accuracy claims the CI suite cannot carry (README, Accuracy): PRT
+# against the band-limited reference (tests/integration/test_prt_truth.c,
+# the same metric and 1% limits) for
+#   - every integration case at full size, 256 x 256 (PRT_TRUTH_SIZE), and
+#   - the cases that do not meet 1% in the CI configuration today (the
+#     default scene at order 5: 1.07% / 1.24% under studio, 2026-12-17), at
+#     96 x 96 as the suite would run them, and the bunny subdivided twice at
+#     order 5 (557k vertices, ~12 GB, a 15-20 minute bake).
+# Nightly, not per commit: 2-4 hours on 2 cores. Exits 1 when any case
+# fails; one summary line per case at the end, the details in DIR/*.log.
+# usage: scripts/truth-full.sh [--only-failing] [DIR]   (default DIR truth-out/)
+set -uo pipefail
+cd "$(dirname "$0")/.."
+only_failing=0; dir=truth-out
+for a in "$@"; do
+    case $a in
+        --only-failing) only_failing=1 ;;
+        -*) echo "usage: scripts/truth-full.sh [--only-failing] [DIR]" >&2; exit 2 ;;
+        *) dir=$a ;;
+    esac
+done
+sh scripts/build.sh build || exit 1
+mkdir -p "$dir"
+export PRT_ASSETS="${PRT_ASSETS:-$(cd .. && pwd)/shared/assets}" PRT_VALIDATION=1 PRT_REQUIRE_ASSETS=1
+maps="env/debevec/grace_latlong.hdr env/polyhaven-1k/studio_small_03_1k.hdr"
+teapot=models/newell-teapot/teapot.glb bunny=models/stanford-bunny/bunny.glb
+# size model@L order
+cases=(
+    "96 default@1 5"
+    "256 $bunny@2 5"
+)
+[ $only_failing = 1 ] || cases+=(
+    "256 $teapot@2 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
+)
+fail=0; summary=""
+for c in "${cases[@]}"; do
+    set -- $c
+    name="$(basename "${2%%@*}" .glb)@${2##*@}_o$3_$1"
+    echo "== $name"
+    PRT_TRUTH_SIZE=$1 build/tests/integration/test_prt_truth "$2" "$3" 1024 0.01 0.01 0.01 $maps \
+        > "$dir/$name.log" 2>&1
+    rc=$?
+    grep -E "order [0-9] |rel RMSE|band-limit|checks" "$dir/$name.log"
+    [ $rc = 0 ] && r=OK || { r=FAIL; fail=1; }
+    summary+="$r $name"$'\n'
+done
+printf '%s' "$summary" | tee "$dir/summary.txt"
+exit $fail
