@@ -7,26 +7,26 @@
  * usage: test_prt_truth MODEL[@L] ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED
  *        LIMIT_VERTEX ENV... (MODEL relative to the shared assets, or "default"
  * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
- * prt bake --subdivide L; limits are relative RMSE, their
- * measured reasons in meson.build; PRT_TRUTH_SAMPLES=S overrides the bake's
- * 4096 samples, PRT_TRUTH_DUMP=DIR keeps the images, PRT_TRUTH_SIZE=W renders
- * W x W instead of 96 x 96)
+ * prt bake --subdivide L; SPP: the reference's samples per pixel to start
+ * with; limits are relative RMSE, their reasons in meson.build;
+ * PRT_TRUTH_SAMPLES=S overrides the bake's 4096 samples, PRT_TRUTH_DUMP=DIR
+ * keeps the images, PRT_TRUTH_SIZE=W renders W x W instead of 96 x 96)
  *
  * For each map, each policy (unshadowed, shadowed, interreflected with one
  * bounce; one bake at S = 4096 holds all three) it renders the default view of
- * `prt render` at 96 x 96 on the GPU and two independent references (seeds 1
- * and 2, SPP samples per pixel each, pixel centres as the rasteriser sees).
+ * `prt render` at 96 x 96 on the GPU and the reference (pixel centres, as the
+ * rasteriser sees) with the variance of each pixel's mean from its samples.
  *
- * Metric, over pixels covered (alpha > 0.999) in all three images, the object
+ * Metric, over pixels covered (alpha > 0.999) in both images, the object
  * only: the relative RMSE of PRT against the truth, with the reference's own
- * noise taken out. With a = PRT, r1, r2 = truth + independent noise of
- * variance s^2 per pixel channel:
- *   E |a - r1|^2 = |a - truth|^2 + s^2,  E |r1 - r2|^2 = 2 s^2,
- * so |a - truth|^2 ~ (|a - r1|^2 + |a - r2|^2) / 2 - |r1 - r2|^2 / 2, divided
- * by sum |(r1 + r2) / 2|^2 (the reference's variance cancels exactly; what
- * is left, e1.e2, is printed as +-). Without the correction the reference
- * would need ~40k spp per pixel to push its noise (about 12% at 256 spp on
- * the teapot under a studio map, measured) below 1%.
+ * noise taken out, and its uncertainty (image/compare_noisy.h, derived
+ * there): B = sum (|a - r|^2 - v) estimates sum |a - truth|^2 without bias
+ * and is kept signed; the check is B + 2 sd(B) <= L^2 T, and a measurement
+ * whose resolution sqrt(2 sd / T) exceeds L fails as unresolved. The
+ * reference's noise is held under a stated bound, resolution <= L / 2
+ * (reference_within_bound: more samples until it is). Without the correction
+ * the reference would need ~40k spp per pixel to push its noise (about 12% at
+ * 256 spp on the teapot under a studio map, measured) below 1%.
  *
  * A second check needs no image: the diffuse integral at the vertices
  * (vertex_error), which separates vertex interpolation from the bake's noise
@@ -179,8 +179,9 @@ static bool render_reference(const prt_reference *ref, const prt_camera *cam, in
  * seed) as large as all before (so the resolution falls by about 1/sqrt(2)
  * each round), up to MAX_SPP_FACTOR x SPP. Independent means of n1 and n2
  * samples combine as (n1 m1 + n2 m2) / n with variance
- * (n1^2 v1 + n2^2 v2) / n^2. Stopping looks at the noise alone, never at the
- * error. Returns the samples per pixel used (0 on error). */
+ * (n1^2 v1 + n2^2 v2) / n^2. Stopping looks at the resolution (the
+ * reference's noise, through sd), never at whether the error is within the
+ * limit. Returns the samples per pixel used (0 on error). */
 #define MAX_SPP_FACTOR 8
 static int reference_within_bound(const prt_reference *ref, const prt_camera *cam, int spp, const prt_image *a,
                                   double limit, prt_image *r, prt_image *rv, prt_noisy_compare *cmp,
