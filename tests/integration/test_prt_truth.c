@@ -173,40 +173,57 @@ static bool render_reference(const prt_reference *ref, const prt_camera *cam, in
     return prt_reference_render(ref, cam, &rp, img, err);
 }
 
-/* The reference against `a` with its noise under the bound: starts with SPP
- * samples per pixel and, while the resolution is above
- * MAX_RESOLUTION_FRACTION x limit, adds an independent render (the next
- * seed) as large as all before (so the resolution falls by about 1/sqrt(2)
- * each round), up to MAX_SPP_FACTOR x SPP. Independent means of n1 and n2
- * samples combine as (n1 m1 + n2 m2) / n with variance
- * (n1^2 v1 + n2^2 v2) / n^2. Stopping looks at the resolution (the
- * reference's noise, through sd), never at whether the error is within the
- * limit. Returns the samples per pixel used (0 on error). */
+/* The reference against `a` with its noise under the bound: two independent
+ * renders of SPP / 2 samples per pixel (seeds 1, 2) to start with, then,
+ * while the resolution is above MAX_RESOLUTION_FRACTION x limit, another
+ * independent render (the next seed) as large as all before (so the
+ * resolution falls by about 1/sqrt(2) each round), up to MAX_SPP_FACTOR x
+ * SPP. Independent means of n1 and n2 samples combine as
+ * (n1 m1 + n2 m2) / n with variance (n1^2 v1 + n2^2 v2) / n^2. Stopping looks
+ * at the resolution (the reference's noise, through sd), never at whether
+ * the error is within the limit. The first two renders also check the
+ * noise estimate on this very scene: E |r1 - r2|^2 = v1 + v2, so
+ * *var_ratio = sum |r1 - r2|^2 / sum (v1 + v2) over the object is 1 within
+ * its own noise (sqrt(2 / n) for n >= 3000 pixel channels, more for
+ * heavy-tailed pixels). Returns the samples per pixel used (0 on error). */
 #define MAX_SPP_FACTOR 8
 static int reference_within_bound(const prt_reference *ref, const prt_camera *cam, int spp, const prt_image *a,
                                   double limit, prt_image *r, prt_image *rv, prt_noisy_compare *cmp,
-                                  prt_error *err)
+                                  double *var_ratio, prt_error *err)
 {
-    int total = spp;
-    if (!render_reference(ref, cam, spp, 1, r, rv, err) || !prt_image_compare_noisy(a, r, rv, total, cmp, err))
+    int half = spp / 2 > 1 ? spp / 2 : 2, total = half;
+    if (!render_reference(ref, cam, half, 1, r, rv, err))
         return 0;
-    for (uint64_t seed = 2; cmp->resolution > MAX_RESOLUTION_FRACTION * limit && 2 * total <= MAX_SPP_FACTOR * spp;
-         seed++) {
+    *var_ratio = 0;
+    for (uint64_t seed = 2;; seed++) {
         prt_image r2 = {0}, v2 = {0};
         if (!render_reference(ref, cam, total, seed, &r2, &v2, err))
             return 0;
-        size_t n = 4 * (size_t)r->width * r->height;
+        size_t n = (size_t)r->width * r->height;
+        double diff = 0, var = 0;
         for (size_t k = 0; k < n; k++) {
-            r->pixels[k] = 0.5f * (r->pixels[k] + r2.pixels[k]);
-            rv->pixels[k] = 0.25f * (rv->pixels[k] + v2.pixels[k]);
+            bool covered = a->pixels[4 * k + 3] > PRT_COMPARE_COVERED && r->pixels[4 * k + 3] > PRT_COMPARE_COVERED &&
+                           r2.pixels[4 * k + 3] > PRT_COMPARE_COVERED;
+            for (int c = 0; c < 4; c++) {
+                size_t i = 4 * k + c;
+                if (seed == 2 && covered && c < 3) {
+                    diff += ((double)r->pixels[i] - r2.pixels[i]) * ((double)r->pixels[i] - r2.pixels[i]);
+                    var += (double)rv->pixels[i] + v2.pixels[i];
+                }
+                r->pixels[i] = 0.5f * (r->pixels[i] + r2.pixels[i]);
+                rv->pixels[i] = 0.25f * (rv->pixels[i] + v2.pixels[i]);
+            }
         }
+        if (seed == 2)
+            *var_ratio = var > 0 ? diff / var : INFINITY;
         prt_image_free(&r2);
         prt_image_free(&v2);
         total *= 2;
         if (!prt_image_compare_noisy(a, r, rv, total, cmp, err))
             return 0;
+        if (cmp->resolution <= MAX_RESOLUTION_FRACTION * limit || 2 * total > MAX_SPP_FACTOR * spp)
+            return total;
     }
-    return total;
 }
 
 /* The vertices of the vertex-level checks: every step-th drawn vertex, less
@@ -446,9 +463,11 @@ int main(int argc, char **argv)
             double limit = policy == PRT_POLICY_UNSHADOWED ? limit_u : limit_s;
             prt_noisy_compare img, vert;
             int spp_used = 0;
+            double var_ratio = 0;
             ok = vdiff && render_prt(&gpu, &f, policy, &env, coeffs, &a, &cam, vdiff, &err) &&
                  prt_reference_create(&ref, &f.scene, &env, &rpar, &err) &&
-                 (spp_used = reference_within_bound(ref, &cam, spp, &a, limit, &r, &rv, &img, &err)) > 0;
+                 (spp_used = reference_within_bound(ref, &cam, spp, &a, limit, &r, &rv, &img, &var_ratio,
+                                                    &err)) > 0;
             CHECK(ok, "%s", err.message);
             const uint8_t *skip = policy == PRT_POLICY_UNSHADOWED ? NULL : buried;
             ok = ok && vertex_error(ref, &f.scene, vdiff, skip, drawn, &vert, &err);
@@ -460,6 +479,11 @@ int main(int argc, char **argv)
                 char what[256];
                 snprintf(what, sizeof what, "image, reference %d spp", spp_used);
                 check_measure(what, &img, limit, true);
+                /* The noise estimate on this scene: 1 +- 0.03-0.1 (see reference_within_bound);
+                 * a factor-of-two error in it would pass or fail cases wrongly. */
+                printf("  reference noise estimate: |r1 - r2|^2 / (v1 + v2) = %.3f\n", var_ratio);
+                CHECK(var_ratio > 0.75 && var_ratio < 1.33, "the reference's variance is off: ratio %.3f",
+                      var_ratio);
                 /* Interreflection: the bake gathers each bounce from the
                  * previous bounce's exit transfer interpolated at the hit
                  * points (bake.h), which the reference does not: measured
