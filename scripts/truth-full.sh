@@ -3,10 +3,11 @@
 # against the band-limited reference (tests/integration/test_prt_truth.c,
 # the same metric and 1% limits) for
 #   - every integration case at full size, 256 x 256 (PRT_TRUTH_SIZE), and
-#   - the cases that do not meet 1% in the CI configuration today (the
-#     default scene at order 5: 1.07% / 1.24% under studio, 2026-12-17), at
-#     96 x 96 as the suite would run them, and the bunny subdivided twice at
-#     order 5 (557k vertices, ~12 GB, a 15-20 minute bake).
+#   - the cases that do not meet 1% in the CI configuration today, at 96 x 96
+#     as the suite would run them (tests/integration/meson.build: the default
+#     scene and the bunny at order 5 under studio, 2026-12-17), and the bunny
+#     subdivided twice at order 5 (557k vertices, ~12 GB, a 15-20 minute
+#     bake), the configuration meant to carry its order-5 claim.
 # Nightly, not per commit: 2-4 hours on 2 cores. Exits 1 when any case
 # fails; one summary line per case at the end, the details in DIR/*.log.
 # usage: scripts/truth-full.sh [--only-failing] [DIR]   (default DIR truth-out/)
@@ -28,6 +29,7 @@ teapot=models/newell-teapot/teapot.glb bunny=models/stanford-bunny/bunny.glb
 # size model@L order
 cases=(
     "96 default@1 5"
+    "96 $bunny@1 5"
     "256 $bunny@2 5"
 )
 [ $only_failing = 1 ] || cases+=(
