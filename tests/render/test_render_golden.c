@@ -213,14 +213,15 @@ static void validate(const golden_case *c, const prt_scene *scene, const prt_ima
         printf("%s: golden against the band-limited truth (%d spp): relative RMSE %+.4f (+2sd %.4f, "
                "resolution %.4f, raw %.4f, reference noise %.4f, %ld px), bound %.3f\n", c->name, spp, cmp.rel,
                cmp.rel_upper, cmp.resolution, cmp.rel_raw, cmp.rel_noise, cmp.compared, c->truth);
-        CHECK(cmp.resolution <= c->truth, "%s: unresolved: resolution %.4f > bound %.3f (raise PRT_VALIDATE_SPP)",
-              c->name, cmp.resolution, c->truth);
-        if (c->known_wrong) {
+        if (c->known_wrong) { /* its 2 sd lower bound must stay outside: no resolution needed */
             double low = sqrt(fmax(cmp.sum_b2 - 2 * cmp.sd_b2, 0) / cmp.sum_t2); /* the 2 sd lower bound */
             printf("%s: known wrong: %s\n", c->name, c->known_wrong);
             CHECK(low > c->truth, "%s: known wrong, but now within the bound (%.4f - 2 sd = %.4f): update the table",
                   c->name, cmp.rel, low);
         } else {
+            CHECK(cmp.resolution <= c->truth,
+                  "%s: unresolved: resolution %.4f > bound %.3f (raise PRT_VALIDATE_SPP)", c->name, cmp.resolution,
+                  c->truth);
             CHECK(cmp.rel_upper <= c->truth, "%s: golden %.4f (+2sd) from the truth > bound %.3f", c->name,
                   cmp.rel_upper, c->truth);
         }
