@@ -30,7 +30,7 @@
 # - default@1 order 3: studio S/I +0.77% / +0.85% (<= 0.88% / 0.94%, the
 #   reference at 8192 spp), grace <= 0.63%.
 # - teapot@2 order 3: studio S/I +0.51% / +0.70% (<= 0.70% / 0.82%).
-# - bunny@1 order 3: see README.
+# - bunny@1 order 3: studio S/I +0.65% / +0.65% (<= 0.78% / 0.79%).
 # Two cases do NOT meet 1% in this configuration, so they are not CI cases
 # (a failing case blocks landing) but run in scripts/truth-full.sh, where
 # they fail until the method improves (issue 17):
