@@ -12,15 +12,17 @@
 # Metric (image/compare_noisy.h): relative RMSE over the object against the
 # band-limited truth, the reference's own per-pixel noise taken out
 # (unbiased, signed), and the check B + 2 sd <= L^2 T, i.e. the 97.7% upper
-# bound within the limit. The reference starts at SPP samples per pixel and
-# doubles (up to 8 x SPP) until its resolution is at most half the limit; a
-# case still noisier than its limit fails as unresolved.
+# bound within the limit. The reference starts at SPP samples per pixel (two
+# independent halves, which also check its noise estimate) and doubles (up
+# to 8 x SPP) until its resolution is at most half the limit; a case still
+# noisier than its limit fails as unresolved.
 #
 # Limits: the claim itself, 1% relative RMSE, for every image, policy and
 # order (args 4-5), and 1% at the vertices (arg 6; interreflected gets 0.5%
 # more there: the bake gathers its bounce from the previous bounce's transfer
 # interpolated at the hit points, bake.h, and the reference does not - an
-# approximation of the method that the image limit still bounds).
+# approximation of the method that the image limit still bounds; the 0.5%
+# itself comes from the 0.3-0.7% measured, not from a derivation).
 #
 # Measured 2026-12-17 (machine shared, seeds fixed; image rel RMSE, signed,
 # and its 2 sd upper bound, worst policy; the full per-case table is in
