@@ -513,7 +513,7 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
         const size_t n2 = (size_t)ft->order * ft->order, dl = (size_t)ft->channels * n2, gl = dl * n2;
         t->glossy_count = 0;
         t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
-        ok = t->glossy_slot != NULL;
+        ok = prt_fit_take_back_sides(ft, V, t) && t->glossy_slot != NULL;
         for (uint32_t v = 0; ok && v < V; v++)
             t->glossy_slot[v] = ft->glossy_slot[v] >= 0 ? (int32_t)t->glossy_count++ : -1;
         t->diffuse = malloc(sizeof(float) * V * dl + 1);

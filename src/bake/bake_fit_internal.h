@@ -26,10 +26,13 @@ void prt_fit_mesh_free(prt_scene *s);
 typedef struct prt_fit_samples {
     int levels;
     prt_scene mesh;
-    prt_transfer t[3];
+    prt_transfer t[PRT_POLICY_COUNT];
     int count;
     uint8_t *buried;
 } prt_fit_samples;
+
+/* Copies ft's back sides of vertices below V into t (vertex-sampled). */
+bool prt_fit_take_back_sides(const prt_transfer *ft, uint32_t V, prt_transfer *t);
 
 /* Barycentric coordinates (with respect to its coarse triangle) of the
  * corners of local child `local` (0 .. 4^levels - 1) of a coarse triangle. */

@@ -21,6 +21,44 @@ int prt_fit_parse(const char *name)
 }
 
 
+/* The back sides of the coarse vertices (the samples' first V vertices are
+ * the mesh's own), copied from the samples' transfer ft: back sides are
+ * vertex-sampled under every fit (README, bake: the least-squares fit covers
+ * the front sides). */
+bool prt_fit_take_back_sides(const prt_transfer *ft, uint32_t V, prt_transfer *t)
+{
+    t->back_count = t->back_glossy_count = 0;
+    t->back_vertex = NULL;
+    t->back_diffuse = NULL;
+    t->back_glossy_slot = NULL;
+    t->back_glossy = NULL;
+    uint32_t nb = 0;
+    for (uint32_t b = 0; b < ft->back_count; b++)
+        nb += ft->back_vertex[b] < V;
+    if (!nb)
+        return true;
+    const size_t n2 = (size_t)ft->order * ft->order, dl = (size_t)ft->channels * n2, gl = dl * n2;
+    t->back_vertex = malloc(sizeof(uint32_t) * nb);
+    t->back_glossy_slot = malloc(sizeof(int32_t) * nb);
+    t->back_diffuse = malloc(sizeof(float) * nb * dl);
+    t->back_glossy = ft->back_glossy_count ? malloc(sizeof(float) * nb * gl) : NULL;
+    if (!t->back_vertex || !t->back_glossy_slot || !t->back_diffuse || (ft->back_glossy_count && !t->back_glossy))
+        return false;
+    for (uint32_t b = 0; b < ft->back_count; b++) {
+        if (ft->back_vertex[b] >= V)
+            continue;
+        uint32_t o = t->back_count++;
+        t->back_vertex[o] = ft->back_vertex[b];
+        memcpy(t->back_diffuse + o * dl, ft->back_diffuse + b * dl, sizeof(float) * dl);
+        int32_t gs = ft->back_glossy_slot[b];
+        t->back_glossy_slot[o] = gs >= 0 ? (int32_t)t->back_glossy_count : -1;
+        if (gs >= 0)
+            memcpy(t->back_glossy + t->back_glossy_count++ * gl, ft->back_glossy + (size_t)gs * gl,
+                   sizeof(float) * gl);
+    }
+    return true;
+}
+
 /* Vertex sampling from samples: the coarse vertices' own rows. */
 static bool take_vertices(const prt_scene *mesh, const prt_fit_samples *sm, prt_transfer *out)
 {
@@ -34,7 +72,7 @@ static bool take_vertices(const prt_scene *mesh, const prt_fit_samples *sm, prt_
         t->glossy_count = 0;
         t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
         t->diffuse = malloc(sizeof(float) * V * dl + 1);
-        if (!t->glossy_slot || !t->diffuse)
+        if (!prt_fit_take_back_sides(ft, V, t) || !t->glossy_slot || !t->diffuse)
             return false;
         for (uint32_t v = 0; v < V; v++)
             t->glossy_slot[v] = ft->glossy_slot[v] >= 0 ? (int32_t)t->glossy_count++ : -1;

@@ -201,7 +201,7 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
     const uint32_t V = mesh->vertex_count, T = mesh->triangle_count, per = 1u << (2 * s->levels);
     /* Fields: every transfer's diffuse rows and glossy matrices, each
      * relative to its largest row norm over visible vertices. */
-    fit_field_view fv[6];
+    fit_field_view fv[2 * PRT_POLICY_COUNT];
     int nf = 0;
     for (int k = 0; k < s->count; k++) {
         const prt_transfer *t = &s->t[k];
