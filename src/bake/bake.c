@@ -196,6 +196,27 @@ static bool store_back_sides(prt_bake_ctx *c, prt_transfer *out, bool glossy)
     return true; /* the glossy matrices follow in store_glossy_chain */
 }
 
+/* The back sides' rows of an unshadowed or shadowed output (one channel):
+ * their diffuse transfer, baked from the flipped normal in pass 0. Their
+ * glossy term has no matrix of its own (their rays are cosine-weighted):
+ * a glossy back face uses the front's. */
+static bool single_back_sides(prt_bake_ctx *c, prt_transfer *out)
+{
+    const uint32_t B = c->P - c->V;
+    out->back_count = B;
+    out->back_glossy_count = 0;
+    out->back_vertex = malloc(sizeof(uint32_t) * B);
+    out->back_glossy_slot = malloc(sizeof(int32_t) * B);
+    out->back_diffuse = calloc((size_t)B * c->n2, sizeof(float));
+    if (!out->back_vertex || !out->back_glossy_slot || !out->back_diffuse)
+        return false;
+    for (uint32_t b = 0; b < B; b++) {
+        out->back_vertex[b] = c->point_vertex[c->V + b];
+        out->back_glossy_slot[b] = -1;
+    }
+    return true;
+}
+
 /* The glossy chain's matrices into out (front slots, then back sides), once
  * its error estimate has read g_prev: g_prev and g_direct are freed first,
  * so that the output is never held beside all three. */
@@ -330,6 +351,17 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         if (!c->g_direct || !c->g_prev || !c->g_cur)
             goto oom;
     }
+    if ((c->want_u || c->want_s) && c->P > c->V) {
+        if (c->want_u && !single_back_sides(c, c->out_u))
+            goto oom;
+        if (c->want_s && !single_back_sides(c, c->out_s))
+            goto oom;
+    }
+    if (c->want_s && c->P > c->V && !(c->want_i || c->want_g)) {
+        c->tsh = calloc((size_t)c->P * (size_t)c->n2 + 1, sizeof(float)); /* the back sides' shadowed rows */
+        if (!c->tsh)
+            goto oom;
+    }
     if (c->want_i || c->want_g) {
         size_t n2 = (size_t)c->n2;
         c->tsh = calloc((size_t)c->P * n2 + 1, sizeof(float));
@@ -364,6 +396,8 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         if (!filled || !prt_bake_fill_buried_rows(c, c->tsh, n2, NULL, true) ||
             !prt_bake_fill_buried_rows(c, c->g_direct, n2 * n2, c->point_glossy, true))
             goto oom;
+        if (c->out_s && c->out_s->back_count) /* the back sides' shadowed rows, buried ones filled */
+            memcpy(c->out_s->back_diffuse, c->tsh + (size_t)c->V * n2, sizeof(float) * c->out_s->back_count * n2);
     }
     /* Without glossy points both chains are the same: baked with
      * interreflected, glossy-interreflected is its copy. */

@@ -1,5 +1,5 @@
 /* Bake points: the vertices, plus the back side of every vertex of a
- * double-sided material (interreflection only), each with a unit normal and
+ * double-sided material (every policy: the camera may see either side), each with a unit normal and
  * a ray origin just off the surface (bake.h: eps (n + t) towards the
  * best-aligned adjacent triangle). Vertices of no triangle are left out
  * (zero transfer); a vertex without a usable normal takes its adjacent
@@ -38,7 +38,7 @@ bool prt_bake_materials_init(prt_bake_ctx *c, prt_error *err)
         for (int k = 0; k < 3; k++)
             c->albedo[3 * v + k] = m->rho_d[k] * (scene->colors ? scene->colors[4 * v + k] : 1.0f) *
                                    (tex ? tex[k] : 1.0f);
-        c->back_point[v] = ((c->want_i || c->want_g) && m->double_sided) ? (int32_t)(V + doubles++) : -1;
+        c->back_point[v] = m->double_sided ? (int32_t)(V + doubles++) : -1;
     }
     for (uint32_t t = 0; t < scene->triangle_count; t++) {
         uint32_t i0 = scene->indices[3 * t];

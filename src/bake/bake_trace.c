@@ -229,7 +229,10 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
         if (g >= 0 && c->want_i) /* channel 0 holds the direct part until the last bounce */
             store_glossy(c, ts->gm_s, ginv, c->out_i->glossy + (size_t)g * 3 * n2 * n2);
     }
-    if (c->tsh)
+    if (p >= c->V && c->want_u) /* a back side's unshadowed row (no buried fill: it ignores geometry) */
+        for (int i = 0; i < n2; i++)
+            c->out_u->back_diffuse[(size_t)(p - c->V) * n2 + i] = ts->acc_u[i] * inv;
+    if (c->tsh) /* every point's shadowed row, back sides included */
         for (int i = 0; i < n2; i++)
             c->tsh[(size_t)p * n2 + i] = ts->acc_s[i] * inv;
     if (gp >= 0)
