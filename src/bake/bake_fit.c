@@ -495,6 +495,42 @@ static bool fit_field(const prt_scene *mesh, const prt_fit_samples *sm, const fi
     return ok;
 }
 
+bool prt_fit_copy_back_sides(const prt_transfer *ft, uint32_t V, prt_transfer *t)
+{
+    t->back_count = t->back_glossy_count = 0;
+    t->back_vertex = NULL;
+    t->back_diffuse = NULL;
+    t->back_glossy_slot = NULL;
+    t->back_glossy = NULL;
+    uint32_t B = 0;
+    while (B < ft->back_count && ft->back_vertex[B] < V) /* back_vertex increases */
+        B++;
+    if (!B)
+        return true;
+    const size_t dl = (size_t)ft->channels * ft->order * ft->order, gl = dl * ft->order * ft->order;
+    t->back_vertex = malloc(sizeof(uint32_t) * B);
+    t->back_glossy_slot = malloc(sizeof(int32_t) * B);
+    t->back_diffuse = malloc(sizeof(float) * B * dl);
+    if (!t->back_vertex || !t->back_glossy_slot || !t->back_diffuse)
+        return false;
+    t->back_count = B;
+    memcpy(t->back_vertex, ft->back_vertex, sizeof(uint32_t) * B);
+    memcpy(t->back_diffuse, ft->back_diffuse, sizeof(float) * B * dl);
+    for (uint32_t b = 0; b < B; b++)
+        t->back_glossy_slot[b] =
+            ft->back_glossy && ft->back_glossy_slot[b] >= 0 ? (int32_t)t->back_glossy_count++ : -1;
+    if (!t->back_glossy_count)
+        return true;
+    t->back_glossy = malloc(sizeof(float) * t->back_glossy_count * gl);
+    if (!t->back_glossy)
+        return false;
+    for (uint32_t b = 0; b < B; b++)
+        if (t->back_glossy_slot[b] >= 0)
+            memcpy(t->back_glossy + t->back_glossy_slot[b] * gl, ft->back_glossy + ft->back_glossy_slot[b] * gl,
+                   sizeof(float) * gl);
+    return true;
+}
+
 bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, const prt_bake_fit_params *fp,
                            int threads, prt_transfer *out, prt_bake_fit_stats *fs)
 {
@@ -510,10 +546,11 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
         t->glossy = NULL;
         t->glossy_slot = NULL;
         t->vertex_count = V;
+        ok = prt_fit_copy_back_sides(ft, V, t);
         const size_t n2 = (size_t)ft->order * ft->order, dl = (size_t)ft->channels * n2, gl = dl * n2;
         t->glossy_count = 0;
         t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
-        ok = t->glossy_slot != NULL;
+        ok = ok && t->glossy_slot != NULL;
         for (uint32_t v = 0; ok && v < V; v++)
             t->glossy_slot[v] = ft->glossy_slot[v] >= 0 ? (int32_t)t->glossy_count++ : -1;
         t->diffuse = malloc(sizeof(float) * V * dl + 1);

@@ -26,7 +26,7 @@ void prt_fit_mesh_free(prt_scene *s);
 typedef struct prt_fit_samples {
     int levels;
     prt_scene mesh;
-    prt_transfer t[3];
+    prt_transfer t[PRT_POLICY_COUNT]; /* one per policy baked (up to all four) */
     int count;
     uint8_t *buried;
 } prt_fit_samples;
@@ -37,6 +37,13 @@ void prt_fit_child_bary(int levels, uint32_t local, double bary[3][3]);
 /* Local child whose corner `corner` is the midpoint of the coarse edge
  * (c_corner, c_corner+1). */
 uint32_t prt_fit_midpoint_child(int levels, int corner);
+
+/* t's back sides (transfer.h) from sample transfer ft's: the rows of the
+ * back sides of mesh vertices 0 .. V - 1 (the samples keep the mesh's
+ * vertices first), deep-copied, glossy slots renumbered. The back sides
+ * keep their vertices' own baked values (they are not fitted). False when
+ * out of memory. */
+bool prt_fit_copy_back_sides(const prt_transfer *ft, uint32_t V, prt_transfer *t);
 
 /* Least squares (bake_fit.h): out[0 .. s->count - 1] for mesh from its
  * samples s (metadata copied, glossy slots renumbered in vertex order);

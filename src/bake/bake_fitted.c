@@ -30,6 +30,11 @@ static bool take_vertices(const prt_scene *mesh, const prt_fit_samples *sm, prt_
         prt_transfer *t = &out[k];
         *t = *ft;
         t->vertex_count = V;
+        t->glossy_slot = NULL;
+        t->diffuse = NULL;
+        t->glossy = NULL;
+        if (!prt_fit_copy_back_sides(ft, V, t))
+            return false;
         const size_t n2 = (size_t)ft->order * ft->order, dl = (size_t)ft->channels * n2, gl = dl * n2;
         t->glossy_count = 0;
         t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
