@@ -3,7 +3,11 @@
  * half-size 1, rho_d 0.8, normals +Z) under a map that lights its two sides
  * differently (warm and bright on +Z, dim and blue on -Z).
  *
- * 1. The bake (interreflected, one bounce, order 3) keeps a back side for
+ * Parts 1-3 run for every policy that shades diffuse transfer (unshadowed,
+ * shadowed, interreflected with one bounce): each bakes and stores back
+ * sides of double-sided materials (unshadowed and shadowed did not, and
+ * showed back faces the front's light: the Cornell box's ceiling).
+ * 1. The bake (order 3) keeps a back side for
  *    every vertex, and the back sides' diffuse exit rho_d T_back.L matches
  *    the reference path tracer at the vertices with normal -Z (env order 3:
  *    the same band-limited light, so only the bake's noise is left), as the
@@ -74,13 +78,14 @@ static prt_image two_sided_sky(void)
     return img;
 }
 
-/* rho_d T.L of one row of 3 x N2 (interreflected: three channels). */
-static void exit_of(const float *row, const double *coeffs, double rho, double out[3])
+/* rho_d T.L of one row of channels x N2 (interreflected: three channels,
+ * otherwise one for all colours). */
+static void exit_of(const float *row, int channels, const double *coeffs, double rho, double out[3])
 {
     for (int c = 0; c < 3; c++) {
         double d = 0;
         for (int i = 0; i < N2; i++)
-            d += row[c * N2 + i] * coeffs[3 * i + c];
+            d += row[(channels == 3 ? c : 0) * N2 + i] * coeffs[3 * i + c];
         out[c] = rho * d;
     }
 }
@@ -89,15 +94,16 @@ static void against_reference(const prt_scene *s, const prt_transfer *t, const p
 {
     prt_reference *ref = NULL;
     prt_error err;
-    prt_reference_params rp = {.policy = PRT_POLICY_INTERREFLECTED, .bounces = 1, .env_order = ORDER};
+    prt_reference_params rp = {.policy = t->policy, .bounces = t->bounces, .env_order = ORDER};
+    const int ch = t->channels;
     bool ok = prt_reference_create(&ref, s, env, &rp, &err);
     CHECK(ok, "reference: %s", err.message);
     double d2[2] = {0, 0}, se2[2] = {0, 0}, r2[2] = {0, 0}, var4[2] = {0, 0}, sides2 = 0, front2 = 0;
     for (uint32_t b = 0; ok && b < t->back_count; b += 3) {
         uint32_t v = t->back_vertex[b];
         double got[2][3];
-        exit_of(t->diffuse + (size_t)v * 3 * N2, coeffs, 0.8, got[0]);
-        exit_of(t->back_diffuse + (size_t)b * 3 * N2, coeffs, 0.8, got[1]);
+        exit_of(t->diffuse + (size_t)v * ch * N2, ch, coeffs, 0.8, got[0]);
+        exit_of(t->back_diffuse + (size_t)b * ch * N2, ch, coeffs, 0.8, got[1]);
         for (int side = 0; side < 2; side++) {
             prt_reference_point pt = {.rho_d = {0.8, 0.8, 0.8}};
             for (int i = 0; i < 3; i++) {
@@ -121,9 +127,10 @@ static void against_reference(const prt_scene *s, const prt_transfer *t, const p
     }
     for (int side = 0; ok && side < 2; side++) {
         double e2 = (d2[side] - se2[side]) / r2[side], sigma = sqrt(var4[side]) / r2[side];
-        printf("%s sides vs reference: relative RMSE %.4f (noise-corrected; 3 sigma bound %.4f)\n",
-               side ? "back" : "front", sqrt(fmax(0.0, e2)), sqrt(fmax(0.0, e2 + 3 * sigma)));
-        CHECK(e2 + 3 * sigma <= LIMIT * LIMIT, "%s sides: relative RMSE bound %.4f > %.3f", side ? "back" : "front",
+        printf("%s: %s sides vs reference: relative RMSE %.4f (noise-corrected; 3 sigma bound %.4f)\n",
+               prt_policy_name(t->policy), side ? "back" : "front", sqrt(fmax(0.0, e2)), sqrt(fmax(0.0, e2 + 3 * sigma)));
+        CHECK(e2 + 3 * sigma <= LIMIT * LIMIT, "%s: %s sides: relative RMSE bound %.4f > %.3f",
+              prt_policy_name(t->policy), side ? "back" : "front",
               sqrt(fmax(0.0, e2 + 3 * sigma)), LIMIT);
     }
     CHECK(sqrt(sides2 / front2) >= 3 * LIMIT, "the two sides differ by only %.4f", sqrt(sides2 / front2));
@@ -144,7 +151,7 @@ static void file_round_trip(prt_file *f)
         if (b->back_count == a->back_count)
             CHECK(memcmp(a->back_vertex, b->back_vertex, 4ull * a->back_count) == 0 &&
                       memcmp(a->back_glossy_slot, b->back_glossy_slot, 4ull * a->back_count) == 0 &&
-                      memcmp(a->back_diffuse, b->back_diffuse, 4ull * a->back_count * 3 * N2) == 0,
+                      memcmp(a->back_diffuse, b->back_diffuse, 4ull * a->back_count * a->channels * N2) == 0,
                   "back sides changed in the file");
     }
     prt_file_free(&back);
@@ -158,7 +165,7 @@ static void render_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, c
 {
     prt_renderer r = {0};
     prt_offscreen off = {0};
-    prt_render_params rp = {.policy = PRT_POLICY_INTERREFLECTED};
+    prt_render_params rp = {.policy = f->transfers[0].policy};
     prt_error err;
     prt_image img = {0};
     bool ok = prt_renderer_create(&r, gpu, f, &rp, &err) && prt_renderer_set_env_map(&r, env, &err) &&
@@ -314,6 +321,49 @@ static void baked_back_matrices(void)
     ref_scene_free(&s);
 }
 
+/* Parts 1-3 for one policy. */
+static void sides_case(prt_gpu *gpu, prt_file *f, const prt_image *env, const double *coeffs, prt_policy policy)
+{
+    prt_transfer t = {0};
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(policy), .bounces = 1, .order = ORDER, .samples = 1024,
+                          .seed = 5};
+    prt_error err;
+    bool ok = prt_bake(&f->scene, &bp, &t, NULL, &err);
+    CHECK(ok, "%s bake: %s", prt_policy_name(policy), err.message);
+    CHECK(!ok || t.back_count == f->scene.vertex_count, "%s: %u back sides for %u double-sided vertices",
+          prt_policy_name(policy), t.back_count, f->scene.vertex_count);
+    if (ok && t.back_count == f->scene.vertex_count) {
+        const int ch = t.channels;
+        f->transfers = &t;
+        f->transfer_count = 1;
+        against_reference(&f->scene, &t, env, coeffs);
+        file_round_trip(f);
+        double lo[2][3], hi[2][3];
+        for (int side = 0; side < 2; side++)
+            for (int c = 0; c < 3; c++) {
+                lo[side][c] = INFINITY;
+                hi[side][c] = -INFINITY;
+            }
+        for (uint32_t b = 0; b < t.back_count; b++) {
+            double e[2][3];
+            exit_of(t.diffuse + (size_t)t.back_vertex[b] * ch * N2, ch, coeffs, 0.8, e[0]);
+            exit_of(t.back_diffuse + (size_t)b * ch * N2, ch, coeffs, 0.8, e[1]);
+            for (int side = 0; side < 2; side++)
+                for (int c = 0; c < 3; c++) {
+                    lo[side][c] = fmin(lo[side][c], e[side][c]);
+                    hi[side][c] = fmax(hi[side][c], e[side][c]);
+                }
+        }
+        CHECK(hi[1][0] < lo[0][0], "%s: the sides' ranges overlap: the check could not tell them apart",
+              prt_policy_name(policy));
+        render_side(gpu, f, env, coeffs, 3.0, lo[0], hi[0]);
+        render_side(gpu, f, env, coeffs, -3.0, lo[1], hi[1]);
+        f->transfers = NULL;
+        f->transfer_count = 0;
+    }
+    prt_transfer_free(&t);
+}
+
 int main(void)
 {
     prt_gpu gpu = {0};
@@ -324,42 +374,9 @@ int main(void)
     prt_image env = two_sided_sky();
     double coeffs[3 * N2];
     prt_sh_project_latlong(&env, ORDER, coeffs);
-    prt_transfer t = {0};
-    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED), .bounces = 1, .order = ORDER,
-                          .samples = 1024, .seed = 5};
-    prt_error err;
-    bool ok = prt_bake(&f.scene, &bp, &t, NULL, &err);
-    CHECK(ok, "bake: %s", err.message);
-    CHECK(!ok || t.back_count == f.scene.vertex_count, "%u back sides for %u double-sided vertices", t.back_count,
-          f.scene.vertex_count);
-    if (ok && t.back_count == f.scene.vertex_count) {
-        f.transfers = &t;
-        f.transfer_count = 1;
-        against_reference(&f.scene, &t, &env, coeffs);
-        file_round_trip(&f);
-        double lo[2][3], hi[2][3];
-        for (int side = 0; side < 2; side++)
-            for (int c = 0; c < 3; c++) {
-                lo[side][c] = INFINITY;
-                hi[side][c] = -INFINITY;
-            }
-        for (uint32_t b = 0; b < t.back_count; b++) {
-            double e[2][3];
-            exit_of(t.diffuse + (size_t)t.back_vertex[b] * 3 * N2, coeffs, 0.8, e[0]);
-            exit_of(t.back_diffuse + (size_t)b * 3 * N2, coeffs, 0.8, e[1]);
-            for (int side = 0; side < 2; side++)
-                for (int c = 0; c < 3; c++) {
-                    lo[side][c] = fmin(lo[side][c], e[side][c]);
-                    hi[side][c] = fmax(hi[side][c], e[side][c]);
-                }
-        }
-        CHECK(hi[1][0] < lo[0][0], "the sides' ranges overlap: the check could not tell them apart");
-        render_side(&gpu, &f, &env, coeffs, 3.0, lo[0], hi[0]);
-        render_side(&gpu, &f, &env, coeffs, -3.0, lo[1], hi[1]);
-        f.transfers = NULL;
-        f.transfer_count = 0;
-    }
-    prt_transfer_free(&t);
+    const prt_policy policies[] = {PRT_POLICY_UNSHADOWED, PRT_POLICY_SHADOWED, PRT_POLICY_INTERREFLECTED};
+    for (size_t k = 0; k < sizeof policies / sizeof policies[0]; k++)
+        sides_case(&gpu, &f, &env, coeffs, policies[k]);
     prt_file_free(&f);
     prt_image_free(&env);
     glossy_back_faces(&gpu);
