@@ -9,7 +9,7 @@
  * lavapipe ~4 ms a frame on the bunny. Otherwise the draw is indexed, so
  * that lavapipe's vertex cache shades each shared vertex once. Positions go
  * to the world through the model matrix (object rotation). A vertex with a
- * back side of its own (double-sided materials, interreflected policies;
+ * back side of its own (double-sided materials, every policy;
  * the row in the position's w, -1 for none) also passes the back side's
  * diffuse exit, which back faces show (shade.frag). */
 #extension GL_GOOGLE_include_directive : require

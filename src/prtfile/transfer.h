@@ -14,7 +14,7 @@
  * shading time as a zonal kernel evaluated at the reflection direction.
  * Channels as for diffuse.
  *
- * Back sides (interreflected policies, double-sided materials only): a
+ * Back sides (every policy, double-sided materials only): a
  * double-sided vertex is also baked on its back side (flipped normal), and
  * its transfer there is kept too, so that back faces shade with the light
  * their own side receives: back_count rows for the vertices back_vertex

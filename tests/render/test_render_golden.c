@@ -61,11 +61,21 @@ typedef struct golden_case {
  *   teapot_unshadowed       0.95% (0.95%)     spot_glossy             2.12% (2.15%)
  *   teapot_shadowed         1.00% (1.07%)     default_interreflected  1.15% (1.18%)
  *   bunny_shadowed          1.29% (1.31%)
- *   cornell_interreflected  214% (2.14): known wrong. Every material of the
- *     box is double-sided and the camera sees the walls' back faces, which
- *     PRT shades with the front side's transfer (README, "Known limits"):
- *     73% already unshadowed. Validation expects it outside the bound
- *     (`known_wrong`); when the limit is lifted it fails until the note goes. */
+ *   cornell_interreflected  152% (1.52): known wrong (2026-12-17, issue 21).
+ *     Not the back faces: the camera sees back faces of the double-sided
+ *     ceiling, left wall and light panel (their normals and winding point
+ *     out of the box), and the raster pass shows their own baked back sides
+ *     (interreflected stores them; since issue 21 every policy does: the
+ *     unshadowed render went from 124% to 7% raw against a 256 spp
+ *     reference). What remains is the tessellation: each wall, floor and
+ *     ceiling is one quad of 4 vertices, and the floor's and ceiling's
+ *     corners lie outside the walls (the floor spans x -5.14..4.57, z to
+ *     -4.95; the walls stand at x -5.0 and 4.5, z -4.6), so those vertices
+ *     see the open sky and interpolation lights the whole interior, which
+ *     the truth leaves dark but for the open front. Raw against a 1024 spp
+ *     reference: 152% as baked, 87% / 58% with the walls subdivided 2 / 3
+ *     times (prt bake --subdivide). Validation expects it outside the bound
+ *     (`known_wrong`); a finer golden mesh would fail it until the note goes. */
 #define GOLDEN_TRUTH_BOUND 0.055
 
 static const golden_case cases[] = {
@@ -77,7 +87,7 @@ static const golden_case cases[] = {
      PRT_POLICY_SHADOWED, 3, 64, 0, 0, NULL, "1,0,0,-20", GOLDEN_TRUTH_BOUND, NULL},
     {"cornell_interreflected", "models/cornellbox-suzanne/cornellbox_suzanne.glb",
      "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL, GOLDEN_TRUTH_BOUND,
-     "back faces of double-sided materials shaded with the front side's transfer (README, Known limits)"},
+     "4-vertex walls whose corners lie outside the box: vertex interpolation lights the interior"},
     {"spot_glossy", "models/spot/spot.glb", "env/polyhaven-1k/rooitou_park_1k.hdr", PRT_POLICY_SHADOWED, 5,
      128, 0, 1, "0,1,0,-90", NULL, GOLDEN_TRUTH_BOUND, NULL},
     /* The glossy knot (deferred glossy pass) over the Lambertian plate and backdrop. */
