@@ -9,7 +9,13 @@
  * - the same bits on 1 and 2 threads (least squares + refinement);
  * - sphere over a plane (test_bake_sphere_plane.c's analytic exit radiance
  *   a (1 - r^2 h / D^3)) sampled between the vertices: least squares and
- *   refinement are never worse than vertex sampling, and better. */
+ *   refinement are never worse than vertex sampling, and better;
+ * - back sides of double-sided materials survive the fit (every policy
+ *   stores them): one per coarse vertex, in vertex order, each the front's
+ *   mirror (a lone flat sheet, unshadowed: band 0 equal, band 1 negated,
+ *   within 5 of the bake's standard errors), for vertex sampling and least
+ *   squares, with all four policies at once (the fit's sample transfers
+ *   hold one per policy). */
 #include "bake/bake_fit.h"
 #include "bake/bake_fit_internal.h"
 #include "test.h"
@@ -223,6 +229,42 @@ static bool same_bits(const prt_transfer *a, const prt_transfer *b)
             memcmp(a->glossy, b->glossy, sizeof(float) * a->glossy_count * a->channels * n2 * n2) == 0);
 }
 
+/* A lone double-sided sheet, every policy, fitted: its back sides. */
+static void check_back_sides(int fit)
+{
+    prt_scene s;
+    tm_begin(&s, 1);
+    tm_material(&s, 0, 0.8f, 0, 1);
+    double o[3] = {-1, 0, -1}, u[3] = {0, 0, 2}, v[3] = {2, 0, 0};
+    tm_quad(&s, o, u, v, 3, 0);
+    tm_bounds(&s);
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_MASK, .order = 2, .samples = 1024, .bounces = 1,
+                          .threads = 2, .seed = 3};
+    prt_bake_fit_params fp = {.fit = fit};
+    prt_transfer t[PRT_POLICY_COUNT] = {{0}};
+    prt_error err;
+    bool ok = prt_bake_fitted(&s, &bp, &fp, t, NULL, NULL, &err);
+    CHECK(ok, "fit %d, back sides: %s", (int)fit, err.message);
+    for (int k = 0; ok && k < PRT_POLICY_COUNT; k++) {
+        CHECK(t[k].back_count == s.vertex_count, "fit %d, %s: %u back sides for %u vertices", (int)fit,
+              prt_policy_name(t[k].policy), t[k].back_count, s.vertex_count);
+        if (t[k].policy != PRT_POLICY_UNSHADOWED || t[k].back_count != s.vertex_count)
+            continue;
+        const double tol = 5 * t[k].diffuse_stderr + 1e-6;
+        for (uint32_t b = 0; b < t[k].back_count; b++) {
+            const float *front = t[k].diffuse + 4 * (size_t)t[k].back_vertex[b], *back = t[k].back_diffuse + 4 * b;
+            CHECK(t[k].back_vertex[b] == b, "back side %u has vertex %u", b, t[k].back_vertex[b]);
+            CHECK(fabs(back[0] - front[0]) <= tol, "back side %u, band 0: %g, front %g", b, back[0], front[0]);
+            for (int i = 1; i < 4; i++)
+                CHECK(fabs(back[i] + front[i]) <= tol, "back side %u, band 1 entry %d: %g, front %g", b, i, back[i],
+                      front[i]);
+        }
+    }
+    for (int k = 0; k < PRT_POLICY_COUNT; k++)
+        prt_transfer_free(&t[k]);
+    tm_free(&s);
+}
+
 int main(void)
 {
     /* Linear reproduction. */
@@ -243,6 +285,8 @@ int main(void)
     tm_bounds(&sph);
     check_linear("sphere, L = 2, buried garbage samples", &sph, 2, 0, true);
     tm_free(&sph);
+    check_back_sides(PRT_FIT_VERTEX);
+    check_back_sides(PRT_FIT_LEAST_SQUARES);
 
     /* Sphere over a box: vertex sampling, least squares, refinement. */
     prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), .order = 3, .samples = 2048,
