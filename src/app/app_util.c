@@ -5,6 +5,8 @@
 #include <string.h>
 #include <strings.h>
 
+#include "bake/bake.h"
+
 void prt_json_string(const char *s)
 {
     putchar('"');
@@ -39,4 +41,37 @@ const prt_transfer *prt_most_complete_transfer(const prt_file *f)
     for (int i = 0; i < 4 && !t; i++)
         t = prt_file_find(f, prefer[i]);
     return t;
+}
+
+bool prt_parse_policies(const char *text, uint32_t *bits, char *bad, size_t n)
+{
+    *bits = 0;
+    if (strcmp(text, "all") == 0) {
+        *bits = PRT_BAKE_POLICY_MASK;
+        return true;
+    }
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", text);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        int p = prt_policy_parse(tok);
+        if (p < 0) {
+            snprintf(bad, n, "%s", tok);
+            return false;
+        }
+        *bits |= PRT_BAKE_POLICY_BIT(p);
+    }
+    if (!*bits) {
+        snprintf(bad, n, "%s", text);
+        return false;
+    }
+    return true;
+}
+
+void prt_progress_bar_text(double fraction, char bar[PRT_BAR_WIDTH + 1])
+{
+    int fill = (int)(fraction * PRT_BAR_WIDTH + 0.5);
+    for (int i = 0; i < PRT_BAR_WIDTH; i++)
+        bar[i] = i < fill ? '#' : '.';
+    bar[PRT_BAR_WIDTH] = 0;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/compress_run.h"
@@ -58,12 +59,8 @@ static void progress_bar(void *user, const prt_bake_progress *p)
     bar_state *b = user;
     if (!b->tty)
         return;
-    const int width = 30;
-    int fill = (int)(p->fraction * width + 0.5);
-    char bar[64];
-    for (int i = 0; i < width; i++)
-        bar[i] = i < fill ? '#' : '.';
-    bar[width] = 0;
+    char bar[PRT_BAR_WIDTH + 1];
+    prt_progress_bar_text(p->fraction, bar);
     double rate = p->seconds > 0 ? p->rays / p->seconds : 0;
     double left = p->fraction > 0.01 ? p->seconds * (1 - p->fraction) / p->fraction : -1;
     char eta[32];
@@ -75,32 +72,6 @@ static void progress_bar(void *user, const prt_bake_progress *p)
             eta, p->stage);
     fflush(stderr);
     b->last = p->seconds;
-}
-
-/* Parses "shadowed,interreflected" or "all" into policy bits. */
-static bool parse_policies(const char *text, uint32_t *bits, char *bad, size_t n)
-{
-    *bits = 0;
-    if (strcmp(text, "all") == 0) {
-        *bits = PRT_BAKE_POLICY_MASK;
-        return true;
-    }
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", text);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        int p = prt_policy_parse(tok);
-        if (p < 0) {
-            snprintf(bad, n, "%s", tok);
-            return false;
-        }
-        *bits |= PRT_BAKE_POLICY_BIT(p);
-    }
-    if (!*bits) {
-        snprintf(bad, n, "%s", text);
-        return false;
-    }
-    return true;
 }
 
 int prt_cmd_bake(int argc, char **argv)
@@ -144,7 +115,7 @@ int prt_cmd_bake(int argc, char **argv)
         return prt_cli_usage_error(&cli, "-o OUT.prt is required");
     uint32_t policies;
     char bad[256];
-    if (!parse_policies(policy_text, &policies, bad, sizeof bad))
+    if (!prt_parse_policies(policy_text, &policies, bad, sizeof bad))
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, "
                                          "interreflected, glossy-interreflected, all)", bad);
     int ck = 0, cp = 0;

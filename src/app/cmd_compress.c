@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "app/app_util.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/compress_run.h"
@@ -31,24 +32,6 @@ static const char usage[] =
     "  --seed          seeding's random stream (default 0)\n"
     "The file's float32 / float16 storage is kept. Already compressed arrays are\n"
     "expanded and compressed again. prt info shows K, P, sizes and errors.\n";
-
-/* "shadowed,interreflected" or "all" into bits 1 << policy. */
-static bool parse_policies(const char *text, uint32_t *bits)
-{
-    *bits = 0;
-    if (strcmp(text, "all") == 0)
-        return true;
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", text);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        int p = prt_policy_parse(tok);
-        if (p < 0)
-            return false;
-        *bits |= 1u << (unsigned)p;
-    }
-    return *bits != 0;
-}
 
 int prt_cmd_compress(int argc, char **argv)
 {
@@ -79,9 +62,10 @@ int prt_cmd_compress(int argc, char **argv)
     if (!out_path)
         return prt_cli_usage_error(&cli, "-o OUT.prt is required");
     uint32_t policies;
-    if (!parse_policies(policy_text, &policies))
-        return prt_cli_usage_error(&cli, "--policy: '%s' is not a list of unshadowed, shadowed, interreflected, or all",
-                                   policy_text);
+    char bad[256];
+    if (!prt_parse_policies(policy_text, &policies, bad, sizeof bad))
+        return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, interreflected, "
+                                         "glossy-interreflected, all)", bad);
     prt_file f;
     prt_error err;
     if (!prt_file_read(in_path, &f, &err))

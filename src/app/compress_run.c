@@ -1,6 +1,8 @@
 /* prt_app_compress_file (compress_run.h). */
 #include "app/compress_run.h"
 
+#include "app/app_util.h"
+
 #include <stdio.h>
 #include <string.h>
 #include <sys/resource.h>
@@ -16,12 +18,8 @@ static void progress_bar(void *user, const prt_compress_progress *p)
     bar_state *b = user;
     if (!b->tty)
         return;
-    const int width = 30;
-    int fill = (int)(p->fraction * width + 0.5);
-    char bar[64];
-    for (int i = 0; i < width; i++)
-        bar[i] = i < fill ? '#' : '.';
-    bar[width] = 0;
+    char bar[PRT_BAR_WIDTH + 1];
+    prt_progress_bar_text(p->fraction, bar);
     fprintf(stderr, "\rprt: compress [%s] %3.0f%% %6.1f s  %s %-24s", bar, 100 * p->fraction, p->seconds, b->policy,
             p->stage);
     fflush(stderr);
