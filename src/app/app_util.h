@@ -21,8 +21,8 @@ bool prt_has_suffix(const char *s, const char *suffix);
 /* Whether s ends with suffix, ignoring ASCII case (".exr" matches "A.EXR"). */
 bool prt_has_suffix_nocase(const char *s, const char *suffix);
 
-/* The file's most complete transfer: interreflected, else shadowed, else
- * unshadowed; NULL when it holds none. */
+/* The file's most complete transfer: glossy-interreflected, else
+ * interreflected, else shadowed, else unshadowed; NULL when it holds none. */
 const prt_transfer *prt_most_complete_transfer(const prt_file *f);
 
 /* Parses "shadowed,interreflected" or "all" into policy bits
