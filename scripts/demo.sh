@@ -19,11 +19,12 @@ scene=data/default.glb
 baked=build/default.prt
 if [ ! -f "$baked" ] || [ "$scene" -nt "$baked" ] || [ "$prt" -nt "$baked" ]; then
     echo "== baking $scene"
-    # --subdivide 1: the backdrop's large triangles under the knot's shadow
-    # (image error against the reference 3.1% -> 0.55%, tests/integration);
-    # 4 s instead of 1.4 s here.
+    # --subdivide 1 --fit vertex: the configuration the integration suite
+    # checks within 1% of the reference (prt_truth_default_order3: the
+    # backdrop's large triangles under the knot's shadow need the level);
+    # 4 s here, where the default least-squares fit on top of it takes 22 s.
     "$prt" bake "$scene" -o "$baked" --policy unshadowed,shadowed,interreflected --bounces 2 --order 3 --samples 512 \
-        --subdivide 1
+        --subdivide 1 --fit vertex
 fi
 "$prt" info "$baked"
 echo "== rendering out/default.exr and out/default.png"

@@ -20,7 +20,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 echo "== baking data/default.glb, every policy"
-"$prt" bake data/default.glb -o "$tmp/policies.prt" --policy all --bounces 2 --order 3 --samples 512 --subdivide 1
+"$prt" bake data/default.glb -o "$tmp/policies.prt" --policy all --bounces 2 --order 3 --samples 512 --subdivide 1 --fit vertex
 tiles=()
 for p in unshadowed shadowed interreflected glossy-interreflected; do
     echo "== rendering $p"

@@ -22,7 +22,7 @@ baked=$build/default.prt
 if [ ! -f "$baked" ] || [ "$scene" -nt "$baked" ] || [ "$prt" -nt "$baked" ]; then
     echo "== baking $scene"
     "$prt" bake "$scene" -o "$baked" --policy unshadowed,shadowed,interreflected --bounces 2 --order 3 --samples 512 \
-        --subdivide 1
+        --subdivide 1 --fit vertex
 fi
 envs=(data/sky.exr)
 probulator=../shared/assets/env/probulator
