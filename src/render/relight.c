@@ -209,45 +209,60 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
            zero_buffer(r->gpu, &rl->glossy_out, err);
 }
 
-static bool create_compute(prt_renderer *r, int glossy, VkPipeline *out, prt_error *err)
+bool prt_render_compute_pipeline(prt_renderer *r, const uint32_t *spv, size_t spv_size, const int32_t *values,
+                                 uint32_t value_count, VkPipelineLayout layout, VkPipeline *out, prt_error *err)
 {
+    VkSpecializationMapEntry entries[16];
+    if (value_count > sizeof entries / sizeof *entries)
+        return prt_fail(err, "compute pipeline: %u specialisation constants (at most 16)", value_count);
     VkShaderModule mod;
-    if (!prt_gpu_shader_create(r->gpu, prt_spv_relight_comp, sizeof prt_spv_relight_comp, &mod, err))
+    if (!prt_gpu_shader_create(r->gpu, spv, spv_size, &mod, err))
         return false;
-    int32_t values[PRT_SPEC_RELIGHT_COUNT] = {[PRT_SPEC_RELIGHT_ORDER] = r->order,
-                                              [PRT_SPEC_RELIGHT_CHANNELS] = r->channels,
-                                              [PRT_SPEC_RELIGHT_GLOSSY] = glossy,
-                                              [PRT_SPEC_RELIGHT_HALF] = r->half};
-    VkSpecializationMapEntry entries[PRT_SPEC_RELIGHT_COUNT];
-    VkSpecializationInfo spec = prt_render_spec_info(PRT_SPEC_RELIGHT_COUNT, entries, values);
+    VkSpecializationInfo spec = prt_render_spec_info(value_count, entries, values);
     VkComputePipelineCreateInfo ci = {
         .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
         .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
                   .stage = VK_SHADER_STAGE_COMPUTE_BIT, .module = mod, .pName = "main",
                   .pSpecializationInfo = &spec},
-        .layout = r->state->relight.layout};
+        .layout = layout};
     bool ok = VK_CHECK(vkCreateComputePipelines(r->gpu->device, VK_NULL_HANDLE, 1, &ci, NULL, out));
     vkDestroyShaderModule(r->gpu->device, mod, NULL);
     return ok;
 }
 
-bool prt_render_relight_pipelines(prt_renderer *r, prt_error *err)
+bool prt_render_compute_layout(prt_renderer *r, const VkDescriptorSetLayoutBinding *bindings, uint32_t count,
+                               VkDescriptorSetLayout *set_layout, VkPipelineLayout *layout, prt_error *err)
 {
     VkDevice dev = r->gpu->device;
+    VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+                                           .bindingCount = count, .pBindings = bindings};
+    if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, set_layout)))
+        return false;
+    VkPushConstantRange pc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(prt_gpu_relight_push)};
+    VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+                                       .setLayoutCount = 1, .pSetLayouts = set_layout,
+                                       .pushConstantRangeCount = 1, .pPushConstantRanges = &pc};
+    return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, layout));
+}
+
+static bool create_compute(prt_renderer *r, int glossy, VkPipeline *out, prt_error *err)
+{
+    int32_t values[PRT_SPEC_RELIGHT_COUNT] = {[PRT_SPEC_RELIGHT_ORDER] = r->order,
+                                              [PRT_SPEC_RELIGHT_CHANNELS] = r->channels,
+                                              [PRT_SPEC_RELIGHT_GLOSSY] = glossy,
+                                              [PRT_SPEC_RELIGHT_HALF] = r->half};
+    return prt_render_compute_pipeline(r, prt_spv_relight_comp, sizeof prt_spv_relight_comp, values,
+                                       PRT_SPEC_RELIGHT_COUNT, r->state->relight.layout, out, err);
+}
+
+bool prt_render_relight_pipelines(prt_renderer *r, prt_error *err)
+{
     prt_render_relight *rl = &r->state->relight;
-    VkDescriptorSetLayoutBinding rb[PRT_RELIGHT_BINDINGS] = {
+    const VkDescriptorSetLayoutBinding rb[PRT_RELIGHT_BINDINGS] = {
         {PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
-    VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
-                                           .bindingCount = PRT_RELIGHT_BINDINGS, .pBindings = rb};
-    if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &rl->set_layout)))
-        return false;
-    VkPushConstantRange rpc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(prt_gpu_relight_push)};
-    VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
-                                       .setLayoutCount = 1, .pSetLayouts = &rl->set_layout,
-                                       .pushConstantRangeCount = 1, .pPushConstantRanges = &rpc};
-    return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &rl->layout)) &&
+    return prt_render_compute_layout(r, rb, PRT_RELIGHT_BINDINGS, &rl->set_layout, &rl->layout, err) &&
            create_compute(r, 0, &rl->diffuse, err) && (!r->glossy_count || create_compute(r, 1, &rl->glossy, err)) &&
            prt_render_combine_pipelines(r, err);
 }

@@ -83,22 +83,10 @@ bool prt_render_combine_upload(prt_renderer *r, prt_render_combine *cb, const pr
 
 static bool create_pipeline(prt_renderer *r, prt_render_combine *cb, prt_error *err)
 {
-    VkShaderModule mod;
-    if (!prt_gpu_shader_create(r->gpu, prt_spv_relight_combine_comp, sizeof prt_spv_relight_combine_comp, &mod, err))
-        return false;
     int32_t values[PRT_SPEC_COMBINE_COUNT] = {[PRT_SPEC_COMBINE_PCA] = (int32_t)cb->pca,
                                               [PRT_SPEC_COMBINE_STRIDE] = (int32_t)cb->stride};
-    VkSpecializationMapEntry entries[PRT_SPEC_COMBINE_COUNT];
-    VkSpecializationInfo spec = prt_render_spec_info(PRT_SPEC_COMBINE_COUNT, entries, values);
-    VkComputePipelineCreateInfo ci = {
-        .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
-        .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-                  .stage = VK_SHADER_STAGE_COMPUTE_BIT, .module = mod, .pName = "main",
-                  .pSpecializationInfo = &spec},
-        .layout = r->state->relight.combine_layout};
-    bool ok = VK_CHECK(vkCreateComputePipelines(r->gpu->device, VK_NULL_HANDLE, 1, &ci, NULL, &cb->pipeline));
-    vkDestroyShaderModule(r->gpu->device, mod, NULL);
-    return ok;
+    return prt_render_compute_pipeline(r, prt_spv_relight_combine_comp, sizeof prt_spv_relight_combine_comp, values,
+                                       PRT_SPEC_COMBINE_COUNT, r->state->relight.combine_layout, &cb->pipeline, err);
 }
 
 bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err)
@@ -106,20 +94,11 @@ bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err)
     prt_render_relight *rl = &r->state->relight;
     if (!rl->diffuse_combine.clusters && !rl->glossy_combine.clusters)
         return true;
-    VkDevice dev = r->gpu->device;
-    VkDescriptorSetLayoutBinding b[PRT_COMBINE_BINDINGS] = {
+    const VkDescriptorSetLayoutBinding b[PRT_COMBINE_BINDINGS] = {
         {PRT_COMBINE_BIND_WEIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
-    VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
-                                           .bindingCount = PRT_COMBINE_BINDINGS, .pBindings = b};
-    if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &rl->combine_set_layout)))
-        return false;
-    VkPushConstantRange pc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(prt_gpu_relight_push)};
-    VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
-                                       .setLayoutCount = 1, .pSetLayouts = &rl->combine_set_layout,
-                                       .pushConstantRangeCount = 1, .pPushConstantRanges = &pc};
-    return VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &rl->combine_layout)) &&
+    return prt_render_compute_layout(r, b, PRT_COMBINE_BINDINGS, &rl->combine_set_layout, &rl->combine_layout, err) &&
            (!rl->diffuse_combine.clusters || create_pipeline(r, &rl->diffuse_combine, err)) &&
            (!rl->glossy_combine.clusters || create_pipeline(r, &rl->glossy_combine, err));
 }

@@ -148,6 +148,14 @@ void prt_render_raster_destroy(prt_renderer *r);
 /* Specialization constants 0..n-1 (PRT_SPEC_*), constant id's 32-bit value
  * at values[id]; entries is filled in. */
 VkSpecializationInfo prt_render_spec_info(uint32_t n, VkSpecializationMapEntry *entries, const int32_t *values);
+/* relight.c: a compute stage's set layout and pipeline layout (one set, the
+ * relight push constant), and a compute pipeline from SPIR-V with its int
+ * specialisation constants 0..value_count-1 (at most 16); both stages of the
+ * relight (relight.c, relight_cpca.c) use them. */
+bool prt_render_compute_layout(prt_renderer *r, const VkDescriptorSetLayoutBinding *bindings, uint32_t count,
+                               VkDescriptorSetLayout *set_layout, VkPipelineLayout *layout, prt_error *err);
+bool prt_render_compute_pipeline(prt_renderer *r, const uint32_t *spv, size_t spv_size, const int32_t *values,
+                                 uint32_t value_count, VkPipelineLayout layout, VkPipeline *out, prt_error *err);
 /* w: one buffer descriptor (bi, filled in) at binding of set. */
 void prt_render_write_buffer(VkWriteDescriptorSet *w, VkDescriptorBufferInfo *bi, VkDescriptorSet set,
                              uint32_t binding, VkDescriptorType type, VkBuffer buf, VkDeviceSize offset,
