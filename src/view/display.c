@@ -3,7 +3,6 @@
 
 #include <string.h>
 
-#include "prt_gpu_shared.h"
 #include "view/view_display.frag.h"
 #include "view/view_display.vert.h"
 
@@ -26,38 +25,6 @@ static void destroy_pipeline(prt_display *d)
     d->pipe = VK_NULL_HANDLE;
     d->pass = VK_NULL_HANDLE;
     d->format = VK_FORMAT_UNDEFINED;
-}
-
-/* The set layout, pipeline layout, sampler and descriptor set do not depend
- * on the swapchain: made once. */
-static bool create_layouts(prt_display *d, prt_error *err)
-{
-    VkDevice dev = d->gpu->device;
-    VkDescriptorSetLayoutBinding b = {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
-                                      NULL};
-    VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
-                                           .bindingCount = 1, .pBindings = &b};
-    VkPushConstantRange pc = {VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(float)};
-    VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
-                                       .setLayoutCount = 1, .pSetLayouts = &d->dsl,
-                                       .pushConstantRangeCount = 1, .pPushConstantRanges = &pc};
-    VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
-    VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = 1,
-                                      .poolSizeCount = 1, .pPoolSizes = &size};
-    VkSamplerCreateInfo sci = {.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO, .magFilter = VK_FILTER_NEAREST,
-                               .minFilter = VK_FILTER_NEAREST, .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                               .addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                               .addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                               .addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE};
-    if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &d->dsl)) ||
-        !VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &d->layout)) ||
-        !VK_CHECK(vkCreateDescriptorPool(dev, &pci, NULL, &d->pool)) ||
-        !VK_CHECK(vkCreateSampler(dev, &sci, NULL, &d->sampler)))
-        return false;
-    VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
-                                      .descriptorPool = d->pool, .descriptorSetCount = 1,
-                                      .pSetLayouts = &d->dsl};
-    return VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &d->set));
 }
 
 static bool create_pipeline(prt_display *d, VkFormat format, bool hw_srgb, prt_error *err)
@@ -85,22 +52,9 @@ static bool create_pipeline(prt_display *d, VkFormat format, bool hw_srgb, prt_e
                                   .dependencyCount = 2, .pDependencies = deps};
     if (!VK_CHECK(vkCreateRenderPass(dev, &rci, NULL, &d->pass)))
         return false;
-    VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
-    bool ok = prt_gpu_shader_create(d->gpu, prt_spv_view_display_vert, sizeof prt_spv_view_display_vert, &vs, err) &&
-              prt_gpu_shader_create(d->gpu, prt_spv_view_display_frag, sizeof prt_spv_view_display_frag, &fs, err);
-    if (ok) {
-        VkBool32 encode = !hw_srgb;
-        VkSpecializationMapEntry entry = {PRT_SPEC_DISPLAY_ENCODE_SRGB,
-                                          PRT_SPEC_DISPLAY_ENCODE_SRGB * (uint32_t)sizeof encode, sizeof encode};
-        VkSpecializationInfo spec = {PRT_SPEC_DISPLAY_COUNT, &entry, sizeof encode, &encode};
-        prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .fs_spec = &spec, .cull = VK_CULL_MODE_NONE,
-                                  .layout = d->layout, .render_pass = d->pass};
-        ok = prt_gpu_raster_pipeline_create(d->gpu, &rd, &d->pipe, err);
-    }
-    if (vs)
-        vkDestroyShaderModule(dev, vs, NULL);
-    if (fs)
-        vkDestroyShaderModule(dev, fs, NULL);
+    bool ok = prt_textured_pipeline_create(d->gpu, prt_spv_view_display_vert, sizeof prt_spv_view_display_vert,
+                                           prt_spv_view_display_frag, sizeof prt_spv_view_display_frag, &d->set,
+                                           d->pass, hw_srgb, &d->pipe, err);
     d->format = ok ? format : VK_FORMAT_UNDEFINED;
     return ok;
 }
@@ -109,11 +63,9 @@ bool prt_display_create(prt_display *d, prt_gpu *gpu, prt_error *err)
 {
     memset(d, 0, sizeof *d);
     d->gpu = gpu;
-    if (!create_layouts(d, err)) {
-        prt_display_destroy(d);
-        return false;
-    }
-    return true;
+    /* One texel per pixel: nearest. */
+    return prt_textured_set_create(gpu, VK_FILTER_NEAREST, VK_SHADER_STAGE_FRAGMENT_BIT, sizeof(float), &d->set,
+                                   err);
 }
 
 bool prt_display_attach(prt_display *d, const prt_window *w, VkImageView source, prt_error *err)
@@ -124,11 +76,7 @@ bool prt_display_attach(prt_display *d, const prt_window *w, VkImageView source,
         if (!create_pipeline(d, w->format, w->hw_srgb, err))
             return false;
     }
-    VkDescriptorImageInfo ii = {d->sampler, source, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet ws = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = d->set, .dstBinding = 0,
-                               .descriptorCount = 1, .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                               .pImageInfo = &ii};
-    vkUpdateDescriptorSets(d->gpu->device, 1, &ws, 0, NULL);
+    prt_textured_set_bind(d->gpu, &d->set, source);
     for (uint32_t i = 0; i < w->image_count; i++) {
         VkFramebufferCreateInfo fci = {.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO, .renderPass = d->pass,
                                        .attachmentCount = 1, .pAttachments = &w->views[i],
@@ -150,8 +98,8 @@ void prt_display_begin(prt_display *d, VkCommandBuffer cmd, uint32_t image, VkEx
     vkCmdSetViewport(cmd, 0, 1, &vp);
     vkCmdSetScissor(cmd, 0, 1, &sc);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d->pipe);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d->layout, 0, 1, &d->set, 0, NULL);
-    vkCmdPushConstants(cmd, d->layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof scale, &scale);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d->set.layout, 0, 1, &d->set.set, 0, NULL);
+    vkCmdPushConstants(cmd, d->set.layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof scale, &scale);
     vkCmdDraw(cmd, 3, 1, 0, 0);
 }
 
@@ -164,15 +112,7 @@ void prt_display_destroy(prt_display *d)
 {
     if (!d || !d->gpu || !d->gpu->device)
         return;
-    VkDevice dev = d->gpu->device;
     destroy_pipeline(d);
-    if (d->pool)
-        vkDestroyDescriptorPool(dev, d->pool, NULL);
-    if (d->layout)
-        vkDestroyPipelineLayout(dev, d->layout, NULL);
-    if (d->dsl)
-        vkDestroyDescriptorSetLayout(dev, d->dsl, NULL);
-    if (d->sampler)
-        vkDestroySampler(dev, d->sampler, NULL);
+    prt_textured_set_destroy(d->gpu, &d->set);
     memset(d, 0, sizeof *d);
 }

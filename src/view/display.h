@@ -9,18 +9,15 @@
 
 #include "core/error.h"
 #include "gpu/gpu.h"
+#include "view/textured_draw.h"
 #include "view/window.h"
 
 typedef struct prt_display {
     prt_gpu *gpu;
     VkFormat format;               /* of the current render pass and pipeline */
     VkRenderPass pass;
-    VkDescriptorSetLayout dsl;
-    VkPipelineLayout layout;
+    prt_textured_set set;
     VkPipeline pipe;
-    VkDescriptorPool pool;
-    VkDescriptorSet set;
-    VkSampler sampler;
     VkFramebuffer framebuffers[PRT_WINDOW_MAX_IMAGES];
 } prt_display;
 

@@ -3,7 +3,7 @@
 # control panel (ImGui behind ui.h, C++ in ui_imgui.cpp only), its script,
 # the view of the light and its GPU images, frame timings and screenshots.
 prt_sources += files('controls.c', 'envload.c', 'window.c', 'display.c', 'viewer.c',
-  'capture.c', 'timing.c', 'lightview.c', 'preview.c', 'panel.c', 'ui_script.c', 'overlay.c',
+  'capture.c', 'timing.c', 'lightview.c', 'preview.c', 'textured_draw.c', 'panel.c', 'ui_script.c', 'overlay.c',
   'ui_imgui.cpp')
 prt_deps += [glfw_dep, imgui_dep]
 # The display pass's shaders live with the others in shaders/ but are built

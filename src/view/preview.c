@@ -3,51 +3,22 @@
 
 #include <string.h>
 
-#include "prt_gpu_shared.h"
 #include "view/view_preview.frag.h"
 #include "view/view_preview.vert.h"
 #include "view_preview.h"
 
-static bool create_layouts(prt_preview *p, prt_error *err)
+static bool create_set(prt_preview *p, prt_error *err)
 {
-    VkDevice dev = p->gpu->device;
     /* Linear filtering where float32 textures allow it (the previews are
      * drawn at about their size; nearest is fine otherwise). */
     VkFormatProperties fp;
     vkGetPhysicalDeviceFormatProperties(p->gpu->physical, VK_FORMAT_R32G32B32A32_SFLOAT, &fp);
     VkFilter filter = (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)
                           ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
-    VkSamplerCreateInfo sci = {.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO, .magFilter = filter,
-                               .minFilter = filter, .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                               .addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                               .addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                               .addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE};
-    VkDescriptorSetLayoutBinding b = {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
-                                      NULL};
-    VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
-                                           .bindingCount = 1, .pBindings = &b};
-    VkPushConstantRange pc = {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                              sizeof(prt_view_preview_push)};
-    VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
-                                       .setLayoutCount = 1, .pSetLayouts = &p->dsl,
-                                       .pushConstantRangeCount = 1, .pPushConstantRanges = &pc};
-    VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
-    VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO, .maxSets = 1,
-                                      .poolSizeCount = 1, .pPoolSizes = &size};
-    if (!VK_CHECK(vkCreateSampler(dev, &sci, NULL, &p->sampler)) ||
-        !VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, &p->dsl)) ||
-        !VK_CHECK(vkCreatePipelineLayout(dev, &plci, NULL, &p->layout)) ||
-        !VK_CHECK(vkCreateDescriptorPool(dev, &pci, NULL, &p->pool)))
+    if (!prt_textured_set_create(p->gpu, filter, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                                 sizeof(prt_view_preview_push), &p->set, err))
         return false;
-    VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
-                                      .descriptorPool = p->pool, .descriptorSetCount = 1, .pSetLayouts = &p->dsl};
-    if (!VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &p->set)))
-        return false;
-    VkDescriptorImageInfo ii = {p->sampler, p->atlas.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet ws = {.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = p->set, .dstBinding = 0,
-                               .descriptorCount = 1, .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                               .pImageInfo = &ii};
-    vkUpdateDescriptorSets(dev, 1, &ws, 0, NULL);
+    prt_textured_set_bind(p->gpu, &p->set, p->atlas.view);
     return true;
 }
 
@@ -65,7 +36,7 @@ bool prt_preview_create(prt_preview *p, prt_gpu *gpu, uint32_t width, uint32_t h
     for (int i = 0; ok && i < p->slots; i++)
         ok = prt_gpu_buffer_create(gpu, 16ull * width * height, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, PRT_GPU_HOST_READ,
                                    &p->staging[i], err);
-    ok = ok && create_layouts(p, err);
+    ok = ok && create_set(p, err);
     if (!ok)
         prt_preview_destroy(p);
     return ok;
@@ -84,23 +55,9 @@ bool prt_preview_attach(prt_preview *p, VkRenderPass pass, VkFormat format, bool
     if (p->pipe && p->format == format)
         return true;
     destroy_pipeline(p);
-    VkDevice dev = p->gpu->device;
-    VkShaderModule vs = VK_NULL_HANDLE, fs = VK_NULL_HANDLE;
-    bool ok = prt_gpu_shader_create(p->gpu, prt_spv_view_preview_vert, sizeof prt_spv_view_preview_vert, &vs, err) &&
-              prt_gpu_shader_create(p->gpu, prt_spv_view_preview_frag, sizeof prt_spv_view_preview_frag, &fs, err);
-    if (ok) {
-        VkBool32 encode = !hw_srgb;
-        VkSpecializationMapEntry entry = {PRT_SPEC_DISPLAY_ENCODE_SRGB,
-                                          PRT_SPEC_DISPLAY_ENCODE_SRGB * (uint32_t)sizeof encode, sizeof encode};
-        VkSpecializationInfo spec = {PRT_SPEC_DISPLAY_COUNT, &entry, sizeof encode, &encode};
-        prt_gpu_raster_desc rd = {.vs = vs, .fs = fs, .fs_spec = &spec, .cull = VK_CULL_MODE_NONE,
-                                  .layout = p->layout, .render_pass = pass};
-        ok = prt_gpu_raster_pipeline_create(p->gpu, &rd, &p->pipe, err);
-    }
-    if (vs)
-        vkDestroyShaderModule(dev, vs, NULL);
-    if (fs)
-        vkDestroyShaderModule(dev, fs, NULL);
+    bool ok = prt_textured_pipeline_create(p->gpu, prt_spv_view_preview_vert, sizeof prt_spv_view_preview_vert,
+                                           prt_spv_view_preview_frag, sizeof prt_spv_view_preview_frag, &p->set,
+                                           pass, hw_srgb, &p->pipe, err);
     p->format = ok ? format : VK_FORMAT_UNDEFINED;
     return ok;
 }
@@ -164,8 +121,8 @@ void prt_preview_draw(void *user, VkCommandBuffer cmd, const prt_ui_image_draw *
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->pipe);
     vkCmdSetViewport(cmd, 0, 1, &vp);
     vkCmdSetScissor(cmd, 0, 1, &sc);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->layout, 0, 1, &p->set, 0, NULL);
-    vkCmdPushConstants(cmd, p->layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push,
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p->set.layout, 0, 1, &p->set.set, 0, NULL);
+    vkCmdPushConstants(cmd, p->set.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push,
                        &push);
     vkCmdDraw(cmd, 6, 1, 0, 0);
 }
@@ -174,16 +131,8 @@ void prt_preview_destroy(prt_preview *p)
 {
     if (!p || !p->gpu || !p->gpu->device)
         return;
-    VkDevice dev = p->gpu->device;
     destroy_pipeline(p);
-    if (p->pool)
-        vkDestroyDescriptorPool(dev, p->pool, NULL);
-    if (p->layout)
-        vkDestroyPipelineLayout(dev, p->layout, NULL);
-    if (p->dsl)
-        vkDestroyDescriptorSetLayout(dev, p->dsl, NULL);
-    if (p->sampler)
-        vkDestroySampler(dev, p->sampler, NULL);
+    prt_textured_set_destroy(p->gpu, &p->set);
     for (int i = 0; i < PRT_PREVIEW_MAX_SLOTS; i++)
         prt_gpu_buffer_destroy(p->gpu, &p->staging[i]);
     prt_gpu_image_destroy(p->gpu, &p->atlas);

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "gpu/gpu.h"
+#include "view/textured_draw.h"
 #include "view/ui.h"
 
 #define PRT_PREVIEW_MAX_SLOTS 4
@@ -25,11 +26,7 @@ typedef struct prt_preview {
     bool uploaded;                 /* the atlas holds data (SHADER_READ_ONLY) */
     int slots;
     prt_gpu_buffer staging[PRT_PREVIEW_MAX_SLOTS];
-    VkSampler sampler;
-    VkDescriptorSetLayout dsl;
-    VkPipelineLayout layout;
-    VkDescriptorPool pool;
-    VkDescriptorSet set;
+    prt_textured_set set;
     VkFormat format;               /* of the render pass the pipeline was made for */
     VkPipeline pipe;
     /* Per frame, for the draw callback. */
