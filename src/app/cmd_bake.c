@@ -19,7 +19,8 @@ static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
     "                [--subdivide L] [--fit vertex|least-squares] [--smoothness W]\n"
-    "                [--adaptive THRESHOLD [--max-depth D]] [--compress K,P]\n"
+    "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R]]\n"
+    "                [--compress K,P]\n"
     "\n"
     "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
     "  --policy    unshadowed, shadowed, interreflected, glossy-interreflected, a\n"
@@ -42,9 +43,12 @@ static const char usage[] =
     "              vertex: each vertex keeps its own baked transfer\n"
     "  --smoothness  least squares: weight of the edge regulariser (default 0)\n"
     "  --adaptive  split only edges whose baked midpoint differs from the mean\n"
-    "              of their ends by more than THRESHOLD x the largest transfer\n"
-    "              (e.g. 0.01), crack-free, up to --max-depth rounds (default 2);\n"
-    "              the refined mesh is what the .prt stores\n"
+    "              of their ends by more than THRESHOLD x the largest exit\n"
+    "              radiance per unit light (transfer times rho_d, glossy times\n"
+    "              k_s; e.g. 0.01), crack-free, up to --max-depth rounds (default\n"
+    "              2); the refined mesh is what the .prt stores\n"
+    "  --vertex-budget  refinement adds vertices up to R times the input's (R >= 1),\n"
+    "              the largest disagreements first (default: no cap)\n"
     "  --compress  K,P: compress the glossy matrices by clustered PCA, K clusters of\n"
     "              P basis matrices each (prt compress has more options)\n"
     "Glossy matrices are baked only for vertices of glossy materials.\n";
@@ -83,7 +87,7 @@ int prt_cmd_bake(int argc, char **argv)
     /* Least squares by default: at the same bytes it had the lower image
      * error in every measured case (README "Accuracy", issue 17). */
     const char *fit_text = "least-squares";
-    double adaptive = 0, smoothness = 0;
+    double adaptive = 0, smoothness = 0, vertex_budget = 0;
     int max_depth = 0;
     prt_cli cli = prt_cli_begin("bake", argc, argv, usage);
     while (prt_cli_next(&cli)) {
@@ -101,6 +105,7 @@ int prt_cmd_bake(int argc, char **argv)
         } else if (prt_cli_double(&cli, "--smoothness", 0, 1e6, &smoothness)) {
         } else if (prt_cli_double(&cli, "--adaptive", 1e-6, 10, &adaptive)) {
         } else if (prt_cli_int(&cli, "--max-depth", 1, PRT_FIT_MAX_DEPTH, &max_depth)) {
+        } else if (prt_cli_double(&cli, "--vertex-budget", 1, 1e6, &vertex_budget)) {
         } else if (prt_cli_flag(&cli, "--half")) {
             half = true;
         } else if (prt_cli_positional(&cli, &in_path)) {
@@ -132,6 +137,8 @@ int prt_cmd_bake(int argc, char **argv)
         return prt_cli_usage_error(&cli, "--fit: unknown fit '%s' (vertex, least-squares)", fit_text);
     if (max_depth && adaptive <= 0)
         prt_warn("bake: --max-depth applies to --adaptive only");
+    if (vertex_budget > 0 && adaptive <= 0)
+        prt_warn("bake: --vertex-budget applies to --adaptive only");
     if (smoothness > 0 && fit != PRT_FIT_LEAST_SQUARES)
         prt_warn("bake: --smoothness applies to --fit least-squares only");
 
@@ -155,7 +162,7 @@ int prt_cmd_bake(int argc, char **argv)
     prt_transfer transfers[PRT_POLICY_COUNT];
     prt_bake_stats st;
     prt_bake_fit_params fp = {.fit = fit, .smoothness = (float)smoothness, .adaptive = (float)adaptive,
-                              .max_depth = max_depth};
+                              .max_depth = max_depth, .vertex_budget = (float)vertex_budget};
     prt_bake_fit_stats fst = {0};
     bool ok = prt_bake_fitted(&f.scene, &params, &fp, transfers, &st, &fst, &err);
     if (bar.tty)

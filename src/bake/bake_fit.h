@@ -35,11 +35,16 @@
  *
  * Adaptive refinement (adaptive > 0) bakes the mesh's edge midpoints
  * (one subdivision's samples) and compares each with the mean of its edge's
- * ends: an edge whose midpoint differs by more than `adaptive` times the
- * largest transfer norm of the scene (L2 over the entries of a vertex; per
- * transfer, diffuse and glossy apart), and by more than the bake's
- * Monte Carlo noise of that difference (so that refinement never chases
- * noise: the bake's standard error is an upper estimate, bake.h), is split. A triangle with two or three
+ * ends, in exit-radiance units: the diffuse row's difference (L2 over its
+ * entries) times rho_d plus the glossy matrix's (Frobenius) times
+ * k_s |y(R)|, bounds on the change of exit radiance per unit of light (so a
+ * faint glossy lobe does not spend vertices where it does not show), each
+ * counted only above the bake's Monte Carlo noise of that difference (so
+ * that refinement never chases noise: the bake's standard error is an
+ * upper estimate, bake.h). An edge whose disagreement exceeds `adaptive`
+ * times the largest such bound of a vertex (per transfer) is a candidate;
+ * the candidates split largest first, as many as vertex_budget leaves room
+ * for (each round its share of what is left). A triangle with two or three
  * split edges is split into four at its midpoints, one with one split edge
  * is halved (the split-edge rule: an edge is split for both of its
  * triangles, so there are no T-junctions). Edges are matched by position, so
@@ -74,6 +79,7 @@ typedef struct prt_bake_fit_params {
     float smoothness;      /* least squares: weight of E_edge; 0 = none */
     float adaptive;        /* refinement threshold, relative; 0 = no refinement */
     int max_depth;         /* refinement rounds at most; 0 = default */
+    float vertex_budget;   /* refinement: at most this many times the input vertices (>= 1); 0 = no cap */
 } prt_bake_fit_params;
 
 typedef struct prt_bake_fit_stats {

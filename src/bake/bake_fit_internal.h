@@ -54,8 +54,11 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *s, cons
 
 /* Adaptive refinement of mesh from its samples (bake_refine.c): splits the
  * edges whose midpoints' samples differ from the mean of their ends by more
- * than threshold (relative), closes the split (bake_fit.h), and replaces
- * mesh's arrays. *split is the number of edges split (0: mesh unchanged). */
-bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint32_t *split, prt_error *err);
+ * than threshold (relative, in exit-radiance units), the largest first and
+ * no more than add max_new vertices, closes the split (bake_fit.h), and
+ * replaces mesh's arrays. *split is the number of edges split (0: mesh
+ * unchanged). */
+bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, uint32_t *split,
+                    prt_error *err);
 
 #endif

@@ -153,6 +153,8 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         return prt_fail(err, "bake: refinement depth %d is outside 1..%d", depth_max, PRT_FIT_MAX_DEPTH);
     if (!(fit->adaptive >= 0) || !(fit->smoothness >= 0) || !isfinite(fit->adaptive) || !isfinite(fit->smoothness))
         return prt_fail(err, "bake: the refinement threshold and smoothness must be finite and >= 0");
+    if (!(fit->vertex_budget == 0 || (fit->vertex_budget >= 1 && isfinite(fit->vertex_budget))))
+        return prt_fail(err, "bake: the vertex budget must be 0 (none) or a finite ratio >= 1");
     const bool ls = fit->fit == PRT_FIT_LEAST_SQUARES;
     const int threads = params->threads > 0 ? params->threads : prt_parallel_default_threads();
     double t0 = prt_now_seconds();
@@ -201,7 +203,15 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         fstats->sample_points = sm.mesh.vertex_count;
         uint32_t split = 0;
         if (!last) {
-            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, &split, err)) {
+            /* The budget's share of this round: what is left over the
+             * rounds left (a round that uses less leaves it to the next). */
+            uint64_t max_new = UINT64_MAX;
+            if (fit->vertex_budget > 0) {
+                uint64_t cap = (uint64_t)floor(((double)fit->vertex_budget - 1) * scene->vertex_count);
+                uint64_t used = mesh.vertex_count - scene->vertex_count;
+                max_new = cap > used ? (cap - used) / (uint64_t)(depth_max - round) : 0;
+            }
+            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, max_new, &split, err)) {
                 ok = false;
                 break;
             }

@@ -146,8 +146,8 @@ typedef struct fit_field_view {
     const float *data;
     const int32_t *slot; /* NULL: row = vertex */
     size_t len;
-    double scale;        /* 1 / the smallest disagreement that splits */
-    double stderr_;      /* the transfer's RMS standard error per entry */
+    int glossy;          /* weighs by k_s |y(R)| (else rho_d) */
+    double noise;        /* the smallest disagreement the bake's noise cannot explain */
 } fit_field_view;
 
 static const float *view_row(const fit_field_view *f, uint32_t v)
@@ -157,11 +157,63 @@ static const float *view_row(const fit_field_view *f, uint32_t v)
     return f->slot[v] >= 0 ? f->data + (size_t)f->slot[v] * f->len : NULL;
 }
 
-/* Largest disagreement of midpoint m with the mean of a and b, in units of
- * the smallest that splits (> 1: split). */
-static double midpoint_error(const fit_field_view *fv, int nf, uint32_t a, uint32_t b, uint32_t m)
+/* Per vertex, what a unit of transfer error does to exit radiance
+ * (CONVENTIONS.md, shading model; transfer.h): diffuse rho_d sum T_i L_i,
+ * so |d exit| <= rho_d |dT| |L|; glossy k_s y(R)^T K M L with the Phong
+ * kernel's factors |k_l| <= 1, so |d exit| <= k_s |y(R)| |dM|_F |L|,
+ * |y(R)|^2 = N^2 / (4 pi) (addition theorem). rho_d with its vertex colour
+ * and texture average as the bake's albedo; the largest channel. */
+typedef struct fit_weights {
+    float *diffuse, *glossy;
+} fit_weights;
+
+static bool weights_init(fit_weights *w, const prt_scene *mesh, int order)
 {
-    double worst = 0;
+    const uint32_t V = mesh->vertex_count;
+    w->diffuse = malloc(sizeof(float) * (V ? V : 1));
+    w->glossy = malloc(sizeof(float) * (V ? V : 1));
+    if (!w->diffuse || !w->glossy)
+        return false;
+    const double y_norm = sqrt((double)order * order / (4 * M_PI));
+    for (uint32_t v = 0; v < V; v++) {
+        uint32_t mi = mesh->vertex_material ? mesh->vertex_material[v] : 0;
+        const prt_material *m = mi < mesh->material_count ? &mesh->materials[mi] : NULL;
+        const float *tex = m && m->texture >= 0 && (uint32_t)m->texture < mesh->texture_count
+                               ? mesh->textures[m->texture].average
+                               : NULL;
+        float d = 0, g = 0;
+        for (int k = 0; m && k < 3; k++) {
+            d = fmaxf(d, m->rho_d[k] * (mesh->colors ? mesh->colors[4 * (size_t)v + k] : 1.0f) *
+                             (tex ? tex[k] : 1.0f));
+            g = fmaxf(g, m->k_s[k]);
+        }
+        w->diffuse[v] = d;
+        w->glossy[v] = (float)(g * y_norm);
+    }
+    return true;
+}
+
+static void weights_free(fit_weights *w)
+{
+    free(w->diffuse);
+    free(w->glossy);
+}
+
+static double row_norm(const float *r, size_t len)
+{
+    double e = 0;
+    for (size_t i = 0; i < len; i++)
+        e += (double)r[i] * r[i];
+    return sqrt(e);
+}
+
+/* How far midpoint m's exit radiance (per unit light, the bound above) is
+ * from the mean of a's and b's: the fields' disagreements that exceed their
+ * noise, each weighed by the larger of the two ends' weights, added. */
+static double midpoint_error(const fit_field_view *fv, int nf, const fit_weights *w, uint32_t a, uint32_t b,
+                             uint32_t m)
+{
+    double sum = 0;
     for (int k = 0; k < nf; k++) {
         const float *ra = view_row(&fv[k], a), *rb = view_row(&fv[k], b), *rm = view_row(&fv[k], m);
         if (!ra || !rb || !rm)
@@ -171,11 +223,87 @@ static double midpoint_error(const fit_field_view *fv, int nf, uint32_t a, uint3
             double d = rm[i] - 0.5 * ((double)ra[i] + rb[i]);
             e += d * d;
         }
-        e = sqrt(e) * fv[k].scale;
-        if (e > worst)
-            worst = e;
+        e = sqrt(e);
+        if (e <= fv[k].noise)
+            continue;
+        const float *wt = fv[k].glossy ? w->glossy : w->diffuse;
+        sum += e * fmax(wt[a], wt[b]);
     }
-    return worst;
+    return sum;
+}
+
+/* A candidate edge (welded ends) and its disagreement in units of the
+ * smallest that splits. */
+typedef struct fit_candidate {
+    uint64_t key;
+    double score;
+} fit_candidate;
+
+static int cmp_candidate(const void *x, const void *y)
+{
+    const fit_candidate *a = x, *b = y;
+    if (a->score != b->score)
+        return a->score > b->score ? -1 : 1; /* largest first */
+    return a->key < b->key ? -1 : a->key > b->key;
+}
+
+static bool map_has(const u64_map *m, uint64_t key)
+{
+    key += 1;
+    for (uint64_t i = mix64(key) & m->mask; m->keys[i]; i = (i + 1) & m->mask)
+        if (m->keys[i] == key)
+            return true;
+    return false;
+}
+
+/* Closure: a triangle with two split edges splits its third, until stable. */
+static void close_marks(const prt_scene *mesh, const uint32_t *wid, u64_map *marked)
+{
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (uint32_t t = 0; t < mesh->triangle_count; t++) {
+            const uint32_t *c = &mesh->indices[3 * t];
+            int n = 0, missing = -1;
+            for (int e = 0; e < 3; e++) {
+                if (map_has(marked, pair_key(wid[c[e]], wid[c[(e + 1) % 3]])))
+                    n++;
+                else
+                    missing = e;
+            }
+            if (n == 2 && wid[c[missing]] != wid[c[(missing + 1) % 3]]) {
+                bool found;
+                map_slot(marked, pair_key(wid[c[missing]], wid[c[(missing + 1) % 3]]), &found);
+                changed = true;
+            }
+        }
+    }
+}
+
+/* The first k candidates, closed; returns the vertices the split adds (one
+ * per split index edge: seams add one on each side). */
+static uint64_t mark_first(const prt_scene *mesh, const uint32_t *wid, const fit_candidate *cand, size_t k,
+                           u64_map *marked, u64_map *scratch)
+{
+    memset(marked->keys, 0, sizeof *marked->keys * (marked->mask + 1));
+    memset(scratch->keys, 0, sizeof *scratch->keys * (scratch->mask + 1));
+    for (size_t i = 0; i < k; i++) {
+        bool found;
+        map_slot(marked, cand[i].key, &found);
+    }
+    close_marks(mesh, wid, marked);
+    uint64_t added = 0;
+    for (uint32_t t = 0; t < mesh->triangle_count; t++) {
+        const uint32_t *c = &mesh->indices[3 * t];
+        for (int e = 0; e < 3; e++) {
+            uint32_t a = c[e], b = c[(e + 1) % 3];
+            bool found;
+            if (map_has(marked, pair_key(wid[a], wid[b]))) {
+                map_slot(scratch, pair_key(a, b), &found);
+                added += !found;
+            }
+        }
+    }
+    return added;
 }
 
 /* ---- The split ------------------------------------------------------------ */
@@ -195,49 +323,58 @@ static bool grow(void **p, size_t bytes)
     return true;
 }
 
-bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint32_t *split, prt_error *err)
+bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, uint32_t *split,
+                    prt_error *err)
 {
     *split = 0;
     const uint32_t V = mesh->vertex_count, T = mesh->triangle_count, per = 1u << (2 * s->levels);
-    /* Fields: every transfer's diffuse rows and glossy matrices, each
-     * relative to its largest row norm over visible vertices. */
+    /* Fields: every transfer's diffuse rows and glossy matrices. An edge
+     * splits when its midpoint's exit radiance (bound per unit light,
+     * fit_weights) differs from its ends' mean by more than threshold x the
+     * largest such bound of a visible vertex of the same transfer: in
+     * exit-radiance units, so a field the shading scales down (a glossy
+     * lobe of k_s 0.04) spends vertices only where it shows. A field's
+     * disagreement counts only above the Monte Carlo noise of that
+     * difference (variance (1 + 1/4 + 1/4) sigma^2 per entry; sigma the
+     * bake's iid estimate, an upper one): refinement must not chase noise. */
     fit_field_view fv[2 * PRT_POLICY_COUNT];
+    int first[PRT_POLICY_COUNT + 1];
+    double scale[PRT_POLICY_COUNT];
     int nf = 0;
-    for (int k = 0; k < s->count; k++) {
+    fit_weights w = {0};
+    uint32_t *wid = malloc(sizeof *wid * (V ? V : 1));
+    u64_map marked = {0}, mids = {0}, scratch = {0};
+    uint32_t *tris = NULL;
+    fit_candidate *cand = NULL;
+    bool ok = wid && weights_init(&w, mesh, s->count ? s->t[0].order : 1);
+    for (int k = 0; ok && k < s->count; k++) {
         const prt_transfer *t = &s->t[k];
         size_t n2 = (size_t)t->order * t->order, dl = (size_t)t->channels * n2;
-        fit_field_view d = {t->diffuse, NULL, dl, 0, t->diffuse_stderr},
-                       g = {t->glossy, t->glossy_slot, dl * n2, 0, t->glossy_stderr};
-        for (int w = 0; w < 2; w++) {
-            fit_field_view f = w ? g : d;
-            if (w && !t->glossy_count)
+        first[k] = nf;
+        fv[nf++] = (fit_field_view){t->diffuse, NULL, dl, 0, sqrt(1.5 * (double)dl) * t->diffuse_stderr};
+        if (t->glossy_count)
+            fv[nf++] = (fit_field_view){t->glossy, t->glossy_slot, dl * n2, 1,
+                                        sqrt(1.5 * (double)dl * n2) * t->glossy_stderr};
+        double big = 0;
+        for (uint32_t v = 0; v < V; v++) {
+            if (s->buried[v])
                 continue;
-            double big = 0;
-            for (uint32_t v = 0; v < V; v++) {
-                const float *r = view_row(&f, v);
-                if (!r || s->buried[v])
-                    continue;
-                double e = 0;
-                for (size_t i = 0; i < f.len; i++)
-                    e += (double)r[i] * r[i];
-                big = fmax(big, e);
-            }
-            /* threshold x the largest row norm, and never less than the
-             * Monte Carlo noise of the difference (variance
-             * (1 + 1/4 + 1/4) sigma^2 per entry; sigma the bake's iid
-             * estimate, an upper one): refinement must not chase noise. */
-            double limit = fmax(threshold * sqrt(big), sqrt(1.5 * (double)f.len) * f.stderr_);
-            f.scale = limit > 0 ? 1 / limit : 0;
-            fv[nf++] = f;
+            double e = w.diffuse[v] * row_norm(t->diffuse + (size_t)v * dl, dl);
+            if (t->glossy_count && t->glossy_slot[v] >= 0)
+                e += w.glossy[v] * row_norm(t->glossy + (size_t)t->glossy_slot[v] * dl * n2, dl * n2);
+            big = fmax(big, e);
         }
+        scale[k] = big > 0 ? 1 / (threshold * big) : 0;
     }
-    uint32_t *wid = malloc(sizeof *wid * (V ? V : 1));
-    u64_map marked = {0}, mids = {0};
-    uint32_t *tris = NULL;
-    bool ok = wid && weld(mesh, wid) && map_init(&marked, 3 * (size_t)T) && map_init(&mids, 3 * (size_t)T);
-    if (!ok)
+    first[s->count] = nf;
+    ok = ok && weld(mesh, wid) && map_init(&marked, 3 * (size_t)T) && map_init(&mids, 3 * (size_t)T) &&
+         map_init(&scratch, 3 * (size_t)T);
+    cand = ok ? malloc(sizeof *cand * (3 * (size_t)T + 1)) : NULL;
+    if (!ok || !cand)
         goto oom;
-    /* Edges to split, by welded ends. */
+    /* Candidates: edges (welded ends) over the threshold, the largest
+     * disagreement of their index edges. */
+    size_t nc = 0;
     for (uint32_t t = 0; t < T; t++) {
         const uint32_t *c = &mesh->indices[3 * t];
         for (int e = 0; e < 3; e++) {
@@ -245,37 +382,37 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
             uint32_t m = s->mesh.indices[3 * ((size_t)t * per + prt_fit_midpoint_child(s->levels, e)) + e];
             if (s->buried[a] || s->buried[b] || s->buried[m] || wid[a] == wid[b])
                 continue;
-            if (midpoint_error(fv, nf, a, b, m) > 1) {
+            double score = 0;
+            for (int k = 0; k < s->count; k++)
+                score = fmax(score, scale[k] * midpoint_error(fv + first[k], first[k + 1] - first[k], &w, a, b, m));
+            if (score > 1) {
                 bool found;
-                map_slot(&marked, pair_key(wid[a], wid[b]), &found);
+                uint64_t slot = map_slot(&scratch, pair_key(wid[a], wid[b]), &found);
+                if (!found) {
+                    scratch.values[slot] = (uint32_t)nc;
+                    cand[nc++] = (fit_candidate){pair_key(wid[a], wid[b]), score};
+                } else if (score > cand[scratch.values[slot]].score) {
+                    cand[scratch.values[slot]].score = score;
+                }
             }
         }
     }
-    /* Closure: a triangle with two split edges splits its third, until stable. */
-    for (bool changed = true; changed;) {
-        changed = false;
-        for (uint32_t t = 0; t < T; t++) {
-            const uint32_t *c = &mesh->indices[3 * t];
-            int n = 0, missing = -1;
-            for (int e = 0; e < 3; e++) {
-                uint64_t key = pair_key(wid[c[e]], wid[c[(e + 1) % 3]]) + 1;
-                bool in = false;
-                for (uint64_t i = mix64(key) & marked.mask; marked.keys[i]; i = (i + 1) & marked.mask)
-                    if (marked.keys[i] == key) {
-                        in = true;
-                        break;
-                    }
-                if (in)
-                    n++;
-                else
-                    missing = e;
-            }
-            if (n == 2 && wid[c[missing]] != wid[c[(missing + 1) % 3]]) {
-                bool found;
-                map_slot(&marked, pair_key(wid[c[missing]], wid[c[(missing + 1) % 3]]), &found);
-                changed = true;
-            }
+    /* The largest disagreements first, as many as the budget allows (the
+     * closure's extra edges counted): the largest k whose split adds at
+     * most max_new vertices, by bisection (added vertices grow with k). */
+    qsort(cand, nc, sizeof *cand, cmp_candidate);
+    size_t k_ok = nc;
+    if (mark_first(mesh, wid, cand, nc, &marked, &scratch) > max_new) {
+        size_t lo = 0, hi = nc; /* lo fits, hi does not */
+        while (hi - lo > 1) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (mark_first(mesh, wid, cand, mid, &marked, &scratch) <= max_new)
+                lo = mid;
+            else
+                hi = mid;
         }
+        k_ok = lo;
+        mark_first(mesh, wid, cand, k_ok, &marked, &scratch);
     }
     /* New vertices (one per split index edge) and triangles. */
     uint64_t nsplit = 0;
@@ -304,13 +441,7 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
         int n = 0;
         for (int e = 0; e < 3; e++) {
             uint32_t a = c[e], b = c[(e + 1) % 3];
-            uint64_t key = pair_key(wid[a], wid[b]) + 1;
-            bool in = false;
-            for (uint64_t i = mix64(key) & marked.mask; marked.keys[i]; i = (i + 1) & marked.mask)
-                if (marked.keys[i] == key) {
-                    in = true;
-                    break;
-                }
+            bool in = map_has(&marked, pair_key(wid[a], wid[b]));
             mid[e] = -1;
             if (!in)
                 continue;
@@ -376,7 +507,10 @@ oom:
 done:
     free(wid);
     free(tris);
+    free(cand);
+    weights_free(&w);
     map_free(&marked);
     map_free(&mids);
+    map_free(&scratch);
     return ok;
 }

@@ -7,6 +7,8 @@
  *   position, across the box's unshared face vertices too), the area is
  *   unchanged, and the vertices went to the shadow boundary;
  * - the same bits on 1 and 2 threads (least squares + refinement);
+ * - a vertex budget caps what refinement adds (largest disagreements first)
+ *   and still beats vertex sampling;
  * - sphere over a plane (test_bake_sphere_plane.c's analytic exit radiance
  *   a (1 - r^2 h / D^3)) sampled between the vertices: least squares and
  *   refinement are never worse than vertex sampling, and better;
@@ -292,16 +294,19 @@ int main(void)
     prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), .order = 3, .samples = 2048,
                           .threads = 2, .seed = 5};
     prt_error err;
-    double rms[4] = {0};
-    const char *name[4] = {"vertex", "least squares", "adaptive", "adaptive + least squares"};
-    const prt_bake_fit_params fits[4] = {
+    enum { FITS = 5 };
+    double rms[FITS] = {0};
+    const char *name[FITS] = {"vertex", "least squares", "adaptive", "adaptive + least squares",
+                              "adaptive + least squares, budget 1.01"};
+    const prt_bake_fit_params fits[FITS] = {
         {.fit = PRT_FIT_VERTEX},
         {.fit = PRT_FIT_LEAST_SQUARES},
         {.fit = PRT_FIT_VERTEX, .adaptive = 0.01f, .max_depth = 2},
         {.fit = PRT_FIT_LEAST_SQUARES, .adaptive = 0.01f, .max_depth = 2},
+        {.fit = PRT_FIT_LEAST_SQUARES, .adaptive = 0.01f, .max_depth = 2, .vertex_budget = 1.01f},
     };
-    uint32_t verts[4] = {0};
-    for (int k = 0; k < 4; k++) {
+    uint32_t verts[FITS] = {0};
+    for (int k = 0; k < FITS; k++) {
         prt_scene s;
         sphere_over_box(&s, 8);
         uint32_t v0 = s.vertex_count;
@@ -327,6 +332,10 @@ int main(void)
             CHECK(fabs(total_area(&s) - area0) < 1e-5 * area0, "%s: area unchanged", name[k]);
             CHECK(fs.added_vertices > 0 && s.vertex_count < 2 * v0, "%s: refined, and only in places (%u -> %u)",
                   name[k], v0, s.vertex_count);
+            /* The budget is a hard cap (the closure's edges counted). */
+            if (fits[k].vertex_budget > 0)
+                CHECK(s.vertex_count <= (uint32_t)(fits[k].vertex_budget * v0), "%s: %u vertices, over %.2f x %u",
+                      name[k], s.vertex_count, fits[k].vertex_budget, v0);
             /* The added vertices are near the shadow, not on the box's sides. */
             uint32_t near = 0;
             for (uint32_t w = v0; w < s.vertex_count; w++) {
@@ -358,8 +367,10 @@ int main(void)
      * sampling: ~0.0056 RMS) is several times the 2048-sample bake's noise
      * (stratified, ~1e-3 on the exit radiance): each method must beat vertex
      * sampling outright. */
-    for (int k = 1; k < 4; k++)
+    for (int k = 1; k < FITS; k++)
         CHECK(rms[k] < rms[0], "%s (RMS %.5f) never worse than vertex sampling (%.5f)", name[k], rms[k], rms[0]);
+    /* The budget binds here (unbudgeted refinement adds more than 1%: 13 vertices to 811). */
+    CHECK(verts[3] > verts[4], "the budget binds: %u vertices with it, %u without", verts[4], verts[3]);
     CHECK(verts[1] == verts[0], "least squares keeps the vertices");
     return prt_test_end("test_bake_fit");
 }

@@ -7,9 +7,9 @@
  * usage: test_prt_truth MODEL[@L][:FIT...] ORDER SPP LIMIT_UNSHADOWED LIMIT_SHADOWED
  *        LIMIT_VERTEX ENV... (MODEL relative to the shared assets, or "default"
  * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
- * prt bake --subdivide L; :least-squares, :adaptive=T, :depth=D, :smoothness=W
- * bake it as prt bake --fit least-squares, --adaptive T, --max-depth D,
- * --smoothness W do, bake/bake_fit.h; SPP: the reference's samples per pixel
+ * prt bake --subdivide L; :least-squares, :adaptive=T, :depth=D, :budget=R,
+ * :smoothness=W bake it as prt bake --fit least-squares, --adaptive T,
+ * --max-depth D, --vertex-budget R, --smoothness W do, bake/bake_fit.h; SPP: the reference's samples per pixel
  * to start with; limits are relative RMSE, their reasons in meson.build;
  * PRT_TRUTH_SAMPLES=S overrides the bake's 4096 samples, PRT_TRUTH_DUMP=DIR
  * keeps the images, PRT_TRUTH_SIZE=W renders W x W instead of 96 x 96,
@@ -410,6 +410,8 @@ int main(int argc, char **argv)
                 fp.adaptive = (float)atof(tok + 9);
             else if (strncmp(tok, "depth=", 6) == 0)
                 fp.max_depth = atoi(tok + 6);
+            else if (strncmp(tok, "budget=", 7) == 0)
+                fp.vertex_budget = (float)atof(tok + 7);
             else if (strncmp(tok, "smoothness=", 11) == 0)
                 fp.smoothness = (float)atof(tok + 11);
             else {
