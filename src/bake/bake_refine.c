@@ -373,14 +373,19 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
     if (!ok || !cand)
         goto oom;
     /* Candidates: edges (welded ends) over the threshold, the largest
-     * disagreement of their index edges. */
+     * disagreement of their index edges. An end inside closed geometry
+     * counts with the value it carries (baked just outside or filled,
+     * bake.h), which is what the renderer interpolates toward it: the edges
+     * that cross into other geometry (a spout into a body) end in a crevice
+     * where transfer falls fastest. Only a buried midpoint, whose sample
+     * tells nothing of the visible surface, rules an edge out. */
     size_t nc = 0;
     for (uint32_t t = 0; t < T; t++) {
         const uint32_t *c = &mesh->indices[3 * t];
         for (int e = 0; e < 3; e++) {
             uint32_t a = c[e], b = c[(e + 1) % 3];
             uint32_t m = s->mesh.indices[3 * ((size_t)t * per + prt_fit_midpoint_child(s->levels, e)) + e];
-            if (s->buried[a] || s->buried[b] || s->buried[m] || wid[a] == wid[b])
+            if (s->buried[m] || wid[a] == wid[b])
                 continue;
             double score = 0;
             for (int k = 0; k < s->count; k++)
