@@ -44,7 +44,10 @@
  * upper estimate, bake.h). An edge whose disagreement exceeds `adaptive`
  * times the largest such bound of a vertex (per transfer) is a candidate;
  * the candidates split largest first, as many as vertex_budget leaves room
- * for (each round its share of what is left). A triangle with two or three
+ * for (each round its share of what is left). An edge with an end inside
+ * closed geometry is a candidate too (compared with the value that end
+ * carries: the crevice where a part enters another); one whose midpoint is
+ * buried is not. A triangle with two or three
  * split edges is split into four at its midpoints, one with one split edge
  * is halved (the split-edge rule: an edge is split for both of its
  * triangles, so there are no T-junctions). Edges are matched by position, so
