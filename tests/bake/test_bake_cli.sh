@@ -77,6 +77,8 @@ grep -q "inside closed geometry" "$tmp/err.txt" && { echo "FAIL: the box reports
 expect 2 "bad fit" -- "$prt" bake "$box" -o "$tmp/a.prt" --fit nearest
 one_line "nearest"
 expect 2 "adaptive 0" -- "$prt" bake "$box" -o "$tmp/a.prt" --adaptive 0
+expect 2 "vertex budget below 1" -- "$prt" bake "$box" -o "$tmp/a.prt" --adaptive 0.01 --vertex-budget 0.5
+one_line "vertex-budget"
 expect 0 "bake --fit least-squares" -- "$prt" bake "$box" -o "$tmp/boxls.prt" --samples 16 --fit least-squares
 one_line "wrote .*boxls.prt: 24 vertices.*fit least-squares from 54 sample points"
 "$prt" info "$tmp/boxls.prt" | grep -q "fit: least squares" || { echo "FAIL: prt info lacks the fit"; fail=1; }
@@ -84,7 +86,8 @@ one_line "wrote .*boxls.prt: 24 vertices.*fit least-squares from 54 sample point
 expect 0 "bake --fit vertex" -- "$prt" bake "$box" -o "$tmp/boxv.prt" --samples 16 --fit vertex
 grep -q "fit " "$tmp/err.txt" && { echo "FAIL: vertex sampling reports a fit"; fail=1; }
 "$prt" info "$tmp/boxv.prt" | grep -q "fit: vertex sampling" || { echo "FAIL: prt info lacks vertex sampling"; fail=1; }
-expect 0 "bake --adaptive" -- "$prt" bake "$box" -o "$tmp/boxad.prt" --samples 16 --adaptive 0.01 --max-depth 3 --fit vertex
+expect 0 "bake --adaptive" -- "$prt" bake "$box" -o "$tmp/boxad.prt" --samples 16 --adaptive 0.01 --max-depth 3 --fit vertex \
+    --vertex-budget 1.5
 one_line "refinement added 0 vertices to 24 in 0 rounds"
 "$prt" info --json "$tmp/boxad.prt" | grep -q '"fit": "vertex", "refined_vertices": 0, "refine_threshold": 0.01' ||
     { echo "FAIL: prt info --json lacks the refinement"; "$prt" info --json "$tmp/boxad.prt"; fail=1; }
