@@ -280,6 +280,30 @@ static bool vertex_error(const prt_reference *ref, const prt_scene *sc, const fl
             a[3 * i + c] = prt_diffuse[4 * vs[i] + c];
     }
     ok = ok ? compare_vertices(a, m, se, n, out, err) : prt_fail(err, "out of memory");
+    /* Diagnostic, printed only: the same error over the glossy and the
+     * diffuse-only materials' vertices apart (the default scene's knot
+     * bakes with uniform samples, its plate and backdrop with cosine ones),
+     * each normalised by its own T. */
+    double *part = ok ? malloc(sizeof(double) * 9 * (size_t)(n > 0 ? n : 1)) : NULL;
+    for (int glossy = 0; part && glossy < 2; glossy++) {
+        long k = 0;
+        for (long i = 0; i < n; i++) {
+            if (prt_material_is_glossy(&sc->materials[sc->vertex_material[vs[i]]]) != (glossy == 1))
+                continue;
+            for (int c = 0; c < 3; c++) {
+                part[3 * k + c] = a[3 * i + c];
+                part[3 * (n + k) + c] = m[3 * i + c];
+                part[3 * (2 * n + k) + c] = se[3 * i + c];
+            }
+            k++;
+        }
+        prt_noisy_compare pc;
+        prt_error perr;
+        if (k > 0 && k < n && compare_vertices(part, part + 3 * n, part + 6 * n, k, &pc, &perr))
+            printf("  at vertices, %s materials only (%ld): rel RMSE %+.4f (+2sd: %.4f)\n",
+                   glossy ? "glossy" : "diffuse-only", k, pc.rel, pc.rel_upper);
+    }
+    free(part);
     free(vs);
     free(a);
     return ok;
