@@ -199,18 +199,43 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
 {
     *split = 0;
     const uint32_t V = mesh->vertex_count, T = mesh->triangle_count, per = 1u << (2 * s->levels);
-    /* Fields: every transfer's diffuse rows and glossy matrices, each
+    /* Fields: every transfer's diffuse rows and glossy matrices, and those
+     * of the back sides of double-sided materials (transfer.h; what a back
+     * face shows, e.g. a room's inside where the normals point out), each
      * relative to its largest row norm over visible vertices. */
-    fit_field_view fv[2 * PRT_POLICY_COUNT];
-    int nf = 0;
+    fit_field_view fv[4 * PRT_POLICY_COUNT];
+    int32_t *back_slot[2 * PRT_POLICY_COUNT] = {0};
+    int nf = 0, nb = 0;
+    const uint32_t SV = s->mesh.vertex_count;
     for (int k = 0; k < s->count; k++) {
         const prt_transfer *t = &s->t[k];
         size_t n2 = (size_t)t->order * t->order, dl = (size_t)t->channels * n2;
-        fit_field_view d = {t->diffuse, NULL, dl, 0, t->diffuse_stderr},
-                       g = {t->glossy, t->glossy_slot, dl * n2, 0, t->glossy_stderr};
-        for (int w = 0; w < 2; w++) {
-            fit_field_view f = w ? g : d;
-            if (w && !t->glossy_count)
+        fit_field_view views[4] = {{t->diffuse, NULL, dl, 0, t->diffuse_stderr},
+                                   {t->glossy, t->glossy_slot, dl * n2, 0, t->glossy_stderr}};
+        int nviews = 2;
+        if (t->back_count) { /* back rows by sample vertex: slot = row, or -1 */
+            int32_t *bd = malloc(sizeof(int32_t) * (SV ? SV : 1)), *bg = malloc(sizeof(int32_t) * (SV ? SV : 1));
+            back_slot[nb++] = bd;
+            back_slot[nb++] = bg;
+            if (!bd || !bg) {
+                for (int i = 0; i < nb; i++)
+                    free(back_slot[i]);
+                return prt_fail(err, "bake: out of memory refining %u triangles", T);
+            }
+            for (uint32_t v = 0; v < SV; v++)
+                bd[v] = bg[v] = -1;
+            for (uint32_t b = 0; b < t->back_count; b++)
+                if (t->back_vertex[b] < SV) {
+                    bd[t->back_vertex[b]] = (int32_t)b;
+                    bg[t->back_vertex[b]] = t->back_glossy_slot ? t->back_glossy_slot[b] : -1;
+                }
+            views[2] = (fit_field_view){t->back_diffuse, bd, dl, 0, t->diffuse_stderr};
+            views[3] = (fit_field_view){t->back_glossy, bg, dl * n2, 0, t->glossy_stderr};
+            nviews = 4;
+        }
+        for (int w = 0; w < nviews; w++) {
+            fit_field_view f = views[w];
+            if ((w == 1 && !t->glossy_count) || (w == 3 && !t->back_glossy_count))
                 continue;
             double big = 0;
             for (uint32_t v = 0; v < V; v++) {
@@ -374,6 +399,8 @@ oom:
     ok = false;
     prt_fail(err, "bake: out of memory refining %u triangles", T);
 done:
+    for (int i = 0; i < nb; i++)
+        free(back_slot[i]);
     free(wid);
     free(tris);
     map_free(&marked);
