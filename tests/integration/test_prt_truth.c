@@ -280,15 +280,15 @@ static bool vertex_error(const prt_reference *ref, const prt_scene *sc, const fl
             a[3 * i + c] = prt_diffuse[4 * vs[i] + c];
     }
     ok = ok ? compare_vertices(a, m, se, n, out, err) : prt_fail(err, "out of memory");
-    /* Diagnostic, printed only: the same error over the glossy and the
-     * diffuse-only materials' vertices apart (the default scene's knot
-     * bakes with uniform samples, its plate and backdrop with cosine ones),
-     * each normalised by its own T. */
+    /* Diagnostic, printed only: the same error over each material's
+     * vertices apart, normalised by their own T (the default scene's knot
+     * is glossy and bakes with uniform samples, its plate and backdrop with
+     * cosine ones). */
     double *part = ok ? malloc(sizeof(double) * 9 * (size_t)(n > 0 ? n : 1)) : NULL;
-    for (int glossy = 0; part && glossy < 2; glossy++) {
+    for (uint32_t mat = 0; part && mat < sc->material_count; mat++) {
         long k = 0;
         for (long i = 0; i < n; i++) {
-            if (prt_material_is_glossy(&sc->materials[sc->vertex_material[vs[i]]]) != (glossy == 1))
+            if (sc->vertex_material[vs[i]] != mat)
                 continue;
             for (int c = 0; c < 3; c++) {
                 part[3 * k + c] = a[3 * i + c];
@@ -300,8 +300,8 @@ static bool vertex_error(const prt_reference *ref, const prt_scene *sc, const fl
         prt_noisy_compare pc;
         prt_error perr;
         if (k > 0 && k < n && compare_vertices(part, part + 3 * n, part + 6 * n, k, &pc, &perr))
-            printf("  at vertices, %s materials only (%ld): rel RMSE %+.4f (+2sd: %.4f)\n",
-                   glossy ? "glossy" : "diffuse-only", k, pc.rel, pc.rel_upper);
+            printf("  at vertices of material %u%s (%ld): rel RMSE %+.4f (+2sd: %.4f)\n", mat,
+                   prt_material_is_glossy(&sc->materials[mat]) ? ", glossy" : "", k, pc.rel, pc.rel_upper);
     }
     free(part);
     free(vs);
@@ -463,6 +463,7 @@ int main(int argc, char **argv)
     bool ok = strcmp(model, "default") == 0 ? prt_scene_build_default(&f.scene, &err)
                                             : prt_scene_load_gltf(prt_test_asset(model), &f.scene, &err);
     ok = ok && prt_scene_subdivide(&f.scene, levels, &err);
+
     CHECK(ok, "%s", err.message);
     /* PRT_TRUTH_SAMPLES overrides S, for the noise diagnosis (README of the test). */
     const char *s_env = getenv("PRT_TRUTH_SAMPLES");
@@ -560,11 +561,37 @@ int main(int argc, char **argv)
                 printf("  reference noise estimate: |r1 - r2|^2 / (v1 + v2) = %.3f\n", var_ratio);
                 CHECK(var_ratio > 0.75 && var_ratio < 1.33, "the reference's variance is off: ratio %.3f",
                       var_ratio);
-                /* Interreflection: the bake gathers each bounce from the
-                 * previous bounce's exit transfer interpolated at the hit
-                 * points (bake.h), which the reference does not: measured
-                 * 0.3-0.7% above shadowed at the vertices (max 1.13%). */
-                double lv = prt_policy_interreflects(policy) ? limit_v + 0.005 : limit_v;
+                /* Interreflected vertices get the same limit as the others
+                 * (no allowance), derived: one bounce at a vertex p is
+                 *   E_I(p) = E_S(p) + G(p),  G(p) = 1/pi int_hits rho_q E_S(q) cos dw,
+                 * and the bake's G~(p) = 1/S sum over its S rays that hit q of
+                 * rho_q E~_S(q), E~_S(q) the shadowed transfer interpolated over
+                 * the hit triangle, dotted with L (bake.h). Against the reference:
+                 * (1) SH truncation per bounce: none for diffuse bounces. Both
+                 *     light every point, hit points included, with the order-N
+                 *     L_N, and T_q . L = int L_N V_q cos / pi exactly (L_N lies in
+                 *     the span T_q was projected on), so the bake's bounce is the
+                 *     reference's bounce under L_N, term by term (the glossy
+                 *     lobe's K_N truncation, applied by both at every bounce, is
+                 *     glossy-interreflected's, not this check's: diffuse only).
+                 * (2) Interpolation at the hit points, E~_S(q) - E_S(q): the
+                 *     shadowed transfer's interpolation across triangles, which
+                 *     the shadowed image check bounds by the image limit.
+                 * (3) Monte Carlo noise: G~ uses the direct term's S stratified
+                 *     rays; a hit ray carries rho_q E~_S(q) <= the escaped ray's
+                 *     light, so its noise is of the direct term's order, and B
+                 *     counts the bake's noise as error for either policy.
+                 * So at each vertex the relative error of E_I is the convex
+                 * combination w e_S + (1 - w) e_G, w = E_S / E_I, of the direct
+                 * term's (the shadowed vertex check's) and the bounce's (the
+                 * interpolation error the image limit bounds): the larger of
+                 * two quantities each within the limit, and the RMS over the
+                 * vertices likewise (up to weighting vertices by E_I E_S
+                 * instead of E_S^2). Caveat: hit points include surfaces the
+                 * camera does not see, where the image check does not bound
+                 * interpolation; subdivided meshes (meson.build) keep it
+                 * small there too. */
+                double lv = limit_v;
                 /* A least-squares fit moves the vertex values off the
                  * vertices' own transfer on purpose (to fit the triangles'
                  * insides): the vertex check is printed, not checked. */
