@@ -15,7 +15,9 @@
  *   mirror (a lone flat sheet, unshadowed: band 0 equal, band 1 negated,
  *   within 5 of the bake's standard errors), for vertex sampling and least
  *   squares, with all four policies at once (the fit's sample transfers
- *   hold one per policy). */
+ *   hold one per policy);
+ * - adaptive refinement compares back sides too: a double-sided sheet whose
+ *   front is uniformly lit is split where its back side is shadowed. */
 #include "bake/bake_fit.h"
 #include "bake/bake_fit_internal.h"
 #include "test.h"
@@ -265,6 +267,44 @@ static void check_back_sides(int fit)
     tm_free(&s);
 }
 
+/* Adaptive refinement sees back sides: a double-sided sheet facing up
+ * (+y, open sky: its front rows are the same everywhere) over a
+ * single-sided sphere that only its back side sees. Refinement must split
+ * the sheet under the sphere, where the back side's shadow varies, and
+ * nowhere without the sphere (both sides uniform then). */
+static uint32_t back_side_refinement(bool sphere, uint32_t *near_centre, uint32_t *on_sheet)
+{
+    prt_scene s;
+    tm_begin(&s, 2);
+    tm_material(&s, 0, 0.8f, 0, 1);
+    tm_material(&s, 1, 0.5f, 0, 0);
+    double o[3] = {-3, 0, -3}, u[3] = {0, 0, 6}, v[3] = {6, 0, 0}, c[3] = {0, -1.2, 0};
+    tm_quad(&s, o, u, v, 6, 0);
+    if (sphere)
+        tm_sphere(&s, c, 1, 0, 8, 16, 0, 1);
+    tm_bounds(&s);
+    uint32_t v0 = s.vertex_count;
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), .order = 2, .samples = 4096,
+                          .threads = 2, .seed = 9};
+    prt_bake_fit_params fp = {.fit = PRT_FIT_VERTEX, .adaptive = 0.02f, .max_depth = 2};
+    prt_bake_fit_stats fs = {0};
+    prt_transfer t = {0};
+    prt_error err;
+    bool ok = prt_bake_fitted(&s, &bp, &fp, &t, NULL, &fs, &err);
+    CHECK(ok, "back-side refinement: %s", err.message);
+    *near_centre = *on_sheet = 0;
+    for (uint32_t w = v0; ok && w < s.vertex_count; w++) {
+        const float *p = &s.positions[3 * w];
+        *on_sheet += fabsf(p[1]) < 1e-6f;
+        *near_centre += fabsf(p[1]) < 1e-6f && p[0] * p[0] + p[2] * p[2] < 2.5f * 2.5f;
+    }
+    printf("back-side refinement, %s sphere below: %u vertices added, %u on the sheet, %u of those within 2.5 of "
+           "the centre\n", sphere ? "a" : "no", fs.added_vertices, *on_sheet, *near_centre);
+    prt_transfer_free(&t);
+    tm_free(&s);
+    return ok ? fs.added_vertices : 0;
+}
+
 int main(void)
 {
     /* Linear reproduction. */
@@ -287,6 +327,13 @@ int main(void)
     tm_free(&sph);
     check_back_sides(PRT_FIT_VERTEX);
     check_back_sides(PRT_FIT_LEAST_SQUARES);
+    uint32_t near_centre, on_sheet;
+    back_side_refinement(true, &near_centre, &on_sheet);
+    CHECK(on_sheet > 0 && near_centre * 2 > on_sheet,
+          "refinement splits the sheet where its back side's shadow varies (%u added on it, %u under the sphere)",
+          on_sheet, near_centre);
+    uint32_t added = back_side_refinement(false, &near_centre, &on_sheet);
+    CHECK(added == 0, "refinement leaves a uniformly lit sheet alone (%u added)", added);
 
     /* Sphere over a box: vertex sampling, least squares, refinement. */
     prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), .order = 3, .samples = 2048,
