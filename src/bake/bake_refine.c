@@ -337,10 +337,15 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
      * disagreement counts only above the Monte Carlo noise of that
      * difference (variance (1 + 1/4 + 1/4) sigma^2 per entry; sigma the
      * bake's iid estimate, an upper one): refinement must not chase noise. */
-    fit_field_view fv[2 * PRT_POLICY_COUNT];
+    /* The back sides of double-sided materials (transfer.h; what a back
+     * face shows, e.g. a room's inside where the normals point out) are
+     * fields of their own, rows found through a slot per sample vertex. */
+    fit_field_view fv[4 * PRT_POLICY_COUNT];
+    int32_t *back_slot[2 * PRT_POLICY_COUNT] = {0};
     int first[PRT_POLICY_COUNT + 1];
     double scale[PRT_POLICY_COUNT];
-    int nf = 0;
+    int nf = 0, nb = 0;
+    const uint32_t SV = s->mesh.vertex_count;
     fit_weights w = {0};
     uint32_t *wid = malloc(sizeof *wid * (V ? V : 1));
     u64_map marked = {0}, mids = {0}, scratch = {0};
@@ -355,14 +360,39 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
         if (t->glossy_count)
             fv[nf++] = (fit_field_view){t->glossy, t->glossy_slot, dl * n2, 1,
                                         sqrt(1.5 * (double)dl * n2) * t->glossy_stderr};
+        int32_t *bd = NULL, *bg = NULL;
+        const int back_first = nf;
+        if (t->back_count) {
+            bd = back_slot[nb++] = malloc(sizeof(int32_t) * (SV ? SV : 1));
+            bg = back_slot[nb++] = malloc(sizeof(int32_t) * (SV ? SV : 1));
+            ok = bd && bg;
+            for (uint32_t v = 0; ok && v < SV; v++)
+                bd[v] = bg[v] = -1;
+            for (uint32_t b = 0; ok && b < t->back_count; b++)
+                if (t->back_vertex[b] < SV) {
+                    bd[t->back_vertex[b]] = (int32_t)b;
+                    bg[t->back_vertex[b]] = t->back_glossy_slot ? t->back_glossy_slot[b] : -1;
+                }
+            if (!ok)
+                break;
+            fv[nf++] = (fit_field_view){t->back_diffuse, bd, dl, 0, sqrt(1.5 * (double)dl) * t->diffuse_stderr};
+            if (t->back_glossy_count)
+                fv[nf++] = (fit_field_view){t->back_glossy, bg, dl * n2, 1,
+                                            sqrt(1.5 * (double)dl * n2) * t->glossy_stderr};
+        }
+        /* The largest exit-radiance bound of a visible vertex, front
+         * (diffuse + glossy) or back. */
         double big = 0;
         for (uint32_t v = 0; v < V; v++) {
             if (s->buried[v])
                 continue;
-            double e = w.diffuse[v] * row_norm(t->diffuse + (size_t)v * dl, dl);
-            if (t->glossy_count && t->glossy_slot[v] >= 0)
-                e += w.glossy[v] * row_norm(t->glossy + (size_t)t->glossy_slot[v] * dl * n2, dl * n2);
-            big = fmax(big, e);
+            double side[2] = {0, 0};
+            for (int f = first[k]; f < nf; f++) {
+                const float *r = view_row(&fv[f], v);
+                if (r)
+                    side[f >= back_first] += (fv[f].glossy ? w.glossy[v] : w.diffuse[v]) * row_norm(r, fv[f].len);
+            }
+            big = fmax(big, fmax(side[0], side[1]));
         }
         scale[k] = big > 0 ? 1 / (threshold * big) : 0;
     }
@@ -510,6 +540,8 @@ oom:
     ok = false;
     prt_fail(err, "bake: out of memory refining %u triangles", T);
 done:
+    for (int i = 0; i < nb; i++)
+        free(back_slot[i]);
     free(wid);
     free(tris);
     free(cand);
