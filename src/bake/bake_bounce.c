@@ -72,15 +72,20 @@ static uint32_t point_hits(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, con
         }
         return n;
     }
-    float dir[3];
-    for (int s = 0; s < c->S; s++) {
-        prt_bake_frame_dir(f, &c->tab, s, dir);
-        prt_bake_hit rec;
-        if (prt_bake_trace_hit(c, f->origin, dir, &rec) == 1) {
-            ts->ps[n] = (uint32_t)s;
-            ts->ph[n] = rec;
-            n++;
-        }
+    /* Traced as pass 0 traces them (the same packets: the same answers). */
+    float x[PRT_BAKE_BATCH], y[PRT_BAKE_BATCH], z[PRT_BAKE_BATCH], w[PRT_BAKE_BATCH];
+    uint8_t h[PRT_BAKE_BATCH];
+    prt_bake_hit rec[PRT_BAKE_BATCH];
+    for (int s0 = 0; s0 < c->S; s0 += PRT_BAKE_BATCH) {
+        const int nb = c->S - s0 < PRT_BAKE_BATCH ? c->S - s0 : PRT_BAKE_BATCH;
+        prt_bake_frame_dirs(f, &c->tab, s0, nb, x, y, z, w);
+        prt_bake_hit_batch(c, f->origin, nb, x, y, z, h, rec);
+        for (int r = 0; r < nb; r++)
+            if (h[r] == 1) {
+                ts->ps[n] = (uint32_t)(s0 + r);
+                ts->ph[n] = rec[r];
+                n++;
+            }
     }
     atomic_fetch_add_explicit(&c->rays, (uint64_t)c->S, memory_order_relaxed);
     return n;

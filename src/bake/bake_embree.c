@@ -19,6 +19,26 @@ static void device_error(void *user, enum RTCError code, const char *message)
     }
 }
 
+/* The widest packet the device runs natively (rtcOccluded16 on AVX-512,
+ * 8 on AVX2; measured 1.8x and 1.4x the one-ray loop's rays per CPU second
+ * on the bunny, README "Performance"); PRT_BAKE_PACKET = 1, 4, 8 or 16
+ * overrides it (tests compare packets with the one-ray loop). */
+static int prt_bake_packet_width(RTCDevice device)
+{
+    const char *want = getenv("PRT_BAKE_PACKET");
+    if (want && want[0]) {
+        int w = atoi(want);
+        return w == 1 || w == 4 || w == 8 || w == 16 ? w : -1;
+    }
+    if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED))
+        return 16;
+    if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED))
+        return 8;
+    if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED))
+        return 4;
+    return 1;
+}
+
 bool prt_bake_device_create(prt_bake_device *d, const prt_scene *scene, int threads, prt_error *err)
 {
     memset(d, 0, sizeof *d);
@@ -95,6 +115,12 @@ bool prt_bake_device_create(prt_bake_device *d, const prt_scene *scene, int thre
     rtcAttachGeometry(d->scene, geom);
     rtcReleaseGeometry(geom);
     rtcCommitScene(d->scene);
+    d->packet = prt_bake_packet_width(d->device);
+    if (d->packet < 0) {
+        prt_fail(err, "PRT_BAKE_PACKET=%s: not 1, 4, 8 or 16", getenv("PRT_BAKE_PACKET"));
+        prt_bake_device_destroy(d);
+        return false;
+    }
     if (d->failed) {
         prt_fail(err, "bake: %s", d->error);
         prt_bake_device_destroy(d);

@@ -33,6 +33,7 @@ typedef struct prt_bake_device {
     float *positions;       /* re-centred copy, 3 floats per vertex (+1 pad) */
     char error[256];        /* first message from the device error callback */
     int failed;
+    int packet;             /* rays per Embree query in pass 0: 16, 8, 4 or 1 (bake_trace.c) */
 } prt_bake_device;
 
 /* Creates the device (one error callback), copies the re-centred positions
@@ -373,6 +374,16 @@ void prt_bake_ray_init(struct RTCRay *r, const float o[3], const float d[3]);
  * face of a single-sided material). */
 int prt_bake_trace_hit(prt_bake_ctx *c, const float o[3], const float d[3], prt_bake_hit *rec);
 bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3]);
+/* The same for the n directions (x, y, z) from origin o, in packets of
+ * c->dev.packet rays: blocked[r] = occluded, or h[r] = prt_bake_trace_hit's
+ * answer with rec[r] filled where it is 1. Each ray's answer is its own,
+ * whatever its packet holds, but may differ from the one-ray query's where
+ * Embree's packet kernel rounds differently (a grazing ray: the flips of
+ * tests/bake/test_bake_isa.c). */
+void prt_bake_occluded_batch(prt_bake_ctx *c, const float o[3], int n, const float *x, const float *y,
+                             const float *z, uint8_t *blocked);
+void prt_bake_hit_batch(prt_bake_ctx *c, const float o[3], int n, const float *x, const float *y, const float *z,
+                        uint8_t *h, prt_bake_hit *rec);
 void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
 
 /* ---- bake_bounce.c -------------------------------------------------------- */

@@ -30,6 +30,29 @@ void prt_bake_ray_init(struct RTCRay *r, const float o[3], const float d[3])
     r->flags = 0;
 }
 
+/* The answer of prt_bake_trace_hit for a ray of direction d that hit
+ * triangle prim at Embree's barycentrics (u, v). */
+static int classify_hit(const prt_bake_ctx *c, const float d[3], uint32_t prim, float u, float v,
+                        prt_bake_hit *rec)
+{
+    const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
+    const float *pos = c->dev.positions;
+    const float *a = pos + 3 * tri[0], *b = pos + 3 * tri[1], *q = pos + 3 * tri[2];
+    float e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    float e2[3] = {q[0] - a[0], q[1] - a[1], q[2] - a[2]};
+    float ng[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                   e1[0] * e2[1] - e1[1] * e2[0]};
+    bool back = ng[0] * d[0] + ng[1] * d[1] + ng[2] * d[2] > 0;
+    if (back && !c->tri_double[prim])
+        return 2;
+    u = fminf(fmaxf(u, 0.0f), 1.0f);
+    v = fminf(fmaxf(v, 0.0f), 1.0f);
+    rec->prim = prim | (back ? PRT_BAKE_BACK_BIT : 0);
+    rec->b1 = (uint16_t)(u * 65535.0f + 0.5f);
+    rec->b2 = (uint16_t)(v * 65535.0f + 0.5f);
+    return 1;
+}
+
 /* Closest hit, returning 0, 1 or 2 (bake_internal.h). */
 int prt_bake_trace_hit(prt_bake_ctx *c, const float o[3], const float d[3], prt_bake_hit *rec)
 {
@@ -42,22 +65,7 @@ int prt_bake_trace_hit(prt_bake_ctx *c, const float o[3], const float d[3], prt_
     rtcIntersect1(c->dev.scene, &ictx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
         return 0;
-    uint32_t prim = rh.hit.primID;
-    const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
-    const float *pos = c->dev.positions;
-    const float *a = pos + 3 * tri[0], *b = pos + 3 * tri[1], *q = pos + 3 * tri[2];
-    float e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    float e2[3] = {q[0] - a[0], q[1] - a[1], q[2] - a[2]};
-    float ng[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                   e1[0] * e2[1] - e1[1] * e2[0]};
-    bool back = ng[0] * d[0] + ng[1] * d[1] + ng[2] * d[2] > 0;
-    if (back && !c->tri_double[prim])
-        return 2;
-    float u = fminf(fmaxf(rh.hit.u, 0.0f), 1.0f), v = fminf(fmaxf(rh.hit.v, 0.0f), 1.0f);
-    rec->prim = prim | (back ? PRT_BAKE_BACK_BIT : 0);
-    rec->b1 = (uint16_t)(u * 65535.0f + 0.5f);
-    rec->b2 = (uint16_t)(v * 65535.0f + 0.5f);
-    return 1;
+    return classify_hit(c, d, rh.hit.primID, rh.hit.u, rh.hit.v, rec);
 }
 
 bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3])
@@ -68,6 +76,123 @@ bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3]
     prt_bake_ray_init(&r, o, d);
     rtcOccluded1(c->dev.scene, &ictx, &r);
     return r.tfar < 0.0f;
+}
+
+/* ---- Packets ------------------------------------------------------------- */
+
+/* One packet of W rays (RTCRayW / RTCRayHitW, rtcOccludedW / rtcIntersectW):
+ * rays r0 .. r0 + m - 1 of the batch in lanes 0 .. m - 1, the other lanes
+ * invalid. */
+#define PACKET_SETUP(q, W)                                                          \
+    int valid[W] __attribute__((aligned(4 * W)));                                   \
+    for (int l = 0; l < W; l++) {                                                   \
+        const int r = r0 + (l < m ? l : 0);                                         \
+        valid[l] = l < m ? -1 : 0;                                                  \
+        q.org_x[l] = o[0];                                                          \
+        q.org_y[l] = o[1];                                                          \
+        q.org_z[l] = o[2];                                                          \
+        q.tnear[l] = 0.0f;                                                          \
+        q.dir_x[l] = x[r];                                                          \
+        q.dir_y[l] = y[r];                                                          \
+        q.dir_z[l] = z[r];                                                          \
+        q.time[l] = 0.0f;                                                           \
+        q.tfar[l] = INFINITY;                                                       \
+        q.mask[l] = 0xFFFFFFFFu;                                                    \
+        q.id[l] = 0;                                                                \
+        q.flags[l] = 0;                                                             \
+    }
+
+#define OCCLUDED_PACKET(W)                                                                              \
+    static void occluded##W(prt_bake_ctx *c, struct RTCIntersectContext *ictx, const float o[3], int r0, \
+                            int m, const float *x, const float *y, const float *z, uint8_t *blocked)     \
+    {                                                                                                    \
+        struct RTCRay##W q __attribute__((aligned(4 * W)));                                             \
+        PACKET_SETUP(q, W)                                                                               \
+        rtcOccluded##W(valid, c->dev.scene, ictx, &q);                                                   \
+        for (int l = 0; l < m; l++)                                                                      \
+            blocked[r0 + l] = q.tfar[l] < 0.0f;                                                          \
+    }
+
+#define HIT_PACKET(W)                                                                                       \
+    static void hit##W(prt_bake_ctx *c, struct RTCIntersectContext *ictx, const float o[3], int r0, int m,  \
+                       const float *x, const float *y, const float *z, uint8_t *h, prt_bake_hit *rec)      \
+    {                                                                                                       \
+        struct RTCRayHit##W q __attribute__((aligned(4 * W)));                                             \
+        PACKET_SETUP(q.ray, W)                                                                              \
+        for (int l = 0; l < W; l++) {                                                                       \
+            q.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;                                                      \
+            q.hit.primID[l] = RTC_INVALID_GEOMETRY_ID;                                                      \
+        }                                                                                                   \
+        rtcIntersect##W(valid, c->dev.scene, ictx, &q);                                                     \
+        for (int l = 0; l < m; l++) {                                                                       \
+            const int r = r0 + l;                                                                           \
+            const float d[3] = {x[r], y[r], z[r]};                                                          \
+            h[r] = q.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID                                               \
+                       ? 0                                                                                  \
+                       : (uint8_t)classify_hit(c, d, q.hit.primID[l], q.hit.u[l], q.hit.v[l], &rec[r]);    \
+        }                                                                                                   \
+    }
+
+OCCLUDED_PACKET(4)
+OCCLUDED_PACKET(8)
+OCCLUDED_PACKET(16)
+HIT_PACKET(4)
+HIT_PACKET(8)
+HIT_PACKET(16)
+
+void prt_bake_occluded_batch(prt_bake_ctx *c, const float o[3], int n, const float *x, const float *y,
+                             const float *z, uint8_t *blocked)
+{
+    const int w = c->dev.packet;
+    struct RTCIntersectContext ictx;
+    rtcInitIntersectContext(&ictx);
+    if (w == 1) { /* the one-ray loop, the ray set up once */
+        struct RTCRay ray;
+        const float up[3] = {0.0f, 0.0f, 1.0f}; /* every direction is set below */
+        prt_bake_ray_init(&ray, o, up);
+        for (int r = 0; r < n; r++) {
+            ray.dir_x = x[r];
+            ray.dir_y = y[r];
+            ray.dir_z = z[r];
+            ray.tfar = INFINITY;
+            rtcOccluded1(c->dev.scene, &ictx, &ray);
+            blocked[r] = ray.tfar < 0.0f;
+        }
+        return;
+    }
+    for (int r0 = 0; r0 < n; r0 += w) {
+        const int m = n - r0 < w ? n - r0 : w;
+        if (w == 16)
+            occluded16(c, &ictx, o, r0, m, x, y, z, blocked);
+        else if (w == 8)
+            occluded8(c, &ictx, o, r0, m, x, y, z, blocked);
+        else
+            occluded4(c, &ictx, o, r0, m, x, y, z, blocked);
+    }
+}
+
+void prt_bake_hit_batch(prt_bake_ctx *c, const float o[3], int n, const float *x, const float *y, const float *z,
+                        uint8_t *h, prt_bake_hit *rec)
+{
+    const int w = c->dev.packet;
+    if (w == 1) {
+        for (int r = 0; r < n; r++) {
+            const float d[3] = {x[r], y[r], z[r]};
+            h[r] = (uint8_t)prt_bake_trace_hit(c, o, d, &rec[r]);
+        }
+        return;
+    }
+    struct RTCIntersectContext ictx;
+    rtcInitIntersectContext(&ictx);
+    for (int r0 = 0; r0 < n; r0 += w) {
+        const int m = n - r0 < w ? n - r0 : w;
+        if (w == 16)
+            hit16(c, &ictx, o, r0, m, x, y, z, h, rec);
+        else if (w == 8)
+            hit8(c, &ictx, o, r0, m, x, y, z, h, rec);
+        else
+            hit4(c, &ictx, o, r0, m, x, y, z, h, rec);
+    }
 }
 
 /* ---- Pass 0 -------------------------------------------------------------- */
@@ -165,10 +290,8 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
         unshadowed_at_vertex(c, ts, p, glossy_u);
     uint64_t rays = 0;
     ray_batch b, open; /* open: the batch's unblocked rays */
-    struct RTCIntersectContext ictx;
-    rtcInitIntersectContext(&ictx);
-    struct RTCRay ray;
-    prt_bake_ray_init(&ray, f.origin, f.n);
+    uint8_t h[PRT_BAKE_BATCH];
+    prt_bake_hit recs[PRT_BAKE_BATCH];
     for (int s0 = 0; s0 < S; s0 += PRT_BAKE_BATCH) {
         batch_dirs(&f, &c->tab, s0, S - s0 < PRT_BAKE_BATCH ? S - s0 : PRT_BAKE_BATCH, &b);
         if (want_u) {
@@ -178,25 +301,15 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
         if (!c->trace)
             continue;
         rays += (uint64_t)b.n;
+        if (record)
+            prt_bake_hit_batch(c, f.origin, b.n, b.x, b.y, b.z, h, recs);
+        else
+            prt_bake_occluded_batch(c, f.origin, b.n, b.x, b.y, b.z, h);
         open.n = 0;
         for (int r = 0; r < b.n; r++) {
-            bool blocked;
-            if (record) {
-                const float dir[3] = {b.x[r], b.y[r], b.z[r]};
-                prt_bake_hit rec;
-                int h = prt_bake_trace_hit(c, f.origin, dir, &rec);
-                blocked = h != 0;
-                if (h == 1)
-                    record_hit(ts, mask, s0 + r, &rec);
-            } else { /* prt_bake_trace_occluded, the ray set up once per point */
-                ray.dir_x = b.x[r];
-                ray.dir_y = b.y[r];
-                ray.dir_z = b.z[r];
-                ray.tfar = INFINITY;
-                rtcOccluded1(c->dev.scene, &ictx, &ray);
-                blocked = ray.tfar < 0.0f;
-            }
-            if (blocked)
+            if (record && h[r] == 1)
+                record_hit(ts, mask, s0 + r, &recs[r]);
+            if (h[r]) /* blocked */
                 continue;
             if (want_u) /* its SH values are row r of ts->y */
                 memcpy(ts->y2 + (size_t)open.n * n2p, ts->y + (size_t)r * n2p, sizeof(float) * n2p);

@@ -1,7 +1,10 @@
 /* The bake does not depend on the CPU: the same scene baked under every
  * Embree kernel set this machine runs (PRT_EMBREE_ISA = sse2 .. avx512)
  * gives the same transfer as the widest, within what the kernels' own
- * rounding can change.
+ * rounding can change. Pass 0 traces in packets of the kernel set's native
+ * width (16 rays on AVX-512, 8 on AVX2, 4 below); the one-ray loop
+ * (PRT_BAKE_PACKET=1) under the widest kernels is held to the same bound, as
+ * packet and one-ray queries are Embree kernels of their own too.
  *
  * Each kernel computes a ray's hit distance and barycentrics in its own
  * order of float operations, so a ray that grazes an edge may hit on one
@@ -36,18 +39,22 @@ typedef struct result {
     bool ok;
 } result;
 
-static void bake_under(const prt_scene *s, int isa, result *r)
+/* Bakes under kernel set isa; packet: PRT_BAKE_PACKET's value, NULL for the native width. */
+static void bake_under(const prt_scene *s, int isa, const char *packet, result *r)
 {
     setenv("PRT_EMBREE_ISA", prt_embree_isa_names[isa], 1);
+    if (packet)
+        setenv("PRT_BAKE_PACKET", packet, 1);
     prt_bake_params p = {.policies = PRT_BAKE_ALL_POLICIES, .bounces = 2, .order = 3, .samples = S,
                          .threads = 2, .seed = 5};
     prt_error err;
     r->ok = prt_bake(s, &p, r->t, &r->st, &err);
     CHECK(r->ok, "bake under %s: %s", prt_embree_isa_names[isa], err.message);
     unsetenv("PRT_EMBREE_ISA");
+    unsetenv("PRT_BAKE_PACKET");
 }
 
-static void compare(const char *what, int isa, const result *a, const result *ref)
+static void compare(const char *what, const char *isa, const result *a, const result *ref)
 {
     for (int q = 0; q < 3; q++) {
         const prt_transfer *t = &a->t[q], *r = &ref->t[q];
@@ -66,17 +73,17 @@ static void compare(const char *what, int isa, const result *a, const result *re
         double rms = n ? sqrt(sq / n) : 0;
         printf("%s, %s vs %s, %s: %zu of %zu diffuse entries differ, max %.3g (limit %.3g), rms %.3g (limit "
                "%.3g); glossy max %.3g (limit %.3g)\n",
-               what, prt_embree_isa_names[isa], "widest", prt_policy_name(t->policy), differ, n, worst,
+               what, isa, "widest", prt_policy_name(t->policy), differ, n, worst,
                FLIPS * flip, rms, 0.1 * r->diffuse_stderr, gworst, FLIPS * flip * 2 * M_PI * YMAX);
         CHECK(worst <= FLIPS * flip, "%s under %s, %s: diffuse max difference %.3g", what,
-              prt_embree_isa_names[isa], prt_policy_name(t->policy), worst);
-        CHECK(rms <= 0.1 * r->diffuse_stderr, "%s under %s, %s: rms %.3g", what, prt_embree_isa_names[isa],
+              isa, prt_policy_name(t->policy), worst);
+        CHECK(rms <= 0.1 * r->diffuse_stderr, "%s under %s, %s: rms %.3g", what, isa,
               prt_policy_name(t->policy), rms);
         CHECK(gworst <= FLIPS * flip * 2 * M_PI * YMAX, "%s under %s, %s: glossy max difference %.3g", what,
-              prt_embree_isa_names[isa], prt_policy_name(t->policy), gworst);
+              isa, prt_policy_name(t->policy), gworst);
     }
     CHECK(a->st.buried_points == ref->st.buried_points && a->st.buried_moved == ref->st.buried_moved,
-          "%s under %s: buried points %u/%u, widest %u/%u", what, prt_embree_isa_names[isa], a->st.buried_points,
+          "%s under %s: buried points %u/%u, widest %u/%u", what, isa, a->st.buried_points,
           a->st.buried_moved, ref->st.buried_points, ref->st.buried_moved);
 }
 
@@ -95,14 +102,21 @@ static void all_isas(const char *what, const prt_scene *s)
     if (widest < 0)
         return;
     result ref;
-    bake_under(s, widest, &ref);
+    bake_under(s, widest, NULL, &ref);
     for (int isa = 0; isa < widest && ref.ok; isa++) {
         if (!prt_cpu_has_embree_isa(isa))
             continue;
         result r;
-        bake_under(s, isa, &r);
+        bake_under(s, isa, NULL, &r);
         if (r.ok)
-            compare(what, isa, &r, &ref);
+            compare(what, prt_embree_isa_names[isa], &r, &ref);
+        free_result(&r);
+    }
+    if (ref.ok) {
+        result r;
+        bake_under(s, widest, "1", &r);
+        if (r.ok)
+            compare(what, "the one-ray loop", &r, &ref);
         free_result(&r);
     }
     free_result(&ref);
