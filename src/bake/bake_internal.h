@@ -147,8 +147,8 @@ void prt_bake_sh_eval(const prt_bake_sh *t, const float dir[3], float *out);
 #define PRT_BAKE_BATCH 32
 
 /* SH values of n directions (x, y, z arrays), row r at out + r * stride:
- * the bits of prt_bake_sh_eval for each direction. Leaves out's other
- * columns (the zero padding) untouched. */
+ * the bits of prt_bake_sh_eval for each direction. Columns n2 up to the
+ * next multiple of 8 (the padding, stride at least that) are zero. */
 void prt_bake_sh_eval_batch(const prt_bake_sh *t, int n, const float *x, const float *y, const float *z,
                             float *out, int stride);
 /* prt_bake_frame_dir for samples s0 .. s0 + n - 1 of f (the same bits):

@@ -19,6 +19,32 @@
  * clone's ABI (-Wpsabi). */
 #define splat(a) ((v8f){(a), (a), (a), (a), (a), (a), (a), (a)})
 
+#define SHUF(a, b, ...) __builtin_shufflevector((a), (b), __VA_ARGS__)
+
+/* o + l * stride (8 floats) = lane l of r[0 .. 7]: an 8 x 8 transpose in
+ * three rounds of shuffles (pairs, quads, halves) instead of 64 scalar
+ * stores, which were 60% of this kernel (perf). Moves bits only. */
+ALWAYS_INLINE void transpose8_store(const v8f *r, float *o, int stride)
+{
+    v8f t[8], u[8];
+    for (int k = 0; k < 4; k++) {
+        t[2 * k] = SHUF(r[2 * k], r[2 * k + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[2 * k + 1] = SHUF(r[2 * k], r[2 * k + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int h = 0; h < 8; h += 4) {
+        u[h] = SHUF(t[h], t[h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[h + 1] = SHUF(t[h], t[h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        u[h + 2] = SHUF(t[h + 1], t[h + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[h + 3] = SHUF(t[h + 1], t[h + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+    for (int l = 0; l < 4; l++) {
+        const v8f lo = SHUF(u[l], u[l + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+        const v8f hi = SHUF(u[l], u[l + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+        memcpy(o + (size_t)l * stride, &lo, sizeof lo);
+        memcpy(o + (size_t)(l + 4) * stride, &hi, sizeof hi);
+    }
+}
+
 /* prt_bake_sh_eval (bake_samples.c) on eight lanes, values to v[i] (lane =
  * ray), then rows of out. */
 PRT_SIMD_CLONES void prt_bake_sh_eval_batch(const prt_bake_sh *t, int n, const float *dx, const float *dy,
@@ -70,11 +96,12 @@ PRT_SIMD_CLONES void prt_bake_sh_eval_batch(const prt_bake_sh *t, int n, const f
         }
         const float *vf = (const float *)v;
         float *o = out + (size_t)r0 * stride;
-        if (lanes == 8) /* the inner loop unrolled */
-            for (int i = 0; i < n2; i++)
-                for (int l = 0; l < 8; l++)
-                    o[(size_t)l * stride + i] = vf[i * 8 + l];
-        else
+        if (lanes == 8) { /* 8 x 8 blocks transposed in registers, the padding zero */
+            for (int i = n2; i < ((n2 + 7) & ~7); i++)
+                v[i] = splat(0.0f);
+            for (int i0 = 0; i0 < n2; i0 += 8)
+                transpose8_store(v + i0, o + i0, stride);
+        } else
             for (int l = 0; l < lanes; l++)
                 for (int i = 0; i < n2; i++)
                     o[(size_t)l * stride + i] = vf[i * 8 + l];

@@ -9,6 +9,9 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "bake/bake_internal.h"
 
@@ -197,12 +200,26 @@ void prt_bake_hit_batch(prt_bake_ctx *c, const float o[3], int n, const float *x
 
 /* ---- Pass 0 -------------------------------------------------------------- */
 
+/* The output matrices are written once and read after the bake: streaming
+ * stores (no read of the cold line first) halve their memory traffic, which
+ * made this copy 2-4% of a glossy bake (perf, bunny order 5). */
+static inline void store_float(float *dst, float v)
+{
+#if defined(__SSE2__)
+    int bits;
+    memcpy(&bits, &v, sizeof bits);
+    _mm_stream_si32((int *)dst, bits);
+#else
+    *dst = v;
+#endif
+}
+
 static void store_glossy(const prt_bake_ctx *c, const float *acc, float scale, float *out)
 {
     const int n2 = c->n2, n2p = c->n2p;
     for (int j = 0; j < n2; j++)
         for (int k = 0; k < n2; k++)
-            out[j * n2 + k] = scale * (k >= j ? acc[j * n2p + k] : acc[k * n2p + j]);
+            store_float(out + j * n2 + k, scale * (k >= j ? acc[j * n2p + k] : acc[k * n2p + j]));
 }
 
 /* The directions of samples s0 .. s0 + n - 1 of frame f, their weights. */
@@ -360,6 +377,9 @@ void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
     ts->tmp_failed = 0;
     for (uint32_t p = first; p < end; p++)
         trace_point(c, ts, p, p - first);
+#if defined(__SSE2__)
+    _mm_sfence(); /* the streaming stores of store_glossy, before the chunk counts as done */
+#endif
     if (!c->want_i && !c->want_g)
         return;
     prt_bake_chunk_hits *ch = &c->hits.chunks[chunk];
