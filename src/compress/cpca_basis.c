@@ -1,13 +1,30 @@
-/* A cluster's mean and principal directions (cpca_basis.h). The
- * eigenproblem goes to LAPACK's dsyevr (through LAPACKE, OpenBLAS's LAPACK
- * on Debian), which computes only the wanted top eigenpairs: a well-tested
- * solver instead of a hand-written one. The symmetric matrix is the smaller
- * of the two with the same non-zero spectrum: the m x m Gram matrix of the
- * centred items when the cluster has fewer items than dimensions (its
- * eigenvectors u give directions Xc^T u / sqrt(lambda)), else the dim x dim
- * scatter matrix. Both come from BLAS dsyrk on the centred items in item
- * order, on the calling thread (OpenBLAS held to one thread), so LAPACK sees
- * the same matrix whatever the thread count. */
+/* A cluster's mean and principal directions (cpca_basis.h): the top P
+ * eigenpairs of the centred items' scatter matrix C = Xc^T Xc.
+ *
+ * Mostly by a restarted block Krylov iteration on C applied as
+ * Xc^T (Xc V) (BLAS dgemm, never forming C or the Gram matrix Xc Xc^T):
+ * a block V of b = 2P (at least P + 4) orthonormal directions, warm-started
+ * from the cluster's block of the previous CPCA iteration (the clusters
+ * change by a few members per iteration, so its subspace is nearly right;
+ * a fixed pseudo-random block the first time), is extended by C V, and the
+ * Rayleigh-Ritz problem on span[V, C V] (at most 2b x 2b) goes to LAPACK's
+ * dsyevr; its top b Ritz vectors are the next V. Converged when every
+ * wanted Ritz pair's residual |C v - theta v| is below RESIDUAL_TOL
+ * theta_1: v is then within RESIDUAL_TOL theta_1 / gap of the exact
+ * eigenvector, about the float rounding (6e-8) of the stored basis where the
+ * gap is a tenth of theta_1 or more (tests/compress/test_cpca.c compares it
+ * with the direct solver). A cycle costs one product with b columns,
+ * 4 m dim b multiply-adds, against m^2 dim / 2 for a Gram matrix and
+ * 4/3 m^3 more to tridiagonalise it, which was the compressor's main cost.
+ * A "step" (the CPCA iteration's intermediate bases) is STEP_CYCLES cycles
+ * and whatever they reached. When it does not converge in MAX_CYCLES (or
+ * the direct solve is estimated cheaper: small clusters), LAPACK's dsyevr
+ * on the smaller of the Gram and scatter matrices (both from dsyrk) gives
+ * the pairs directly.
+ *
+ * Everything runs on the calling thread in a fixed order (OpenBLAS held to
+ * one thread), so the result depends on the cluster's members and its
+ * previous block alone, whatever the thread count. */
 #include "compress/cpca_basis.h"
 
 #include <lapacke.h>
@@ -17,6 +34,11 @@
 
 #include <cblas.h>
 
+#define EXTRA_MIN 4        /* block directions beyond the wanted P: P, at least this */
+#define MAX_CYCLES 60      /* Krylov cycles before falling back to the direct solver */
+#define RESIDUAL_TOL 1e-7  /* converged: |C v - theta v| <= RESIDUAL_TOL theta_1 */
+#define STEP_CYCLES 2      /* cycles of a step (the CPCA iteration's intermediate bases) */
+#define CYCLES_GUESS 6     /* cycles the direct-or-Krylov cost estimate assumes */
 
 void prt_cpca_blas_single_thread(void)
 {
@@ -89,13 +111,213 @@ static bool top_eigen(double *a, uint32_t n, uint32_t want, double *w, double *z
     return ok;
 }
 
-bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
-                            float *mean, float *basis)
+/* The direct solver: the top `want` eigenpairs from dsyevr on the smaller
+ * of the Gram (m x m) and scatter (dim x dim) matrices of the centred items
+ * xc (m x dim): values descending into w, directions as rows of dirs
+ * (want x dim, unit length). */
+static bool direct_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t want, double *w, double *dirs)
 {
+    bool gram = m <= dim;
+    uint32_t n = gram ? m : dim;
+    double *a = malloc(sizeof(double) * (size_t)n * n), *z = malloc(sizeof(double) * (size_t)n * want);
+    bool ok = a && z;
+    if (ok) {
+        /* Gram: Xc Xc^T (m x m); scatter: Xc^T Xc (dim x dim); upper triangles. */
+        cblas_dsyrk(CblasRowMajor, CblasUpper, gram ? CblasNoTrans : CblasTrans, (int)n, gram ? (int)dim : (int)m,
+                    1.0, xc, (int)dim, 0.0, a, (int)n);
+        ok = top_eigen(a, n, want, w, z);
+    }
+    for (uint32_t j = 0; ok && j < want; j++) {
+        double *v = dirs + (size_t)j * dim;
+        if (gram) /* v = Xc^T u / sqrt(lambda) */
+            cblas_dgemv(CblasRowMajor, CblasTrans, (int)m, (int)dim, w[j] > 0 ? 1.0 / sqrt(w[j]) : 0.0, xc,
+                        (int)dim, z + j, (int)want, 0.0, v, 1);
+        else
+            for (uint32_t e = 0; e < dim; e++)
+                v[e] = z[(size_t)e * want + j];
+    }
+    free(a);
+    free(z);
+    return ok;
+}
+
+/* out (s x dim) = C in = Xc^T (Xc in^T) for s rows of dim doubles; tmp: m x s. */
+static void apply_scatter(const double *xc, uint32_t m, uint32_t dim, const double *in, uint32_t s, double *out,
+                          double *tmp)
+{
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)s, (int)dim, 1.0, xc, (int)dim, in, (int)dim,
+                0.0, tmp, (int)s);
+    cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, (int)s, (int)dim, (int)m, 1.0, tmp, (int)s, xc, (int)dim,
+                0.0, out, (int)dim);
+}
+
+static double dot_d(const double *a, const double *b, uint32_t n)
+{
+    double s = 0;
+    for (uint32_t e = 0; e < n; e++)
+        s += a[e] * b[e];
+    return s;
+}
+
+/* Rows from .. q-1 of Q (dim doubles each) orthonormalised against every
+ * earlier row and each other (Gram-Schmidt twice); rows with nothing left
+ * are dropped and later ones moved up. Returns the row count kept. */
+static uint32_t orthonormalise_rows(double *Q, uint32_t from, uint32_t q, uint32_t dim)
+{
+    uint32_t kept = from;
+    for (uint32_t r = from; r < q; r++) {
+        double *v = Q + (size_t)kept * dim;
+        if (r != kept)
+            memcpy(v, Q + (size_t)r * dim, sizeof(double) * dim);
+        double n0 = dot_d(v, v, dim);
+        if (!(n0 > 0))
+            continue;
+        for (int pass = 0; pass < 2; pass++)
+            for (uint32_t j = 0; j < kept; j++) {
+                const double *u = Q + (size_t)j * dim;
+                double d = dot_d(v, u, dim);
+                for (uint32_t e = 0; e < dim; e++)
+                    v[e] -= d * u[e];
+            }
+        double n = dot_d(v, v, dim);
+        if (!(n > 1e-20 * n0))
+            continue;
+        double s = 1.0 / sqrt(n);
+        for (uint32_t e = 0; e < dim; e++)
+            v[e] *= s;
+        kept++;
+    }
+    return kept;
+}
+
+/* A fixed pseudo-random start row (splitmix64 of row and element). */
+static void random_row(double *v, uint32_t row, uint32_t dim)
+{
+    for (uint32_t e = 0; e < dim; e++) {
+        uint64_t z = ((uint64_t)row << 32 | e) + 0x9e3779b97f4a7c15ull;
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        v[e] = (double)(z >> 11) * 0x1p-52 - 1.0;
+    }
+}
+
+/* The Krylov iteration (file comment): the top `want` pairs into w and the
+ * rows of dirs, starting from the rows of start (start_rows x dim floats;
+ * zero rows: none), where the b converged Ritz vectors go when start_rows
+ * >= b (the next call's warm start). False when it did not converge (or out
+ * of memory). */
+static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t want, uint32_t b, float *start,
+                         uint32_t start_rows, int max_cycles, double *w, double *dirs)
+{
+    uint32_t q2 = 2 * b;
+    double *Q = malloc(sizeof(double) * (size_t)q2 * dim), *CQ = malloc(sizeof(double) * (size_t)q2 * dim);
+    double *V = malloc(sizeof(double) * (size_t)b * dim), *CV = malloc(sizeof(double) * (size_t)b * dim);
+    double *tmp = malloc(sizeof(double) * (size_t)m * q2), *T = malloc(sizeof(double) * (size_t)q2 * q2);
+    double *Z = malloc(sizeof(double) * (size_t)q2 * q2), *theta = malloc(sizeof(double) * q2);
+    double *Zt = malloc(sizeof(double) * (size_t)b * q2);
+    lapack_int *support = malloc(sizeof(lapack_int) * 2 * q2);
+    bool ok = Q && CQ && V && CV && tmp && T && Z && theta && Zt && support, converged = false;
+    uint32_t q = 0, known = 0; /* rows of Q; of them, the first `known` have CQ */
+    if (ok) {
+        for (uint32_t j = 0; j < b; j++) {
+            double *v = Q + (size_t)j * dim;
+            bool have = false;
+            for (uint32_t e = 0; j < start_rows && e < dim; e++)
+                have |= start[(size_t)j * dim + e] != 0;
+            if (have)
+                for (uint32_t e = 0; e < dim; e++)
+                    v[e] = start[(size_t)j * dim + e];
+            else
+                random_row(v, j, dim);
+        }
+        q = orthonormalise_rows(Q, 0, b, dim);
+    }
+    for (int cycle = 0; ok && q > 0 && cycle < max_cycles; cycle++) {
+        apply_scatter(xc, m, dim, Q + (size_t)known * dim, q - known, CQ + (size_t)known * dim, tmp);
+        /* Rayleigh-Ritz: T = Q C Q^T, symmetrised. */
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)q, (int)q, (int)dim, 1.0, Q, (int)dim, CQ,
+                    (int)dim, 0.0, T, (int)q);
+        for (uint32_t r = 0; r < q; r++)
+            for (uint32_t c = r + 1; c < q; c++)
+                T[(size_t)r * q + c] = T[(size_t)c * q + r] = 0.5 * (T[(size_t)r * q + c] + T[(size_t)c * q + r]);
+        lapack_int found = 0;
+        if (LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)q, T, (lapack_int)q, 0.0, 0.0, 0, 0, 0.0,
+                           &found, theta, Z, (lapack_int)q, support) != 0 ||
+            found != (lapack_int)q) {
+            ok = false;
+            break;
+        }
+        uint32_t nb = q < b ? q : b; /* top nb Ritz vectors (ascending from LAPACK) */
+        for (uint32_t j = 0; j < nb; j++)
+            for (uint32_t r = 0; r < q; r++)
+                Zt[(size_t)j * q + r] = Z[(size_t)r * q + (q - 1 - j)];
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)nb, (int)dim, (int)q, 1.0, Zt, (int)q, Q,
+                    (int)dim, 0.0, V, (int)dim);
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)nb, (int)dim, (int)q, 1.0, Zt, (int)q, CQ,
+                    (int)dim, 0.0, CV, (int)dim);
+        double top = theta[q - 1], worst = 0;
+        for (uint32_t j = 0; j < want && j < nb; j++) {
+            double t = theta[q - 1 - j], r2 = 0;
+            if (!(t > 1e-13 * top))
+                break; /* no variance left: these directions stay zero */
+            for (uint32_t e = 0; e < dim; e++) {
+                double d = CV[(size_t)j * dim + e] - t * V[(size_t)j * dim + e];
+                r2 += d * d;
+            }
+            worst = fmax(worst, sqrt(r2));
+        }
+        bool last = cycle + 1 == max_cycles && max_cycles < MAX_CYCLES; /* a step: taken as it is */
+        if (!(top > 0) || worst <= RESIDUAL_TOL * top || nb < want || last) {
+            converged = top > 0 || nb >= want || last;
+            for (uint32_t j = 0; converged && start_rows >= b && j < b; j++)
+                for (uint32_t e = 0; e < dim; e++)
+                    start[(size_t)j * dim + e] = j < nb ? (float)V[(size_t)j * dim + e] : 0.0f;
+            for (uint32_t j = 0; j < want; j++) {
+                w[j] = j < nb ? theta[q - 1 - j] : 0;
+                if (j < nb)
+                    memcpy(dirs + (size_t)j * dim, V + (size_t)j * dim, sizeof(double) * dim);
+                else
+                    memset(dirs + (size_t)j * dim, 0, sizeof(double) * dim);
+            }
+            break;
+        }
+        /* Next space: [V; C V], C V's rows orthonormalised against V. */
+        memcpy(Q, V, sizeof(double) * (size_t)nb * dim);
+        memcpy(CQ, CV, sizeof(double) * (size_t)nb * dim);
+        memcpy(Q + (size_t)nb * dim, CV, sizeof(double) * (size_t)nb * dim);
+        known = nb;
+        q = orthonormalise_rows(Q, nb, 2 * nb, dim);
+    }
+    free(Q);
+    free(CQ);
+    free(V);
+    free(CV);
+    free(tmp);
+    free(T);
+    free(Z);
+    free(theta);
+    free(Zt);
+    free(support);
+    return ok && converged;
+}
+
+static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca, float *mean,
+                          float *basis, float *block, bool step, bool direct)
+{
+    /* Warm start: the block of the previous call, or the previous basis. */
+    uint32_t start_rows = block ? prt_cpca_block_rows(pca) : pca;
+    float *start = block ? block : malloc(sizeof(float) * pca * (size_t)dim + 1);
+    if (!start)
+        return false;
+    if (!block)
+        memcpy(start, basis, sizeof(float) * pca * (size_t)dim);
     memset(basis, 0, sizeof(float) * pca * (size_t)dim);
     double *acc = calloc(dim, sizeof *acc);
-    if (!acc)
+    if (!acc) {
+        free(start);
         return false;
+    }
     for (uint32_t a = 0; a < m; a++) {
         const float *x = X + (size_t)idx[a] * dim;
         for (uint32_t e = 0; e < dim; e++)
@@ -104,39 +326,45 @@ bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, u
     for (uint32_t e = 0; e < dim; e++)
         mean[e] = m ? (float)(acc[e] / m) : 0.0f;
     free(acc);
-    if (pca == 0 || m < 2)
+    if (pca == 0 || m < 2) {
+        if (!block)
+            free(start);
         return true;
+    }
 
-    bool gram = m <= dim;
-    uint32_t n = gram ? m : dim, want = pca < n ? pca : n;
+    uint32_t n = m <= dim ? m : dim, want = pca < n ? pca : n;
+    uint32_t b = prt_cpca_block_rows(want) < n ? prt_cpca_block_rows(want) : n;
+    /* The Krylov iteration only where it is cheaper than the direct solve
+     * (dsyrk n^2 max(m, dim) / 2, tridiagonalisation 4/3 n^3). */
+    double krylov_cost = (double)CYCLES_GUESS * 4 * m * dim * b,
+           direct_cost = 0.5 * (double)n * n * (m > dim ? m : dim) + 4.0 / 3 * (double)n * n * n;
+    if (b >= n)
+        direct = true;
     double *xc = malloc(sizeof(double) * (size_t)m * dim); /* centred items, [a][e] */
-    double *a = malloc(sizeof(double) * (size_t)n * n), *z = malloc(sizeof(double) * (size_t)n * want);
-    double *w = malloc(sizeof(double) * want), *v = malloc(sizeof(double) * dim);
-    bool ok = xc && a && z && w && v;
+    double *w = malloc(sizeof(double) * want), *dirs = malloc(sizeof(double) * (size_t)want * dim);
+    bool ok = xc && w && dirs;
     if (ok) {
+        double trace = 0;
         for (uint32_t r = 0; r < m; r++) {
             const float *x = X + (size_t)idx[r] * dim;
-            for (uint32_t e = 0; e < dim; e++)
-                xc[(size_t)r * dim + e] = (double)x[e] - (double)mean[e];
+            for (uint32_t e = 0; e < dim; e++) {
+                double d = (double)x[e] - (double)mean[e];
+                xc[(size_t)r * dim + e] = d;
+                trace += d * d;
+            }
         }
-        /* Gram: Xc Xc^T (m x m); scatter: Xc^T Xc (dim x dim); upper triangles. */
-        cblas_dsyrk(CblasRowMajor, CblasUpper, gram ? CblasNoTrans : CblasTrans, (int)n, gram ? (int)dim : (int)m,
-                    1.0, xc, (int)dim, 0.0, a, (int)n);
-        double trace = 0;
-        for (uint32_t r = 0; r < n; r++)
-            trace += a[(size_t)r * n + r];
-        ok = trace > 0 ? top_eigen(a, n, want, w, z) : (want = 0, true);
+        if (!(trace > 0))
+            want = 0;
+        else if (direct || krylov_cost >= direct_cost ||
+                 !krylov_pairs(xc, m, dim, want, b, start, start_rows, step && block ? STEP_CYCLES : MAX_CYCLES, w,
+                              dirs))
+            ok = direct_pairs(xc, m, dim, want, w, dirs);
         uint32_t kept = 0;
         for (uint32_t j = 0; ok && j < want; j++) {
             /* Directions of no variance (rounding noise) stay zero. */
             if (!(w[j] > 1e-13 * trace))
                 break;
-            if (gram) /* v = Xc^T u / sqrt(lambda) */
-                cblas_dgemv(CblasRowMajor, CblasTrans, (int)m, (int)dim, 1.0 / sqrt(w[j]), xc, (int)dim, z + j,
-                            (int)want, 0.0, v, 1);
-            else
-                for (uint32_t e = 0; e < dim; e++)
-                    v[e] = z[(size_t)e * want + j];
+            double *v = dirs + (size_t)j * dim;
             if (!orthonormalise(v, basis, kept, dim))
                 break;
             for (uint32_t e = 0; e < dim; e++)
@@ -144,10 +372,27 @@ bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, u
             kept++;
         }
     }
+    if (!block)
+        free(start);
     free(xc);
-    free(a);
-    free(z);
     free(w);
-    free(v);
+    free(dirs);
     return ok;
+}
+
+uint32_t prt_cpca_block_rows(uint32_t pca)
+{
+    return pca + (pca > EXTRA_MIN ? pca : EXTRA_MIN);
+}
+
+bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
+                            float *mean, float *basis, float *block, bool step)
+{
+    return cluster_basis(X, dim, idx, m, pca, mean, basis, block, step, false);
+}
+
+bool prt_cpca_cluster_basis_direct(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
+                                   float *mean, float *basis)
+{
+    return cluster_basis(X, dim, idx, m, pca, mean, basis, NULL, false, true);
 }

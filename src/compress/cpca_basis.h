@@ -8,9 +8,23 @@
 /* The cluster of items idx[0 .. m-1] (rows of X, dim floats each, ascending
  * so that sums run in item order): mean (dim floats) and basis (P rows of
  * dim floats, orthonormal, largest variance first; rows beyond the
- * cluster's rank are zero). False when out of memory or LAPACK fails. */
+ * cluster's rank are zero). The iterative solver starts from block
+ * (prt_cpca_block_rows(pca) rows of dim floats: the cluster's block from the
+ * previous call, zero rows where there is none) and leaves its converged
+ * block there; block NULL: it starts from basis's rows on entry. With step
+ * (and a block), one cycle only: a basis whose subspace captures at least
+ * the variance the block's first P rows capture of these members (Rayleigh-
+ * Ritz over a space containing them), not the converged one; the CPCA
+ * iteration's intermediate bases, which only have to lower its residual.
+ * False when out of memory or LAPACK fails. */
 bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
-                            float *mean, float *basis);
+                            float *mean, float *basis, float *block, bool step);
+/* Rows of the iterative solver's block for P wanted directions. */
+uint32_t prt_cpca_block_rows(uint32_t pca);
+/* The same by the direct solver alone (dsyevr on the Gram or scatter
+ * matrix): the iterative solver's fallback, and the tests' reference. */
+bool prt_cpca_cluster_basis_direct(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
+                                   float *mean, float *basis);
 
 /* LAPACK's BLAS on one thread: the fit's own threads call it, one cluster
  * each, and its partial sums must not depend on a thread count. */

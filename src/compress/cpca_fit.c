@@ -18,6 +18,13 @@
  * |x|^2 and more at useful K and P, and ties go either way harmlessly (the
  * weights and the reported errors are computed in double afterwards).
  *
+ * The bases of the iterations are steps (cpca_basis.c): two restarted
+ * Krylov cycles from the cluster's block of the previous iteration, which
+ * bring its subspace most of the way to the new members' principal one
+ * (on the bunny the iteration's residuals stay within 0.2% of those with
+ * converged bases, and fall as steadily); the final bases, those written,
+ * are converged. Converging every iteration's bases cost 4x as much.
+ *
  * Convergence: besides "no item moved", the iteration stops when the total
  * squared residual fell by less than CONVERGED (relative) in an iteration:
  * the later iterations move a few items for no visible gain. */
@@ -46,6 +53,9 @@ typedef struct fit {
     uint32_t *count, *start, *members; /* members of k: members[start[k] .. start[k] + count[k]) */
     uint32_t *assign, *next;
     unsigned char *changed; /* K: members changed since the cluster's basis was fitted */
+    unsigned char *stepped; /* K: the basis is a step, not converged */
+    bool step;              /* this update takes steps */
+    float *block;           /* K blocks of prt_cpca_block_rows(P) x dim: each cluster's warm start */
     float *scratch;         /* per thread: ASSIGN_BLOCK x K (P + 1) products */
     size_t scratch_stride;
     double *resid;          /* n: residual at next */
@@ -53,6 +63,8 @@ typedef struct fit {
     double *dist;
     const float *center;
     uint32_t center_k;
+    uint32_t *center_item;  /* K: the items chosen as centres */
+    double *center_dist;    /* K: |centre_k - centre being added|^2 */
     bool failed;
     /* progress */
     const prt_compress_params *p;
@@ -100,6 +112,11 @@ static void seed_fn(void *user, int thread, size_t item)
     uint32_t lo, hi;
     block_range(f, item, &lo, &hi);
     for (uint32_t i = lo; i < hi; i++) {
+        /* |x - c| >= |c - c_a| - |x - c_a| >= |x - c_a| when |c - c_a|^2 >=
+         * 4 |x - c_a|^2 (c_a: x's nearest centre so far): c cannot be
+         * nearer, skip reading x (the margin covers the rounding). */
+        if (f->center_k > 0 && f->center_dist[f->assign[i]] >= 4 * (1 + 1e-6) * f->dist[i])
+            continue;
         double d = prt_cpca_dist2(f->X + (size_t)i * f->dim, f->center, f->dim);
         if (d < f->dist[i]) {
             f->dist[i] = d;
@@ -137,6 +154,9 @@ static void seed(fit *f, int threads)
     for (uint32_t k = 0; k < f->K; k++) {
         f->center = f->X + (size_t)pick * f->dim;
         f->center_k = k;
+        f->center_item[k] = pick;
+        for (uint32_t j = 0; j < k; j++)
+            f->center_dist[j] = prt_cpca_dist2(f->X + (size_t)f->center_item[j] * f->dim, f->center, f->dim);
         prt_parallel_for(threads, blocks(f), seed_fn, f, NULL, NULL);
         report(f, 0.1 * (k + 1) / f->K);
         if (k + 1 == f->K)
@@ -193,12 +213,15 @@ static void update_fn(void *user, int thread, size_t item)
 {
     fit *f = user;
     uint32_t k = (uint32_t)item;
-    if (!f->changed[k]) /* the same members give the same basis: keep it */
+    if (!f->changed[k] && !f->stepped[k]) /* the same members give the same basis: keep it */
         return;
     f->changed[k] = 0;
     float *b = cluster_block(f, k);
-    if (!prt_cpca_cluster_basis(f->X, f->dim, f->members + f->start[k], f->count[k], f->P, b, b + f->dim))
+    float *block = f->block + (size_t)k * prt_cpca_block_rows(f->P) * f->dim;
+    if (!prt_cpca_cluster_basis(f->X, f->dim, f->members + f->start[k], f->count[k], f->P, b, b + f->dim, block,
+                                f->step))
         f->failed = true;
+    f->stepped[k] = f->step;
     cluster_dots(f, k);
 }
 
@@ -305,21 +328,25 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     f.next = malloc(sizeof(uint32_t) * (n > clusters ? n : clusters));
     f.resid = malloc(sizeof(double) * n);
     f.dist = malloc(sizeof(double) * n);
+    f.center_item = malloc(sizeof(uint32_t) * clusters);
+    f.center_dist = malloc(sizeof(double) * clusters);
     f.changed = malloc(clusters);
+    f.stepped = calloc(clusters, 1);
+    f.block = calloc((size_t)clusters * prt_cpca_block_rows(pca) * dim + 1, sizeof(float));
     if (f.changed)
         memset(f.changed, 1, clusters);
     f.scratch_stride = (size_t)ASSIGN_BLOCK * clusters * (pca + 1);
     f.scratch = malloc(sizeof(float) * f.scratch_stride * (size_t)threads);
     bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
-              f.dist && f.scratch && f.changed;
+              f.dist && f.scratch && f.changed && f.block && f.stepped && f.center_item && f.center_dist;
     double last_total = INFINITY;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
     if (ok) {
         prt_parallel_for(threads, blocks(&f), norm_fn, &f, NULL, NULL);
         seed(&f, threads);
-        bool settled = false;
         for (it = 0; it < iters && !f.failed; it++) {
             gather(&f);
+            f.step = true;
             prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
             size_t assign_blocks = ((size_t)n + ASSIGN_BLOCK - 1) / ASSIGN_BLOCK;
             f.progress_total = assign_blocks;
@@ -340,7 +367,6 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
             bool converged = !(last_total - total > CONVERGED * last_total);
             last_total = total;
             if (moved == 0) {
-                settled = true; /* the bases are those of this assignment */
                 it++;
                 break;
             }
@@ -349,7 +375,12 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
                 break; /* the update after the loop fits the bases to this assignment */
             }
         }
-        if (!settled && !f.failed) {
+        /* The final bases converged (those of steps recomputed). */
+        for (uint32_t k = 0; k < clusters; k++)
+            if (f.stepped[k])
+                f.changed[k] = 1;
+        f.step = false;
+        if (!f.failed) {
             gather(&f);
             prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
         }
@@ -377,8 +408,12 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     free(f.next);
     free(f.resid);
     free(f.dist);
+    free(f.center_item);
+    free(f.center_dist);
     free(f.scratch);
     free(f.changed);
+    free(f.block);
+    free(f.stepped);
     if (iterations)
         *iterations = it;
     if (!ok) {

@@ -1,35 +1,57 @@
-/* Fixed-order inner products (cpca_kernels.h). */
+/* Fixed-order inner products (cpca_kernels.h). The eight partial sums are
+ * the lanes of a GCC vector (vector extensions are lane-wise IEEE
+ * operations, lowered to whatever the target has: AVX-512, AVX2 pairs,
+ * SSE2 quads or scalar code), so the sums are the same on every ISA and
+ * several times faster than a scalar loop the compiler may not reorder. */
 #include "compress/cpca_kernels.h"
 
-static double combine(const double s[8])
+#include <string.h>
+
+typedef double v8d __attribute__((vector_size(64)));
+
+/* (Helpers take and give pointers: a vector passed by value would change
+ * with the ABI of the widest ISA.) */
+static double combine(const v8d *s)
 {
-    return ((s[0] + s[4]) + (s[1] + s[5])) + ((s[2] + s[6]) + (s[3] + s[7]));
+    return (((*s)[0] + (*s)[4]) + ((*s)[1] + (*s)[5])) + (((*s)[2] + (*s)[6]) + ((*s)[3] + (*s)[7]));
+}
+
+static void load8(const float *p, v8d *v)
+{
+    float f[8];
+    memcpy(f, p, sizeof f);
+    *v = (v8d){f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7]};
 }
 
 double prt_cpca_dot(const float *a, const float *b, size_t n)
 {
-    double s[8] = {0};
+    v8d s = {0};
     size_t i = 0;
-    for (; i + 8 <= n; i += 8)
-        for (int l = 0; l < 8; l++)
-            s[l] += (double)a[i + l] * (double)b[i + l];
+    for (; i + 8 <= n; i += 8) {
+        v8d x, y;
+        load8(a + i, &x);
+        load8(b + i, &y);
+        s += x * y;
+    }
     for (int l = 0; i < n; i++, l++)
         s[l] += (double)a[i] * (double)b[i];
-    return combine(s);
+    return combine(&s);
 }
 
 double prt_cpca_dist2(const float *a, const float *b, size_t n)
 {
-    double s[8] = {0};
+    v8d s = {0};
     size_t i = 0;
-    for (; i + 8 <= n; i += 8)
-        for (int l = 0; l < 8; l++) {
-            double d = (double)a[i + l] - (double)b[i + l];
-            s[l] += d * d;
-        }
+    for (; i + 8 <= n; i += 8) {
+        v8d x, y;
+        load8(a + i, &x);
+        load8(b + i, &y);
+        v8d d = x - y;
+        s += d * d;
+    }
     for (int l = 0; i < n; i++, l++) {
         double d = (double)a[i] - (double)b[i];
         s[l] += d * d;
     }
-    return combine(s);
+    return combine(&s);
 }

@@ -4,7 +4,10 @@
  *   - K = number of items, or P = the full dimension, reproduce every item;
  *   - the result is bit-identical for 1, 2 and 3 threads;
  *   - --target-error's choice meets the target, and one basis vector fewer
- *     at the same K does not.
+ *     at the same K does not;
+ *   - the iterative (block Krylov) cluster basis, cold and warm-started,
+ *     agrees with LAPACK's direct solve (limit derived below), and a fit
+ *     large enough to take it is bit-identical for 1 and 2 threads.
  * "Exact" here is float arithmetic: an item x stored as floats (relative
  * rounding u = 2^-24 = 6e-8 per value), its mean and basis stored as
  * floats too, the weights computed in double from float inputs. The
@@ -16,6 +19,7 @@
 #include "test.h"
 
 #include "compress/compress.h"
+#include "compress/cpca_basis.h"
 
 static uint32_t rng_state = 12345;
 
@@ -156,6 +160,92 @@ int main(void)
         printf("target 0.05: K %u, P %u, error %.4g, %d fits\n", gc->clusters, gc->pca, gc->rel_error, st.fits);
     }
     prt_transfer_free(&t);
+
+    /* Iterative against direct basis: 400 items of 300 values (large enough
+     * that the Krylov iteration is chosen), six directions of standard
+     * deviation 1.0, 0.9, .. 0.5 plus isotropic noise of 0.05: eigenvalue
+     * gaps between the first seven are at least 0.11 theta_1 (0.36 - 0.25
+     * and the last to the noise's 0.0025 + sampling). The iteration stops at
+     * residual 1e-7 theta_1 (cpca_basis.c), so each direction is within
+     * 1e-7 / 0.11 = 9e-7 of the exact one, plus float storage (6e-8 each):
+     * limit 1.5e-6 on every component. The warm start: the same with 40
+     * members left out, from the block the first call left. */
+    {
+        const uint32_t km = 400, kd = 300, kp = 6;
+        float *K6 = malloc(sizeof(float) * km * kd);
+        double *dirs = malloc(sizeof(double) * kp * kd);
+        for (size_t e = 0; e < (size_t)kp * kd; e++)
+            dirs[e] = rnd();
+        for (uint32_t j = 0; j < kp; j++) { /* orthonormal directions */
+            double *v = dirs + (size_t)j * kd;
+            for (uint32_t q = 0; q < j; q++) {
+                double d = 0;
+                for (uint32_t e = 0; e < kd; e++)
+                    d += v[e] * dirs[(size_t)q * kd + e];
+                for (uint32_t e = 0; e < kd; e++)
+                    v[e] -= d * dirs[(size_t)q * kd + e];
+            }
+            double nn = 0;
+            for (uint32_t e = 0; e < kd; e++)
+                nn += v[e] * v[e];
+            for (uint32_t e = 0; e < kd; e++)
+                v[e] /= sqrt(nn);
+        }
+        for (uint32_t i = 0; i < km; i++) { /* weights uniform, variance 1: sqrt(3) rnd() */
+            double wj[6];
+            for (uint32_t j = 0; j < kp; j++)
+                wj[j] = (1.0 - 0.1 * j) * sqrt(3.0) * rnd();
+            for (uint32_t e = 0; e < kd; e++) {
+                double x = 0.05 * sqrt(3.0) * rnd();
+                for (uint32_t j = 0; j < kp; j++)
+                    x += wj[j] * dirs[(size_t)j * kd + e];
+                K6[(size_t)i * kd + e] = (float)x;
+            }
+        }
+        uint32_t *idx = malloc(sizeof(uint32_t) * km);
+        for (uint32_t i = 0; i < km; i++)
+            idx[i] = i;
+        float *block = calloc((size_t)prt_cpca_block_rows(kp) * kd, sizeof(float));
+        float *mi = malloc(sizeof(float) * kd), *bi = malloc(sizeof(float) * kp * kd);
+        float *md = malloc(sizeof(float) * kd), *bd = malloc(sizeof(float) * kp * kd);
+        for (int pass = 0; pass < 2; pass++) {
+            uint32_t mm = pass == 0 ? km : km - 40;
+            const uint32_t *ii = pass == 0 ? idx : idx + 40;
+            CHECK(prt_cpca_cluster_basis(K6, kd, ii, mm, kp, mi, bi, block, false), "iterative basis failed");
+            CHECK(prt_cpca_cluster_basis_direct(K6, kd, ii, mm, kp, md, bd), "direct basis failed");
+            double worst = 0;
+            for (size_t e = 0; e < (size_t)kp * kd; e++)
+                worst = fmax(worst, fabs((double)bi[e] - bd[e]));
+            CHECK(worst <= 1.5e-6, "%s iterative basis differs from the direct one by %g (limit 1.5e-6)",
+                  pass == 0 ? "cold" : "warm", worst);
+            printf("%s Krylov basis: largest difference from dsyevr %.3g\n", pass == 0 ? "cold" : "warm", worst);
+        }
+        /* Thread count with the iterative bases: two clusters of 500. */
+        float *K2 = malloc(sizeof(float) * 1000 * kd);
+        for (uint32_t i = 0; i < 1000; i++)
+            for (uint32_t e = 0; e < kd; e++)
+                K2[(size_t)i * kd + e] = K6[(size_t)(i % km) * kd + e] + (i % 2 ? 3.0f : 0.0f) + (float)(0.1 * rnd());
+        prt_cpca k1, k2;
+        p.threads = 1;
+        bool kok = prt_cpca_fit(K2, 1000, kd, 2, 4, &p, "test", &k1, NULL, &err);
+        p.threads = 2;
+        kok = kok && prt_cpca_fit(K2, 1000, kd, 2, 4, &p, "test", &k2, NULL, &err);
+        CHECK(kok, "fits: %s", err.message);
+        if (kok) {
+            CHECK(same_fit(&k1, &k2), "1 and 2 threads give different fits (iterative bases)");
+            prt_cpca_free(&k1);
+            prt_cpca_free(&k2);
+        }
+        free(K2);
+        free(K6);
+        free(dirs);
+        free(idx);
+        free(block);
+        free(mi);
+        free(bi);
+        free(md);
+        free(bd);
+    }
     prt_cpca_free(&c);
     free(X);
     free(Xs);
