@@ -178,7 +178,12 @@ bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_co
     if (t->glossy_count &&
         !compress_array(t->glossy, t->glossy_count, ch * n2 * n2, p, "glossy", &t->glossy_cpca, st, err))
         return false;
-    if (p->diffuse && !compress_array(t->diffuse, t->vertex_count, ch * n2, p, "diffuse", &t->diffuse_cpca, st, err))
+    prt_compress_params dp = *p;
+    if (p->diffuse_target_error > 0) {
+        dp.target_error = p->diffuse_target_error;
+        dp.pca = -1;
+    }
+    if (p->diffuse && !compress_array(t->diffuse, t->vertex_count, ch * n2, &dp, "diffuse", &t->diffuse_cpca, st, err))
         return false;
     if (st)
         st->seconds = prt_now_seconds() - t0;

@@ -42,6 +42,12 @@ typedef struct prt_compress_params {
      * relative Frobenius error is at most this. */
     double target_error;
     bool diffuse;             /* also compress the diffuse vectors */
+    /* > 0 (with diffuse): the diffuse vectors' own target, the smallest P
+     * at K (cap PRT_CPCA_MAX_PCA) meeting it, whatever pca and target_error
+     * say for the glossy matrices. The diffuse part of a glossy vertex is
+     * its brightest term: at the glossy matrices' error it dominates the
+     * image error, while its vectors (N^2 values) cost little per P. */
+    double diffuse_target_error;
     bool half;                /* the file stores float16: round basis and weights, measure after */
     int iterations;           /* 0: PRT_COMPRESS_DEFAULT_ITERATIONS */
     int threads;              /* 0: every core; the result does not depend on it */

@@ -24,7 +24,7 @@ static const char usage[] =
     "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K[,K...]]\n"
     "                          [--pca P[,P...]]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
-    "                          [--glossy] [--diffuse] [--device N|NAME]\n"
+    "                          [--glossy] [--diffuse [--diffuse-error E]] [--device N|NAME]\n"
     "\n"
     "For each model and order: bakes (shadowed by default, S = 128 samples), compresses\n"
     "the glossy matrices (K = 64, P = 8 by default; lists sweep every K x P: speed\n"
@@ -37,7 +37,8 @@ static const char usage[] =
     "newell-teapot/teapot.glb and data/default.glb, orders 3 and 5, maps data/sky.exr\n"
     "and ../shared/assets/env/debevec/grace_latlong.hdr (paths relative to the working\n"
     "directory). --glossy makes every material a white dielectric of roughness 0.4;\n"
-    "--diffuse compresses the diffuse vectors too (same K and P).\n";
+    "--diffuse compresses the diffuse vectors too (same K and P; with --diffuse-error E\n"
+    "the smallest P at K meeting relative error E instead).\n";
 
 static double peak_mib(void)
 {
@@ -104,6 +105,7 @@ typedef struct bench_opts {
     int pca[MAX_SWEEP], n_clusters, n_pca, samples, subdivide, frames;
     prt_policy policy;
     bool glossy, diffuse;
+    double diffuse_error;
     prt_image env[2];
     const char *env_name[2];
 } bench_opts;
@@ -146,7 +148,8 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
      * renderer takes the compressed form when there is one). */
     for (int ki = 0; ok && ki < o->n_clusters; ki++)
         for (int pi = 0; ok && pi < o->n_pca; pi++) {
-            prt_compress_params cp = {.clusters = o->clusters[ki], .pca = o->pca[pi], .diffuse = o->diffuse};
+            prt_compress_params cp = {.clusters = o->clusters[ki], .pca = o->pca[pi], .diffuse = o->diffuse,
+                                      .diffuse_target_error = o->diffuse_error};
             prt_compress_stats cs;
             ok = prt_compress_transfer(t, &cp, &cs, err);
             double compress_mib = peak_mib();
@@ -167,6 +170,11 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
                    c->rel_error, 100 * relative_rmse(&packed[0], &dense[0]), 100 * relative_rmse(&packed[1], &dense[1]),
                    dense_relight, packed_relight, dense_relight / packed_relight, dense_frame, packed_frame,
                    dense_frame / packed_frame, bake_s, cs.seconds, bake_mib, compress_mib);
+            if (t->diffuse_cpca)
+                printf("%-14s   diffuse compressed too: K %u P %u, T err %.4f (%.0f B/vertex of %.0f dense)\n", "",
+                       t->diffuse_cpca->clusters, t->diffuse_cpca->pca, t->diffuse_cpca->rel_error,
+                       (double)prt_cpca_bytes(t->diffuse_cpca, 4) / t->vertex_count,
+                       4.0 * t->channels * t->order * t->order);
             fflush(stdout);
         }
     for (int e = 0; e < 2; e++) {
@@ -200,6 +208,7 @@ int prt_bench_compress(int argc, char **argv)
             o.glossy = true;
         } else if (prt_cli_flag(&cli, "--diffuse")) {
             o.diffuse = true;
+        } else if (prt_cli_double(&cli, "--diffuse-error", 1e-9, 1, &o.diffuse_error)) {
         } else
             prt_cli_unknown(&cli);
     }
