@@ -3,7 +3,7 @@
 # 2 and bad input 1, each with one line; a compression writes a version-2
 # file (through a temporary file: nothing else is left beside it) that prt
 # info describes; the output is byte-identical for 1 and 2 threads; and
-# --target-error meets its target.
+# --target-error and --diffuse-error meet their targets.
 prt="$PRT_EXE"
 tmp="$PRT_TEST_TMP/compress_cli"
 rm -rf "$tmp"
@@ -59,6 +59,16 @@ expect 0 "target error" -- "$prt" compress "$tmp/in.prt" -o "$tmp/t.prt" --clust
 expect 0 "info --json" -- "$prt" info --json "$tmp/t.prt"
 err=$(sed -n 's/.*"glossy_compressed": {[^}]*"rel_error": \([0-9.e+-]*\).*/\1/p' "$tmp/out.txt")
 awk -v e="$err" 'BEGIN { exit !(e != "" && e <= 0.05) }' || { echo "FAIL: --target-error 0.05 gave '$err'"; fail=1; }
+
+expect 2 "--diffuse-error without --diffuse" -- "$prt" compress "$tmp/in.prt" -o "$tmp/x.prt" --diffuse-error 0.01
+one_line "needs --diffuse"
+expect 0 "diffuse error" -- "$prt" compress "$tmp/in.prt" -o "$tmp/d.prt" --clusters 8 --pca 2 --diffuse \
+    --diffuse-error 0.01
+expect 0 "info --json" -- "$prt" info --json "$tmp/d.prt"
+derr=$(sed -n 's/.*"diffuse_compressed": {[^}]*"rel_error": \([0-9.e+-]*\).*/\1/p' "$tmp/out.txt")
+awk -v e="$derr" 'BEGIN { exit !(e != "" && e <= 0.01) }' || { echo "FAIL: --diffuse-error 0.01 gave '$derr'"; fail=1; }
+grep -q '"glossy_compressed": {"clusters": 8, "pca": 2' "$tmp/out.txt" ||
+    { echo "FAIL: --diffuse-error changed the glossy K, P"; fail=1; }
 
 expect 0 "bake --compress" -- "$prt" bake "$scene" -o "$tmp/b.prt" --order 3 --samples 32 --compress 8,2
 expect 0 "info of the baked file" -- "$prt" info "$tmp/b.prt"

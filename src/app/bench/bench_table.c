@@ -18,7 +18,13 @@
  * reference's noise (sum s^2 / M subtracted from the squared sums), and the
  * progressive run gives the reference's error against time, from which the
  * time to reach each row's error is interpolated (log-log; beyond the
- * measured range extrapolated with error ~ time^-1/2, marked "extrap"). */
+ * measured range extrapolated with error ~ time^-1/2, marked "extrap").
+ *
+ * Compressed rows: at the largest sample count, each policy's transfer is
+ * also compressed by clustered PCA (prt compress: diffuse vectors and any
+ * glossy matrices, K clusters x P basis vectors for every K and P asked
+ * for) and rendered like the others: error against the same reference,
+ * frame time and bytes per vertex, to pick K and P from. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -30,6 +36,7 @@
 #include "app/bench/bench.h"
 #include "app/cli.h"
 #include "bake/bake.h"
+#include "compress/compress.h"
 #include "core/fileio.h"
 #include "core/timer.h"
 #include "gpu/gpu.h"
@@ -58,7 +65,10 @@ static const char usage[] =
     "  --env       default ../shared/assets/env/polyhaven-1k/studio_small_03_1k.hdr\n"
     "  --size W    W x W pixels (default 128)\n"
     "  --ref-spp M samples per pixel of the reference (default 4096)\n"
-    "  --frames F  frames per timing median (default 10)\n";
+    "  --frames F  frames per timing median (default 10)\n"
+    "  --clusters K[,K...]  compressed rows' clusters (default 16,64; --quick 16)\n"
+    "  --pca P[,P...]       compressed rows' basis vectors (default 2,4,8; --quick 4)\n"
+    "                       (rows at the largest sample count; --clusters 0: none)\n";
 
 #define MAX_CHECKPOINTS 32
 
@@ -67,6 +77,7 @@ typedef struct table_opts {
     int size, ref_spp, prog_spp, frames;
     int orders[8], n_orders;
     int samples[8], n_samples;
+    int clusters[8], n_clusters, pca[8], n_pca; /* compressed rows */
 } table_opts;
 
 /* The reference's error against its own time, for one policy. */
@@ -202,6 +213,26 @@ static double time_for_error(const ref_curve *c, double e, const char **note)
     return c->t[k] * (c->e[k] / e) * (c->e[k] / e);
 }
 
+/* "a,b,c" into v (at most 8 values in lo..hi). */
+static bool parse_list(const char *text, int lo, int hi, int *v, int *n)
+{
+    *n = 0;
+    const char *c = text;
+    while (*c) {
+        char *end;
+        long x = strtol(c, &end, 10);
+        if (end == c || x < lo || x > hi || *n == 8)
+            return false;
+        v[(*n)++] = (int)x;
+        c = end;
+        if (*c == ',')
+            c++;
+        else if (*c)
+            return false;
+    }
+    return *n > 0;
+}
+
 static double transfer_bytes_per_vertex(const prt_transfer *t, bool half)
 {
     double n2 = (double)t->order * t->order, elem = half ? 2 : 4;
@@ -217,6 +248,8 @@ typedef struct row_result {
 /* One line of the table, kept for the markdown summary. */
 typedef struct table_row {
     int policy, order, samples, half;
+    int K, P;               /* > 0: compressed (clustered PCA) */
+    double compress_s;
     double bake_s, bpv, tref;
     bool extrap;
     row_result r;
@@ -230,21 +263,88 @@ static void write_markdown(FILE *md, const table_row *rows, int n, int max_sampl
                 "reference time to same error |\n|---|---|---|---|---|---|---|---|\n");
     for (int i = 0; i < n; i++) {
         const table_row *a = &rows[i];
-        if (a->samples != max_samples || a->half)
+        if (a->samples != max_samples || a->half || a->K)
             continue;
         const table_row *h = i + 1 < n && rows[i + 1].half ? &rows[i + 1] : a;
         fprintf(md, "| %s | %d | %.4f | %.4f | %.3f | %.0f / %.0f | %.2f | %.3g s%s |\n",
                 prt_policy_name((prt_policy)a->policy), a->order, a->r.rel, h->r.rel, a->r.frame_ms, a->bpv,
                 h->bpv, a->bake_s, a->tref, a->extrap ? " (extrap.)" : "");
     }
+    bool any = false;
+    for (int i = 0; i < n; i++)
+        any |= rows[i].K > 0;
+    if (any) {
+        fprintf(md, "\nCompressed (clustered PCA of the S = %d bake, float32; error against the same "
+                    "reference):\n\n| policy | order | K | P | rel. RMSE | uncompressed | frame ms | uncompressed | "
+                    "B/vertex | uncompressed | compress s |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+                max_samples);
+        for (int i = 0; i < n; i++) {
+            const table_row *a = &rows[i], *d = NULL;
+            if (!a->K)
+                continue;
+            for (int j = 0; j < n; j++)
+                if (!rows[j].K && !rows[j].half && rows[j].policy == a->policy && rows[j].order == a->order &&
+                    rows[j].samples == a->samples)
+                    d = &rows[j];
+            if (!d)
+                d = a;
+            fprintf(md, "| %s | %d | %d | %d | %.4f | %.4f | %.3f | %.3f | %.0f | %.0f | %.2f |\n",
+                    prt_policy_name((prt_policy)a->policy), a->order, a->K, a->P, a->r.rel, d->r.rel, a->r.frame_ms,
+                    d->r.frame_ms, a->bpv, d->bpv, a->compress_s);
+        }
+    }
     fprintf(md, "\nAll rows:\n\n| policy | order | samples | storage | bake s | frame ms | B/vertex | rel. RMSE | "
                 "reference time to same error |\n|---|---|---|---|---|---|---|---|---|\n");
     for (int i = 0; i < n; i++) {
         const table_row *a = &rows[i];
+        if (a->K) {
+            fprintf(md, "| %s | %d | %d | cpca K %d P %d | %.2f | %.3f | %.0f | %.4f | %.3g s%s |\n",
+                    prt_policy_name((prt_policy)a->policy), a->order, a->samples, a->K, a->P, a->bake_s,
+                    a->r.frame_ms, a->bpv, a->r.rel, a->tref, a->extrap ? " (extrap.)" : "");
+            continue;
+        }
         fprintf(md, "| %s | %d | %d | %s | %.2f | %.3f | %.0f | %.4f | %.3g s%s |\n",
                 prt_policy_name((prt_policy)a->policy), a->order, a->samples, a->half ? "float16" : "float32",
                 a->bake_s, a->r.frame_ms, a->bpv, a->r.rel, a->tref, a->extrap ? " (extrap.)" : "");
     }
+}
+
+static bool render_row(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env,
+                       const double *coeffs, const table_opts *o, const ref_curve *c, row_result *res,
+                       prt_camera *cam_out, prt_error *err);
+
+/* One compressed row: policy's transfer of f compressed at K, P (diffuse
+ * and glossy), rendered, then back to uncompressed (its dense arrays stay
+ * throughout; the renderer takes the compressed forms while they exist). */
+static bool compressed_row(prt_gpu *gpu, prt_file *f, prt_policy policy, const prt_image *env,
+                           const double *coeffs, const table_opts *o, const ref_curve *c, int K, int P,
+                           table_row *row, prt_error *err)
+{
+    prt_transfer *t = NULL;
+    for (uint32_t k = 0; k < f->transfer_count; k++)
+        if (f->transfers[k].policy == policy)
+            t = &f->transfers[k];
+    if (!t)
+        return prt_fail(err, "bench table: no %s transfer", prt_policy_name(policy));
+    prt_compress_params cp = {.clusters = (uint32_t)K, .pca = P, .diffuse = true};
+    prt_compress_stats cs;
+    memset(row, 0, sizeof *row);
+    bool ok = prt_compress_transfer(t, &cp, &cs, err) &&
+              render_row(gpu, f, policy, env, coeffs, o, c, &row->r, NULL, err);
+    if (ok) {
+        double n2 = (double)t->order * t->order;
+        double glossy = t->glossy_cpca ? (double)prt_cpca_bytes(t->glossy_cpca, 4)
+                                       : 4.0 * t->glossy_count * t->channels * n2 * n2;
+        row->bpv = ((double)prt_cpca_bytes(t->diffuse_cpca, 4) + glossy +
+                    (t->glossy_count ? 4.0 * t->vertex_count : 0)) / t->vertex_count;
+        row->policy = policy;
+        row->K = (int)t->diffuse_cpca->clusters;
+        row->P = (int)t->diffuse_cpca->pca;
+        row->compress_s = cs.seconds;
+    }
+    prt_cpca_destroy(&t->diffuse_cpca);
+    prt_cpca_destroy(&t->glossy_cpca);
+    return ok;
 }
 
 static bool render_row(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env,
@@ -299,7 +399,9 @@ int prt_bench_table(int argc, char **argv)
         .out = "bench-out", .size = 128, .ref_spp = 4096, .frames = 10,
         .orders = {2, 3, 4, 5, 6}, .n_orders = 5,
         .samples = {64, 256, 1024, 4096}, .n_samples = 4,
+        .clusters = {16, 64}, .n_clusters = 2, .pca = {2, 4, 8}, .n_pca = 3,
     };
+    const char *clusters_text = NULL, *pca_text = NULL;
     bool quick = false;
     int size = 0, ref_spp = 0;
     prt_cli cli = prt_cli_begin("bench table", argc, argv, usage);
@@ -313,6 +415,8 @@ int prt_bench_table(int argc, char **argv)
         } else if (prt_cli_int(&cli, "--size", 8, 4096, &size)) {
         } else if (prt_cli_int(&cli, "--ref-spp", 16, 1 << 20, &ref_spp)) {
         } else if (prt_cli_int(&cli, "--frames", 1, 64, &o.frames)) {
+        } else if (prt_cli_string(&cli, "--clusters", &clusters_text)) {
+        } else if (prt_cli_string(&cli, "--pca", &pca_text)) {
         } else
             prt_cli_unknown(&cli);
     }
@@ -324,7 +428,15 @@ int prt_bench_table(int argc, char **argv)
         o.orders[0] = 2, o.orders[1] = 4, o.n_orders = 2;
         o.samples[0] = 64, o.samples[1] = 1024, o.n_samples = 2;
         o.frames = 5;
+        o.clusters[0] = 16, o.n_clusters = 1;
+        o.pca[0] = 4, o.n_pca = 1;
     }
+    if ((clusters_text && !parse_list(clusters_text, 0, 1 << 24, o.clusters, &o.n_clusters)) ||
+        (pca_text && !parse_list(pca_text, 0, PRT_CPCA_MAX_PCA, o.pca, &o.n_pca)))
+        return prt_cli_usage_error(&cli, "--clusters / --pca: comma lists of at most 8 counts (P at most %d)",
+                                   PRT_CPCA_MAX_PCA);
+    if (o.n_clusters == 1 && o.clusters[0] == 0) /* --clusters 0: no compressed rows */
+        o.n_clusters = 0;
     if (size)
         o.size = size;
     if (ref_spp)
@@ -405,7 +517,8 @@ int prt_bench_table(int argc, char **argv)
             base_name(o.model), f.scene.vertex_count, base_name(o.env), o.size, o.size, gpu.props.deviceName,
             o.ref_spp);
     int n_rows = 0;
-    rows = calloc((size_t)o.n_orders * o.n_samples * 6, sizeof *rows);
+    rows = calloc((size_t)o.n_orders * o.n_samples * 6 + (size_t)o.n_orders * 3 * o.n_clusters * o.n_pca + 1,
+                  sizeof *rows);
     if (!rows) {
         fprintf(stderr, "prt: bench table: out of memory\n");
         goto done;
@@ -454,6 +567,31 @@ int prt_bench_table(int argc, char **argv)
                            stor, st.seconds, rr.frame_ms, bpv, rr.rel, tref, note);
                     fflush(stdout);
                 }
+                for (int ki = 0; ok && si == o.n_samples - 1 && ki < o.n_clusters; ki++)
+                    for (int pi = 0; ok && pi < o.n_pca; pi++) {
+                        ok = compressed_row(&gpu, &f, (prt_policy)p, &env, coeffs, &o, &curves[p], o.clusters[ki],
+                                            o.pca[pi], &rows[n_rows], &err);
+                        if (!ok)
+                            break;
+                        table_row *a = &rows[n_rows++];
+                        a->order = order;
+                        a->samples = o.samples[si];
+                        a->bake_s = st.seconds;
+                        const char *note;
+                        a->tref = time_for_error(&curves[p], a->r.rel, &note);
+                        a->extrap = strcmp(note, "interp") != 0;
+                        char stor[32];
+                        snprintf(stor, sizeof stor, "cpca-K%d-P%d", a->K, a->P);
+                        const char *pol = prt_policy_name((prt_policy)p);
+                        fprintf(csv, "%s,%s,%d,%s,%d,%d,%s,%.3f,%.4f,%.4f,%.4f,%.1f,%.6f,%.6f,%.4g,%s\n",
+                                base_name(o.model), base_name(o.env), o.size, pol, order, o.samples[si], stor,
+                                st.seconds, a->r.frame_ms, a->r.compute_ms, a->r.raster_ms, a->bpv, a->r.rel,
+                                a->r.rel_raw, a->tref, note);
+                        printf("%-14s %5d %7d %7s %8.2f %9.3f %9.0f %9.4f %10.3g %s (compressed in %.2f s)\n", pol,
+                               order, o.samples[si], stor, st.seconds, a->r.frame_ms, a->bpv, a->r.rel, a->tref,
+                               note, a->compress_s);
+                        fflush(stdout);
+                    }
             }
             prt_file_free(&half);
             for (int p = 0; p < 3; p++)
