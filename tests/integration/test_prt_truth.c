@@ -16,7 +16,11 @@
  * PRT_TRUTH_COMPRESS=K,P renders the bake's glossy matrices compressed by
  * clustered PCA, K clusters of P basis vectors: the same limits then bound
  * the whole error of the compressed runtime, PRT_TRUTH_POLICY=P bakes and
- * checks policy P alone, with the interreflected policies' one bounce)
+ * checks policy P alone, with the interreflected policies' one bounce;
+ * with it, PRT_TRUTH_CONTRAST=Q also bakes policy Q and requires Q's image
+ * to miss P's reference by more than the limit (the case tells P from Q),
+ * PRT_TRUTH_GLOSSY=KS,S makes every material glossy (truth_scenes.h); MODEL
+ * "sphere-plate" is the glossy sphere over a diffuse plate of truth_scenes.h)
  *
  * For each map, each policy (unshadowed, shadowed, interreflected with one
  * bounce; one bake at S = 4096 holds all three) it renders the default view of
@@ -61,6 +65,7 @@
 #include "image/compare.h"
 #include "image/compare_noisy.h"
 #include "test.h"
+#include "truth_scenes.h"
 
 /* Image side: 96 in the tests; PRT_TRUTH_SIZE=W renders W x W (the
  * full-size run of scripts/bench.sh --truth). */
@@ -389,6 +394,33 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
     return ok;
 }
 
+/* PRT_TRUTH_CONTRAST: the contrast policy's image (file fc, the same scene)
+ * against the checked policy's reference r, rv (spp samples): its error's
+ * lower bound, sqrt(max(B - 2 sd, 0) / T) (compare_noisy.h), must exceed the
+ * limit, so that a PRT that computed the other policy would fail this case. */
+static void check_contrast(prt_gpu *gpu, const prt_file *fc, const prt_image *env, const double *coeffs,
+                           const prt_image *r, const prt_image *rv, int spp, double limit)
+{
+    prt_policy q = fc->transfers[0].policy;
+    prt_image a = {0};
+    prt_camera cam;
+    prt_noisy_compare c;
+    prt_error err;
+    float *vdiff = malloc(16 * (size_t)fc->scene.vertex_count);
+    bool ok = vdiff && render_prt(gpu, fc, q, env, coeffs, &a, &cam, vdiff, &err) &&
+              prt_image_compare_noisy(&a, r, rv, spp, &c, &err);
+    CHECK(ok, "contrast %s: %s", prt_policy_name(q), vdiff ? err.message : "out of memory");
+    if (ok) {
+        double lower = sqrt(fmax(c.sum_b2 - 2 * c.sd_b2, 0) / c.sum_t2);
+        printf("  contrast: %s's image against this reference: rel RMSE %+.4f (-2sd: %.4f) limit %.4f\n",
+               prt_policy_name(q), c.rel, lower, limit);
+        CHECK(lower > limit, "contrast: %s is within %.4f of this reference (-2sd), limit %.4f: the case cannot "
+              "tell the policies apart", prt_policy_name(q), lower, limit);
+    }
+    free(vdiff);
+    prt_image_free(&a);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 8) {
@@ -428,7 +460,8 @@ int main(int argc, char **argv)
     double limit_u = atof(argv[4]), limit_s = atof(argv[5]), limit_v = atof(argv[6]);
     prt_error err;
     /* Every asset resolved before the first check (a missing one skips or fails, test.h). */
-    if (strcmp(model, "default") != 0)
+    const bool generated = strcmp(model, "default") == 0 || strcmp(model, "sphere-plate") == 0;
+    if (!generated)
         prt_test_asset(model);
     for (int e = 7; e < argc; e++)
         prt_test_asset(argv[e]);
@@ -436,8 +469,18 @@ int main(int argc, char **argv)
     prt_test_gpu_open(&gpu);
 
     prt_file f = {0};
-    bool ok = strcmp(model, "default") == 0 ? prt_scene_build_default(&f.scene, &err)
-                                            : prt_scene_load_gltf(prt_test_asset(model), &f.scene, &err);
+    bool ok = strcmp(model, "default") == 0        ? prt_scene_build_default(&f.scene, &err)
+              : strcmp(model, "sphere-plate") == 0 ? truth_scene_sphere_plate(&f.scene, &err)
+                                                   : prt_scene_load_gltf(prt_test_asset(model), &f.scene, &err);
+    const char *glossy_env = getenv("PRT_TRUTH_GLOSSY");
+    double glossy_ks = 0, glossy_s = 0;
+    if (ok && glossy_env && *glossy_env) {
+        ok = sscanf(glossy_env, "%lf,%lf", &glossy_ks, &glossy_s) == 2 && glossy_ks > 0 && glossy_ks <= 1 &&
+             glossy_s >= 0;
+        CHECK(ok, "PRT_TRUTH_GLOSSY: want KS,S with 0 < KS <= 1, S >= 0, got '%s'", glossy_env);
+        if (ok)
+            truth_override_glossy(&f.scene, glossy_ks, glossy_s);
+    }
     ok = ok && prt_scene_subdivide(&f.scene, levels, &err);
     CHECK(ok, "%s", err.message);
     /* PRT_TRUTH_SAMPLES overrides S, for the noise diagnosis (README of the test). */
@@ -447,9 +490,14 @@ int main(int argc, char **argv)
     const char *only_env = getenv("PRT_TRUTH_POLICY"); /* empty: every policy */
     const int only = only_env && *only_env ? prt_policy_parse(only_env) : -1;
     CHECK(!only_env || !*only_env || only >= 0, "PRT_TRUTH_POLICY: unknown policy '%s'", only_env);
+    const char *contrast_env = getenv("PRT_TRUTH_CONTRAST");
+    const int contrast = contrast_env && *contrast_env ? prt_policy_parse(contrast_env) : -1;
+    CHECK(!contrast_env || !*contrast_env || (contrast >= 0 && only >= 0 && contrast != only),
+          "PRT_TRUTH_CONTRAST: '%s' must name a policy other than PRT_TRUTH_POLICY's", contrast_env);
     prt_bake_params bp = {
-        .policies = only >= 0 ? PRT_BAKE_POLICY_BIT(only) : PRT_BAKE_ALL_POLICIES, .bounces = 1, .order = order,
-        .samples = samples,
+        .policies = only >= 0 ? PRT_BAKE_POLICY_BIT(only) | (contrast >= 0 ? PRT_BAKE_POLICY_BIT(contrast) : 0)
+                              : PRT_BAKE_ALL_POLICIES,
+        .bounces = 1, .order = order, .samples = samples,
     };
     prt_bake_stats st;
     prt_bake_fit_stats fst = {.want_buried = true};
@@ -471,6 +519,20 @@ int main(int argc, char **argv)
     }
     f.transfers = transfers;
     f.transfer_count = (uint32_t)prt_bake_policy_count(&bp);
+    /* The contrast policy's transfer renders from a file of its own (same
+     * scene); f keeps the checked ones. */
+    const uint32_t baked = f.transfer_count;
+    prt_file fc = {0};
+    if (contrast >= 0) {
+        uint32_t k = transfers[0].policy == (prt_policy)contrast ? 0 : 1;
+        prt_transfer keep = transfers[1 - k];
+        transfers[1] = transfers[k];
+        transfers[0] = keep;
+        f.transfer_count = 1;
+        fc.scene = f.scene;
+        fc.transfers = &transfers[1];
+        fc.transfer_count = 1;
+    }
     const char *c_env = getenv("PRT_TRUTH_COMPRESS");
     int ck = 0, cp = 0;
     if (c_env && sscanf(c_env, "%d,%d", &ck, &cp) == 2 && ck > 0 && cp >= 0) {
@@ -484,6 +546,8 @@ int main(int argc, char **argv)
                        transfers[k].glossy_cpca->rel_error);
         }
     }
+    if (glossy_ks > 0)
+        printf("materials overridden: k_s %.3f, Phong %.1f, rho_d x %.3f\n", glossy_ks, glossy_s, 1 - glossy_ks);
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
            "bake %.1f s; fit %s (%.1f s, %d CG iterations), %u vertices in, %u added by refinement; "
            "reference %d spp at %d x %d\n", model, f.scene.vertex_count, st.glossy_vertices, st.buried_points,
@@ -531,6 +595,8 @@ int main(int argc, char **argv)
                 char what[256];
                 snprintf(what, sizeof what, "image, reference %d spp", spp_used);
                 check_measure(what, &img, limit, true);
+                if (contrast >= 0)
+                    check_contrast(&gpu, &fc, &env, coeffs, &r, &rv, spp_used, limit);
                 /* The noise estimate on this scene: 1 +- 0.03-0.1 (see reference_within_bound);
                  * a factor-of-two error in it would pass or fail cases wrongly. */
                 printf("  reference noise estimate: |r1 - r2|^2 / (v1 + v2) = %.3f\n", var_ratio);
@@ -563,7 +629,7 @@ int main(int argc, char **argv)
         }
         prt_image_free(&env);
     }
-    for (uint32_t i = 0; i < f.transfer_count; i++)
+    for (uint32_t i = 0; i < baked; i++)
         prt_transfer_free(&transfers[i]);
     free(buried);
     free(drawn);
