@@ -8,8 +8,12 @@
 #     scene and the bunny at order 5 under studio, 2026-12-17), and the bunny
 #     subdivided twice at order 5 (557k vertices, ~12 GB, a 15-20 minute
 #     bake), the configuration meant to carry its order-5 claim, and
-#   - glossy-interreflected (issue 18) beyond the suite's default@1 order 3:
-#     the knot at order 5 and the teapot (k_s 0.04 from its glTF) at 3 and 5.
+#   - glossy-interreflected (issue 18) beyond the suite's default@1 order 3
+#     and sphere-plate orders 3 and 5: the knot at order 5 and the teapot
+#     made glossy (PRT_TRUTH_GLOSSY=0.4,4: k_s 0.4, Phong 4 on every
+#     material; its glTF's k_s is 0.04) at orders 3 and 5, at 96 x 96 as the
+#     suite would run them and at 256 x 256, and the sphere over the plate at
+#     256 x 256.
 # Nightly, not per commit: 2-4 hours on 2 cores. Exits 1 when any case
 # fails; one summary line per case at the end, the details in DIR/*.log.
 # usage: scripts/truth-full.sh [--only-failing] [DIR]   (default DIR truth-out/)
@@ -28,7 +32,7 @@ mkdir -p "$dir"
 export PRT_ASSETS="${PRT_ASSETS:-$(cd .. && pwd)/shared/assets}" PRT_VALIDATION=1 PRT_REQUIRE_ASSETS=1
 maps="env/debevec/grace_latlong.hdr env/polyhaven-1k/studio_small_03_1k.hdr"
 teapot=models/newell-teapot/teapot.glb bunny=models/stanford-bunny/bunny.glb
-# size model@L order [policy alone, PRT_TRUTH_POLICY]
+# size model@L order [policy alone, PRT_TRUTH_POLICY [VAR=VALUE... for the harness]]
 cases=(
     "96 default@1 5"
     "96 $bunny@1 5"
@@ -38,14 +42,22 @@ cases=(
     "256 $teapot@2 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
+    "96 $teapot@2 3 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
+    "96 $teapot@2 5 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
+    "256 $teapot@2 3 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
+    "256 $teapot@2 5 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
+    "256 sphere-plate 3 glossy-interreflected PRT_TRUTH_CONTRAST=interreflected"
+    "256 sphere-plate 5 glossy-interreflected PRT_TRUTH_CONTRAST=interreflected"
 )
 fail=0; summary=""
 for c in "${cases[@]}"; do
     set -- $c
-    name="$(basename "${2%%@*}" .glb)@${2##*@}_o$3_$1${4:+_$4}"
+    level=${2#*@}; [ "$level" = "$2" ] && level=0
+    extra=("${@:5}")
+    name="$(basename "${2%%@*}" .glb)@${level}_o$3_$1${4:+_$4}${5:+_$(printf '%s' "${extra[*]}" | tr -c 'A-Za-z0-9.,=\n' _)}"
     echo "== $name"
-    PRT_TRUTH_POLICY=${4:-} PRT_TRUTH_SIZE=$1 build/tests/integration/test_prt_truth "$2" "$3" 1024 0.01 0.01 0.01 $maps \
-        > "$dir/$name.log" 2>&1
+    env PRT_TRUTH_POLICY=${4:-} PRT_TRUTH_SIZE=$1 "${extra[@]}" build/tests/integration/test_prt_truth "$2" "$3" 1024 \
+        0.01 0.01 0.01 $maps > "$dir/$name.log" 2>&1
     rc=$?
     grep -E "order [0-9] |rel RMSE|band-limit|checks" "$dir/$name.log"
     [ $rc = 0 ] && r=OK || { r=FAIL; fail=1; }

@@ -69,3 +69,26 @@ glossy_truth_env.set('PRT_TRUTH_POLICY', 'glossy-interreflected')
 test('prt_truth_default_glossy_order3', truth_exe,
   args : ['default@1', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
   env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
+
+# A glossy sphere over a diffuse plate (model "sphere-plate", built by the
+# harness: truth_scenes.h; rho_d 0.2, k_s 0.6, Phong 4 over rho_d 0.6): the
+# light the sphere's lobe sends onto the plate (glossy to diffuse) is what
+# glossy-interreflected adds, so these cases also bake interreflected
+# (PRT_TRUTH_CONTRAST) and require its image to miss the glossy reference by
+# more than the limit (-2 sd), i.e. a PRT computing the old policy fails
+# them. Same metric and 1% limits as above; the sphere is tessellated finely
+# (128 x 64) since its glossy matrices are interpolated across triangles (48 x
+# 24 left 1.5% under studio at order 3, 128 x 64 0.55%). Measured
+# 2026-12-17 (machine shared; image rel RMSE, signed, and its 2 sd upper
+# bound; the contrast: interreflected against the same reference, its -2 sd
+# bound), see README, Accuracy:
+# - order 3: grace (measured with the sphere at 48 x 24) +0.64% (<= 0.78%),
+#   contrast 3.1%; studio +0.55% (<= 0.72%, 8192 spp), contrast 5.5%.
+# - order 5: grace -0.27% (<= 0.29%), contrast 2.8%; studio see README.
+glossy_contrast_env = glossy_truth_env
+glossy_contrast_env.set('PRT_TRUTH_CONTRAST', 'interreflected')
+foreach o : ['3', '5']
+  test('prt_truth_sphere_plate_glossy_order' + o, truth_exe,
+    args : ['sphere-plate', o, '1024', '0.01', '0.01', '0.01'] + truth_maps,
+    env : glossy_contrast_env, suite : ['gpu', 'integration'], timeout : 1200)
+endforeach

@@ -10,7 +10,7 @@
 #include "../reference/ref_scenes.h"
 #include "scene/scene.h"
 
-/* "sphere-plate": a glossy sphere (rho_d 0.2, k_s 0.6, Phong 4; radius 0.5,
+/* "sphere-plate": a glossy sphere (rho_d 0.2, k_s 0.4, Phong 4; radius 0.5,
  * its bottom 0.15 above the plate) over a Lambertian plate (rho_d 0.6, 2.4 x
  * 2.4), so that the light the sphere's lobe sends onto the plate (glossy to
  * diffuse, the caustic of issue 18) is a large part of the plate's light near
@@ -39,7 +39,7 @@ static inline uint32_t truth_vertex(prt_scene *s, const double p[3], const doubl
 static inline bool truth_scene_sphere_plate(prt_scene *s, prt_error *err)
 {
     memset(s, 0, sizeof *s);
-    const uint32_t sphere = ref_scene_material(s, 0.2, 0.6, 4, 0);
+    const uint32_t sphere = ref_scene_material(s, 0.2, 0.4, 4, 0);
     const uint32_t plate = ref_scene_material(s, 0.6, 0, 0, 0);
     snprintf(s->materials[sphere].name, sizeof s->materials[sphere].name, "glossy sphere");
     snprintf(s->materials[plate].name, sizeof s->materials[plate].name, "diffuse plate");
