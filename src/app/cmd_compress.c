@@ -13,8 +13,7 @@
 static const char usage[] =
     "usage: prt compress IN.prt -o OUT.prt [--clusters K] [--pca P] [--target-error E]\n"
     "                    [--policy P[,P...]|all] [--diffuse [--diffuse-error E]] [--iterations N]\n"
-    "                    [--threads T]\n"
-    "                    [--seed X]\n"
+    "                    [--threads T] [--seed X]\n"
     "\n"
     "Compresses per-vertex transfer by clustered PCA (Sloan et al. 2003): each\n"
     "vertex's glossy matrices become a cluster id and P weights on its cluster's\n"
