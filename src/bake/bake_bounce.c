@@ -34,6 +34,24 @@ PRT_SIMD_CLONES void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_
         out[k] = a * e[0][k] + b * e[1][k] + d * e[2][k];
 }
 
+/* Asks the caches for the corner rows prt_bake_interpolate_exit will read
+ * at hit rec: the hits land anywhere on the mesh, so the rows are cold (the
+ * interpolation was 5-8% of a glossy interreflected bake, waiting on them). */
+static void prefetch_exit(const prt_bake_ctx *c, const prt_bake_hit *rec)
+{
+    const uint32_t prim = rec->prim & ~PRT_BAKE_BACK_BIT;
+    const bool back = rec->prim & PRT_BAKE_BACK_BIT;
+    const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
+    const size_t row = 3 * (size_t)c->n2p;
+    for (int corner = 0; corner < 3; corner++) {
+        const uint32_t v = tri[corner];
+        const uint32_t pt = back ? (uint32_t)c->back_point[v] : v;
+        const char *e = (const char *)(c->e_prev + (size_t)pt * row);
+        for (size_t b = 0; b < row * sizeof(float); b += 64)
+            __builtin_prefetch(e + b);
+    }
+}
+
 /* ---- Exit transfer ------------------------------------------------------- */
 
 /* e_prev, the light each point sends on, from its transfer t (bake_internal.h). */
@@ -118,9 +136,14 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
      * for the glossy sums, their directions' SH values (ts->y). */
     const int es = 3 * n2p;
     float w[PRT_BAKE_BATCH], x[PRT_BAKE_BATCH], y[PRT_BAKE_BATCH], z[PRT_BAKE_BATCH];
+    enum { AHEAD = 4 }; /* hits prefetched ahead */
+    for (uint32_t h = 0; h < AHEAD && h < n; h++)
+        prefetch_exit(c, &ts->ph[h]);
     for (uint32_t h0 = 0; h0 < n; h0 += PRT_BAKE_BATCH) {
         const int nb = n - h0 < PRT_BAKE_BATCH ? (int)(n - h0) : PRT_BAKE_BATCH;
         for (int r = 0; r < nb; r++) {
+            if (h0 + r + AHEAD < n)
+                prefetch_exit(c, &ts->ph[h0 + r + AHEAD]);
             prt_bake_interpolate_exit(c, &ts->ph[h0 + r], ts->eq + (size_t)r * es);
             w[r] = 1.0f;
             if (need_dir) {

@@ -32,6 +32,44 @@ bool prt_bake_variance_init(prt_bake_ctx *c)
     return c->var.out != NULL;
 }
 
+typedef double v4d __attribute__((vector_size(32)));
+typedef float v4f __attribute__((vector_size(16)));
+
+/* One row of the glossy sums: for k < n, x = vis (yj y[k]) (+ yj eq[k] with
+ * eq), sum[k] += x, sq[k] += x x (with vis = 1 the product itself, as
+ * 1 * x = x; without eq no + 0, which could only turn a -0 into +0, and the
+ * sums start at +0, so no sum changes). Four entries at a time: each keeps
+ * the scalar operations. */
+PRT_SIMD_CLONES static void add_products(double *sum, double *sq, double yj, double vis, const float *y,
+                                         const float *eq, int n)
+{
+    const v4d yv = {yj, yj, yj, yj}, vv = {vis, vis, vis, vis};
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+        v4f yf, ef;
+        v4d s, q;
+        memcpy(&yf, y + k, sizeof yf);
+        v4d x = vv * (yv * __builtin_convertvector(yf, v4d));
+        if (eq) {
+            memcpy(&ef, eq + k, sizeof ef);
+            x = x + yv * __builtin_convertvector(ef, v4d);
+        }
+        memcpy(&s, sum + k, sizeof s);
+        memcpy(&q, sq + k, sizeof q);
+        s += x;
+        q += x * x;
+        memcpy(sum + k, &s, sizeof s);
+        memcpy(sq + k, &q, sizeof q);
+    }
+    for (; k < n; k++) {
+        double x = vis * (yj * y[k]);
+        if (eq)
+            x = x + yj * eq[k];
+        sum[k] += x;
+        sq[k] += x * x;
+    }
+}
+
 /* Sample variance of the mean of every transfer entry at one vertex,
  * recomputing each sample's contribution X_s: sums of var over entries into
  * out[0..5] (diffuse u, s, i; glossy u, s, i). The iid formula: for the
@@ -97,24 +135,15 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
         const bool sum_u = k0 == 0, sum_s = k0 <= 1 && k1 > 1 && (h == 0 || k1 == 5), sum_i = k1 == 5;
         for (int j = 0; j < n2; j++) {
             const double yj = tp * ts->y[j];
-            for (int k = 0; k < n2; k++) {
-                const double x0 = yj * ts->y[k], x1 = vis * x0;
-                const size_t e = (size_t)j * n2 + k;
-                if (sum_u) {
-                    sg[e] += x0;
-                    qg[e] += x0 * x0;
-                }
-                if (sum_s) {
-                    sg[n4 + e] += x1;
-                    qg[n4 + e] += x1 * x1;
-                }
-                if (sum_i)
-                    for (int ch = 0; ch < 3; ch++) {
-                        const double x = x1 + (h == 1 ? yj * ts->eq[ch * n2p + k] : 0.0);
-                        sg[(2 + ch) * n4 + e] += x;
-                        qg[(2 + ch) * n4 + e] += x * x;
-                    }
-            }
+            const size_t e = (size_t)j * n2;
+            if (sum_u)
+                add_products(sg + e, qg + e, yj, 1.0, ts->y, NULL, n2);
+            if (sum_s)
+                add_products(sg + n4 + e, qg + n4 + e, yj, vis, ts->y, NULL, n2);
+            if (sum_i)
+                for (int ch = 0; ch < 3; ch++)
+                    add_products(sg + (2 + ch) * n4 + e, qg + (2 + ch) * n4 + e, yj, vis, ts->y,
+                                 h == 1 ? ts->eq + ch * n2p : NULL, n2);
         }
     }
     /* var of the mean = (sum x^2 - (sum x)^2 / S) / (S (S - 1)) */
