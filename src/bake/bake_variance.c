@@ -97,24 +97,37 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
     int k0 = c->want_u ? 0 : c->want_s ? 1 : 2, k1 = c->want_i ? 5 : c->want_s ? 2 : 1;
     if (c->pass.glossy) /* glossy-interreflected's own pass: its entries only */
         k0 = 2, k1 = 5;
-    float dir[3];
+    /* The rays in batches traced as pass 0 traces them (packets); the sums
+     * one ray after another. */
+    float bx[PRT_BAKE_BATCH], by[PRT_BAKE_BATCH], bz[PRT_BAKE_BATCH], bw[PRT_BAKE_BATCH];
+    uint8_t bh[PRT_BAKE_BATCH];
+    prt_bake_hit brec[PRT_BAKE_BATCH];
     for (int s = 0; s < S; s++) {
-        float z = prt_bake_frame_dir(&f, &c->tab, s, dir);
-        double w = f.uniform ? 2.0 * z : 1.0;
+        const int r = s % PRT_BAKE_BATCH;
+        if (r == 0) {
+            const int nb = S - s < PRT_BAKE_BATCH ? S - s : PRT_BAKE_BATCH;
+            prt_bake_frame_dirs(&f, &c->tab, s, nb, bx, by, bz, bw);
+            memset(bh, 0, sizeof bh);
+            if (c->want_i || c->want_g)
+                prt_bake_hit_batch(c, f.origin, nb, bx, by, bz, bh, brec);
+            else if (c->want_s) {
+                prt_bake_occluded_batch(c, f.origin, nb, bx, by, bz, bh);
+                for (int k = 0; k < nb; k++)
+                    bh[k] = bh[k] ? 2 : 0; /* blocked, nothing reflected */
+            }
+            if (c->trace)
+                atomic_fetch_add_explicit(&c->rays, (uint64_t)nb, memory_order_relaxed);
+        }
+        const float dir[3] = {bx[r], by[r], bz[r]};
+        const double w = bw[r]; /* 2 z in float is 2.0 z in double: both exact */
         prt_bake_sh_eval(&c->sh, dir, ts->y);
-        int h = 0;
-        prt_bake_hit rec;
-        if (c->want_i || c->want_g)
-            h = prt_bake_trace_hit(c, f.origin, dir, &rec);
-        else if (c->want_s)
-            h = prt_bake_trace_occluded(c, f.origin, dir) ? 2 : 0;
-        if (c->trace)
-            atomic_fetch_add_explicit(&c->rays, 1, memory_order_relaxed);
+        const int h = bh[r];
+        const prt_bake_hit *rec = &brec[r];
         double vis = h == 0 ? 1.0 : 0.0;
         if (h == 1)
-            prt_bake_interpolate_exit(c, &rec, ts->eq);
+            prt_bake_interpolate_exit(c, rec, ts->eq);
         if (h == 1 && c->pass.glossy)
-            prt_bake_glossy_exit(c, &rec, dir, ts->eq);
+            prt_bake_glossy_exit(c, rec, dir, ts->eq);
         for (int i = 0; i < n2; i++) {
             double x[5];
             x[0] = w * ts->y[i];
