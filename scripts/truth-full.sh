@@ -3,6 +3,9 @@
 # against the band-limited reference (tests/integration/test_prt_truth.c,
 # the same metric and 1% limits) for
 #   - every integration case at full size, 256 x 256 (PRT_TRUTH_SIZE), and
+#     the teapot at order 3 both as the suite bakes it (least squares +
+#     adaptive refinement, 1.28x its vertices: the issue-17 target, not
+#     yet measured at this size) and subdivided twice (the 1% claim), and
 #   - the cases that do not meet 1% in the CI configuration today, at 96 x 96
 #     as the suite would run them (tests/integration/meson.build: the default
 #     scene and the bunny at order 5 under studio, 2026-12-17), and the bunny
@@ -35,14 +38,14 @@ cases=(
     "256 $bunny@2 5"
 )
 [ $only_failing = 1 ] || cases+=(
-    "256 $teapot@2 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
+    "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
 )
 fail=0; summary=""
 for c in "${cases[@]}"; do
     set -- $c
-    name="$(basename "${2%%@*}" .glb)@${2##*@}_o$3_$1${4:+_$4}"
+    name="$(basename "${2%%[@:]*}" .glb)$(echo "${2#"${2%%[@:]*}"}" | tr '/:' '_+')_o$3_$1${4:+_$4}"
     echo "== $name"
     PRT_TRUTH_POLICY=${4:-} PRT_TRUTH_SIZE=$1 build/tests/integration/test_prt_truth "$2" "$3" 1024 0.01 0.01 0.01 $maps \
         > "$dir/$name.log" 2>&1

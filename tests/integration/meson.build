@@ -7,7 +7,12 @@
 # times the triangles on the same surface), since per-vertex transfer is
 # interpolated across triangles: at the original tessellation the image
 # errors were 1.3-5.3% on the teapot and 1.5-3.1% on the default scene
-# (2026-12-14), against 0.0-0.9% at the vertices.
+# (2026-12-14), against 0.0-0.9% at the vertices. The teapot at order 3
+# instead bakes its own mesh fitted and refined (issue 17, bake_fit.h:
+# MODEL:least-squares:adaptive=T:depth=D:budget=R as prt bake --fit
+# least-squares --adaptive T --max-depth D --vertex-budget R): 4673
+# vertices (1.28x its 3644) from 33k baked points, against @2's 58k
+# vertices and points, so the same 1% at 0.57x the bake.
 #
 # Metric (image/compare_noisy.h): relative RMSE over the object against the
 # band-limited truth, the reference's own per-pixel noise taken out
@@ -31,7 +36,10 @@
 #   <= 0.49%; unshadowed <= 0.21%; vertices <= 0.27%.
 # - default@1 order 3: studio S/I +0.77% / +0.85% (<= 0.88% / 0.94%, the
 #   reference at 8192 spp), grace <= 0.63%.
-# - teapot@2 order 3: studio S/I +0.51% / +0.70% (<= 0.70% / 0.82%).
+# - teapot order 3, least squares + adaptive 0.05, depth 1, budget 1.5
+#   (4673 vertices): studio S/I +0.64% / +0.81% (<= 0.80% / 0.93%, the
+#   reference at 2048 spp for I), grace <= 0.67%, unshadowed <= 0.54%
+#   (2026-12-17; teapot@2 had studio S/I +0.51% / +0.70%).
 # - bunny@1 order 3: studio S/I +0.65% / +0.65% (<= 0.78% / 0.79%).
 # Two cases do NOT meet 1% in this configuration, so they are not CI cases
 # (a failing case blocks landing) but run in scripts/truth-full.sh, where
@@ -47,8 +55,8 @@ truth_env = test_env
 truth_env.set('PRT_VALIDATION', '1')
 truth_maps = ['env/debevec/grace_latlong.hdr', 'env/polyhaven-1k/studio_small_03_1k.hdr']
 foreach c : [
-    # name, model@subdivision, order
-    ['teapot_order3', 'models/newell-teapot/teapot.glb@2', '3'],
+    # name, model@subdivision or model:fit options, order
+    ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
     ['teapot_order5', 'models/newell-teapot/teapot.glb@2', '5'],
     ['bunny_order3', 'models/stanford-bunny/bunny.glb@1', '3'],
     ['default_order3', 'default@1', '3'],
