@@ -11,8 +11,10 @@
 # instead bakes its own mesh fitted and refined (issue 17, bake_fit.h:
 # MODEL:least-squares:adaptive=T:depth=D:budget=R as prt bake --fit
 # least-squares --adaptive T --max-depth D --vertex-budget R): 4673
-# vertices (1.28x its 3644) from 33k baked points, against @2's 58k
-# vertices and points, so the same 1% at 0.57x the bake.
+# vertices (1.28x its 3644) from about 31k baked points (two sample
+# bakes), against @2's 52.6k vertices and points: the same 1% at about
+# 0.6x the bake (the teapot is all glossy: the bake's cost goes with its
+# points).
 #
 # Metric (image/compare_noisy.h): relative RMSE over the object against the
 # band-limited truth, the reference's own per-pixel noise taken out
