@@ -8,7 +8,8 @@
 #       'models/newell-teapot/teapot.glb:least-squares 3' ...
 # MODEL_SPEC as test_prt_truth takes it:
 # MODEL[@L][:least-squares][:adaptive=T][:depth=D][:budget=R][:smoothness=W].
-# Env: SIZE (256), SPP (512), JOBS (2), MAPS (both: grace, then studio).
+# Env: SIZE (256), SPP (512), JOBS (2), MAPS (both: grace, then studio),
+# TITLE (the plot's).
 # The figures are the harness's noise-corrected image errors (signed
 # estimate; the reference at SPP, not refined: limits 1); a run already in
 # OUTDIR is kept, not run again.
@@ -49,7 +50,7 @@ if command -v gnuplot >/dev/null; then
     # error = worst of the six image figures, against bytes
     awk '{ w = 0; for (i = 6; i <= NF; i++) if ($i != "|" && $i + 0 > w) w = $i + 0; print $4, w, $1 }' \
         "$out/table.txt" | grep -v '^bytes' > "$out/plot.dat"
-    gnuplot -e "set terminal pngcairo size 900,600 noenhanced; set output '$out/error_vs_bytes.png';
+    gnuplot -e "set terminal pngcairo size 900,600 noenhanced; set output '$out/error_vs_bytes.png'; set title '${TITLE:-}';
         set logscale x; set xlabel 'transfer bytes (3 policies, float32)'; set ylabel 'worst image error (%)';
         set key off; plot '$out/plot.dat' using 1:2 with points pt 7, '' using 1:2:3 with labels offset 0,1 font ',7'" \
         2>/dev/null || gnuplot -e "set terminal png size 900,600; set output '$out/error_vs_bytes.png';
