@@ -3,6 +3,9 @@
 # against the band-limited reference (tests/integration/test_prt_truth.c,
 # the same metric and 1% limits) for
 #   - every integration case at full size, 256 x 256 (PRT_TRUTH_SIZE), and
+#     the teapot at order 3 both as the suite bakes it (least squares +
+#     adaptive refinement, 1.28x its vertices: the issue-17 target, not
+#     yet measured at this size) and subdivided twice (the 1% claim), and
 #   - the cases that do not meet 1% in the CI configuration today, at 96 x 96
 #     as the suite would run them (tests/integration/meson.build: the default
 #     scene and the bunny at order 5 under studio, 2026-12-17), and the bunny
@@ -39,7 +42,7 @@ cases=(
     "256 $bunny@2 5"
 )
 [ $only_failing = 1 ] || cases+=(
-    "256 $teapot@2 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
+    "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
     "96 $teapot@2 3 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
@@ -52,9 +55,9 @@ cases=(
 fail=0; summary=""
 for c in "${cases[@]}"; do
     set -- $c
-    level=${2#*@}; [ "$level" = "$2" ] && level=0
     extra=("${@:5}")
-    name="$(basename "${2%%@*}" .glb)@${level}_o$3_$1${4:+_$4}${5:+_$(printf '%s' "${extra[*]}" | tr -c 'A-Za-z0-9.,=\n' _)}"
+    name="$(basename "${2%%[@:]*}" .glb)$(echo "${2#"${2%%[@:]*}"}" | tr '/:' '_+')_o$3_$1${4:+_$4}"
+    name+="${5:+_$(printf '%s' "${extra[*]}" | tr -c 'A-Za-z0-9.,=\n' _)}"
     echo "== $name"
     env PRT_TRUTH_POLICY=${4:-} PRT_TRUTH_SIZE=$1 "${extra[@]}" build/tests/integration/test_prt_truth "$2" "$3" 1024 \
         0.01 0.01 0.01 $maps > "$dir/$name.log" 2>&1
