@@ -77,14 +77,17 @@ test('prt_truth_default_glossy_order3', truth_exe,
 # (PRT_TRUTH_CONTRAST) and require its image to miss the glossy reference by
 # more than the limit (-2 sd), i.e. a PRT computing the old policy fails
 # them. Same metric and 1% limits as above; the sphere is tessellated finely
-# (128 x 64) since its glossy matrices are interpolated across triangles (48 x
-# 24 left 1.5% under studio at order 3, 128 x 64 0.55%). Measured
-# 2026-12-17 (machine shared; image rel RMSE, signed, and its 2 sd upper
-# bound; the contrast: interreflected against the same reference, its -2 sd
-# bound), see README, Accuracy:
-# - order 3: grace (measured with the sphere at 48 x 24) +0.64% (<= 0.78%),
-#   contrast 3.1%; studio +0.55% (<= 0.72%, 8192 spp), contrast 5.5%.
-# - order 5: grace -0.27% (<= 0.29%), contrast 2.8%; studio see README.
+# (128 x 64) since its glossy matrices are interpolated across triangles
+# (with k_s 0.6 at order 3 under studio: 48 x 24 left 1.53%, 96 x 48 0.79%,
+# 128 x 64 0.55%; k_s 0.4 keeps order 5's reference resolvable within 8x
+# SPP). Measured 2026-12-17 (machine shared; image rel RMSE, signed, its 2 sd
+# upper bound, the reference's spp; the contrast: interreflected against the
+# same reference, its -2 sd bound), also in README, Accuracy:
+# - order 3: grace +0.34% (<= 0.55%, 1024 spp), contrast 2.2%; studio +0.15%
+#   (<= 0.49%, 4096 spp), contrast 4.1%. 48 s CPU.
+# - order 5: grace -0.19% (<= 0.40%, 1024 spp), contrast 2.0%; studio +0.70%
+#   (<= 0.83%, 8192 spp), contrast 3.8%. 84 s CPU.
+# What is left is mostly at the sphere's outline (grazing views).
 glossy_contrast_env = glossy_truth_env
 glossy_contrast_env.set('PRT_TRUTH_CONTRAST', 'interreflected')
 foreach o : ['3', '5']
