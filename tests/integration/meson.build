@@ -71,7 +71,7 @@ test('prt_truth_default_glossy_order3', truth_exe,
   env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 
 # A glossy sphere over a diffuse plate (model "sphere-plate", built by the
-# harness: truth_scenes.h; rho_d 0.2, k_s 0.6, Phong 4 over rho_d 0.6): the
+# harness: truth_scenes.h; rho_d 0.2, k_s 0.4, Phong 4 over rho_d 0.6): the
 # light the sphere's lobe sends onto the plate (glossy to diffuse) is what
 # glossy-interreflected adds, so these cases also bake interreflected
 # (PRT_TRUTH_CONTRAST) and require its image to miss the glossy reference by
