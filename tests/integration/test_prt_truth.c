@@ -475,11 +475,11 @@ int main(int argc, char **argv)
     const char *glossy_env = getenv("PRT_TRUTH_GLOSSY");
     double glossy_ks = 0, glossy_s = 0;
     if (ok && glossy_env && *glossy_env) {
-        ok = sscanf(glossy_env, "%lf,%lf", &glossy_ks, &glossy_s) == 2 && glossy_ks > 0 && glossy_ks <= 1 &&
-             glossy_s >= 0;
-        CHECK(ok, "PRT_TRUTH_GLOSSY: want KS,S with 0 < KS <= 1, S >= 0, got '%s'", glossy_env);
-        if (ok)
+        if (sscanf(glossy_env, "%lf,%lf", &glossy_ks, &glossy_s) == 2 && glossy_ks > 0 && glossy_ks <= 1 &&
+            glossy_s >= 0)
             truth_override_glossy(&f.scene, glossy_ks, glossy_s);
+        else
+            ok = prt_fail(&err, "PRT_TRUTH_GLOSSY: want KS,S with 0 < KS <= 1, S >= 0, got '%s'", glossy_env);
     }
     ok = ok && prt_scene_subdivide(&f.scene, levels, &err);
     CHECK(ok, "%s", err.message);
@@ -491,9 +491,10 @@ int main(int argc, char **argv)
     const int only = only_env && *only_env ? prt_policy_parse(only_env) : -1;
     CHECK(!only_env || !*only_env || only >= 0, "PRT_TRUTH_POLICY: unknown policy '%s'", only_env);
     const char *contrast_env = getenv("PRT_TRUTH_CONTRAST");
-    const int contrast = contrast_env && *contrast_env ? prt_policy_parse(contrast_env) : -1;
-    CHECK(!contrast_env || !*contrast_env || (contrast >= 0 && only >= 0 && contrast != only),
+    const int contrast_parsed = contrast_env && *contrast_env ? prt_policy_parse(contrast_env) : -1;
+    CHECK(!contrast_env || !*contrast_env || (contrast_parsed >= 0 && only >= 0 && contrast_parsed != only),
           "PRT_TRUTH_CONTRAST: '%s' must name a policy other than PRT_TRUTH_POLICY's", contrast_env);
+    const int contrast = only >= 0 && contrast_parsed != only ? contrast_parsed : -1; /* -1: none */
     prt_bake_params bp = {
         .policies = only >= 0 ? PRT_BAKE_POLICY_BIT(only) | (contrast >= 0 ? PRT_BAKE_POLICY_BIT(contrast) : 0)
                               : PRT_BAKE_ALL_POLICIES,
