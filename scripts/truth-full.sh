@@ -14,7 +14,7 @@
 #     material; its glTF's k_s is 0.04) at orders 3 and 5, at 96 x 96 as the
 #     suite would run them and at 256 x 256, and the sphere over the plate at
 #     256 x 256.
-# Nightly, not per commit: 2-4 hours on 2 cores. Exits 1 when any case
+# Nightly, not per commit: 3-5 hours on 2 cores (estimate). Exits 1 when any case
 # fails; one summary line per case at the end, the details in DIR/*.log.
 # usage: scripts/truth-full.sh [--only-failing] [DIR]   (default DIR truth-out/)
 set -uo pipefail
