@@ -18,11 +18,13 @@
 # noisier than its limit fails as unresolved.
 #
 # Limits: the claim itself, 1% relative RMSE, for every image, policy and
-# order (args 4-5), and 1% at the vertices (arg 6; interreflected gets 0.5%
-# more there: the bake gathers its bounce from the previous bounce's transfer
-# interpolated at the hit points, bake.h, and the reference does not - an
-# approximation of the method that the image limit still bounds; the 0.5%
-# itself comes from the 0.3-0.7% measured, not from a derivation).
+# order (args 4-5), and 1% at the vertices (arg 6) for every policy,
+# interreflected included: its bounce differs from the reference's only by
+# the shadowed transfer's interpolation at the hit points (bounded by the
+# image limit) and by noise of the direct term's order, with no SH
+# truncation difference per diffuse bounce, so its vertex error is a convex
+# combination of two errors within 1% (derived in test_prt_truth.c, where
+# a measured +0.5% allowance used to be).
 #
 # Measured 2026-12-17 (machine shared, seeds fixed; image rel RMSE, signed,
 # and its 2 sd upper bound, worst policy; the full per-case table is in

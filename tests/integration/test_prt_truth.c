@@ -73,6 +73,14 @@ static int image_size(void)
 /* Samples per vertex of the vertex-level checks: their noise must be well
  * below the limit (2048 left +-2% at order 5 under the studio map). */
 #define VERTEX_SAMPLES 16384
+/* PRT_TRUTH_VERTEX_SAMPLES=N overrides it (the noise diagnosis of a vertex
+ * check: its resolution falls as 1 / sqrt(N)). */
+static int vertex_samples(void)
+{
+    const char *e = getenv("PRT_TRUTH_VERTEX_SAMPLES");
+    int n = e ? atoi(e) : 0;
+    return n >= 256 ? n : VERTEX_SAMPLES;
+}
 #define BAKE_SAMPLES 4096
 /* The reference's noise bound: its resolution (compare_noisy.h: the error it
  * can tell from zero at 2 sd) at most half the limit, so that a PRT within
@@ -96,7 +104,7 @@ static bool vertex_row(const double *rgb, long n, prt_image *img, prt_error *err
 }
 
 /* The noise-corrected comparison of vertex values a against reference means
- * m with standard errors se (VERTEX_SAMPLES samples each). */
+ * m with standard errors se (vertex_samples() samples each). */
 static bool compare_vertices(const double *a, const double *m, const double *se, long n, prt_noisy_compare *out,
                              prt_error *err)
 {
@@ -106,7 +114,7 @@ static bool compare_vertices(const double *a, const double *m, const double *se,
     for (long i = 0; ok && i < 3 * n; i++)
         var[i] = se[i] * se[i];
     ok = ok && vertex_row(a, n, &ia, err) && vertex_row(m, n, &im, err) && vertex_row(var, n, &iv, err) &&
-         prt_image_compare_noisy(&ia, &im, &iv, VERTEX_SAMPLES, out, err);
+         prt_image_compare_noisy(&ia, &im, &iv, vertex_samples(), out, err);
     if (!var)
         prt_fail(err, "out of memory");
     free(var);
@@ -258,7 +266,7 @@ static void reference_at_vertex(const prt_reference *ref, const prt_scene *sc, u
         pt.n[k] = sc->normals[3 * v + k];
         pt.ng[k] = pt.n[k];
     }
-    prt_reference_exit_radiance(ref, &pt, pt.n, VERTEX_SAMPLES, 1000 + v, mean, se);
+    prt_reference_exit_radiance(ref, &pt, pt.n, vertex_samples(), 1000 + v, mean, se);
 }
 
 /* Diagnostic without vertex interpolation: the diffuse integral at the
