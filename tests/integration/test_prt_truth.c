@@ -257,8 +257,8 @@ static long pick_vertices(const prt_scene *sc, const uint8_t *skip, const uint8_
 
 /* The reference's diffuse integral 1/pi int L_in max(n.w, 0) dw at vertex v
  * (rho_d = 1, k_s = 0): mean and standard error. */
-static void reference_at_vertex(const prt_reference *ref, const prt_scene *sc, uint32_t v, double mean[3],
-                                double se[3])
+static void reference_at_vertex(const prt_reference *ref, const prt_scene *sc, uint32_t v, uint64_t seed_base,
+                                double mean[3], double se[3])
 {
     prt_reference_point pt = {.rho_d = {1, 1, 1}};
     for (int k = 0; k < 3; k++) {
@@ -266,7 +266,7 @@ static void reference_at_vertex(const prt_reference *ref, const prt_scene *sc, u
         pt.n[k] = sc->normals[3 * v + k];
         pt.ng[k] = pt.n[k];
     }
-    prt_reference_exit_radiance(ref, &pt, pt.n, vertex_samples(), 1000 + v, mean, se);
+    prt_reference_exit_radiance(ref, &pt, pt.n, vertex_samples(), seed_base + v, mean, se);
 }
 
 /* Diagnostic without vertex interpolation: the diffuse integral at the
@@ -283,7 +283,7 @@ static bool vertex_error(const prt_reference *ref, const prt_scene *sc, const fl
     long n = ok ? pick_vertices(sc, skip, drawn, vs) : 0;
     double *m = a + 3 * n, *se = m + 3 * n;
     for (long i = 0; ok && i < n; i++) {
-        reference_at_vertex(ref, sc, vs[i], m + 3 * i, se + 3 * i);
+        reference_at_vertex(ref, sc, vs[i], 1000, m + 3 * i, se + 3 * i);
         for (int c = 0; c < 3; c++)
             a[3 * i + c] = prt_diffuse[4 * vs[i] + c];
     }
@@ -314,6 +314,41 @@ static bool vertex_error(const prt_reference *ref, const prt_scene *sc, const fl
     free(part);
     free(vs);
     free(a);
+    return ok;
+}
+
+/* The shares of the interreflected vertex values that the direct and the
+ * bounced light make up, from the reference alone: s = ||E_S|| / ||E_I||,
+ * g = ||G|| / ||E_I||, G = E_I - E_S, norms over the vertices of the vertex
+ * check (RGB), E_S from a shadowed reference at the same vertices. Both
+ * means are Monte Carlo estimates: sum |G|^2 loses their variances
+ * (se_I^2 + se_S^2) to stay unbiased. */
+static bool bounce_shares(const prt_scene *sc, const prt_image *env, int order, const uint8_t *skip,
+                          const uint8_t *drawn, const prt_reference *ref_i, double *s_share, double *g_share,
+                          prt_error *err)
+{
+    prt_reference *ref_s = NULL;
+    prt_reference_params rpar = {.policy = PRT_POLICY_SHADOWED, .env_order = order};
+    uint32_t *vs = malloc(sizeof(uint32_t) * (sc->vertex_count + 1));
+    bool ok = vs ? prt_reference_create(&ref_s, sc, env, &rpar, err) : prt_fail(err, "out of memory");
+    long n = ok ? pick_vertices(sc, skip, drawn, vs) : 0;
+    double ss = 0, gg = 0, ii = 0;
+    for (long i = 0; ok && i < n; i++) {
+        double mi[3], si[3], ms[3], sv[3];
+        reference_at_vertex(ref_i, sc, vs[i], 1000, mi, si);
+        reference_at_vertex(ref_s, sc, vs[i], 1u << 31, ms, sv); /* independent of ref_i's */
+        for (int c = 0; c < 3; c++) {
+            ii += mi[c] * mi[c] - si[c] * si[c];
+            ss += ms[c] * ms[c] - sv[c] * sv[c];
+            gg += (mi[c] - ms[c]) * (mi[c] - ms[c]) - si[c] * si[c] - sv[c] * sv[c];
+        }
+    }
+    if (ok) {
+        *s_share = ii > 0 ? sqrt(fmax(ss, 0) / ii) : 1;
+        *g_share = ii > 0 ? sqrt(fmax(gg, 0) / ii) : 0;
+    }
+    prt_reference_destroy(&ref_s);
+    free(vs);
     return ok;
 }
 
@@ -379,7 +414,7 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
     double *m = a + 3 * n, *se = m + 3 * n, *rn = se + 3 * n, r2 = 0;
     for (long i = 0; ok && i < n; i++) {
         uint32_t v = vs[i];
-        reference_at_vertex(ref, sc, v, m + 3 * i, se + 3 * i);
+        reference_at_vertex(ref, sc, v, 1000, m + 3 * i, se + 3 * i);
         const float *nv = sc->normals + 3 * v;
         double rsum[3] = {0, 0, 0};
         for (size_t k = 0; k < texels; k++) {
@@ -569,8 +604,8 @@ int main(int argc, char **argv)
                 printf("  reference noise estimate: |r1 - r2|^2 / (v1 + v2) = %.3f\n", var_ratio);
                 CHECK(var_ratio > 0.75 && var_ratio < 1.33, "the reference's variance is off: ratio %.3f",
                       var_ratio);
-                /* Interreflected vertices get the same limit as the others
-                 * (no allowance), derived: one bounce at a vertex p is
+                /* Interreflected vertices: a limit derived from the method,
+                 * not measured. One bounce at a vertex p is
                  *   E_I(p) = E_S(p) + G(p),  G(p) = 1/pi int_hits rho_q E_S(q) cos dw,
                  * and the bake's G~(p) = 1/S sum over its S rays that hit q of
                  * rho_q E~_S(q), E~_S(q) the shadowed transfer interpolated over
@@ -579,27 +614,37 @@ int main(int argc, char **argv)
                  *     light every point, hit points included, with the order-N
                  *     L_N, and T_q . L = int L_N V_q cos / pi exactly (L_N lies in
                  *     the span T_q was projected on), so the bake's bounce is the
-                 *     reference's bounce under L_N, term by term (the glossy
-                 *     lobe's K_N truncation, applied by both at every bounce, is
-                 *     glossy-interreflected's, not this check's: diffuse only).
-                 * (2) Interpolation at the hit points, E~_S(q) - E_S(q): the
-                 *     shadowed transfer's interpolation across triangles, which
-                 *     the shadowed image check bounds by the image limit.
-                 * (3) Monte Carlo noise: G~ uses the direct term's S stratified
-                 *     rays; a hit ray carries rho_q E~_S(q) <= the escaped ray's
-                 *     light, so its noise is of the direct term's order, and B
+                 *     reference's bounce under L_N term by term (the glossy lobe's
+                 *     K_N, applied by both at every bounce, is glossy-
+                 *     interreflected's; this check is diffuse only).
+                 * (2) Interpolation at the hit points, E~_S(q) - E_S(q): the same
+                 *     interpolation of the same shadowed transfer that the image
+                 *     limit bounds where the camera sees it.
+                 * (3) Noise: G~ uses the direct term's S stratified rays, and B
                  *     counts the bake's noise as error for either policy.
-                 * So at each vertex the relative error of E_I is the convex
-                 * combination w e_S + (1 - w) e_G, w = E_S / E_I, of the direct
-                 * term's (the shadowed vertex check's) and the bounce's (the
-                 * interpolation error the image limit bounds): the larger of
-                 * two quantities each within the limit, and the RMS over the
-                 * vertices likewise (up to weighting vertices by E_I E_S
-                 * instead of E_S^2). Caveat: hit points include surfaces the
-                 * camera does not see, where the image check does not bound
-                 * interpolation; subdivided meshes (meson.build) keep it
-                 * small there too. */
+                 * With e_S = ||dE_S|| / ||E_S|| (the shadowed vertex check, <=
+                 * limit_v) and e_G = ||dG|| / ||G|| (interpolation and noise,
+                 * <= the image limit by (2)), Minkowski's inequality gives
+                 *   e_I = ||dE_S + dG|| / ||E_I|| <= s e_S + g e_G,
+                 *   s = ||E_S|| / ||E_I||, g = ||G|| / ||E_I||  (1 <= s + g <= sqrt 2),
+                 * so the limit is s limit_v + g limit, s and g from the
+                 * reference (bounce_shares). Premise (2) holds only for hit
+                 * points the camera could see: a vertex whose bounce comes from
+                 * hidden surfaces carries their interpolation error unbounded
+                 * (the default scene's thin plate: its underside gathers from
+                 * the floor beneath it, whose triangles interpolate across the
+                 * plate's contact shadow: +3.3% over its 22 vertices at order 3,
+                 * 2026-12-17), and the check sees it through g. This replaces
+                 * a fixed +0.5% that came from measurement. */
                 double lv = limit_v;
+                if (prt_policy_interreflects(policy)) {
+                    double s_share = 1, g_share = 0;
+                    ok = bounce_shares(&f.scene, &env, order, skip, drawn, ref, &s_share, &g_share, &err);
+                    CHECK(ok, "%s", err.message);
+                    lv = s_share * limit_v + g_share * limit;
+                    printf("  interreflected vertex limit: s %.3f x %.4f + g %.3f x %.4f = %.4f\n", s_share,
+                           limit_v, g_share, limit, lv);
+                }
                 /* A least-squares fit moves the vertex values off the
                  * vertices' own transfer on purpose (to fit the triangles'
                  * insides): the vertex check is printed, not checked. */
