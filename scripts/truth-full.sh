@@ -28,11 +28,16 @@ mkdir -p "$dir"
 export PRT_ASSETS="${PRT_ASSETS:-$(cd .. && pwd)/shared/assets}" PRT_VALIDATION=1 PRT_REQUIRE_ASSETS=1
 maps="env/debevec/grace_latlong.hdr env/polyhaven-1k/studio_small_03_1k.hdr"
 teapot=models/newell-teapot/teapot.glb bunny=models/stanford-bunny/bunny.glb
-# size model@L order [policy alone, PRT_TRUTH_POLICY]
+# size model@L order [policy alone, PRT_TRUTH_POLICY, or - for all] [SPP] [VAR=VALUE,... for the harness]
 cases=(
     "96 default@1 5"
     "96 $bunny@1 5"
     "256 $bunny@2 5"
+    # The default scene at order 5 as its claim needs it (README, Accuracy): its
+    # knot's vertex error at S = 4096 is the bake's noise (1.2% at S = 4096, 0.63%
+    # at S = 16384, against a reference of 65536 samples per vertex), and the
+    # studio image needs a reference of up to 16384 spp to resolve 1%.
+    "96 default@1 5 - 2048 PRT_TRUTH_SAMPLES=16384,PRT_TRUTH_VERTEX_SAMPLES=65536"
 )
 [ $only_failing = 1 ] || cases+=(
     "256 $teapot@2 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
@@ -42,10 +47,12 @@ cases=(
 fail=0; summary=""
 for c in "${cases[@]}"; do
     set -- $c
-    name="$(basename "${2%%@*}" .glb)@${2##*@}_o$3_$1${4:+_$4}"
+    policy=${4:-}; [ "$policy" = - ] && policy=
+    extra=${6:-}
+    name="$(basename "${2%%@*}" .glb)@${2##*@}_o$3_$1${policy:+_$policy}${6:+_S$(echo "$extra" | sed -n 's/.*PRT_TRUTH_SAMPLES=\([0-9]*\).*/\1/p')}"
     echo "== $name"
-    PRT_TRUTH_POLICY=${4:-} PRT_TRUTH_SIZE=$1 build/tests/integration/test_prt_truth "$2" "$3" 1024 0.01 0.01 0.01 $maps \
-        > "$dir/$name.log" 2>&1
+    env ${extra//,/ } PRT_TRUTH_POLICY=$policy PRT_TRUTH_SIZE=$1 build/tests/integration/test_prt_truth "$2" "$3" \
+        "${5:-1024}" 0.01 0.01 0.01 $maps > "$dir/$name.log" 2>&1
     rc=$?
     grep -E "order [0-9] |rel RMSE|band-limit|checks" "$dir/$name.log"
     [ $rc = 0 ] && r=OK || { r=FAIL; fail=1; }
