@@ -15,7 +15,7 @@ test('render_cli', executable('test_render_cli', 'test_render_cli.c', dependenci
   env : render_env, suite : ['gpu'], depends : prt_exe, timeout : 120)
 # Goldens (tests/render/goldens/CASE.exr); scripts/update-goldens.sh rewrites them.
 golden_exe = executable('test_render_golden', 'test_render_golden.c', dependencies : test_dep)
-foreach c : ['teapot_unshadowed', 'teapot_shadowed', 'bunny_shadowed', 'cornell_interreflected', 'spot_glossy',
+foreach c : ['teapot_unshadowed', 'teapot_shadowed', 'bunny_shadowed', 'teapot_interreflected', 'spot_glossy',
            'default_interreflected']
   test('render_golden_' + c, golden_exe, args : [c], env : render_env, suite : ['gpu', 'golden'], timeout : 120)
 endforeach

@@ -61,21 +61,25 @@ typedef struct golden_case {
  *   teapot_unshadowed       0.95% (0.95%)     spot_glossy             2.12% (2.15%)
  *   teapot_shadowed         1.00% (1.07%)     default_interreflected  1.15% (1.18%)
  *   bunny_shadowed          1.29% (1.31%)
- *   cornell_interreflected  152% (1.52): known wrong (2026-12-17, issue 21).
- *     Not the back faces: the camera sees back faces of the double-sided
- *     ceiling, left wall and light panel (their normals and winding point
- *     out of the box), and the raster pass shows their own baked back sides
- *     (interreflected stores them; since issue 21 every policy does: the
- *     unshadowed render went from 124% to 7% raw against a 256 spp
- *     reference). What remains is the tessellation: each wall, floor and
- *     ceiling is one quad of 4 vertices, and the floor's and ceiling's
- *     corners lie outside the walls (the floor spans x -5.14..4.57, z to
- *     -4.95; the walls stand at x -5.0 and 4.5, z -4.6), so those vertices
- *     see the open sky and interpolation lights the whole interior, which
- *     the truth leaves dark but for the open front. Raw against a 1024 spp
- *     reference: 152% as baked, 87% / 58% with the walls subdivided 2 / 3
- *     times (prt bake --subdivide). Validation expects it outside the bound
- *     (`known_wrong`); a finer golden mesh would fail it until the note goes. */
+ *   teapot_interreflected   0.94% (1.01%)
+ * The Cornell box (models/cornellbox-suzanne) was a case here,
+ * cornell_interreflected (studio, order 4, S = 128, B = 1), and is not one
+ * the method handles at a golden's cost: its walls, floor and ceiling are
+ * single quads of 4 vertices whose corners lie outside the box (the floor
+ * spans x -5.14..4.57 and z to -4.95, the walls stand at x -5.0 and 4.5 and
+ * z -4.6; the walls reach above the ceiling and the back wall below the
+ * floor), so those vertices see the open sky and interpolation lights the
+ * interior, which the truth leaves dark but for the open front. Against the
+ * truth (2026-12-17, noise-corrected): 152% as baked; 87% / 58% raw with the
+ * walls subdivided 2 / 3 times; with adaptive refinement (threshold 0.02,
+ * 8 rounds, 2928 -> 62-86k vertices) 24% while refinement compared front
+ * sides only (the camera sees the inside of the ceiling and left wall:
+ * their back sides), 10.3% once it compared back sides too (bake_refine.c),
+ * most of what is left near the ceiling (not analysed further; the bake's
+ * noise at S = 128 in the dim interior is part of it), and S = 512 had not
+ * finished after 8 CPU minutes for the one case. teapot_interreflected
+ * replaces it (the spout, handle and lid bounce light onto the body), and
+ * test_render_back_sides covers back sides. */
 #define GOLDEN_TRUTH_BOUND 0.055
 
 static const golden_case cases[] = {
@@ -85,9 +89,8 @@ static const golden_case cases[] = {
      PRT_POLICY_SHADOWED, 4, 128, 0, 0, "0,1,0,60", NULL, GOLDEN_TRUTH_BOUND, NULL},
     {"bunny_shadowed", "models/stanford-bunny/bunny.glb", "env/debevec/stpeters_latlong.hdr",
      PRT_POLICY_SHADOWED, 3, 64, 0, 0, NULL, "1,0,0,-20", GOLDEN_TRUTH_BOUND, NULL},
-    {"cornell_interreflected", "models/cornellbox-suzanne/cornellbox_suzanne.glb",
-     "env/polyhaven-1k/studio_small_03_1k.hdr", PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, NULL, NULL, GOLDEN_TRUTH_BOUND,
-     "4-vertex walls whose corners lie outside the box: vertex interpolation lights the interior"},
+    {"teapot_interreflected", "models/newell-teapot/teapot.glb", "env/polyhaven-1k/venice_sunset_1k.hdr",
+     PRT_POLICY_INTERREFLECTED, 4, 128, 1, 0, "0,1,0,60", NULL, GOLDEN_TRUTH_BOUND, NULL},
     {"spot_glossy", "models/spot/spot.glb", "env/polyhaven-1k/rooitou_park_1k.hdr", PRT_POLICY_SHADOWED, 5,
      128, 0, 1, "0,1,0,-90", NULL, GOLDEN_TRUTH_BOUND, NULL},
     /* The glossy knot (deferred glossy pass) over the Lambertian plate and backdrop. */
