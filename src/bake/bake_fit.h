@@ -37,7 +37,8 @@
  * (one subdivision's samples) and compares each with the mean of its edge's
  * ends: an edge whose midpoint differs by more than `adaptive` times the
  * largest transfer norm of the scene (L2 over the entries of a vertex; per
- * transfer, diffuse and glossy apart), and by more than the bake's
+ * transfer, diffuse and glossy apart, and the back sides of double-sided
+ * materials apart from the fronts), and by more than the bake's
  * Monte Carlo noise of that difference (so that refinement never chases
  * noise: the bake's standard error is an upper estimate, bake.h), is split. A triangle with two or three
  * split edges is split into four at its midpoints, one with one split edge
