@@ -641,7 +641,9 @@ int main(int argc, char **argv)
                     double s_share = 1, g_share = 0;
                     ok = bounce_shares(&f.scene, &env, order, skip, drawn, ref, &s_share, &g_share, &err);
                     CHECK(ok, "%s", err.message);
-                    lv = s_share * limit_v + g_share * limit;
+                    /* s + g >= 1 exactly (||E_I|| <= ||E_S|| + ||G||); the
+                     * estimates' noise must not make the limit stricter. */
+                    lv = fmax(limit_v, s_share * limit_v + g_share * limit);
                     printf("  interreflected vertex limit: s %.3f x %.4f + g %.3f x %.4f = %.4f\n", s_share,
                            limit_v, g_share, limit, lv);
                 }
