@@ -18,13 +18,14 @@
 # noisier than its limit fails as unresolved.
 #
 # Limits: the claim itself, 1% relative RMSE, for every image, policy and
-# order (args 4-5), and 1% at the vertices (arg 6) for every policy,
-# interreflected included: its bounce differs from the reference's only by
-# the shadowed transfer's interpolation at the hit points (bounded by the
-# image limit) and by noise of the direct term's order, with no SH
-# truncation difference per diffuse bounce, so its vertex error is a convex
-# combination of two errors within 1% (derived in test_prt_truth.c, where
-# a measured +0.5% allowance used to be).
+# order (args 4-5), and 1% at the vertices (arg 6). Interreflected vertices
+# get s x 1% + g x 1%, s and g the direct and bounced shares of their values
+# (from the reference, per case; s + g between 1 and 1.41): the bounce
+# differs from the reference's only by the shadowed transfer's
+# interpolation at the hit points (within the image limit) and noise, with
+# no SH truncation difference per diffuse bounce, and Minkowski's inequality
+# adds the two parts (derived in test_prt_truth.c, where a measured +0.5%
+# allowance used to be; default@1 order 3, studio: 1.12% against +0.89%).
 #
 # Measured 2026-12-17 (machine shared, seeds fixed; image rel RMSE, signed,
 # and its 2 sd upper bound, worst policy; the full per-case table is in
