@@ -47,7 +47,8 @@
  * for (each round its share of what is left). An edge with an end inside
  * closed geometry is a candidate too (compared with the value that end
  * carries: the crevice where a part enters another); one whose midpoint is
- * buried is not. A triangle with two or three
+ * buried is not. The back sides of double-sided materials are compared
+ * apart from the fronts (what a back face shows). A triangle with two or three
  * split edges is split into four at its midpoints, one with one split edge
  * is halved (the split-edge rule: an edge is split for both of its
  * triangles, so there are no T-junctions). Edges are matched by position, so

@@ -25,11 +25,14 @@
 # noisier than its limit fails as unresolved.
 #
 # Limits: the claim itself, 1% relative RMSE, for every image, policy and
-# order (args 4-5), and 1% at the vertices (arg 6; interreflected gets 0.5%
-# more there: the bake gathers its bounce from the previous bounce's transfer
-# interpolated at the hit points, bake.h, and the reference does not - an
-# approximation of the method that the image limit still bounds; the 0.5%
-# itself comes from the 0.3-0.7% measured, not from a derivation).
+# order (args 4-5), and 1% at the vertices (arg 6). Interreflected vertices
+# get s x 1% + g x 1%, s and g the direct and bounced shares of their values
+# (from the reference, per case; s + g between 1 and 1.41): the bounce
+# differs from the reference's only by the shadowed transfer's
+# interpolation at the hit points (within the image limit) and noise, with
+# no SH truncation difference per diffuse bounce, and Minkowski's inequality
+# adds the two parts (derived in test_prt_truth.c, where a measured +0.5%
+# allowance used to be; default@1 order 3, studio: 1.12% against +0.89%).
 #
 # Measured 2026-12-17 (machine shared, seeds fixed; image rel RMSE, signed,
 # and its 2 sd upper bound, worst policy; the full per-case table is in
