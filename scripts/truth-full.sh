@@ -34,10 +34,13 @@ cases=(
     "96 $bunny@1 5"
     "256 $bunny@2 5"
     # The default scene at order 5 as its claim needs it (README, Accuracy): its
-    # knot's vertex error at S = 4096 is the bake's noise (1.2% at S = 4096, 0.63%
-    # at S = 16384, against a reference of 65536 samples per vertex), and the
-    # studio image needs a reference of up to 16384 spp to resolve 1%.
-    "96 default@1 5 - 2048 PRT_TRUTH_SAMPLES=16384,PRT_TRUTH_VERTEX_SAMPLES=65536"
+    # knot's vertex error at S = 4096 is the bake's noise (+1.31% at S = 4096,
+    # +0.63% at S = 16384 against a reference of 65536 samples per vertex), and
+    # the studio image needs a reference of up to 16384 spp to resolve 1%. At
+    # one level the images still miss (S = 16384, studio: shadowed +0.91%,
+    # interreflected +1.06%, vertices within their limits; 2026-12-17), so
+    # interpolation: two levels (123k vertices; not run yet, about an hour).
+    "96 default@2 5 - 2048 PRT_TRUTH_SAMPLES=16384,PRT_TRUTH_VERTEX_SAMPLES=65536"
 )
 [ $only_failing = 1 ] || cases+=(
     "256 $teapot@2 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
