@@ -506,7 +506,6 @@ int main(int argc, char **argv)
     bool ok = strcmp(model, "default") == 0 ? prt_scene_build_default(&f.scene, &err)
                                             : prt_scene_load_gltf(prt_test_asset(model), &f.scene, &err);
     ok = ok && prt_scene_subdivide(&f.scene, levels, &err);
-
     CHECK(ok, "%s", err.message);
     /* PRT_TRUTH_SAMPLES overrides S, for the noise diagnosis (README of the test). */
     const char *s_env = getenv("PRT_TRUTH_SAMPLES");
@@ -626,7 +625,8 @@ int main(int argc, char **argv)
                  * limit_v) and e_G = ||dG|| / ||G|| (interpolation and noise,
                  * <= the image limit by (2)), Minkowski's inequality gives
                  *   e_I = ||dE_S + dG|| / ||E_I|| <= s e_S + g e_G,
-                 *   s = ||E_S|| / ||E_I||, g = ||G|| / ||E_I||  (1 <= s + g <= sqrt 2),
+                 *   s = ||E_S|| / ||E_I||, g = ||G|| / ||E_I||  (1 <= s + g, and
+                 *   <= sqrt 2 where E_S and G are non-negative),
                  * so the limit is s limit_v + g limit, s and g from the
                  * reference (bounce_shares). Premise (2) holds only for hit
                  * points the camera could see: a vertex whose bounce comes from
@@ -634,8 +634,9 @@ int main(int argc, char **argv)
                  * (the default scene's thin plate: its underside gathers from
                  * the floor beneath it, whose triangles interpolate across the
                  * plate's contact shadow: +3.3% over its 22 vertices at order 3,
-                 * 2026-12-17), and the check sees it through g. This replaces
-                 * a fixed +0.5% that came from measurement. */
+                 * 2026-12-17): their error goes into e_G, which this check then
+                 * holds to the image limit in the RMS over all the vertices.
+                 * This replaces a fixed +0.5% that came from measurement. */
                 double lv = limit_v;
                 if (prt_policy_interreflects(policy)) {
                     double s_share = 1, g_share = 0;
