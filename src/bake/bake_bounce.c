@@ -35,8 +35,9 @@ PRT_SIMD_CLONES void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_
 }
 
 /* Asks the caches for the corner rows prt_bake_interpolate_exit will read
- * at hit rec: the hits land anywhere on the mesh, so the rows are cold (the
- * interpolation was 5-8% of a glossy interreflected bake, waiting on them). */
+ * at hit rec: the hits land anywhere on the mesh, so the rows are cold. (The
+ * interpolation is 5-8% of a glossy interreflected bake; on the shared
+ * development VM the prefetch gave no gain above the noise.) */
 static void prefetch_exit(const prt_bake_ctx *c, const prt_bake_hit *rec)
 {
     const uint32_t prim = rec->prim & ~PRT_BAKE_BACK_BIT;

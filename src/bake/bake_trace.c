@@ -199,8 +199,9 @@ void prt_bake_hit_batch(prt_bake_ctx *c, const float o[3], int n, const float *x
 /* ---- Pass 0 -------------------------------------------------------------- */
 
 /* The output matrices are written once and read after the bake: streaming
- * stores (no read of the cold line first) halve their memory traffic, which
- * made this copy 2-4% of a glossy bake (perf, bunny order 5). */
+ * stores skip the read of each cold line. This copy stays 3-4% of a glossy
+ * bake on the development VM (perf): what is left are the first-touch page
+ * faults and TLB misses of the output. */
 static inline void store_float(float *dst, float v)
 {
 #if defined(__SSE2__)
