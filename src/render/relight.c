@@ -66,45 +66,57 @@ static uint32_t texel_values(bool half)
     return half ? 8 : 4;
 }
 
-/* Uploads transfer data (item = `rows` rows of nc floats, [item][row][k])
- * into each chunk's own buffer of SoA 16-byte texels (relight.comp): row r's
- * texel q of item i (values V q .. V q + V - 1, V = texel_values, zero past
- * nc) at texel (r KT + q) count + i; float32 bit patterns, or float16 pairs,
- * the even value in the low 16 bits. The halves of a float16 file are
- * exact. */
-static bool upload_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n, const float *src, uint32_t rows,
-                          uint32_t nc, bool half, prt_error *err)
+bool prt_render_upload_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n, prt_render_chunk_fill fill,
+                              const void *user, const char *what, prt_error *err)
 {
-    uint32_t tv = texel_values(half), kt = (nc + tv - 1) / tv;
     size_t max_bytes = 0;
     for (uint32_t q = 0; q < n; q++)
         if (chunks[q].bytes > max_bytes)
             max_bytes = chunks[q].bytes;
     uint32_t *tmp = malloc(max_bytes ? max_bytes : 4);
     if (!tmp)
-        return prt_fail(err, "out of memory staging %zu bytes of transfer data", max_bytes);
+        return prt_fail(err, "out of memory staging %zu bytes of %s", max_bytes, what);
     bool ok = true;
     for (uint32_t q = 0; q < n && ok; q++) {
         prt_render_chunk *c = &chunks[q];
-        memset(tmp, 0, c->bytes); /* float16 pairs are OR-ed in */
-        for (uint32_t i = 0; i < c->count; i++) {
-            const float *s = src + (size_t)(c->first + i) * rows * nc;
-            for (uint32_t r = 0; r < rows; r++)
-                for (uint32_t k = 0; k < tv * kt; k++) {
-                    float x = k < nc ? s[r * nc + k] : 0.0f;
-                    size_t word = (((size_t)r * kt + k / tv) * c->count + i) * 4 + (k % tv) / (tv / 4);
-                    if (half)
-                        tmp[word] |= (uint32_t)prt_float_to_half(x) << (16 * (k % 2));
-                    else
-                        memcpy(&tmp[word], &x, 4);
-                }
-        }
+        memset(tmp, 0, c->bytes);
+        fill(user, c, tmp);
         ok = prt_gpu_buffer_create(gpu, c->bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, PRT_GPU_DEVICE,
                                    &c->transfer, err) &&
              prt_gpu_buffer_upload(gpu, &c->transfer, 0, tmp, c->bytes, err);
     }
     free(tmp);
     return ok;
+}
+
+/* Transfer data: item = `rows` rows of nc floats, [item][row][k]. */
+typedef struct transfer_rows {
+    const float *src;
+    uint32_t rows, nc;
+    bool half;
+} transfer_rows;
+
+/* One chunk of transfer_rows as SoA 16-byte texels (relight.comp): row r's
+ * texel q of item i (values V q .. V q + V - 1, V = texel_values, zero past
+ * nc) at texel (r KT + q) count + i; float32 bit patterns, or float16 pairs,
+ * the even value in the low 16 bits (OR-ed into the zeroed words). The
+ * halves of a float16 file are exact. */
+static void fill_transfer_rows(const void *user, const prt_render_chunk *c, uint32_t *tmp)
+{
+    const transfer_rows *t = user;
+    const uint32_t tv = texel_values(t->half), kt = (t->nc + tv - 1) / tv, nc = t->nc;
+    for (uint32_t i = 0; i < c->count; i++) {
+        const float *s = t->src + (size_t)(c->first + i) * t->rows * nc;
+        for (uint32_t r = 0; r < t->rows; r++)
+            for (uint32_t k = 0; k < tv * kt; k++) {
+                float x = k < nc ? s[r * nc + k] : 0.0f;
+                size_t word = (((size_t)r * kt + k / tv) * c->count + i) * 4 + (k % tv) / (tv / 4);
+                if (t->half)
+                    tmp[word] |= (uint32_t)prt_float_to_half(x) << (16 * (k % 2));
+                else
+                    memcpy(&tmp[word], &x, 4);
+            }
+    }
 }
 
 /* Zero-fills a buffer once (the glossy output, until the first relight). */
@@ -159,8 +171,9 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
     ok = ok &&
          prt_render_plan_chunks(rows, ditem, 16, max_binding, align, &rl->diffuse_chunks, &r->diffuse_chunk_count,
                                 "diffuse", err) &&
-         upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, diffuse, (uint32_t)t->channels,
-                       (uint32_t)nc, r->half, err);
+         prt_render_upload_chunks(r->gpu, rl->diffuse_chunks, r->diffuse_chunk_count, fill_transfer_rows,
+                                  &(transfer_rows){diffuse, (uint32_t)t->channels, (uint32_t)nc, r->half},
+                                  "transfer data", err);
     free(merged);
     const uint32_t gitems = gc ? gc->clusters * (gc->pca + 1) : t->glossy_count + r->back_glossy_offset;
     if (!ok || !prt_render_plan_chunks(gitems, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
@@ -188,8 +201,9 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
         gsrc = gmerged;
     }
     r->transfer_bytes = ditem * rows + gitem * gitems;
-    ok = upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, gsrc, (uint32_t)(t->channels * nc),
-                       (uint32_t)nc, r->half, err);
+    ok = prt_render_upload_chunks(r->gpu, rl->glossy_chunks, r->glossy_chunk_count, fill_transfer_rows,
+                                  &(transfer_rows){gsrc, (uint32_t)(t->channels * nc), (uint32_t)nc, r->half},
+                                  "transfer data", err);
     free(gmerged);
     free(expanded);
     if (!ok)

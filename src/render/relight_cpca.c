@@ -9,7 +9,6 @@
  * and 4 + 4 P bytes read per item instead of N^4 values. */
 #include "render/renderer_internal.h"
 
-#include <stdlib.h>
 #include <string.h>
 
 #include "relight_combine.comp.h"
@@ -20,39 +19,23 @@ static uint32_t record_texels(uint32_t pca)
     return (pca + 4) / 4;
 }
 
-/* Each chunk's records into its own texel buffer, SoA by texel: word j of
- * item i at ((j / 4) count + i) 4 + j % 4; word 0 the cluster id, words
- * 1 .. P the weights' float32 bits, zero past them. */
-static bool upload_records(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n, const prt_cpca *c, prt_error *err)
+/* One chunk's records, SoA by texel: word j of item i at
+ * ((j / 4) count + i) 4 + j % 4; word 0 the cluster id, words 1 .. P the
+ * weights' float32 bits, zero past them. */
+static void fill_records(const void *user, const prt_render_chunk *ch, uint32_t *tmp)
 {
-    size_t max_bytes = 0;
-    for (uint32_t q = 0; q < n; q++)
-        if (chunks[q].bytes > max_bytes)
-            max_bytes = chunks[q].bytes;
-    uint32_t *tmp = malloc(max_bytes ? max_bytes : 4);
-    if (!tmp)
-        return prt_fail(err, "out of memory staging %zu bytes of compressed transfer", max_bytes);
-    bool ok = true;
-    for (uint32_t q = 0; q < n && ok; q++) {
-        prt_render_chunk *ch = &chunks[q];
-        memset(tmp, 0, ch->bytes);
-        for (uint32_t i = 0; i < ch->count; i++) {
-            uint32_t item = ch->first + i;
-            for (uint32_t j = 0; j <= c->pca; j++) {
-                uint32_t word;
-                if (j == 0)
-                    word = c->cluster[item];
-                else
-                    memcpy(&word, &c->weights[(size_t)item * c->pca + j - 1], 4);
-                tmp[((size_t)(j / 4) * ch->count + i) * 4 + j % 4] = word;
-            }
+    const prt_cpca *c = user;
+    for (uint32_t i = 0; i < ch->count; i++) {
+        uint32_t item = ch->first + i;
+        for (uint32_t j = 0; j <= c->pca; j++) {
+            uint32_t word;
+            if (j == 0)
+                word = c->cluster[item];
+            else
+                memcpy(&word, &c->weights[(size_t)item * c->pca + j - 1], 4);
+            tmp[((size_t)(j / 4) * ch->count + i) * 4 + j % 4] = word;
         }
-        ok = prt_gpu_buffer_create(gpu, ch->bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, PRT_GPU_DEVICE,
-                                   &ch->transfer, err) &&
-             prt_gpu_buffer_upload(gpu, &ch->transfer, 0, tmp, ch->bytes, err);
     }
-    free(tmp);
-    return ok;
 }
 
 bool prt_render_combine_upload(prt_renderer *r, prt_render_combine *cb, const prt_cpca *c, uint32_t stride,
@@ -73,7 +56,7 @@ bool prt_render_combine_upload(prt_renderer *r, prt_render_combine *cb, const pr
     uint64_t record = 16ull * record_texels(c->pca);
     if (!prt_render_plan_chunks(c->items, record, 16ull * stride, max_binding, align, &cb->chunks, &cb->chunk_count,
                                 what, err) ||
-        !upload_records(r->gpu, cb->chunks, cb->chunk_count, c, err) ||
+        !prt_render_upload_chunks(r->gpu, cb->chunks, cb->chunk_count, fill_records, c, "compressed transfer", err) ||
         !prt_render_device_buffer(r, basis_bytes, &cb->basis_out, "compressed relight's first stage", err))
         return false;
     r->transfer_bytes += record * c->items;

@@ -123,6 +123,12 @@ bool prt_render_plan_chunks(uint32_t items, uint64_t item_bytes, uint64_t out_by
                             uint64_t align, prt_render_chunk **out, uint32_t *count, const char *what,
                             prt_error *err);
 void prt_render_destroy_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n);
+/* Each chunk's own device texel buffer of chunk->bytes: fill writes the
+ * chunk's words into a zeroed staging array, which is then uploaded; what
+ * names the data in an out-of-memory message. */
+typedef void (*prt_render_chunk_fill)(const void *user, const prt_render_chunk *chunk, uint32_t *words);
+bool prt_render_upload_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n, prt_render_chunk_fill fill,
+                              const void *user, const char *what, prt_error *err);
 
 /* relight_cpca.c */
 /* The second stage of compressed array c (stride vec4s per output item):
