@@ -158,20 +158,20 @@ static void file_round_trip(prt_file *f)
     remove(path);
 }
 
-/* Renders from (0, 0, z) and checks every covered pixel against the range
- * of the side's values over the vertices. */
-static void render_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, const double *coeffs, double z,
-                        const double lo[3], const double hi[3])
+/* Renders f's first transfer at 48 x 48 from (0.1, 0.2, z) toward the
+ * origin; *back_count and *back_glossy_offset are the renderer's. */
+static bool render_from(prt_gpu *gpu, const prt_file *f, const prt_image *env, const double *coeffs, double z,
+                        prt_image *img, uint32_t *back_count, uint32_t *back_glossy_offset)
 {
     prt_renderer r = {0};
     prt_offscreen off = {0};
     prt_render_params rp = {.policy = f->transfers[0].policy};
     prt_error err;
-    prt_image img = {0};
     bool ok = prt_renderer_create(&r, gpu, f, &rp, &err) && prt_renderer_set_env_map(&r, env, &err) &&
               prt_offscreen_create(&r, 48, 48, &off, &err);
     if (ok) {
-        CHECK(r.back_count == f->transfers[0].back_count, "renderer: %u back sides", r.back_count);
+        *back_count = r.back_count;
+        *back_glossy_offset = r.back_glossy_offset;
         prt_render_view view;
         prt_render_view_default(&r, 48, 48, &view);
         view.env_coeffs = coeffs;
@@ -181,9 +181,24 @@ static void render_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, c
         for (int i = 0; i < 3; i++)
             view.camera.target[i] = 0;
         prt_camera_update(&view.camera);
-        ok = prt_offscreen_render(&r, &off, &view, &img, &err);
+        ok = prt_offscreen_render(&r, &off, &view, img, &err);
     }
     CHECK(ok, "render: %s", err.message);
+    prt_offscreen_destroy(&r, &off);
+    prt_renderer_destroy(&r);
+    return ok;
+}
+
+/* Renders from (0, 0, z) and checks every covered pixel against the range
+ * of the side's values over the vertices. */
+static void render_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, const double *coeffs, double z,
+                        const double lo[3], const double hi[3])
+{
+    prt_image img = {0};
+    uint32_t backs = 0, glossy_offset = 0;
+    bool ok = render_from(gpu, f, env, coeffs, z, &img, &backs, &glossy_offset);
+    if (ok)
+        CHECK(backs == f->transfers[0].back_count, "renderer: %u back sides", backs);
     long covered = 0, outside = 0;
     for (int i = 0; ok && i < img.width * img.height; i++) {
         const float *px = img.pixels + 4 * (size_t)i;
@@ -200,37 +215,19 @@ static void render_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, c
     CHECK(covered > 500 && outside == 0, "seen from z = %g: %ld of %ld covered pixels outside the side's range", z,
           outside, covered);
     prt_image_free(&img);
-    prt_offscreen_destroy(&r, &off);
-    prt_renderer_destroy(&r);
 }
 
 /* Every covered pixel of a render from (0.1, 0.2, z) equals want. */
 static void render_glossy_side(prt_gpu *gpu, const prt_file *f, const prt_image *env, double z, double want)
 {
-    prt_renderer r = {0};
-    prt_offscreen off = {0};
-    prt_render_params rp = {.policy = PRT_POLICY_GLOSSY_INTERREFLECTED};
-    prt_error err;
     prt_image img = {0};
     double coeffs[3 * N2] = {0};
     for (int c = 0; c < 3; c++)
         coeffs[c] = 1.0 * sqrt(4 * M_PI); /* L_00 of a constant sky of 1 */
-    bool ok = prt_renderer_create(&r, gpu, f, &rp, &err) && prt_renderer_set_env_map(&r, env, &err) &&
-              prt_offscreen_create(&r, 48, 48, &off, &err);
-    if (ok) {
-        CHECK(r.back_glossy_offset == f->transfers[0].glossy_count, "back glossy offset %u", r.back_glossy_offset);
-        prt_render_view view;
-        prt_render_view_default(&r, 48, 48, &view);
-        view.env_coeffs = coeffs;
-        view.camera.pos[0] = 0.1;
-        view.camera.pos[1] = 0.2;
-        view.camera.pos[2] = z;
-        for (int i = 0; i < 3; i++)
-            view.camera.target[i] = 0;
-        prt_camera_update(&view.camera);
-        ok = prt_offscreen_render(&r, &off, &view, &img, &err);
-    }
-    CHECK(ok, "render: %s", err.message);
+    uint32_t backs = 0, glossy_offset = 0;
+    bool ok = render_from(gpu, f, env, coeffs, z, &img, &backs, &glossy_offset);
+    if (ok)
+        CHECK(glossy_offset == f->transfers[0].glossy_count, "back glossy offset %u", glossy_offset);
     long covered = 0, off_by = 0;
     for (int i = 0; ok && i < img.width * img.height; i++) {
         const float *px = img.pixels + 4 * (size_t)i;
@@ -244,8 +241,6 @@ static void render_glossy_side(prt_gpu *gpu, const prt_file *f, const prt_image 
     CHECK(covered > 500 && off_by == 0, "glossy, seen from z = %g: %ld values of %ld pixels off", z, off_by,
           covered);
     prt_image_free(&img);
-    prt_offscreen_destroy(&r, &off);
-    prt_renderer_destroy(&r);
 }
 
 static void glossy_back_faces(prt_gpu *gpu)
