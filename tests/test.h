@@ -73,6 +73,21 @@ static inline const char *prt_test_asset(const char *relative)
     return out;
 }
 
+/* A case's input: under the project's data/ (from PRT_SOURCE_ROOT, set by
+ * meson) for paths that start with "data/", else a shared asset
+ * (prt_test_asset: exits 77 where ../shared is absent). */
+static inline const char *prt_test_case_file(const char *path)
+{
+    static char buf[8][4096];
+    static int next;
+    if (strncmp(path, "data/", 5) != 0)
+        return prt_test_asset(path);
+    const char *root = getenv("PRT_SOURCE_ROOT");
+    char *out = buf[next++ % 8];
+    snprintf(out, sizeof buf[0], "%s/%s", root ? root : ".", path);
+    return out;
+}
+
 /* A scratch directory for outputs (PRT_TEST_TMP, set by meson to the build dir). */
 static inline const char *prt_test_tmp(const char *name)
 {

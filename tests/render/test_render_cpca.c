@@ -38,18 +38,6 @@ static const cpca_case cases[] = {
     {"default_exact", "data/default.glb", "data/sky.exr", 3, 64, 0, 0, 0, 1e-5},
 };
 
-static const char *case_file(const char *path)
-{
-    static char buf[2][4096];
-    static int next;
-    if (strncmp(path, "data/", 5) != 0)
-        return prt_test_asset(path);
-    const char *root = getenv("PRT_SOURCE_ROOT");
-    char *out = buf[next++ & 1];
-    snprintf(out, sizeof buf[0], "%s/%s", root ? root : ".", path);
-    return out;
-}
-
 static bool render(prt_gpu *gpu, const prt_file *f, const prt_image *env, int order, prt_image *img, prt_error *err)
 {
     prt_renderer r;
@@ -75,7 +63,7 @@ static bool render(prt_gpu *gpu, const prt_file *f, const prt_image *env, int or
 
 static void run_case(prt_gpu *gpu, const cpca_case *c)
 {
-    const char *model = case_file(c->model), *env_path = case_file(c->env);
+    const char *model = prt_test_case_file(c->model), *env_path = prt_test_case_file(c->env);
     prt_error err;
     prt_file f = {0};
     prt_image env = {0}, plain = {0}, packed = {0};
@@ -148,8 +136,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: test_render_cpca CASE\n");
         return 1;
     }
-    case_file(c->model); /* assets before the first check */
-    case_file(c->env);
+    prt_test_case_file(c->model); /* assets before the first check */
+    prt_test_case_file(c->env);
     prt_gpu gpu;
     prt_test_gpu_open(&gpu);
     run_case(&gpu, c);

@@ -100,18 +100,6 @@ static const golden_case cases[] = {
 
 /* A case's file: the project's data/ (from PRT_SOURCE_ROOT) or a shared
  * asset (exits 77 where ../shared is absent). */
-static const char *case_file(const char *path)
-{
-    static char buf[2][4096];
-    static int next;
-    if (strncmp(path, "data/", 5) != 0)
-        return prt_test_asset(path);
-    const char *root = getenv("PRT_SOURCE_ROOT");
-    char *out = buf[next++ & 1];
-    snprintf(out, sizeof buf[0], "%s/%s", root ? root : ".", path);
-    return out;
-}
-
 static void make_glossy(prt_scene *s)
 {
     for (uint32_t m = 0; m < s->material_count; m++) {
@@ -247,7 +235,7 @@ static void validate(const golden_case *c, const prt_scene *scene, const prt_ima
 
 static void run_case(prt_gpu *gpu, const golden_case *c)
 {
-    const char *model = case_file(c->model), *env_path = case_file(c->env);
+    const char *model = prt_test_case_file(c->model), *env_path = prt_test_case_file(c->env);
     prt_error err;
     prt_file f = {0};
     prt_image env = {0}, img = {0};
@@ -309,8 +297,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "unknown case %s\n", argv[1]);
         return 1;
     }
-    case_file(c->model); /* skip before opening a device when assets are absent */
-    case_file(c->env);
+    prt_test_case_file(c->model); /* skip before opening a device when assets are absent */
+    prt_test_case_file(c->env);
     prt_gpu gpu;
     prt_test_gpu_open(&gpu);
     run_case(&gpu, c);
