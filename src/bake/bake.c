@@ -77,6 +77,7 @@ static void ctx_free(prt_bake_ctx *c)
     free(c->var.glossy);
     free(c->var.out);
     free(c->bare.rays);
+    free(c->known);
 }
 
 /* Validates the scene and params, builds the Embree scene, every bake
@@ -250,8 +251,9 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
         snprintf(stage, sizeof stage, "%sbounce %d/%d", glossy ? "glossy " : "", b, c->bounces);
         c->progress.stage = stage;
         c->pass.final_bounce = b == c->bounces;
+        c->pass.bounce = b;
         prt_bake_run_pass(c, PRT_BAKE_PASS_BOUNCE, chunks, units, bounce_w * PRT_BAKE_CHUNK);
-        if (!prt_bake_fill_buried_rows(c, c->t_cur, 3 * n2, NULL, true))
+        if (!prt_bake_fill_buried_rows(c, c->t_cur, 3 * n2, NULL, true) || !prt_bake_record_bounce(c, b))
             return false;
         if (glossy && !prt_bake_fill_buried_rows(c, c->g_cur, 3 * n2 * n2p, c->point_glossy, true))
             return false;
@@ -373,6 +375,8 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
             goto oom;
     }
 
+    if (!prt_bake_reuse_init(c, err))
+        goto done;
     if (!prt_bake_variance_init(c))
         goto oom;
 
@@ -430,9 +434,13 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         stats->buried_points = c->buried.count;
         stats->buried_moved = c->buried.moved_count;
         stats->loose_vertices = c->loose;
+        for (uint32_t q = 0; c->known && q < c->P; q++)
+            stats->reused_points += c->known[q] >= 0;
     }
     if (params->buried)
         memcpy(params->buried, c->buried.state, c->V); /* 0, 1 filled, 2 moved */
+    if (!prt_bake_record_finish(c))
+        goto oom;
     ok = true;
     goto done;
 oom:
@@ -440,9 +448,11 @@ oom:
 done:
     ctx_free(c);
     free(c);
-    if (!ok)
+    if (!ok) {
         for (int i = 0; i < nout; i++)
             prt_transfer_free(&out[i]);
+        prt_bake_record_free(params->record);
+    }
     return ok;
 }
 

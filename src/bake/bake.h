@@ -107,6 +107,41 @@ typedef struct prt_bake_progress {
     const char *stage;      /* "trace", "bounce 2/3", "error estimate" */
 } prt_bake_progress;
 
+/* Reuse (the fitted bake's refinement rounds, bake_fitted.c): a bake may
+ * take some of its points from an earlier bake of the same scene surface
+ * and parameters instead of tracing them: a point of this bake with the
+ * same position, normal and material as an earlier one (the refined mesh
+ * keeps the earlier sample mesh's vertices and midpoints, bit for bit)
+ * gets the earlier bake's rows for every policy, its buried state and,
+ * for the bounces of the other points, its interreflected transfer after
+ * each bounce. Those rows were baked in the earlier mesh: ray offsets
+ * towards its triangles, rays from the hash of its index, and the bounces
+ * gathered over its vertices; an estimate of the same transfer, not the
+ * bits a full bake of this mesh gives. Not with glossy-interreflected
+ * (its chain's matrices per bounce are not recorded). */
+typedef struct prt_bake_record {
+    uint32_t policies;      /* the bake's policy bits (0 resolved to shadowed) */
+    int order, samples, bounces;
+    uint32_t vertex_count, point_count;
+    uint8_t *state;         /* point_count: 0, 1 buried and filled, 2 buried and moved */
+    int32_t *back_point;    /* vertex_count: the back side's point or -1 */
+    float *shadowed;        /* point_count x N^2 shadowed rows (with interreflection, or
+                               shadowed with back sides), else NULL */
+    float *bounce;          /* (bounces - 1) x point_count x 3 N^2: interreflected transfer
+                               after bounce 1 .. bounces - 1, or NULL */
+    float *moved;           /* point_count x 6: a moved point's ray origin (re-centred on
+                               center) and normal, where the error estimate traces it */
+    float center[3];
+} prt_bake_record;
+
+typedef struct prt_bake_reuse {
+    const prt_bake_record *record;  /* the earlier bake's */
+    const prt_transfer *t;          /* its outputs (prt_bake's out) */
+    const int32_t *from;            /* per vertex of this bake: the earlier vertex it is, or -1 */
+} prt_bake_reuse;
+
+void prt_bake_record_free(prt_bake_record *r);
+
 /* Zero means "default" everywhere. */
 typedef struct prt_bake_params {
     uint32_t policies;      /* PRT_BAKE_POLICY_BIT per transfer; 0 = shadowed */
@@ -120,6 +155,9 @@ typedef struct prt_bake_params {
     void *progress_user;
     uint8_t *buried;        /* optional output, vertex_count entries: 0, or the front
                                side was buried: 1 filled from neighbours, 2 moved */
+    const prt_bake_reuse *reuse; /* optional: points taken from an earlier bake (above) */
+    prt_bake_record *record; /* optional output: what a later bake needs to reuse this one's
+                                points (prt_bake_record_free) */
 } prt_bake_params;
 
 typedef struct prt_bake_stats {
@@ -135,6 +173,7 @@ typedef struct prt_bake_stats {
     uint32_t buried_points; /* bake points found inside closed geometry */
     uint32_t buried_moved;  /* of those, baked at the nearest visible point of an edge instead */
     uint32_t loose_vertices; /* vertices of no triangle: not baked, zero transfer */
+    uint32_t reused_points; /* bake points taken from an earlier bake (params.reuse), not traced */
 } prt_bake_stats;
 
 /* Number of transfers prt_bake fills for these params (bits set, >= 1). */

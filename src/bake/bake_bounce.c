@@ -120,6 +120,10 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
             tc[ch * n2 + i] = tsh[i];
     if (!c->active[p])
         return;
+    if (prt_bake_known(c, p) >= 0) { /* an earlier bake's point: its transfer after this bounce */
+        prt_bake_reuse_bounce(c, p, c->pass.bounce, tc);
+        return;
+    }
     prt_bake_frame f;
     prt_bake_point_frame(c, p, &f);
     int32_t g = p < c->V ? c->glossy_slot[p] : -1;

@@ -55,9 +55,14 @@ void prt_bake_probe_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
     (void)ts;
     uint32_t first = chunk * PRT_BAKE_CHUNK;
     uint32_t end = first + PRT_BAKE_CHUNK < c->P ? first + PRT_BAKE_CHUNK : c->P;
-    for (uint32_t p = first; p < end; p++)
-        c->buried.state[p] = c->active[p] &&
-                             probe_buried(c, c->origin + 3 * (size_t)p, c->normal + 3 * (size_t)p, p, true);
+    for (uint32_t p = first; p < end; p++) {
+        const int32_t q = prt_bake_known(c, p);
+        if (q >= 0) /* an earlier bake's point: its state as found there */
+            c->buried.state[p] = c->reuse->record->state[q];
+        else
+            c->buried.state[p] = c->active[p] &&
+                                 probe_buried(c, c->origin + 3 * (size_t)p, c->normal + 3 * (size_t)p, p, true);
+    }
 }
 
 /* Searches the edges from buried point p to its visible neighbours for the
@@ -118,7 +123,7 @@ void prt_bake_move_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
 {
     (void)ts;
     uint32_t first = chunk * c->pass.per_chunk;
-    uint32_t end = first + c->pass.per_chunk < c->buried.count ? first + c->pass.per_chunk : c->buried.count;
+    uint32_t end = first + c->pass.per_chunk < c->buried.listed ? first + c->pass.per_chunk : c->buried.listed;
     for (uint32_t i = first; i < end; i++)
         move_point(c, c->buried.list[i], c->buried.moved + 7 * (size_t)i);
 }
@@ -141,25 +146,34 @@ bool prt_bake_find_buried(prt_bake_ctx *c, double *units)
     if (!prt_bake_rings_build(&c->buried.rings, c->scene))
         return false;
     /* A vertex of no triangle is no part of any surface: nothing to move or fill. */
+    /* Points known from an earlier bake keep their state (2: moved there,
+     * its rows trusted) and are not moved again: only the others are listed. */
     for (uint32_t p = 0; p < c->P; p++) {
         uint32_t v = c->point_vertex[p];
-        c->buried.state[p] &= c->buried.rings.start[v + 1] > c->buried.rings.start[v];
-        c->buried.count += c->buried.state[p];
+        if (c->buried.rings.start[v + 1] == c->buried.rings.start[v])
+            c->buried.state[p] = 0;
+        if (!c->buried.state[p])
+            continue;
+        c->buried.count++;
+        if (prt_bake_known(c, p) >= 0)
+            c->buried.moved_count += c->buried.state[p] == 2;
+        else
+            c->buried.listed++;
     }
-    if (!c->buried.count)
+    if (!c->buried.listed)
         return true;
-    c->buried.list = malloc(sizeof(uint32_t) * c->buried.count);
-    c->buried.moved = malloc(sizeof(float) * 7 * c->buried.count);
+    c->buried.list = malloc(sizeof(uint32_t) * c->buried.listed);
+    c->buried.moved = malloc(sizeof(float) * 7 * c->buried.listed);
     if (!c->buried.list || !c->buried.moved)
         return false;
     for (uint32_t p = 0, i = 0; p < c->P; p++)
-        if (c->buried.state[p])
+        if (c->buried.state[p] && prt_bake_known(c, p) < 0)
             c->buried.list[i++] = p;
     c->progress.stage = "move buried";
     c->pass.per_chunk = 1;
-    prt_bake_run_pass(c, PRT_BAKE_PASS_MOVE, c->buried.count, units, 0);
+    prt_bake_run_pass(c, PRT_BAKE_PASS_MOVE, c->buried.listed, units, 0);
     c->progress.stage = stage;
-    for (uint32_t i = 0; i < c->buried.count; i++) {
+    for (uint32_t i = 0; i < c->buried.listed; i++) {
         float *m = c->buried.moved + 7 * (size_t)i;
         uint32_t p = c->buried.list[i];
         if (!(m[6] > 0))
@@ -185,7 +199,7 @@ static int by_point(const void *a, const void *b)
 
 const float *prt_bake_buried_home(const prt_bake_ctx *c, uint32_t p)
 {
-    const uint32_t *at = bsearch(&p, c->buried.list, c->buried.count, sizeof p, by_point);
+    const uint32_t *at = bsearch(&p, c->buried.list, c->buried.listed, sizeof p, by_point);
     return c->buried.moved + 7 * (size_t)(at - c->buried.list);
 }
 

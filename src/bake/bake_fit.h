@@ -84,6 +84,7 @@ typedef struct prt_bake_fit_params {
     float adaptive;        /* refinement threshold, relative; 0 = no refinement */
     int max_depth;         /* refinement rounds at most; 0 = default */
     float vertex_budget;   /* refinement: at most this many times the input vertices (>= 1); 0 = no cap */
+    bool no_reuse;         /* refinement: trace every round's points afresh (to compare; default reuses) */
 } prt_bake_fit_params;
 
 typedef struct prt_bake_fit_stats {
@@ -91,6 +92,7 @@ typedef struct prt_bake_fit_stats {
     uint32_t added_vertices;   /* by refinement */
     int depth;                 /* refinement rounds that split something */
     uint32_t sample_points;    /* vertices of the last bake (samples included) */
+    uint64_t traced_points;    /* bake points traced over all rounds (reused ones not counted) */
     int cg_iterations;         /* most over all right-hand sides */
     double cg_residual;        /* largest relative residual left */
     double fit_seconds;        /* assembly and solves */

@@ -83,6 +83,77 @@ static void samples_free(prt_fit_samples *s)
     memset(s, 0, sizeof *s);
 }
 
+/* ---- Reuse of the previous round's points --------------------------------- */
+
+/* A sample vertex's identity for reuse: what its bake depends on of the
+ * vertex itself (position, normal, material), bit for bit. The refined
+ * mesh's vertices and its samples' midpoints are computed as the previous
+ * samples' were (0.5 (a + b), the normal normalised), so a point met again
+ * has the same bits. */
+static void vertex_key(const prt_scene *m, uint32_t v, uint32_t key[7])
+{
+    memcpy(key, m->positions + 3 * (size_t)v, sizeof(float) * 3);
+    memcpy(key + 3, m->normals + 3 * (size_t)v, sizeof(float) * 3);
+    key[6] = m->vertex_material ? m->vertex_material[v] : 0;
+}
+
+static uint64_t key_hash(const uint32_t key[7])
+{
+    uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int k = 0; k < 7; k++) {
+        h ^= key[k];
+        h *= 0xBF58476D1CE4E5B9ull;
+        h ^= h >> 31;
+    }
+    return h;
+}
+
+/* from[v] = the vertex of prev (the previous round's sample mesh) with v's
+ * key, or -1: open addressing over prev's vertices (the first of equal
+ * keys wins: a seam's copies that differ in uv only). NULL when out of
+ * memory. */
+static int32_t *match_points(const prt_scene *prev, const prt_scene *mesh)
+{
+    uint64_t size = 16;
+    while (size < 2 * (uint64_t)prev->vertex_count)
+        size *= 2;
+    int32_t *table = malloc(sizeof(int32_t) * size);
+    int32_t *from = malloc(sizeof(int32_t) * (mesh->vertex_count ? mesh->vertex_count : 1));
+    if (!table || !from) {
+        free(table);
+        free(from);
+        return NULL;
+    }
+    for (uint64_t i = 0; i < size; i++)
+        table[i] = -1;
+    uint32_t key[7], other[7];
+    for (uint32_t v = 0; v < prev->vertex_count; v++) {
+        vertex_key(prev, v, key);
+        for (uint64_t i = key_hash(key) & (size - 1);; i = (i + 1) & (size - 1)) {
+            if (table[i] < 0) {
+                table[i] = (int32_t)v;
+                break;
+            }
+            vertex_key(prev, (uint32_t)table[i], other);
+            if (memcmp(key, other, sizeof key) == 0)
+                break;
+        }
+    }
+    for (uint32_t v = 0; v < mesh->vertex_count; v++) {
+        vertex_key(mesh, v, key);
+        from[v] = -1;
+        for (uint64_t i = key_hash(key) & (size - 1); table[i] >= 0; i = (i + 1) & (size - 1)) {
+            vertex_key(prev, (uint32_t)table[i], other);
+            if (memcmp(key, other, sizeof key) == 0) {
+                from[v] = table[i];
+                break;
+            }
+        }
+    }
+    free(table);
+    return from;
+}
+
 static void add_stats(prt_bake_stats *sum, const prt_bake_stats *st)
 {
     sum->rays += st->rays;
@@ -98,9 +169,14 @@ static void add_stats(prt_bake_stats *sum, const prt_bake_stats *st)
     sum->loose_vertices = st->loose_vertices;
 }
 
-/* Bakes mesh subdivided `levels` times into s. */
-static bool bake_samples(const prt_scene *mesh, int levels, const prt_bake_params *params, fit_progress *prog,
-                         prt_fit_samples *s, prt_bake_stats *sum, prt_error *err)
+/* Bakes mesh subdivided `levels` times into s, round `round` of the fit.
+ * With prev (the previous round's samples and their record), the points
+ * met there are taken from it, not traced again; rec (may be NULL) gets
+ * this bake's record for the next round. *traced: the points traced. */
+static bool bake_samples(const prt_scene *mesh, int levels, int round, const prt_bake_params *params,
+                         fit_progress *prog, const prt_fit_samples *prev, const prt_bake_record *prev_rec,
+                         prt_bake_record *rec, prt_fit_samples *s, prt_bake_stats *sum, uint64_t *traced,
+                         prt_error *err)
 {
     memset(s, 0, sizeof *s);
     s->levels = levels;
@@ -111,15 +187,32 @@ static bool bake_samples(const prt_scene *mesh, int levels, const prt_bake_param
         return prt_fail(err, "bake: out of memory");
     prt_bake_params p = *params;
     p.buried = s->buried;
+    /* Each round's rays from its own hash of (seed, point index): a point
+     * kept from an earlier round never shares its rays with a new one of
+     * the same index. Round 0 keeps the seed (the unrefined bake's rays). */
+    p.seed = params->seed ^ (0x9E3779B9u * (uint32_t)round);
     if (params->progress) {
         p.progress = forward_progress;
         p.progress_user = prog;
     }
+    prt_bake_reuse reuse = {0};
+    if (prev && prev_rec) {
+        reuse.record = prev_rec;
+        reuse.t = prev->t;
+        reuse.from = match_points(&prev->mesh, &s->mesh);
+        if (!reuse.from)
+            return prt_fail(err, "bake: out of memory");
+        p.reuse = &reuse;
+    }
+    p.record = rec;
     prt_bake_stats st;
-    if (!prt_bake(&s->mesh, &p, s->t, &st, err))
+    bool ok = prt_bake(&s->mesh, &p, s->t, &st, err);
+    free((void *)reuse.from);
+    if (!ok)
         return false;
     s->count = prt_bake_policy_count(params);
     add_stats(sum, &st);
+    *traced += st.bake_points - st.reused_points;
     return true;
 }
 
@@ -171,7 +264,7 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         prt_bake_params p = *params;
         p.buried = fstats->buried;
         ok = prt_bake(scene, &p, out, stats, err);
-        fstats->sample_points = scene->vertex_count;
+        fstats->sample_points = fstats->traced_points = scene->vertex_count;
         if (!ok) {
             free(fstats->buried);
             fstats->buried = NULL;
@@ -180,7 +273,12 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
     }
 
     prt_scene mesh = {0};
-    prt_fit_samples sm = {0};
+    prt_fit_samples sm = {0}, prev = {0};
+    prt_bake_record rec = {0}, prev_rec = {0};
+    /* Reuse of each round's points in the next (not for glossy-interreflected,
+     * bake.h "Reuse"); off on request (to compare). */
+    const bool reuse = depth_max > 0 && !fit->no_reuse &&
+                       !(params->policies & PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED));
     bool ok = prt_fit_mesh_clone(&mesh, scene, err);
     fit_progress prog = {.outer = params};
     char prefix[48] = "";
@@ -196,10 +294,14 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         prog.prefix = prefix;
         prog.base = round / rounds;
         prog.span = last ? 1 - prog.base : 1 / rounds;
-        if (!bake_samples(&mesh, lv, params, &prog, &sm, &sum, err)) {
+        const bool have_prev = round > 0 && reuse;
+        if (!bake_samples(&mesh, lv, round, params, &prog, have_prev ? &prev : NULL, have_prev ? &prev_rec : NULL,
+                          reuse && !last ? &rec : NULL, &sm, &sum, &fstats->traced_points, err)) {
             ok = false;
             break;
         }
+        samples_free(&prev);
+        prt_bake_record_free(&prev_rec);
         fstats->sample_points = sm.mesh.vertex_count;
         uint32_t split = 0;
         if (!last) {
@@ -238,9 +340,16 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
             }
             break;
         }
-        samples_free(&sm);
+        /* This round's samples serve the next round's bake. */
+        prev = sm;
+        prev_rec = rec;
+        memset(&sm, 0, sizeof sm);
+        memset(&rec, 0, sizeof rec);
     }
     samples_free(&sm);
+    samples_free(&prev);
+    prt_bake_record_free(&rec);
+    prt_bake_record_free(&prev_rec);
     if (!ok) {
         for (int i = 0; i < nout; i++)
             prt_transfer_free(&out[i]);

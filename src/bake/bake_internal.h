@@ -264,8 +264,9 @@ typedef struct prt_bake_ctx {
     /* buried points (bake_buried.c) */
     struct {
         uint8_t *state;         /* P: 0, 1 inside closed geometry, 2 moved outside */
-        uint32_t count, moved_count;
-        uint32_t *list;         /* the buried points, in order */
+        uint32_t count, moved_count; /* points known from an earlier bake included */
+        uint32_t listed;        /* buried points this bake moves: list's length */
+        uint32_t *list;         /* the buried points not known from an earlier bake, in order */
         float *moved;           /* per buried point: origin, normal, moved flag (7 floats) */
         prt_bake_samples probe_few; /* PRT_BAKE_PROBE_FEW directions */
         prt_bake_samples probe;     /* PRT_BAKE_PROBE_RAYS directions */
@@ -292,6 +293,7 @@ typedef struct prt_bake_ctx {
     struct {
         int kind;               /* PRT_BAKE_PASS_* */
         bool final_bounce;
+        int bounce;             /* 1 .. bounces, in a bounce pass */
         bool glossy;            /* bounces and error estimate of glossy-interreflected */
         prt_transfer *out;      /* the interreflected transfer the bounces fill */
         uint32_t per_chunk;
@@ -310,6 +312,11 @@ typedef struct prt_bake_ctx {
         struct RTCRay *rays;
         uint64_t count;
     } bare;
+    /* reuse of an earlier bake's points (bake_reuse.c): per point -1 or the
+     * earlier bake's point (NULL without reuse); the record being filled */
+    const prt_bake_reuse *reuse;
+    int32_t *known;
+    prt_bake_record *record;
     /* progress */
     struct {
         double t0, units_total;
@@ -413,6 +420,27 @@ static inline int32_t prt_bake_point_glossy(const prt_bake_ctx *c, uint32_t p)
 void prt_bake_glossy_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, const float d[3], float *eq);
 /* g_prev = g_direct in every channel (before bounce 1). */
 void prt_bake_glossy_start(prt_bake_ctx *c);
+
+/* ---- bake_reuse.c --------------------------------------------------------- */
+
+/* The earlier bake's point that point p reuses, or -1 (bake.h "Reuse"). */
+static inline int32_t prt_bake_known(const prt_bake_ctx *c, uint32_t p)
+{
+    return c->known ? c->known[p] : -1;
+}
+/* Checks params->reuse against this bake and builds c->known (after
+ * prt_bake_points_init); c->record from params->record. */
+bool prt_bake_reuse_init(prt_bake_ctx *c, prt_error *err);
+/* Pass 0 of known point p: its earlier rows into the outputs, tsh. */
+void prt_bake_reuse_direct(prt_bake_ctx *c, uint32_t p);
+/* Bounce b (1 .. bounces) of known point p: its earlier transfer after
+ * that bounce into tc (3 rows of n2) and, at the last bounce, its glossy
+ * matrix into the interreflected output. */
+void prt_bake_reuse_bounce(prt_bake_ctx *c, uint32_t p, int b, float *tc);
+/* The record: t_cur after bounce b < bounces; the rest at the bake's end.
+ * False when out of memory. */
+bool prt_bake_record_bounce(prt_bake_ctx *c, int b);
+bool prt_bake_record_finish(prt_bake_ctx *c);
 
 /* ---- bake_variance.c ------------------------------------------------------ */
 

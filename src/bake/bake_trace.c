@@ -283,7 +283,9 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
     uint64_t *mask = ts->tmp_mask + (size_t)li * c->hits.mask_words;
     memset(mask, 0, sizeof(uint64_t) * c->hits.mask_words);
     ts->tmp_start[li] = (uint32_t)ts->tmp_n;
-    if (!c->active[p]) {
+    if (!c->active[p] || prt_bake_known(c, p) >= 0) {
+        if (c->active[p])
+            prt_bake_reuse_direct(c, p); /* an earlier bake's point: its rows, no hits */
         ts->tmp_start[li + 1] = (uint32_t)ts->tmp_n;
         return; /* no normal: zero transfer */
     }
