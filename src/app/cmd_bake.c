@@ -204,8 +204,9 @@ int prt_cmd_bake(int argc, char **argv)
                           "outside, %u filled from neighbours)", st.buried_points, st.buried_moved,
                           st.buried_points - st.buried_moved);
         if ((fit != PRT_FIT_VERTEX || adaptive > 0) && n > 0 && (size_t)n < sizeof line)
-            n += snprintf(line + n, sizeof line - n, "; fit %s from %u sample points (%d CG iterations at most, "
-                          "%.2f s)", prt_fit_name(fit), fst.sample_points, fst.cg_iterations, fst.fit_seconds);
+            n += snprintf(line + n, sizeof line - n, "; fit %s from %u sample points (%llu traced in all rounds, "
+                          "%d CG iterations at most, %.2f s)", prt_fit_name(fit), fst.sample_points,
+                          (unsigned long long)fst.traced_points, fst.cg_iterations, fst.fit_seconds);
         if (adaptive > 0 && n > 0 && (size_t)n < sizeof line)
             n += snprintf(line + n, sizeof line - n, "; refinement added %u vertices to %u in %d round%s",
                           fst.added_vertices, fst.input_vertices, fst.depth, fst.depth == 1 ? "" : "s");

@@ -619,10 +619,11 @@ int main(int argc, char **argv)
     if (glossy_ks > 0)
         printf("materials overridden: k_s %.3f, Phong %.1f, rho_d x %.3f\n", glossy_ks, glossy_s, 1 - glossy_ks);
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
-           "bake %.1f s; fit %s (%.1f s, %d CG iterations), %u vertices in, %u added by refinement; "
-           "reference %d spp at %d x %d\n", model, f.scene.vertex_count, st.glossy_vertices, st.buried_points,
-           st.buried_moved, order, samples, st.seconds, prt_fit_name(fp.fit), fst.fit_seconds, fst.cg_iterations,
-           input_vertices, fst.added_vertices, spp, image_size(), image_size());
+           "bake %.1f s (%llu points traced); fit %s (%.1f s, %d CG iterations), %u vertices in, %u added by "
+           "refinement; reference %d spp at %d x %d\n", model, f.scene.vertex_count, st.glossy_vertices,
+           st.buried_points, st.buried_moved, order, samples, st.seconds, (unsigned long long)fst.traced_points,
+           prt_fit_name(fp.fit), fst.fit_seconds, fst.cg_iterations, input_vertices, fst.added_vertices, spp,
+           image_size(), image_size());
 
     for (int e = 7; e < argc; e++) {
         const char *env_path = prt_test_asset(argv[e]);
