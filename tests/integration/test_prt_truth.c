@@ -8,7 +8,8 @@
  *        LIMIT_VERTEX ENV... (MODEL relative to the shared assets, or "default"
  * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
  * prt bake --subdivide L; :least-squares, :adaptive=T, :depth=D, :budget=R,
- * :smoothness=W bake it as prt bake --fit least-squares, --adaptive T,
+ * :smoothness=W, :levels=L (the least-squares samples' subdivision levels,
+ * bake_fit.h) bake it as prt bake --fit least-squares, --adaptive T,
  * --max-depth D, --vertex-budget R, --smoothness W do, bake/bake_fit.h; SPP: the reference's samples per pixel
  * to start with; limits are relative RMSE, their reasons in meson.build;
  * PRT_TRUTH_SAMPLES=S overrides the bake's 4096 samples, PRT_TRUTH_DUMP=DIR
@@ -513,6 +514,8 @@ int main(int argc, char **argv)
                 fp.vertex_budget = (float)atof(tok + 7);
             else if (strncmp(tok, "smoothness=", 11) == 0)
                 fp.smoothness = (float)atof(tok + 11);
+            else if (strncmp(tok, "levels=", 7) == 0)
+                fp.sample_levels = atoi(tok + 7);
             else {
                 fprintf(stderr, "test_prt_truth: unknown model option '%s'\n", tok);
                 return 2;
