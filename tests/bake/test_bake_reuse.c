@@ -14,7 +14,9 @@
  *   only through the coarse vertices' values they gather (less than the
  *   bake's standard error, RMS), and 1 and 2 threads give the same bits;
  * - the fitted bake (least squares + refinement, two rounds) traces fewer
- *   points with reuse than without. */
+ *   points with reuse than without, and vertex sampling + one round of
+ *   refinement no more than its first round (the refined mesh's points are
+ *   all known). */
 #include "bake/bake.h"
 #include "bake/bake_fit.h"
 #include "bake/bake_fit_internal.h"
@@ -62,6 +64,7 @@ static const float *glossy_of(const prt_transfer *t, uint32_t v)
 int main(void)
 {
     prt_error err;
+    uint32_t fine_points = 0;
     prt_scene m0;
     scene(&m0);
     const int n = prt_bake_policy_count(&base);
@@ -119,6 +122,7 @@ int main(void)
     p.buried = buried_f;
     prt_bake_stats stf, str;
     ok = prt_bake(&m1, &p, tf, &stf, &err);
+    fine_points = ok ? stf.bake_points : 0;
     CHECK(ok, "fine bake: %s", err.message);
     prt_bake_reuse part = {.record = &rec, .t = t0, .from = from};
     p.reuse = &part;
@@ -228,5 +232,22 @@ int main(void)
     }
     CHECK(traced[0] > 0 && traced[0] < traced[1], "reuse traces fewer points (%llu, without %llu)",
           (unsigned long long)traced[0], (unsigned long long)traced[1]);
+    /* Vertex sampling, one round: the last bake (the refined mesh itself) is
+     * all points of the first (its vertices and split midpoints): nothing
+     * more is traced than the mesh subdivided once. */
+    {
+        prt_scene s;
+        scene(&s);
+        prt_bake_fit_params fp = {.fit = PRT_FIT_VERTEX, .adaptive = 0.02f, .max_depth = 1};
+        prt_bake_fit_stats fs = {0};
+        prt_transfer t[3];
+        ok = prt_bake_fitted(&s, &base, &fp, t, NULL, &fs, &err);
+        CHECK(ok && fs.added_vertices > 0 && fs.traced_points == fine_points,
+              "vertex sampling + one round traces the first round's %u points only (%llu, %u added)", fine_points,
+              (unsigned long long)fs.traced_points, fs.added_vertices);
+        for (int k = 0; ok && k < n; k++)
+            prt_transfer_free(&t[k]);
+        tm_free(&s);
+    }
     return prt_test_end("test_bake_reuse");
 }
