@@ -18,7 +18,8 @@
 static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
-    "                [--subdivide L] [--fit vertex|least-squares] [--smoothness W]\n"
+    "                [--subdivide L] [--fit vertex|least-squares] [--sample-levels L]\n"
+    "                [--smoothness W]\n"
     "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R]]\n"
     "                [--compress K,P]\n"
     "\n"
@@ -41,6 +42,8 @@ static const char usage[] =
     "              (one midpoint subdivision) and store the vertex values whose\n"
     "              interpolation fits them best (the same bytes, 4x the bake);\n"
     "              vertex: each vertex keeps its own baked transfer\n"
+    "  --sample-levels  least squares: midpoint subdivisions of the samples, 1..3\n"
+    "              (default 1; 2 bakes 4x the samples, points inside the triangles)\n"
     "  --smoothness  least squares: weight of the edge regulariser (default 0)\n"
     "  --adaptive  split only edges whose baked midpoint differs from the mean\n"
     "              of their ends by more than THRESHOLD x the largest exit\n"
@@ -88,7 +91,7 @@ int prt_cmd_bake(int argc, char **argv)
      * error in every measured case (README "Accuracy", issue 17). */
     const char *fit_text = "least-squares";
     double adaptive = 0, smoothness = 0, vertex_budget = 0;
-    int max_depth = 0;
+    int max_depth = 0, sample_levels = 0;
     prt_cli cli = prt_cli_begin("bake", argc, argv, usage);
     while (prt_cli_next(&cli)) {
         if (prt_cli_string(&cli, "-o", &out_path)) {
@@ -103,6 +106,7 @@ int prt_cmd_bake(int argc, char **argv)
         } else if (prt_cli_string(&cli, "--compress", &compress_text)) {
         } else if (prt_cli_string(&cli, "--fit", &fit_text)) {
         } else if (prt_cli_double(&cli, "--smoothness", 0, 1e6, &smoothness)) {
+        } else if (prt_cli_int(&cli, "--sample-levels", 1, PRT_FIT_MAX_SAMPLE_LEVELS, &sample_levels)) {
         } else if (prt_cli_double(&cli, "--adaptive", 1e-6, 10, &adaptive)) {
         } else if (prt_cli_int(&cli, "--max-depth", 1, PRT_FIT_MAX_DEPTH, &max_depth)) {
         } else if (prt_cli_double(&cli, "--vertex-budget", 1, 1e6, &vertex_budget)) {
@@ -141,6 +145,8 @@ int prt_cmd_bake(int argc, char **argv)
         prt_warn("bake: --vertex-budget applies to --adaptive only");
     if (smoothness > 0 && fit != PRT_FIT_LEAST_SQUARES)
         prt_warn("bake: --smoothness applies to --fit least-squares only");
+    if (sample_levels && fit != PRT_FIT_LEAST_SQUARES)
+        prt_warn("bake: --sample-levels applies to --fit least-squares only");
 
     prt_file f;
     memset(&f, 0, sizeof f);
@@ -162,7 +168,8 @@ int prt_cmd_bake(int argc, char **argv)
     prt_transfer transfers[PRT_POLICY_COUNT];
     prt_bake_stats st;
     prt_bake_fit_params fp = {.fit = fit, .smoothness = (float)smoothness, .adaptive = (float)adaptive,
-                              .max_depth = max_depth, .vertex_budget = (float)vertex_budget};
+                              .max_depth = max_depth, .vertex_budget = (float)vertex_budget,
+                              .sample_levels = sample_levels};
     prt_bake_fit_stats fst = {0};
     bool ok = prt_bake_fitted(&f.scene, &params, &fp, transfers, &st, &fst, &err);
     if (bar.tty)

@@ -81,6 +81,10 @@ expect 2 "vertex budget below 1" -- "$prt" bake "$box" -o "$tmp/a.prt" --adaptiv
 one_line "vertex-budget"
 expect 0 "bake --fit least-squares" -- "$prt" bake "$box" -o "$tmp/boxls.prt" --samples 16 --fit least-squares
 one_line "wrote .*boxls.prt: 24 vertices.*fit least-squares from 54 sample points"
+expect 0 "bake --sample-levels 2" -- "$prt" bake "$box" -o "$tmp/boxls2.prt" --samples 16 --sample-levels 2
+one_line "wrote .*boxls2.prt: 24 vertices.*fit least-squares from 150 sample points"
+expect 2 "sample levels 4" -- "$prt" bake "$box" -o "$tmp/a.prt" --sample-levels 4
+one_line "sample-levels"
 "$prt" info "$tmp/boxls.prt" | grep -q "fit: least squares" || { echo "FAIL: prt info lacks the fit"; fail=1; }
 "$prt" info "$tmp/box.prt" | grep -q "fit: least squares" || { echo "FAIL: least squares is not the default"; fail=1; }
 expect 0 "bake --fit vertex" -- "$prt" bake "$box" -o "$tmp/boxv.prt" --samples 16 --fit vertex
