@@ -11,10 +11,17 @@
 # instead bakes its own mesh fitted and refined (issue 17, bake_fit.h:
 # MODEL:least-squares:adaptive=T:depth=D:budget=R as prt bake --fit
 # least-squares --adaptive T --max-depth D --vertex-budget R): 4673
-# vertices (1.28x its 3644) from about 31k baked points (two sample
-# bakes), against @2's 52.6k vertices and points: the same 1% at about
-# 0.6x the bake (the teapot is all glossy: the bake's cost goes with its
-# points).
+# vertices (1.28x its 3644) from 17.7k traced points (round 0's 13.6k
+# samples and the 4.0k round 1 had not met: refinement rounds reuse the
+# points they met before, bake.h "Reuse"; about 31k before that), against
+# @2's 52.6k vertices and points: the same 1% at about a third of the bake
+# (the teapot is all glossy: the bake's cost goes with its points). At
+# order 5 the fitted bake meets 1% only with denser least-squares samples
+# (:levels=2, 4750 vertices: studio S/I +0.76% / +0.74%, <= 0.83% / 0.82%,
+# every check passes, 2026-12-17), which trace 71k points, more than @2's
+# 52.6k: teapot_order5 keeps @2. The bunny's and the default scene's fitted
+# bakes trace at least their @1's points (round 0 is @1's point set), so
+# those cases keep @1.
 #
 # Metric (image/compare_noisy.h): relative RMSE over the object against the
 # band-limited truth, the reference's own per-pixel noise taken out
@@ -42,9 +49,11 @@
 # - default@1 order 3: studio S/I +0.77% / +0.85% (<= 0.88% / 0.94%, the
 #   reference at 8192 spp), grace <= 0.63%.
 # - teapot order 3, least squares + adaptive 0.05, depth 1, budget 1.5
-#   (4673 vertices): studio S/I +0.64% / +0.81% (<= 0.80% / 0.93%, the
-#   reference at 2048 spp for I), grace <= 0.67%, unshadowed <= 0.54%
-#   (2026-12-17; teapot@2 had studio S/I +0.51% / +0.70%).
+#   (4673 vertices), with reuse: studio S/I +0.65% / +0.82% (<= 0.80% /
+#   0.93%, the reference at 2048 spp for I), grace <= 0.67%, unshadowed
+#   <= 0.53% (2026-12-17; before reuse +0.64% / +0.81%; teapot@2 had studio
+#   S/I +0.51% / +0.70%). At 256 x 256 it misses: studio S +0.96%
+#   (<= 1.01%), scripts/truth-full.sh.
 # - bunny@1 order 3: studio S/I +0.65% / +0.65% (<= 0.78% / 0.79%).
 # Two cases do NOT meet 1% in this configuration, so they are not CI cases
 # (a failing case blocks landing) but run in scripts/truth-full.sh, where
