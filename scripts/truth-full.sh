@@ -4,8 +4,11 @@
 # the same metric and 1% limits) for
 #   - every integration case at full size, 256 x 256 (PRT_TRUTH_SIZE), and
 #     the teapot at order 3 both as the suite bakes it (least squares +
-#     adaptive refinement, 1.28x its vertices: the issue-17 target, not
-#     yet measured at this size) and subdivided twice (the 1% claim), and
+#     adaptive refinement, 1.28x its vertices: the issue-17 target; studio
+#     S +0.96%, <= 1.01%, fails at this size, 2026-12-17), with denser
+#     least-squares samples (:levels=2, orders 3 and 5: 1.30x, the order-5
+#     configuration that meets 1% at 96 x 96) and subdivided twice (the 1%
+#     claim), and
 #   - the cases that do not meet 1% in the CI configuration today, at 96 x 96
 #     as the suite would run them (tests/integration/meson.build: the default
 #     scene and the bunny at order 5 under studio, 2026-12-17), and the bunny
@@ -50,7 +53,9 @@ cases=(
     "96 default@2 5 - 2048 PRT_TRUTH_SAMPLES=16384 PRT_TRUTH_VERTEX_SAMPLES=65536"
 )
 [ $only_failing = 1 ] || cases+=(
-    "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
+    "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3"
+    "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 3"
+    "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 5" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
     "96 $teapot@2 3 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
