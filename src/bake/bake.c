@@ -6,7 +6,9 @@
  *
  * Determinism: a bake point's result depends only on its index (its rays
  * come from a hash of (seed, index)) and is accumulated in sample order, so
- * the thread count and scheduling never change a bit of the output.
+ * the thread count and scheduling never change a bit of the output. A point
+ * reused from an earlier bake (bake.h "Reuse", bake_reuse.c) is that bake's
+ * result, copied.
  *
  * This file: prt_bake's order of passes, the context's set-up and the
  * outputs, and the bare-loop benchmark baseline (bake.h). The passes live

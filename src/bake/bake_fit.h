@@ -55,6 +55,11 @@
  * seams (vertices duplicated for normals or uvs) split on both sides too.
  * Repeated up to max_depth rounds or until no edge is split; the refined
  * mesh replaces the scene's, so it is what the .prt stores and renders.
+ * Each round after the first bakes only the points the previous one had
+ * not (bake.h "Reuse": the refined mesh keeps the previous samples'
+ * vertices and midpoints bit for bit, matched by position, normal and
+ * material), with its own seed for the new ones; not with
+ * glossy-interreflected, and off with no_reuse.
  *
  * The result depends on the scene and parameters only, never on the thread
  * count: the bakes are deterministic, assembly runs in triangle order, each
