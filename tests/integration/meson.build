@@ -53,7 +53,8 @@
 #   0.93%, the reference at 2048 spp for I), grace <= 0.67%, unshadowed
 #   <= 0.53% (2026-12-17; before reuse +0.64% / +0.81%; teapot@2 had studio
 #   S/I +0.51% / +0.70%). At 256 x 256 it misses: studio S +0.96%
-#   (<= 1.01%), scripts/truth-full.sh.
+#   (<= 1.01%); with :levels=2 it passes there (studio S +0.80%, <= 0.85%),
+#   scripts/truth-full.sh.
 # - bunny@1 order 3: studio S/I +0.65% / +0.65% (<= 0.78% / 0.79%).
 # Two cases do NOT meet 1% in this configuration, so they are not CI cases
 # (a failing case blocks landing) but run in scripts/truth-full.sh, where
