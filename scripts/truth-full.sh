@@ -7,7 +7,8 @@
 #     adaptive refinement, 1.28x its vertices: the issue-17 target; studio
 #     S +0.96%, <= 1.01%, fails at this size, 2026-12-17), with denser
 #     least-squares samples (:levels=2, orders 3 and 5: 1.28-1.30x; order 3
-#     passes at this size, studio S <= 0.85%; order 5 meets 1% at 96 x 96)
+#     passes at this size, studio S <= 0.85%; order 5 meets 1% at 96 x 96
+#     but not here, studio S/I <= 1.04%/1.03%)
 #     and subdivided twice (the 1% claim), and
 #   - the cases that do not meet 1% in the CI configuration today, at 96 x 96
 #     as the suite would run them (tests/integration/meson.build: the default
