@@ -16,16 +16,27 @@
  * with the direct solver). A cycle costs one product with b columns,
  * 4 m dim b multiply-adds, against m^2 dim / 2 for a Gram matrix and
  * 4/3 m^3 more to tridiagonalise it, which was the compressor's main cost.
- * A "step" (the CPCA iteration's intermediate bases) is STEP_CYCLES cycles
- * and whatever they reached. When it does not converge in MAX_CYCLES (or
- * the direct solve is estimated cheaper: small clusters), LAPACK's dsyevr
- * on the smaller of the Gram and scatter matrices (both from dsyrk) gives
- * the pairs directly.
+ * When it does not converge in MAX_CYCLES (or the direct solve is estimated
+ * cheaper: small clusters), LAPACK's dsyevr on the smaller of the Gram and
+ * scatter matrices (both from dsyrk) gives the pairs directly.
+ *
+ * A "step" (the CPCA iteration's intermediate bases, which only have to
+ * lower its residual) is one product of subspace iteration with
+ * Rayleigh-Ritz, in float: Y = C V (sgemm on the float centred members),
+ * the Ritz pairs of span V for these members (V Y^T, b x b, dsyevr) are the
+ * step's basis, and the block advances to the orthonormalised Y Z (a power
+ * step, so over the CPCA iterations it keeps converging while the members
+ * change). Half the products of a two-cycle Krylov step [V, C V], at half
+ * the float cost each: on the bunny (order 5, K 64, P 8) the iteration's
+ * residuals stay within 0.1% of those of two-cycle double steps. The
+ * first step of a cluster, from the pseudo-random block, takes
+ * COLD_PRODUCTS products.
  *
  * Everything runs on the calling thread in a fixed order (OpenBLAS held to
  * one thread), so the result depends on the cluster's members and its
  * previous block alone, whatever the thread count. */
 #include "compress/cpca_basis.h"
+#include "compress/cpca_kernels.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -37,7 +48,7 @@
 #define EXTRA_MIN 4        /* block directions beyond the wanted P: P, at least this */
 #define MAX_CYCLES 60      /* Krylov cycles before falling back to the direct solver */
 #define RESIDUAL_TOL 1e-7  /* converged: |C v - theta v| <= RESIDUAL_TOL theta_1 */
-#define STEP_CYCLES 2      /* cycles of a step (the CPCA iteration's intermediate bases) */
+#define COLD_PRODUCTS 3    /* products of a step from no block (the first CPCA iteration) */
 #define CYCLES_GUESS 6     /* cycles the direct-or-Krylov cost estimate assumes */
 
 void prt_cpca_blas_single_thread(void)
@@ -208,7 +219,7 @@ static void random_row(double *v, uint32_t row, uint32_t dim)
  * >= b (the next call's warm start). False when it did not converge (or out
  * of memory). */
 static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t want, uint32_t b, float *start,
-                         uint32_t start_rows, int max_cycles, double *w, double *dirs)
+                         uint32_t start_rows, double *w, double *dirs)
 {
     uint32_t q2 = 2 * b;
     double *Q = malloc(sizeof(double) * (size_t)q2 * dim), *CQ = malloc(sizeof(double) * (size_t)q2 * dim);
@@ -233,7 +244,7 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
         }
         q = orthonormalise_rows(Q, 0, b, dim);
     }
-    for (int cycle = 0; ok && q > 0 && cycle < max_cycles; cycle++) {
+    for (int cycle = 0; ok && q > 0 && cycle < MAX_CYCLES; cycle++) {
         apply_scatter(xc, m, dim, Q + (size_t)known * dim, q - known, CQ + (size_t)known * dim, tmp);
         /* Rayleigh-Ritz: T = Q C Q^T, symmetrised. */
         cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)q, (int)q, (int)dim, 1.0, Q, (int)dim, CQ,
@@ -267,9 +278,8 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
             }
             worst = fmax(worst, sqrt(r2));
         }
-        bool last = cycle + 1 == max_cycles && max_cycles < MAX_CYCLES; /* a step: taken as it is */
-        if (!(top > 0) || worst <= RESIDUAL_TOL * top || nb < want || last) {
-            converged = top > 0 || nb >= want || last;
+        if (!(top > 0) || worst <= RESIDUAL_TOL * top || nb < want) {
+            converged = top > 0 || nb >= want;
             for (uint32_t j = 0; converged && start_rows >= b && j < b; j++)
                 for (uint32_t e = 0; e < dim; e++)
                     start[(size_t)j * dim + e] = j < nb ? (float)V[(size_t)j * dim + e] : 0.0f;
@@ -300,6 +310,117 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
     free(Zt);
     free(support);
     return ok && converged;
+}
+
+/* Rows of Q (q x dim) orthonormalised in place, keeping the span of every
+ * leading subset (as Gram-Schmidt does): each row scaled to unit length,
+ * then Cholesky QR twice (Q Q^T = U^T U, Q <- U^-T Q; dsyrk, dpotrf, dtrsm).
+ * False where a Cholesky factorisation fails (rank lost). */
+static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
+{
+    for (uint32_t j = 0; j < q; j++) {
+        double n = sqrt(dot_d(Q + (size_t)j * dim, Q + (size_t)j * dim, dim));
+        if (!(n > 0))
+            return false;
+        for (uint32_t e = 0; e < dim; e++)
+            Q[(size_t)j * dim + e] /= n;
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        cblas_dsyrk(CblasRowMajor, CblasUpper, CblasNoTrans, (int)q, (int)dim, 1.0, Q, (int)dim, 0.0, G, (int)q);
+        if (LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'U', (lapack_int)q, G, (lapack_int)q) != 0)
+            return false;
+        for (uint32_t j = 0; j < q; j++)
+            if (!(G[(size_t)j * q + j] > 1e-6)) /* a row (nearly) in the span of those before it */
+                return false;
+        cblas_dtrsm(CblasRowMajor, CblasLeft, CblasUpper, CblasTrans, CblasNonUnit, (int)q, (int)dim, 1.0, G, (int)q,
+                    Q, (int)dim);
+    }
+    return true;
+}
+
+/* A step (file comment): subspace iteration with Rayleigh-Ritz on the
+ * float centred items xc (m x dim). Each product Y = C V (two sgemm, b
+ * columns) gives the Ritz pairs of span V for these members (T = V Y^T,
+ * b x b, LAPACK dsyevr), and V advances to the orthonormalised Y Z, one
+ * power step: the next call starts there. The last product's top `want`
+ * Ritz pairs go to w and dirs. V starts from block (orthonormal rows left
+ * by the last call; fixed pseudo-random rows when cold); block gets the
+ * advanced V. */
+static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want, uint32_t b, float *block,
+                       bool cold, int products, double *w, double *dirs)
+{
+    size_t bd = (size_t)b * dim;
+    float *V = malloc(sizeof(float) * bd), *Y = malloc(sizeof(float) * bd), *tmp = malloc(sizeof(float) * (size_t)m * b);
+    double *Vd = malloc(sizeof(double) * bd), *Yd = malloc(sizeof(double) * bd), *Q = malloc(sizeof(double) * bd);
+    double *T = malloc(sizeof(double) * (size_t)b * b), *Z = malloc(sizeof(double) * (size_t)b * b);
+    double *Zt = malloc(sizeof(double) * (size_t)b * b), *theta = malloc(sizeof(double) * b);
+    lapack_int *support = malloc(sizeof(lapack_int) * 2 * b);
+    bool ok = V && Y && tmp && Vd && Yd && Q && T && Z && Zt && theta && support;
+    if (ok && cold) {
+        for (uint32_t j = 0; j < b; j++)
+            random_row(Q + (size_t)j * dim, j, dim);
+        ok = orthonormalise_rows(Q, 0, b, dim) == b;
+        for (size_t e = 0; ok && e < bd; e++)
+            V[e] = (float)Q[e];
+    } else if (ok)
+        memcpy(V, block, sizeof(float) * bd);
+    for (int s = 0; ok && s < products; s++) {
+        cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)b, (int)dim, 1.0f, xc, (int)dim, V,
+                    (int)dim, 0.0f, tmp, (int)b);
+        cblas_sgemm(CblasRowMajor, CblasTrans, CblasNoTrans, (int)b, (int)dim, (int)m, 1.0f, tmp, (int)b, xc,
+                    (int)dim, 0.0f, Y, (int)dim);
+        for (size_t e = 0; e < bd; e++) {
+            Vd[e] = V[e];
+            Yd[e] = Y[e];
+        }
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)b, (int)b, (int)dim, 1.0, Vd, (int)dim, Yd,
+                    (int)dim, 0.0, T, (int)b);
+        for (uint32_t r = 0; r < b; r++)
+            for (uint32_t c = r + 1; c < b; c++)
+                T[(size_t)r * b + c] = T[(size_t)c * b + r] = 0.5 * (T[(size_t)r * b + c] + T[(size_t)c * b + r]);
+        lapack_int found = 0;
+        if (LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)b, T, (lapack_int)b, 0.0, 0.0, 0, 0, 0.0,
+                           &found, theta, Z, (lapack_int)b, support) != 0 ||
+            found != (lapack_int)b) {
+            ok = false;
+            break;
+        }
+        for (uint32_t j = 0; j < b; j++) /* Ritz coefficients as rows, largest first */
+            for (uint32_t r = 0; r < b; r++)
+                Zt[(size_t)j * b + r] = Z[(size_t)r * b + (b - 1 - j)];
+        if (s + 1 == products) {
+            cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)want, (int)dim, (int)b, 1.0, Zt, (int)b, Vd,
+                        (int)dim, 0.0, dirs, (int)dim);
+            for (uint32_t j = 0; j < want; j++)
+                w[j] = theta[b - 1 - j];
+        }
+        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)b, (int)dim, (int)b, 1.0, Zt, (int)b, Yd,
+                    (int)dim, 0.0, Q, (int)dim);
+        if (!cholesky_qr(Q, b, dim, T)) { /* rank lost: Gram-Schmidt, fresh directions for what is gone */
+            uint32_t q = orthonormalise_rows(Q, 0, b, dim);
+            for (uint32_t j = q; j < b && q == j; j++) {
+                random_row(Q + (size_t)j * dim, j, dim);
+                q = orthonormalise_rows(Q, j, j + 1, dim);
+            }
+            ok = q == b;
+        }
+        for (size_t e = 0; ok && e < bd; e++)
+            V[e] = (float)Q[e];
+    }
+    if (ok)
+        memcpy(block, V, sizeof(float) * bd);
+    free(V);
+    free(Y);
+    free(tmp);
+    free(Vd);
+    free(Yd);
+    free(Q);
+    free(T);
+    free(Z);
+    free(Zt);
+    free(theta);
+    free(support);
+    return ok;
 }
 
 static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca, float *mean,
@@ -336,28 +457,39 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
     uint32_t b = prt_cpca_block_rows(want) < n ? prt_cpca_block_rows(want) : n;
     /* The Krylov iteration only where it is cheaper than the direct solve
      * (dsyrk n^2 max(m, dim) / 2, tridiagonalisation 4/3 n^3). */
-    double krylov_cost = (double)CYCLES_GUESS * 4 * m * dim * b,
+    bool cold = true; /* the block has no rows yet */
+    for (size_t e = 0; step && block && cold && e < (size_t)start_rows * dim; e++)
+        cold = start[e] == 0;
+    /* A step's products (two sgemm of b columns each) against a converged
+     * solve's CYCLES_GUESS cycles. */
+    double krylov_cost = step && block ? (cold ? COLD_PRODUCTS : 1) * 2.0 * m * dim * b
+                                       : (double)CYCLES_GUESS * 4 * m * dim * b,
            direct_cost = 0.5 * (double)n * n * (m > dim ? m : dim) + 4.0 / 3 * (double)n * n * n;
-    if (b >= n)
+    if (b >= n || krylov_cost >= direct_cost)
         direct = true;
-    double *xc = malloc(sizeof(double) * (size_t)m * dim); /* centred items, [a][e] */
+    /* A step from a block: float centred items; otherwise double. */
+    bool stepping = step && block && !direct;
+    double *xc = stepping ? NULL : malloc(sizeof(double) * (size_t)m * dim); /* centred items, [a][e] */
+    float *xcf = stepping ? malloc(sizeof(float) * (size_t)m * dim) : NULL;
     double *w = malloc(sizeof(double) * want), *dirs = malloc(sizeof(double) * (size_t)want * dim);
-    bool ok = xc && w && dirs;
+    bool ok = (xc || xcf) && w && dirs;
     if (ok) {
         double trace = 0;
         for (uint32_t r = 0; r < m; r++) {
             const float *x = X + (size_t)idx[r] * dim;
-            for (uint32_t e = 0; e < dim; e++) {
-                double d = (double)x[e] - (double)mean[e];
-                xc[(size_t)r * dim + e] = d;
-                trace += d * d;
-            }
+            if (xc)
+                for (uint32_t e = 0; e < dim; e++)
+                    xc[(size_t)r * dim + e] = (double)x[e] - (double)mean[e];
+            else
+                for (uint32_t e = 0; e < dim; e++)
+                    xcf[(size_t)r * dim + e] = (float)((double)x[e] - (double)mean[e]);
+            trace += prt_cpca_dist2(x, mean, dim);
         }
         if (!(trace > 0))
             want = 0;
-        else if (direct || krylov_cost >= direct_cost ||
-                 !krylov_pairs(xc, m, dim, want, b, start, start_rows, step && block ? STEP_CYCLES : MAX_CYCLES, w,
-                              dirs))
+        else if (stepping) {
+            ok = step_pairs(xcf, m, dim, want, b, start, cold, cold ? COLD_PRODUCTS : 1, w, dirs);
+        } else if (direct || !krylov_pairs(xc, m, dim, want, b, start, start_rows, w, dirs))
             ok = direct_pairs(xc, m, dim, want, w, dirs);
         uint32_t kept = 0;
         for (uint32_t j = 0; ok && j < want; j++) {
@@ -375,6 +507,7 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
     if (!block)
         free(start);
     free(xc);
+    free(xcf);
     free(w);
     free(dirs);
     return ok;

@@ -12,10 +12,10 @@
  * (prt_cpca_block_rows(pca) rows of dim floats: the cluster's block from the
  * previous call, zero rows where there is none) and leaves its converged
  * block there; block NULL: it starts from basis's rows on entry. With step
- * (and a block), one cycle only: a basis whose subspace captures at least
- * the variance the block's first P rows capture of these members (Rayleigh-
- * Ritz over a space containing them), not the converged one; the CPCA
- * iteration's intermediate bases, which only have to lower its residual.
+ * (and a block), one subspace-iteration product in float (cpca_basis.c): the
+ * Ritz vectors of the block's span for these members, not the converged
+ * basis, and the block advanced by one power step; the CPCA iteration's
+ * intermediate bases, which only have to lower its residual.
  * False when out of memory or LAPACK fails. */
 bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
                             float *mean, float *basis, float *block, bool step);
