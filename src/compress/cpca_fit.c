@@ -29,6 +29,7 @@
  * squared residual fell by less than CONVERGED (relative) in an iteration:
  * the later iterations move a few items for no visible gain. */
 #include <cblas.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +43,7 @@
 
 #define BLOCK 16 /* items per parallel-for item */
 #define ASSIGN_BLOCK 64 /* items per matrix product in the assignment */
+#define BOUNDS_MAX_ENTRIES ((size_t)1 << 26) /* items x clusters: beyond, no bounds (their memory) */
 #define CONVERGED 1e-3  /* relative decrease of the total residual that ends the iteration */
 
 typedef struct fit {
@@ -59,6 +61,20 @@ typedef struct fit {
     float *scratch;         /* per thread: ASSIGN_BLOCK x K (P + 1) products */
     size_t scratch_stride;
     double *resid;          /* n: residual at next */
+    /* Bounds (assign_fn): per item and cluster a lower bound on the
+     * distance to the cluster's subspace and an upper bound on the distance
+     * to its mean, for the clusters of the last assignment (prev); per
+     * cluster how far its mean and subspace moved since. */
+    bool bounded;           /* lower and upper hold for prev */
+    float *prev;            /* K (P + 1) dim */
+    float *lower, *upper;   /* n x K; NULL: no bounds (too many items x clusters) */
+    double *shift, *tilt;   /* K: |mu' - mu|, a bound on ||P' - P|| (projectors) */
+    double rounding;        /* relative rounding of the float products */
+    unsigned char *flags;   /* per thread: 2 K, clusters computed / wanted for the chunk */
+    uint32_t *chunk_start;  /* chunks of members (chunk_count + 1 offsets) */
+    size_t chunk_count;
+    float *rows;            /* per thread: ASSIGN_BLOCK x dim, a chunk's rows */
+    uint64_t computed;      /* item x cluster residuals computed (trace) */
     /* seeding */
     double *dist;
     const float *center;
@@ -193,6 +209,11 @@ static void gather(fit *f)
     memcpy(fill, f->start, sizeof *fill * f->K);
     for (uint32_t i = 0; i < f->n; i++)
         f->members[fill[f->assign[i]]++] = i;
+    f->chunk_count = 0;
+    for (uint32_t k = 0; k < f->K; k++)
+        for (uint32_t c = 0; c < f->count[k]; c += ASSIGN_BLOCK)
+            f->chunk_start[f->chunk_count++] = f->start[k] + c;
+    f->chunk_start[f->chunk_count] = f->n;
 }
 
 static float *cluster_block(const fit *f, uint32_t k)
@@ -225,29 +246,110 @@ static void update_fn(void *user, int thread, size_t item)
     cluster_dots(f, k);
 }
 
+/* Products of block rows lo .. hi-1 with cluster k's (P + 1) rows into
+ * dots (row stride K (P + 1), the full product's layout). */
+static void cluster_products(fit *f, float *dots, const float *rows, uint32_t m, uint32_t k)
+{
+    uint32_t nb = f->K * (f->P + 1);
+    cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)(f->P + 1), (int)f->dim, 1.0f, rows,
+                (int)f->dim, cluster_block(f, k), (int)f->dim, 0.0f, dots + (size_t)k * (f->P + 1), (int)nb);
+}
+
+/* Squared residual of item i to cluster k from its products dk. */
+static double residual(const fit *f, uint32_t i, uint32_t k, const float *dk)
+{
+    double r = f->norm2[i] - 2 * dk[0] + f->mu2[k];
+    for (uint32_t q = 0; q < f->P; q++) {
+        double w = dk[1 + q] - f->mub[(size_t)k * f->P + q];
+        r -= w * w;
+    }
+    return r > 0 ? r : 0;
+}
+
+/* One chunk of a cluster's members (up to ASSIGN_BLOCK, gathered: members
+ * of one cluster mostly hesitate between the same few others): each to
+ * the cluster of least residual. With bounds,
+ * only the clusters some item of the block may prefer are computed: the
+ * items' own clusters, then every cluster k whose lower bound for an item
+ * is below that item's residual to its own (a cluster of larger bound
+ * cannot be nearer). The bounds move with the clusters: the distance to
+ * cluster k's subspace changes by at most |mu'_k - mu_k| + ||P'_k - P_k||
+ * |x - mu_k| (triangle inequality on (I - P')(x - mu') - (I - P)(x - mu)),
+ * and |x - mu_k| by at most |mu'_k - mu_k|; computed values reset them,
+ * less (lower) or plus (upper) the float products' rounding. Where more than
+ * half the clusters are wanted, one product with all of them. Which
+ * clusters a chunk computes depends on its items and the clusters alone. */
 static void assign_fn(void *user, int thread, size_t item)
 {
     fit *f = user;
-    uint32_t lo = (uint32_t)(item * ASSIGN_BLOCK), hi = lo + ASSIGN_BLOCK < f->n ? lo + ASSIGN_BLOCK : f->n;
-    uint32_t rows = hi - lo, nb = f->K * (f->P + 1);
+    const uint32_t *idx = f->members + f->chunk_start[item];
+    uint32_t m = f->chunk_start[item + 1] - f->chunk_start[item], K = f->K, nb = K * (f->P + 1);
     float *dots = f->scratch + (size_t)thread * f->scratch_stride;
-    cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)rows, (int)nb, (int)f->dim, 1.0f,
-                f->X + (size_t)lo * f->dim, (int)f->dim, f->out->basis, (int)f->dim, 0.0f, dots, (int)nb);
-    for (uint32_t i = lo; i < hi; i++) {
-        const float *d = dots + (size_t)(i - lo) * nb;
+    float *rows = f->rows + (size_t)thread * ASSIGN_BLOCK * f->dim;
+    for (uint32_t j = 0; j < m; j++)
+        memcpy(rows + (size_t)j * f->dim, f->X + (size_t)idx[j] * f->dim, sizeof(float) * f->dim);
+    unsigned char *computed = f->flags + (size_t)thread * 2 * K, *wanted = computed + K;
+    bool bounded = f->bounded && f->lower;
+    if (bounded) {
+        memset(computed, 0, 2 * (size_t)K);
+        uint32_t n_wanted = 0;
+        for (uint32_t j = 0; j < m; j++) {
+            uint32_t i = idx[j];
+            float *lw = f->lower + (size_t)i * K, *up = f->upper + (size_t)i * K;
+            for (uint32_t k = 0; k < K; k++) {
+                lw[k] = (float)((double)lw[k] - f->shift[k] - f->tilt[k] * up[k]);
+                up[k] = (float)(((double)up[k] + f->shift[k]) * (1 + 1e-6));
+            }
+            if (!wanted[f->assign[i]]++)
+                n_wanted++;
+        }
+        for (uint32_t k = 0; k < K; k++)
+            if (wanted[k]) {
+                cluster_products(f, dots, rows, m, k);
+                computed[k] = 1;
+                wanted[k] = 0;
+            }
+        for (uint32_t j = 0; j < m; j++) {
+            uint32_t i = idx[j];
+            uint32_t a = f->assign[i];
+            double ra = sqrt(residual(f, i, a, dots + (size_t)j * nb + (size_t)a * (f->P + 1)));
+            const float *lw = f->lower + (size_t)i * K;
+            for (uint32_t k = 0; k < K; k++)
+                if (!computed[k] && !wanted[k] && f->count[k] && lw[k] < ra) {
+                    wanted[k] = 1;
+                    n_wanted++;
+                }
+        }
+        if (2 * n_wanted > K)
+            bounded = false;
+        else
+            for (uint32_t k = 0; k < K; k++)
+                if (wanted[k]) {
+                    cluster_products(f, dots, rows, m, k);
+                    computed[k] = 1;
+                }
+    }
+    if (!bounded) {
+        cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)nb, (int)f->dim, 1.0f, rows, (int)f->dim,
+                    f->out->basis, (int)f->dim, 0.0f, dots, (int)nb);
+        memset(computed, 1, K);
+    }
+    for (uint32_t j = 0; j < m; j++) {
+            uint32_t i = idx[j];
+        const float *d = dots + (size_t)j * nb;
+        float *lw = f->lower ? f->lower + (size_t)i * K : NULL, *up = f->upper ? f->upper + (size_t)i * K : NULL;
         uint32_t best = f->assign[i];
         double br = INFINITY;
-        for (uint32_t k = 0; k < f->K; k++) {
-            if (!f->count[k])
+        for (uint32_t k = 0; k < K; k++) {
+            if (!f->count[k] || !computed[k])
                 continue;
             const float *dk = d + (size_t)k * (f->P + 1);
-            double r = f->norm2[i] - 2 * dk[0] + f->mu2[k];
-            for (uint32_t q = 0; q < f->P; q++) {
-                double w = dk[1 + q] - f->mub[(size_t)k * f->P + q];
-                r -= w * w;
+            double r = residual(f, i, k, dk);
+            if (lw) {
+                double margin = f->rounding * (f->norm2[i] + f->mu2[k]);
+                lw[k] = (float)(sqrt(fmax(r - margin, 0)) * (1 - 1e-6));
+                up[k] = (float)(sqrt(fmax(f->norm2[i] - 2 * dk[0] + f->mu2[k], 0) + margin) * (1 + 1e-6));
             }
-            if (r < 0)
-                r = 0;
             if (r < br) {
                 br = r;
                 best = k;
@@ -256,6 +358,59 @@ static void assign_fn(void *user, int thread, size_t item)
         f->next[i] = best;
         f->resid[i] = br;
     }
+    if (getenv("TRACE")) {
+        uint32_t c = 0;
+        for (uint32_t k = 0; k < K; k++)
+            c += computed[k];
+        __atomic_fetch_add(&f->computed, (uint64_t)c * m, __ATOMIC_RELAXED);
+    }
+}
+
+/* How far cluster k moved from prev: shift = |mu' - mu|, tilt >= ||P' - P||
+ * for the orthogonal projectors on the old and new spans: with equal ranks
+ * ||P' - P|| = ||(I - P') B^T|| for B's orthonormal rows (the largest
+ * singular value, from the eigenvalues of R^T R, R = (I - P') B^T), and at
+ * most 1 always. */
+static void drift_fn(void *user, int thread, size_t item)
+{
+    fit *f = user;
+    uint32_t k = (uint32_t)item, dim = f->dim, P = f->P;
+    const float *old = f->prev + (size_t)k * (P + 1) * dim, *cur = cluster_block(f, k);
+    f->shift[k] = sqrt(prt_cpca_dist2(old, cur, dim)) * (1 + 1e-6);
+    uint32_t rank_old = 0, rank_cur = 0;
+    for (uint32_t q = 0; q < P; q++) {
+        rank_old += prt_cpca_dot(old + (size_t)(q + 1) * dim, old + (size_t)(q + 1) * dim, dim) > 0;
+        rank_cur += prt_cpca_dot(cur + (size_t)(q + 1) * dim, cur + (size_t)(q + 1) * dim, dim) > 0;
+    }
+    f->tilt[k] = 1;
+    if (rank_old != rank_cur || rank_old == 0) {
+        if (rank_old == 0 && rank_cur == 0)
+            f->tilt[k] = 0;
+        return;
+    }
+    double *r = malloc(sizeof(double) * rank_old * (size_t)dim);
+    double *G = malloc(sizeof(double) * rank_old * rank_old), *ev = malloc(sizeof(double) * rank_old);
+    if (r && G && ev) {
+        for (uint32_t p = 0; p < rank_old; p++) {
+            const float *b = old + (size_t)(p + 1) * dim;
+            double *rp = r + (size_t)p * dim;
+            for (uint32_t e = 0; e < dim; e++)
+                rp[e] = b[e];
+            for (uint32_t q = 0; q < rank_cur; q++) {
+                const float *c = cur + (size_t)(q + 1) * dim;
+                double d = prt_cpca_dot(b, c, dim);
+                for (uint32_t e = 0; e < dim; e++)
+                    rp[e] -= d * c[e];
+            }
+        }
+        cblas_dsyrk(CblasRowMajor, CblasUpper, CblasNoTrans, (int)rank_old, (int)dim, 1.0, r, (int)dim, 0.0, G,
+                    (int)rank_old);
+        if (LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'N', 'U', (lapack_int)rank_old, G, (lapack_int)rank_old, ev) == 0)
+            f->tilt[k] = fmin(1.0, sqrt(fmax(ev[rank_old - 1], 0)) + 1e-6); /* + the float rows' rounding */
+    }
+    free(r);
+    free(G);
+    free(ev);
 }
 
 static void assign_progress(void *user, size_t done)
@@ -266,8 +421,9 @@ static void assign_progress(void *user, size_t done)
 
 /* Empty clusters take the item of largest residual from a cluster of two
  * or more (the first of equals): sequential, in item order. */
-static void reseed_empty(fit *f)
+static bool reseed_empty(fit *f)
 {
+    bool moved = false;
     memset(f->count, 0, sizeof *f->count * f->K);
     for (uint32_t i = 0; i < f->n; i++)
         f->count[f->next[i]]++;
@@ -279,12 +435,14 @@ static void reseed_empty(fit *f)
             if (f->count[f->next[i]] >= 2 && (pick == UINT32_MAX || f->resid[i] > f->resid[pick]))
                 pick = i;
         if (pick == UINT32_MAX)
-            return; /* fewer items than clusters */
+            return moved; /* fewer items than clusters */
         f->count[f->next[pick]]--;
         f->next[pick] = k;
         f->count[k] = 1;
         f->resid[pick] = 0;
+        moved = true;
     }
+    return moved;
 }
 
 static void weights_fn(void *user, int thread, size_t item)
@@ -337,8 +495,22 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
         memset(f.changed, 1, clusters);
     f.scratch_stride = (size_t)ASSIGN_BLOCK * clusters * (pca + 1);
     f.scratch = malloc(sizeof(float) * f.scratch_stride * (size_t)threads);
+    f.prev = malloc(sizeof(float) * ((size_t)clusters * (pca + 1) * dim));
+    f.shift = malloc(sizeof(double) * clusters);
+    f.tilt = malloc(sizeof(double) * clusters);
+    f.flags = malloc(2 * (size_t)clusters * (size_t)threads);
+    f.chunk_start = malloc(sizeof(uint32_t) * ((size_t)n / ASSIGN_BLOCK + clusters + 1));
+    f.rows = malloc(sizeof(float) * (size_t)ASSIGN_BLOCK * dim * (size_t)threads);
+    if ((size_t)n * clusters <= BOUNDS_MAX_ENTRIES) {
+        f.lower = malloc(sizeof(float) * (size_t)n * clusters);
+        f.upper = malloc(sizeof(float) * (size_t)n * clusters);
+    }
+    /* 4 sqrt(dim) float roundings: the typical (random-walk) error of a
+     * float dot product of dim terms, four times over */
+    f.rounding = 4 * sqrt((double)dim) * 0x1p-24;
     bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
-              f.dist && f.scratch && f.changed && f.block && f.stepped && f.center_item && f.center_dist;
+              f.dist && f.scratch && f.changed && f.block && f.stepped && f.center_item && f.center_dist &&
+              f.prev && f.shift && f.tilt && f.flags && f.chunk_start && f.rows && (f.lower != NULL) == (f.upper != NULL);
     double last_total = INFINITY;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
     if (ok) {
@@ -347,8 +519,13 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
         for (it = 0; it < iters && !f.failed; it++) {
             gather(&f);
             f.step = true;
-            prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
-            size_t assign_blocks = ((size_t)n + ASSIGN_BLOCK - 1) / ASSIGN_BLOCK;
+            if (f.bounded) {
+                memcpy(f.prev, out->basis, sizeof(float) * (size_t)clusters * (pca + 1) * dim);
+                prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
+                prt_parallel_for(threads, clusters, drift_fn, &f, NULL, NULL);
+            } else
+                prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
+            size_t assign_blocks = f.chunk_count;
             f.progress_total = assign_blocks;
             f.progress_base = 0.1 + 0.9 * (it + 0.2) / iters;
             f.progress_span = 0.9 * 0.8 / iters;
@@ -356,7 +533,7 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
             double total = 0; /* before reseeding: the residual of the best clusters */
             for (uint32_t i = 0; i < n; i++)
                 total += f.resid[i];
-            reseed_empty(&f);
+            f.bounded = f.lower && !reseed_empty(&f); /* a reseeded cluster was in no item's bounds */
             uint32_t moved = 0;
             for (uint32_t i = 0; i < n; i++)
                 if (f.next[i] != f.assign[i]) {
@@ -414,6 +591,14 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     free(f.changed);
     free(f.block);
     free(f.stepped);
+    free(f.prev);
+    free(f.shift);
+    free(f.tilt);
+    free(f.flags);
+    free(f.chunk_start);
+    free(f.rows);
+    free(f.lower);
+    free(f.upper);
     if (iterations)
         *iterations = it;
     if (!ok) {
