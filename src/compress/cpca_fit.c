@@ -1,7 +1,8 @@
 /* The CPCA iteration (compress.h): k-means++ seeding from a fixed random
- * stream, then alternately each cluster's mean and principal directions
- * (cpca_basis.c) and each item's best cluster, the one whose affine
- * subspace leaves the smallest residual
+ * stream (on a fixed sample of at most SEED_SAMPLE items, then every item
+ * to its nearest centre), then alternately each cluster's mean and
+ * principal directions (cpca_basis.c) and each item's best cluster, the one
+ * whose affine subspace leaves the smallest residual
  *     |x - mu_k|^2 - sum_p (b_kp . (x - mu_k))^2
  *   = |x|^2 - 2 x.mu_k + |mu_k|^2 - sum_p (x.b_kp - mu_k.b_kp)^2
  * (ties to the lowest k). Both steps lower the total squared error, so it
@@ -11,19 +12,20 @@
  * item alone, and sums over items run in item order afterwards.
  *
  * The assignment's inner products, n K (P + 1) dim multiply-adds per
- * iteration, are one matrix product per fixed block of ASSIGN_BLOCK items
- * (BLAS sgemm, single-threaded: the same block always gives the same
- * numbers, whichever thread runs it). Float dots carry a relative error of
+ * iteration without bounds, are matrix products per fixed chunk of up to
+ * ASSIGN_BLOCK members of one cluster (BLAS sgemm, single-threaded: the
+ * same chunk always gives the same numbers, whichever thread runs it).
+ * From the second iteration on, bounds per item and cluster (assign_fn)
+ * leave out the clusters no member of the chunk can prefer: on the bunny
+ * (order 5, K 64, P 8) 12-22 of 64 are computed per item, the same
+ * assignment as the full product. Float dots carry a relative error of
  * about 1e-6 of |x| |b|; the residuals they decide between are 1e-4 of
  * |x|^2 and more at useful K and P, and ties go either way harmlessly (the
  * weights and the reported errors are computed in double afterwards).
  *
- * The bases of the iterations are steps (cpca_basis.c): two restarted
- * Krylov cycles from the cluster's block of the previous iteration, which
- * bring its subspace most of the way to the new members' principal one
- * (on the bunny the iteration's residuals stay within 0.2% of those with
- * converged bases, and fall as steadily); the final bases, those written,
- * are converged. Converging every iteration's bases cost 4x as much.
+ * The bases of the iterations are steps (cpca_basis.c): one float
+ * subspace-iteration product from the cluster's block of the previous
+ * iteration; the final bases, those written, are converged.
  *
  * Convergence: besides "no item moved", the iteration stops when the total
  * squared residual fell by less than CONVERGED (relative) in an iteration:
@@ -42,6 +44,7 @@
 #include "prtfile/half.h"
 
 #define BLOCK 16 /* items per parallel-for item */
+#define SEED_SAMPLE 8192 /* items k-means++ draws its centres from, at most */
 #define ASSIGN_BLOCK 64 /* items per matrix product in the assignment */
 #define BOUNDS_MAX_ENTRIES ((size_t)1 << 26) /* items x clusters: beyond, no bounds (their memory) */
 #define CONVERGED 1e-3  /* relative decrease of the total residual that ends the iteration */
@@ -74,12 +77,14 @@ typedef struct fit {
     uint32_t *chunk_start;  /* chunks of members (chunk_count + 1 offsets) */
     size_t chunk_count;
     float *rows;            /* per thread: ASSIGN_BLOCK x dim, a chunk's rows */
-    uint64_t computed;      /* item x cluster residuals computed (trace) */
     /* seeding */
     double *dist;
     const float *center;
     uint32_t center_k;
-    uint32_t *center_item;  /* K: the items chosen as centres */
+    uint32_t *center_item;  /* K: the sample entries chosen as centres */
+    uint32_t sample_stride, sample_count;
+    float *centers;         /* K x dim */
+    double *center2;        /* K: |c|^2 */
     double *center_dist;    /* K: |centre_k - centre being added|^2 */
     bool failed;
     /* progress */
@@ -127,17 +132,43 @@ static void seed_fn(void *user, int thread, size_t item)
     fit *f = user;
     uint32_t lo, hi;
     block_range(f, item, &lo, &hi);
-    for (uint32_t i = lo; i < hi; i++) {
+    hi = hi < f->sample_count ? hi : f->sample_count;
+    for (uint32_t j = lo; j < hi; j++) {
         /* |x - c| >= |c - c_a| - |x - c_a| >= |x - c_a| when |c - c_a|^2 >=
          * 4 |x - c_a|^2 (c_a: x's nearest centre so far): c cannot be
          * nearer, skip reading x (the margin covers the rounding). */
-        if (f->center_k > 0 && f->center_dist[f->assign[i]] >= 4 * (1 + 1e-6) * f->dist[i])
+        if (f->center_k > 0 && f->center_dist[f->assign[j]] >= 4 * (1 + 1e-6) * f->dist[j])
             continue;
-        double d = prt_cpca_dist2(f->X + (size_t)i * f->dim, f->center, f->dim);
-        if (d < f->dist[i]) {
-            f->dist[i] = d;
-            f->assign[i] = f->center_k;
+        double d = prt_cpca_dist2(f->X + (size_t)j * f->sample_stride * f->dim, f->center, f->dim);
+        if (d < f->dist[j]) {
+            f->dist[j] = d;
+            f->assign[j] = f->center_k;
         }
+    }
+}
+
+/* Every item to its nearest centre (ties to the lowest k): |x|^2 - 2 x.c +
+ * |c|^2 from one sgemm per block of items against the centres' rows. */
+static void nearest_fn(void *user, int thread, size_t item)
+{
+    fit *f = user;
+    uint32_t lo = (uint32_t)(item * ASSIGN_BLOCK), hi = lo + ASSIGN_BLOCK < f->n ? lo + ASSIGN_BLOCK : f->n;
+    uint32_t kc = f->center_k;
+    float *dots = f->scratch + (size_t)thread * f->scratch_stride;
+    cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)(hi - lo), (int)kc, (int)f->dim, 1.0f,
+                f->X + (size_t)lo * f->dim, (int)f->dim, f->centers, (int)f->dim, 0.0f, dots, (int)kc);
+    for (uint32_t i = lo; i < hi; i++) {
+        const float *d = dots + (size_t)(i - lo) * kc;
+        uint32_t best = 0;
+        double bd = INFINITY;
+        for (uint32_t k = 0; k < kc; k++) {
+            double r = f->norm2[i] - 2 * d[k] + f->center2[k];
+            if (r < bd) {
+                bd = r;
+                best = k;
+            }
+        }
+        f->assign[i] = best;
     }
 }
 
@@ -155,43 +186,58 @@ static double uniform(uint64_t *s)
     return (double)(next_random(s) >> 11) * 0x1p-53;
 }
 
-/* k-means++ (Arthur and Vassilvitskii 2007): each next centre drawn with
+/* k-means++ (Arthur and Vassilvitskii 2007) on a fixed sample of the items
+ * (every sample_stride-th, at most SEED_SAMPLE of them: the seeding reads
+ * its items once per centre, K passes): each next centre drawn with
  * probability proportional to the squared distance to the nearest chosen
- * one; assign = the nearest centre. Centres that cannot be drawn (all
- * distances zero) leave their clusters empty for the reseeding. */
+ * one. Then assign = every item's nearest centre. Centres that cannot be
+ * drawn (all distances zero) leave their clusters empty for the reseeding. */
 static void seed(fit *f, int threads)
 {
     uint64_t rng = f->p->seed ^ 0x5eedc9cau;
-    for (uint32_t i = 0; i < f->n; i++) {
-        f->dist[i] = INFINITY;
-        f->assign[i] = 0;
+    f->sample_stride = f->n > SEED_SAMPLE ? (f->n + SEED_SAMPLE - 1) / SEED_SAMPLE : 1;
+    f->sample_count = (f->n + f->sample_stride - 1) / f->sample_stride;
+    uint32_t ns = f->sample_count;
+    for (uint32_t j = 0; j < ns; j++) {
+        f->dist[j] = INFINITY;
+        f->assign[j] = 0;
     }
-    uint32_t pick = (uint32_t)(uniform(&rng) * f->n);
+    size_t sample_blocks = ((size_t)ns + BLOCK - 1) / BLOCK;
+    uint32_t pick = (uint32_t)(uniform(&rng) * ns), drawn = 0;
     for (uint32_t k = 0; k < f->K; k++) {
-        f->center = f->X + (size_t)pick * f->dim;
+        f->center = f->X + (size_t)pick * f->sample_stride * f->dim;
         f->center_k = k;
         f->center_item[k] = pick;
+        drawn = k + 1;
         for (uint32_t j = 0; j < k; j++)
-            f->center_dist[j] = prt_cpca_dist2(f->X + (size_t)f->center_item[j] * f->dim, f->center, f->dim);
-        prt_parallel_for(threads, blocks(f), seed_fn, f, NULL, NULL);
+            f->center_dist[j] =
+                prt_cpca_dist2(f->X + (size_t)f->center_item[j] * f->sample_stride * f->dim, f->center, f->dim);
+        prt_parallel_for(threads, sample_blocks, seed_fn, f, NULL, NULL);
         report(f, 0.1 * (k + 1) / f->K);
         if (k + 1 == f->K)
             break;
         double total = 0;
-        for (uint32_t i = 0; i < f->n; i++)
-            total += f->dist[i];
+        for (uint32_t j = 0; j < ns; j++)
+            total += f->dist[j];
         if (!(total > 0))
             break;
         double r = uniform(&rng) * total, run = 0;
-        pick = f->n - 1;
-        for (uint32_t i = 0; i < f->n; i++) {
-            run += f->dist[i];
-            if (run > r && f->dist[i] > 0) {
-                pick = i;
+        pick = ns - 1;
+        for (uint32_t j = 0; j < ns; j++) {
+            run += f->dist[j];
+            if (run > r && f->dist[j] > 0) {
+                pick = j;
                 break;
             }
         }
     }
+    for (uint32_t k = 0; k < drawn; k++) {
+        const float *c = f->X + (size_t)f->center_item[k] * f->sample_stride * f->dim;
+        memcpy(f->centers + (size_t)k * f->dim, c, sizeof(float) * f->dim);
+        f->center2[k] = prt_cpca_dot(c, c, f->dim);
+    }
+    f->center_k = drawn;
+    prt_parallel_for(threads, ((size_t)f->n + ASSIGN_BLOCK - 1) / ASSIGN_BLOCK, nearest_fn, f, NULL, NULL);
 }
 
 /* Members by cluster, in item order. */
@@ -358,12 +404,6 @@ static void assign_fn(void *user, int thread, size_t item)
         f->next[i] = best;
         f->resid[i] = br;
     }
-    if (getenv("TRACE")) {
-        uint32_t c = 0;
-        for (uint32_t k = 0; k < K; k++)
-            c += computed[k];
-        __atomic_fetch_add(&f->computed, (uint64_t)c * m, __ATOMIC_RELAXED);
-    }
 }
 
 /* How far cluster k moved from prev: shift = |mu' - mu|, tilt >= ||P' - P||
@@ -488,6 +528,8 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     f.dist = malloc(sizeof(double) * n);
     f.center_item = malloc(sizeof(uint32_t) * clusters);
     f.center_dist = malloc(sizeof(double) * clusters);
+    f.centers = malloc(sizeof(float) * clusters * (size_t)dim);
+    f.center2 = malloc(sizeof(double) * clusters);
     f.changed = malloc(clusters);
     f.stepped = calloc(clusters, 1);
     f.block = calloc((size_t)clusters * prt_cpca_block_rows(pca) * dim + 1, sizeof(float));
@@ -509,7 +551,7 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
      * float dot product of dim terms, four times over */
     f.rounding = 4 * sqrt((double)dim) * 0x1p-24;
     bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
-              f.dist && f.scratch && f.changed && f.block && f.stepped && f.center_item && f.center_dist &&
+              f.dist && f.scratch && f.changed && f.block && f.stepped && f.center_item && f.center_dist && f.centers && f.center2 &&
               f.prev && f.shift && f.tilt && f.flags && f.chunk_start && f.rows && (f.lower != NULL) == (f.upper != NULL);
     double last_total = INFINITY;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
@@ -587,6 +629,8 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     free(f.dist);
     free(f.center_item);
     free(f.center_dist);
+    free(f.centers);
+    free(f.center2);
     free(f.scratch);
     free(f.changed);
     free(f.block);
