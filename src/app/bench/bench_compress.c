@@ -26,13 +26,15 @@ static const char usage[] =
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
     "                          [--glossy] [--diffuse [--diffuse-error E]] [--device N|NAME]\n"
     "\n"
-    "For each model and order: bakes (shadowed by default, S = 128 samples), compresses\n"
-    "the glossy matrices (K = 64, P = 8 by default; lists sweep every K x P: speed\n"
-    "against error to pick from), and prints side by side: transfer\n"
-    "bytes, the transfer's relative Frobenius error, the image error compression adds\n"
-    "(relative RMSE over the object's pixels, compressed against uncompressed render,\n"
-    "256 x 256, under each of two maps), the relight and frame wall-clock times at\n"
-    "512 x 512 (best of N frames, default 10), bake and compression seconds, and the\n"
+    "For each model and order: bakes (shadowed by default; S = 256 samples, prt bake's\n"
+    "default, with the vertex fit: a quarter of the default least-squares bake's\n"
+    "rays), compresses the glossy matrices (K = 64, P = 8 by default; lists sweep\n"
+    "every K x P: speed against error to pick from), and prints side by side:\n"
+    "transfer bytes, the transfer's relative Frobenius error, the image error\n"
+    "compression adds (relative RMSE over the object's pixels, compressed against\n"
+    "uncompressed render, 256 x 256, under each of two maps), the relight and frame\n"
+    "wall-clock times at 512 x 512 (best of N frames, default 10), bake and\n"
+    "compression wall-clock and CPU seconds (all threads) and their ratio, and the\n"
     "process's peak resident memory after each. Defaults: ../shared/assets/models/\n"
     "newell-teapot/teapot.glb and data/default.glb, orders 3 and 5, maps data/sky.exr\n"
     "and ../shared/assets/env/debevec/grace_latlong.hdr (paths relative to the working\n"
@@ -44,6 +46,15 @@ static double peak_mib(void)
 {
     struct rusage ru;
     return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss / 1024.0 : 0;
+}
+
+/* The process's CPU seconds (all threads, user + system). */
+static double cpu_seconds(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0)
+        return 0;
+    return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
 static bool render_image(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env, int order,
@@ -131,9 +142,9 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
     f.transfer_count = 1;
     f.transfers = calloc(1, sizeof *f.transfers);
     prt_bake_stats bs;
-    double t0 = prt_now_seconds();
+    double t0 = prt_now_seconds(), c0 = cpu_seconds();
     bool ok = f.transfers && prt_bake(&f.scene, &bp, f.transfers, &bs, err);
-    double bake_s = prt_now_seconds() - t0, bake_mib = peak_mib();
+    double bake_s = prt_now_seconds() - t0, bake_cpu = cpu_seconds() - c0, bake_mib = peak_mib();
     prt_transfer *t = f.transfers;
     if (ok && !t->glossy_count) {
         prt_file_free(&f);
@@ -151,7 +162,9 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
             prt_compress_params cp = {.clusters = o->clusters[ki], .pca = o->pca[pi], .diffuse = o->diffuse,
                                       .diffuse_target_error = o->diffuse_error};
             prt_compress_stats cs;
+            double cc0 = cpu_seconds();
             ok = prt_compress_transfer(t, &cp, &cs, err);
+            double compress_cpu = cpu_seconds() - cc0;
             double compress_mib = peak_mib();
             for (int e = 0; ok && e < 2; e++) {
                 prt_image_free(&packed[e]);
@@ -164,12 +177,13 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
             const prt_cpca *c = t->glossy_cpca;
             const char *slash = strrchr(model, '/');
             printf("%-14s %d %7u %7u  %8.2f %7.2f %6.1fx  K %3u P %2u %7.4f  %7.4f%% %7.4f%%  %8.2f %7.2f %5.1fx  "
-                   "%8.2f %7.2f %5.1fx  %7.2f %7.2f  %6.0f %6.0f\n",
+                   "%8.2f %7.2f %5.1fx  %7.2f %7.2f %7.2f %7.2f %5.2fx  %6.0f %6.0f\n",
                    slash ? slash + 1 : model, order, f.scene.vertex_count, t->glossy_count, dense_bytes(t) / 1e6,
                    packed_bytes(t) / 1e6, (double)dense_bytes(t) / packed_bytes(t), c->clusters, c->pca,
                    c->rel_error, 100 * relative_rmse(&packed[0], &dense[0]), 100 * relative_rmse(&packed[1], &dense[1]),
                    dense_relight, packed_relight, dense_relight / packed_relight, dense_frame, packed_frame,
-                   dense_frame / packed_frame, bake_s, cs.seconds, bake_mib, compress_mib);
+                   dense_frame / packed_frame, bake_s, cs.seconds, bake_cpu, compress_cpu, compress_cpu / bake_cpu,
+                   bake_mib, compress_mib);
             if (t->diffuse_cpca)
                 printf("%-14s   diffuse compressed too: K %u P %u, T err %.4f (%.0f B/vertex of %.0f dense)\n", "",
                        t->diffuse_cpca->clusters, t->diffuse_cpca->pca, t->diffuse_cpca->rel_error,
@@ -191,7 +205,7 @@ int prt_bench_compress(int argc, char **argv)
     const char *envs = "data/sky.exr,../shared/assets/env/debevec/grace_latlong.hdr", *policy = "shadowed";
     const char *device = NULL;
     const char *clusters = "64", *pcas = "8";
-    bench_opts o = {.samples = 128, .frames = 10};
+    bench_opts o = {.samples = PRT_BAKE_DEFAULT_SAMPLES, .frames = 10};
     prt_cli cli = prt_cli_begin("bench compress", argc, argv, usage);
     while (prt_cli_next(&cli)) {
         if (prt_cli_string(&cli, "--model", &models)) {
@@ -250,9 +264,11 @@ int prt_bench_compress(int argc, char **argv)
     printf("device: %s; %s, %d samples; image error under %s and %s (256 x 256); times: best wall clock of %d "
            "frames at 512 x 512\n",
            gpu.props.deviceName, policy, o.samples, o.env_name[0], o.env_name[1], o.frames);
-    printf("%-14s %s %7s %7s  %8s %7s %7s  %-8s %7s  %8s %8s  %8s %7s %6s  %8s %7s %6s  %7s %7s  %6s %6s\n", "model",
-           "N", "verts", "glossy", "MB dense", "MB cpca", "ratio", "K, P", "T err", "img err1", "img err2",
-           "relight", "cpca", "ms", "frame", "cpca", "ms", "bake s", "cpca s", "MiB bk", "MiB cp");
+    printf("%-14s %s %7s %7s  %8s %7s %7s  %-8s %7s  %8s %8s  %8s %7s %6s  %8s %7s %6s  %7s %7s %7s %7s %6s  %6s "
+           "%6s\n",
+           "model", "N", "verts", "glossy", "MB dense", "MB cpca", "ratio", "K, P", "T err", "img err1", "img err2",
+           "relight", "cpca", "ms", "frame", "cpca", "ms", "bake s", "cpca s", "bake c", "cpca c", "c/bake",
+           "MiB bk", "MiB cp");
     bool ok = true;
     char mbuf[4096];
     snprintf(mbuf, sizeof mbuf, "%s", models);
