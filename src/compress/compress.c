@@ -52,15 +52,19 @@ static bool truncation_errors(const prt_cpca *c, const float *X, int threads, do
     return true;
 }
 
+/* A fit from the seeding (start NULL) or from the clusters in start, which
+ * then get the fit's clusters (the next fit's start). */
 static bool fit_measured(const float *X, uint32_t n, uint32_t dim, uint32_t K, uint32_t P,
-                         const prt_compress_params *p, const char *what, prt_cpca *out, prt_compress_stats *st,
-                         prt_error *err)
+                         const prt_compress_params *p, const char *what, uint32_t *start, prt_cpca *out,
+                         prt_compress_stats *st, prt_error *err)
 {
     char stage[64];
     snprintf(stage, sizeof stage, "%s K=%u P=%u", what, K, P);
     int iters = 0;
-    if (!prt_cpca_fit(X, n, dim, K, P, p, stage, out, &iters, err))
+    if (!prt_cpca_fit_from(X, n, dim, K, P, p, stage, start, out, &iters, err))
         return false;
+    if (start)
+        memcpy(start, out->cluster, sizeof(uint32_t) * n);
     prt_cpca_measure(out, X, p->threads);
     if (st) {
         st->fits++;
@@ -74,23 +78,28 @@ static bool fit_measured(const float *X, uint32_t n, uint32_t dim, uint32_t K, u
  * errors of every smaller P on its clusters (truncation); the probe's P
  * doubles (up to the cap) until its truncations reach the target. Fits of
  * their own at the estimated P are then checked, and P raised while they
- * miss or lowered while they still meet it. */
-static bool fit_to_target(const float *X, uint32_t n, uint32_t dim, uint32_t K, uint32_t cap,
-                          const prt_compress_params *p, const char *what, prt_cpca *out, prt_compress_stats *st,
-                          prt_error *err)
+ * miss or lowered while they still meet it. At a K, every fit after the
+ * first starts from the clusters of the one before (prt_cpca_fit_from):
+ * they differ by a basis vector or so, and a fit from the seeding costs
+ * the iterations that find them again. */
+static bool fit_target_from(const float *X, uint32_t n, uint32_t dim, uint32_t K, uint32_t cap,
+                            const prt_compress_params *p, const prt_compress_params *probe_params, const char *what,
+                            uint32_t *warm, prt_cpca *out, prt_compress_stats *st, prt_error *err)
 {
     double target = p->target_error;
-    prt_compress_params probe_params = *p;
-    int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS;
-    probe_params.iterations = iters > 3 ? iters / 3 : 1; /* an estimate only */
     for (;;) {
+        uint32_t *start = NULL; /* the first fit at this K: from the seeding */
         uint32_t probe_p = cap < 8 ? cap : 8, P = 0;
         double rel[PRT_CPCA_MAX_PCA + 1];
         bool reaches = false;
         for (;;) {
             prt_cpca probe;
-            if (!fit_measured(X, n, dim, K, probe_p, &probe_params, what, &probe, st, err))
+            if (!fit_measured(X, n, dim, K, probe_p, probe_params, what, start, &probe, st, err))
                 return false;
+            if (!start) {
+                memcpy(warm, probe.cluster, sizeof(uint32_t) * n);
+                start = warm;
+            }
             bool ok = truncation_errors(&probe, X, p->threads, rel);
             prt_cpca_free(&probe);
             if (!ok)
@@ -106,7 +115,7 @@ static bool fit_to_target(const float *X, uint32_t n, uint32_t dim, uint32_t K, 
             P = cap;
         bool found = false;
         for (; P <= cap; P++) { /* up while missing */
-            if (!fit_measured(X, n, dim, K, P, p, what, out, st, err))
+            if (!fit_measured(X, n, dim, K, P, p, what, start, out, st, err))
                 return false;
             if (out->rel_error <= target) {
                 found = true;
@@ -119,7 +128,7 @@ static bool fit_to_target(const float *X, uint32_t n, uint32_t dim, uint32_t K, 
         if (found) {
             while (P > 0) { /* down while still meeting it */
                 prt_cpca less;
-                if (!fit_measured(X, n, dim, K, P - 1, p, what, &less, st, err)) {
+                if (!fit_measured(X, n, dim, K, P - 1, p, what, start, &less, st, err)) {
                     prt_cpca_free(out);
                     return false;
                 }
@@ -140,6 +149,22 @@ static bool fit_to_target(const float *X, uint32_t n, uint32_t dim, uint32_t K, 
     }
 }
 
+/* fit_target_from with the probes' iteration count and the start's memory. */
+static bool fit_to_target(const float *X, uint32_t n, uint32_t dim, uint32_t K, uint32_t cap,
+                          const prt_compress_params *p, const char *what, prt_cpca *out, prt_compress_stats *st,
+                          prt_error *err)
+{
+    prt_compress_params probe_params = *p;
+    int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS;
+    probe_params.iterations = iters > 3 ? iters / 3 : 1; /* an estimate only */
+    uint32_t *warm = malloc(sizeof(uint32_t) * n);
+    if (!warm)
+        return prt_fail(err, "compress: out of memory");
+    bool ok = fit_target_from(X, n, dim, K, cap, p, &probe_params, what, warm, out, st, err);
+    free(warm);
+    return ok;
+}
+
 static bool compress_array(const float *X, uint32_t n, uint32_t dim, const prt_compress_params *p,
                            const char *what, prt_cpca **slot, prt_compress_stats *st, prt_error *err)
 {
@@ -155,7 +180,7 @@ static bool compress_array(const float *X, uint32_t n, uint32_t dim, const prt_c
     if (!c)
         return prt_fail(err, "compress: out of memory");
     bool ok = p->target_error > 0 ? fit_to_target(X, n, dim, K, cap, p, what, c, st, err)
-                                  : fit_measured(X, n, dim, K, cap, p, what, c, st, err);
+                                  : fit_measured(X, n, dim, K, cap, p, what, NULL, c, st, err);
     if (!ok) {
         free(c);
         return false;

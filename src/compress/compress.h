@@ -69,6 +69,13 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
                   const prt_compress_params *p, const char *stage, prt_cpca *out, int *iterations,
                   prt_error *err);
 
+/* The same from a given clustering instead of the seeding: start[i] is item
+ * i's cluster (< clusters; an empty cluster is reseeded). The
+ * --target-error search starts each fit from the clusters of the last. */
+bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, uint32_t pca,
+                       const prt_compress_params *p, const char *stage, const uint32_t *start, prt_cpca *out,
+                       int *iterations, prt_error *err);
+
 /* Measures out->rel_error, worst_error, worst_item against X. */
 void prt_cpca_measure(prt_cpca *c, const float *X, int threads);
 

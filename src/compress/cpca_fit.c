@@ -507,6 +507,16 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
                   const prt_compress_params *p, const char *stage, prt_cpca *out, int *iterations,
                   prt_error *err)
 {
+    return prt_cpca_fit_from(X, n, dim, clusters, pca, p, stage, NULL, out, iterations, err);
+}
+
+bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, uint32_t pca,
+                       const prt_compress_params *p, const char *stage, const uint32_t *start, prt_cpca *out,
+                       int *iterations, prt_error *err)
+{
+    for (uint32_t i = 0; start && i < n; i++)
+        if (start[i] >= clusters)
+            return prt_fail(err, "compress: starting cluster %u of item %u is not below %u", start[i], i, clusters);
     if (n == 0 || dim == 0 || clusters == 0 || clusters > n || pca > dim || pca > PRT_CPCA_MAX_PCA)
         return prt_fail(err, "compress: %u clusters and %u basis vectors do not fit %u items of %u values",
                         clusters, pca, n, dim);
@@ -557,7 +567,10 @@ bool prt_cpca_fit(const float *X, uint32_t n, uint32_t dim, uint32_t clusters, u
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
     if (ok) {
         prt_parallel_for(threads, blocks(&f), norm_fn, &f, NULL, NULL);
-        seed(&f, threads);
+        if (start)
+            memcpy(f.assign, start, sizeof(uint32_t) * n);
+        else
+            seed(&f, threads);
         for (it = 0; it < iters && !f.failed; it++) {
             gather(&f);
             f.step = true;
