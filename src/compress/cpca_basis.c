@@ -439,11 +439,8 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
         free(start);
         return false;
     }
-    for (uint32_t a = 0; a < m; a++) {
-        const float *x = X + (size_t)idx[a] * dim;
-        for (uint32_t e = 0; e < dim; e++)
-            acc[e] += x[e];
-    }
+    for (uint32_t a = 0; a < m; a++)
+        prt_cpca_accumulate(acc, X + (size_t)idx[a] * dim, dim);
     for (uint32_t e = 0; e < dim; e++)
         mean[e] = m ? (float)(acc[e] / m) : 0.0f;
     free(acc);
@@ -477,12 +474,7 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
         double trace = 0;
         for (uint32_t r = 0; r < m; r++) {
             const float *x = X + (size_t)idx[r] * dim;
-            if (xc)
-                for (uint32_t e = 0; e < dim; e++)
-                    xc[(size_t)r * dim + e] = (double)x[e] - (double)mean[e];
-            else
-                for (uint32_t e = 0; e < dim; e++)
-                    xcf[(size_t)r * dim + e] = (float)((double)x[e] - (double)mean[e]);
+            prt_cpca_centre(x, mean, dim, xcf ? xcf + (size_t)r * dim : NULL, xc ? xc + (size_t)r * dim : NULL);
             trace += prt_cpca_dist2(x, mean, dim);
         }
         if (!(trace > 0))

@@ -55,3 +55,40 @@ double prt_cpca_dist2(const float *a, const float *b, size_t n)
     }
     return combine(&s);
 }
+
+void prt_cpca_accumulate(double *acc, const float *x, size_t n)
+{
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8d a, v;
+        memcpy(&a, acc + i, sizeof a);
+        load8(x + i, &v);
+        a += v;
+        memcpy(acc + i, &a, sizeof a);
+    }
+    for (; i < n; i++)
+        acc[i] += (double)x[i];
+}
+
+void prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d)
+{
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8d a, b;
+        load8(x + i, &a);
+        load8(mean + i, &b);
+        a -= b;
+        if (out_d)
+            memcpy(out_d + i, &a, sizeof a);
+        else
+            for (int l = 0; l < 8; l++)
+                out_f[i + l] = (float)a[l];
+    }
+    for (; i < n; i++) {
+        double d = (double)x[i] - (double)mean[i];
+        if (out_d)
+            out_d[i] = d;
+        else
+            out_f[i] = (float)d;
+    }
+}

@@ -12,4 +12,10 @@ double prt_cpca_dot(const float *a, const float *b, size_t n);
 /* sum_e (a_e - b_e)^2 */
 double prt_cpca_dist2(const float *a, const float *b, size_t n);
 
+/* acc_e += x_e (element-wise: the same sums as a scalar loop) */
+void prt_cpca_accumulate(double *acc, const float *x, size_t n);
+/* x - mean, element-wise in double, into out_d, or rounded into out_f when
+ * out_d is NULL */
+void prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d);
+
 #endif
