@@ -2,9 +2,11 @@
  *   - items exactly of rank P about K well-separated means reconstruct
  *     exactly with K clusters and P basis vectors;
  *   - K = number of items, or P = the full dimension, reproduce every item;
+ *   - so do fits started from the generating clusters (prt_cpca_fit_from);
  *   - the result is bit-identical for 1, 2 and 3 threads;
  *   - --target-error's choice meets the target, and one basis vector fewer
- *     at the same K does not;
+ *     at the same K does not; the search (fits started from each other's
+ *     clusters) gives the same answer on 1 and 2 threads;
  *   - the iterative (block Krylov) cluster basis, cold and warm-started,
  *     agrees with LAPACK's direct solve (limit derived below), and a fit
  *     large enough to take it is bit-identical for 1 and 2 threads.
@@ -77,6 +79,21 @@ int main(void)
     for (uint32_t i = 0; i < n; i++)
         wrong += c.cluster[i] != c.cluster[i % K];
     CHECK(wrong == 0, "%u items not clustered with their generating cluster", wrong);
+    /* Started from the generating clusters (prt_cpca_fit_from): exact too,
+     * with those clusters. */
+    uint32_t *truth = malloc(sizeof(uint32_t) * n);
+    for (uint32_t i = 0; i < n; i++)
+        truth[i] = i % K;
+    prt_cpca from;
+    CHECK(prt_cpca_fit_from(X, n, dim, K, P, &p, "test", truth, &from, NULL, &err), "fit from: %s", err.message);
+    prt_cpca_measure(&from, X, 2);
+    CHECK(from.rel_error < 2e-6 && from.worst_error < 2e-6 && memcmp(from.cluster, truth, sizeof(uint32_t) * n) == 0,
+          "fit from the generating clusters: relative error %g, worst %g (limit 2e-6), clusters %s", from.rel_error,
+          from.worst_error, memcmp(from.cluster, truth, sizeof(uint32_t) * n) == 0 ? "kept" : "changed");
+    truth[0] = K; /* a cluster id out of range */
+    CHECK(!prt_cpca_fit_from(X, n, dim, K, P, &p, "test", truth, &from, NULL, &err), "cluster id %u accepted", K);
+    prt_cpca_free(&from);
+    free(truth);
     /* With P - 1 directions the same data cannot be exact. */
     prt_cpca fewer;
     CHECK(prt_cpca_fit(X, n, dim, K, P - 1, &p, "test", &fewer, NULL, &err), "fit: %s", err.message);
@@ -158,6 +175,14 @@ int main(void)
             prt_cpca_free(&less);
         }
         printf("target 0.05: K %u, P %u, error %.4g, %d fits\n", gc->clusters, gc->pca, gc->rel_error, st.fits);
+        /* The search's fits start from each other's clusters: still the
+         * same answer on one thread. */
+        prt_cpca *two = t.glossy_cpca;
+        t.glossy_cpca = NULL;
+        tp.threads = 1;
+        CHECK(prt_compress_transfer(&t, &tp, &st, &err), "target: %s", err.message);
+        CHECK(t.glossy_cpca && same_fit(t.glossy_cpca, two), "the --target-error search differs on 1 and 2 threads");
+        prt_cpca_destroy(&two);
     }
     prt_transfer_free(&t);
 
