@@ -387,6 +387,8 @@ static void assign_fn(void *user, int thread, size_t item)
         uint32_t best = f->assign[i];
         double br = INFINITY;
         for (uint32_t k = 0; k < K; k++) {
+            if (!f->count[k] && lw) /* in no bound until reseeded (then every bound is reset) */
+                lw[k] = up[k] = 0;
             if (!f->count[k] || !computed[k])
                 continue;
             const float *dk = d + (size_t)k * (f->P + 1);
