@@ -18,7 +18,8 @@
 static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
-    "                [--subdivide L] [--fit vertex|least-squares] [--smoothness W]\n"
+    "                [--subdivide L [--smooth-subdivide]] [--fit vertex|least-squares]\n"
+    "                [--smoothness W]\n"
     "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R]]\n"
     "                [--compress K,P]\n"
     "\n"
@@ -37,6 +38,10 @@ static const char usage[] =
     "  --subdivide split every triangle into 4 at its edge midpoints, L times\n"
     "              (0..4, default 0): the surface is unchanged, the vertices 4^L\n"
     "              times denser where transfer varies within a triangle\n"
+    "  --smooth-subdivide  place the new vertices on the smooth surface the\n"
+    "              normals describe (Phong tessellation) instead of the flat\n"
+    "              triangles: the facets approach the shading normals, which\n"
+    "              shrinks the shadow terminator of coarse models\n"
     "  --fit       least-squares (default): also bake points inside the triangles\n"
     "              (one midpoint subdivision) and store the vertex values whose\n"
     "              interpolation fits them best (the same bytes, 4x the bake);\n"
@@ -83,7 +88,7 @@ int prt_cmd_bake(int argc, char **argv)
     const char *in_path = NULL, *out_path = NULL, *policy_text = "shadowed", *compress_text = NULL;
     int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
     int seed = 0, subdivide = 0;
-    bool half = false, bounces_set = false;
+    bool half = false, bounces_set = false, smooth_subdivide = false;
     /* Least squares by default: at the same bytes it had the lower image
      * error in every measured case (README "Accuracy", issue 17). */
     const char *fit_text = "least-squares";
@@ -108,6 +113,8 @@ int prt_cmd_bake(int argc, char **argv)
         } else if (prt_cli_double(&cli, "--vertex-budget", 1, 1e6, &vertex_budget)) {
         } else if (prt_cli_flag(&cli, "--half")) {
             half = true;
+        } else if (prt_cli_flag(&cli, "--smooth-subdivide")) {
+            smooth_subdivide = true;
         } else if (prt_cli_positional(&cli, &in_path)) {
         } else
             prt_cli_unknown(&cli);
@@ -147,7 +154,10 @@ int prt_cmd_bake(int argc, char **argv)
     prt_error err;
     if (!prt_scene_load_gltf(in_path, &f.scene, &err))
         return prt_report(&err);
-    if (!prt_scene_subdivide(&f.scene, subdivide, &err)) {
+    if (smooth_subdivide && subdivide == 0)
+        prt_warn("bake: --smooth-subdivide applies to --subdivide L only");
+    if (!(smooth_subdivide ? prt_scene_subdivide_smooth(&f.scene, subdivide, &err)
+                           : prt_scene_subdivide(&f.scene, subdivide, &err))) {
         prt_file_free(&f);
         return prt_report(&err);
     }

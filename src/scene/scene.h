@@ -98,6 +98,16 @@ void prt_scene_update_bounds(prt_scene *scene);
  * interpolates there); shared edges share their midpoint. */
 bool prt_scene_subdivide(prt_scene *scene, int levels, prt_error *err);
 
+/* The same connectivity and attributes, the new vertices moved onto the
+ * smooth surface the normals describe: the Phong tessellation (alpha 3/4) of
+ * each original triangle at the vertex's barycentrics, normals the normalised
+ * barycentric blend (subdivide_smooth.c). The facets then converge to the
+ * shaded surface (the angle between a facet and its shading normals halves
+ * with each level), which the flat subdivision never does. Watertight; edges
+ * whose ends are duplicated with different normals (hard edges) stay flat.
+ * Bounds are updated. */
+bool prt_scene_subdivide_smooth(prt_scene *scene, int levels, prt_error *err);
+
 /* Frees everything and zeroes the struct; accepts a zeroed or half-built scene. */
 void prt_scene_free(prt_scene *scene);
 

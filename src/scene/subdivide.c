@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "scene/scene.h"
+#include "scene/subdivide_internal.h"
 
 /* Edge (a, b), a < b, -> its midpoint vertex: open addressing on a table of
  * a power-of-two size at least twice the edge count. */
@@ -49,8 +50,7 @@ static bool grow(void **p, size_t bytes)
     return true;
 }
 
-/* One level: each triangle -> four. */
-static bool subdivide_once(prt_scene *s, prt_error *err)
+bool prt_scene_subdivide_once(prt_scene *s, uint32_t **parents, prt_error *err)
 {
     uint64_t nt = s->triangle_count, edges_max = 3 * nt;
     if (4 * nt > UINT32_MAX / 3 || s->vertex_count + edges_max > UINT32_MAX)
@@ -62,7 +62,8 @@ static bool subdivide_once(prt_scene *s, prt_error *err)
     edge_map m = {calloc(size, sizeof *m.keys), malloc(size * sizeof *m.values), size - 1};
     uint32_t nv_max = (uint32_t)(s->vertex_count + edges_max);
     uint32_t *tris = malloc(sizeof *tris * 12 * nt);
-    bool ok = m.keys && m.values && tris && grow((void **)&s->positions, sizeof(float) * 3 * nv_max) &&
+    uint32_t *par = parents ? malloc(sizeof *par * 2 * (edges_max ? edges_max : 1)) : NULL;
+    bool ok = m.keys && m.values && tris && (!parents || par) && grow((void **)&s->positions, sizeof(float) * 3 * nv_max) &&
               grow((void **)&s->normals, sizeof(float) * 3 * nv_max) &&
               (!s->uvs || grow((void **)&s->uvs, sizeof(float) * 2 * nv_max)) &&
               (!s->colors || grow((void **)&s->colors, sizeof(float) * 4 * nv_max)) &&
@@ -71,6 +72,7 @@ static bool subdivide_once(prt_scene *s, prt_error *err)
         free(m.keys);
         free(m.values);
         free(tris);
+        free(par);
         return prt_fail(err, "out of memory subdividing %llu triangles", (unsigned long long)nt);
     }
     uint32_t nv = s->vertex_count;
@@ -95,6 +97,10 @@ static bool subdivide_once(prt_scene *s, prt_error *err)
                 if (s->colors)
                     mix(s->colors, 4, nv, a, b);
                 s->vertex_material[nv] = s->vertex_material[a]; /* one material per vertex */
+                if (par) {
+                    par[2 * (nv - s->vertex_count)] = a;
+                    par[2 * (nv - s->vertex_count) + 1] = b;
+                }
                 nv++;
             }
             mid[e] = m.values[slot];
@@ -110,13 +116,15 @@ static bool subdivide_once(prt_scene *s, prt_error *err)
     s->indices = tris;
     s->vertex_count = nv;
     s->triangle_count = (uint32_t)(4 * nt);
+    if (parents)
+        *parents = par;
     return true;
 }
 
 bool prt_scene_subdivide(prt_scene *s, int levels, prt_error *err)
 {
     for (int i = 0; i < levels; i++)
-        if (!subdivide_once(s, err))
+        if (!prt_scene_subdivide_once(s, NULL, err))
             return false;
     return true;
 }

@@ -9,7 +9,8 @@
  * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
  * prt bake --subdivide L; :least-squares, :adaptive=T, :depth=D, :budget=R,
  * :smoothness=W bake it as prt bake --fit least-squares, --adaptive T,
- * --max-depth D, --vertex-budget R, --smoothness W do, bake/bake_fit.h; SPP: the reference's samples per pixel
+ * --max-depth D, --vertex-budget R, --smoothness W do, bake/bake_fit.h;
+ * :smooth subdivides onto the smooth surface, prt bake --smooth-subdivide; SPP: the reference's samples per pixel
  * to start with; limits are relative RMSE, their reasons in meson.build;
  * PRT_TRUTH_SAMPLES=S overrides the bake's 4096 samples, PRT_TRUTH_DUMP=DIR
  * keeps the images, PRT_TRUTH_SIZE=W renders W x W instead of 96 x 96,
@@ -499,12 +500,15 @@ int main(int argc, char **argv)
     snprintf(model, sizeof model, "%s", argv[1]);
     /* :options after the model: how the bake fits and refines (bake_fit.h). */
     prt_bake_fit_params fp = {0};
+    bool smooth = false; /* :smooth: @L onto the smooth surface (prt_scene_subdivide_smooth) */
     char *opt = strchr(model, ':');
     if (opt) {
         *opt++ = 0;
         for (char *save = NULL, *tok = strtok_r(opt, ":", &save); tok; tok = strtok_r(NULL, ":", &save)) {
             if (strcmp(tok, "least-squares") == 0)
                 fp.fit = PRT_FIT_LEAST_SQUARES;
+            else if (strcmp(tok, "smooth") == 0)
+                smooth = true;
             else if (strncmp(tok, "adaptive=", 9) == 0)
                 fp.adaptive = (float)atof(tok + 9);
             else if (strncmp(tok, "depth=", 6) == 0)
@@ -550,7 +554,8 @@ int main(int argc, char **argv)
         else
             ok = prt_fail(&err, "PRT_TRUTH_GLOSSY: want KS,S with 0 < KS <= 1, S >= 0, got '%s'", glossy_env);
     }
-    ok = ok && prt_scene_subdivide(&f.scene, levels, &err);
+    ok = ok && (smooth ? prt_scene_subdivide_smooth(&f.scene, levels, &err)
+                       : prt_scene_subdivide(&f.scene, levels, &err));
     CHECK(ok, "%s", err.message);
     /* PRT_TRUTH_SAMPLES overrides S, for the noise diagnosis (README of the test). */
     const char *s_env = getenv("PRT_TRUTH_SAMPLES");
