@@ -108,3 +108,24 @@ foreach o : ['3', '5']
     args : ['sphere-plate', o, '1024', '0.01', '0.01', '0.01'] + truth_maps,
     env : glossy_contrast_env, suite : ['gpu', 'integration'], timeout : 1200)
 endforeach
+
+# The teapot made glossy (PRT_TRUTH_GLOSSY=0.4,4: k_s 0.4, Phong 4 on every
+# material, rho_d x 0.6; its glTF's k_s is 0.04), glossy-interreflected alone,
+# subdivided twice onto its smooth surface (MODEL@2:smooth, prt bake --subdivide
+# 2 --smooth-subdivide). Same metric and 1% limits. Why smooth: the glTF's flat
+# facets carry smooth normals, and a direction above a normal's horizon but
+# below the facet's plane is blocked for every point inside the facet (the
+# reference) but open at its corners and creases (the bake's vertices); at the
+# outline the Phong lobe about the grazing reflection sits on that wedge
+# (the shadow terminator, README "Accuracy"). Flat subdivision keeps the
+# wedge: teapot@2 measured grace +1.06% (<= 1.16%), studio +2.49% (<= 2.58%);
+# least squares on the glTF mesh (its samples on the facets' edges, open like
+# the vertices) +1.41% / +3.14%, with adaptive refinement 0.05 +1.38% (grace);
+# on the smooth surface the wedge shrinks with each level. Measured 2026-12-17
+# (machine shared): grace +0.20% (<= 0.43%, 2048 spp), studio +0.70% (<= 0.82%,
+# 8192 spp); 126 s CPU.
+glossy_teapot_env = glossy_truth_env
+glossy_teapot_env.set('PRT_TRUTH_GLOSSY', '0.4,4')
+test('prt_truth_teapot_glossy_order3', truth_exe,
+  args : ['models/newell-teapot/teapot.glb@2:smooth', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
+  env : glossy_teapot_env, suite : ['gpu', 'integration'], timeout : 1200)
