@@ -12,11 +12,10 @@
 #     subdivided twice at order 5 (557k vertices, ~12 GB, a 15-20 minute
 #     bake), the configuration meant to carry its order-5 claim, and
 #   - glossy-interreflected (issue 18) beyond the suite's default@1 order 3,
-#     sphere-plate orders 3 and 5 and glossy teapot order 3: the knot at
-#     order 5 and the teapot made glossy (PRT_TRUTH_GLOSSY=0.4,4: k_s 0.4,
-#     Phong 4 on every material; its glTF's k_s is 0.04) subdivided onto its
-#     smooth surface (@2:smooth) at order 5 at 96 x 96 as the suite would
-#     run it, both orders at 256 x 256, and the sphere over the plate at
+#     sphere-plate and glossy teapot orders 3 and 5: the knot at order 5,
+#     the teapot made glossy (PRT_TRUTH_GLOSSY=0.4,4: k_s 0.4, Phong 4 on
+#     every material; its glTF's k_s is 0.04) subdivided onto its smooth
+#     surface (@2:smooth) at 256 x 256, and the sphere over the plate at
 #     256 x 256.
 # Nightly, not per commit: 3-5 hours on 2 cores (estimate). Exits 1 when any case
 # fails; one summary line per case at the end, the details in DIR/*.log.
@@ -54,9 +53,8 @@ cases=(
     "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
-    # The glossy teapot subdivided onto its smooth surface (its order-3 CI
-    # case's configuration; flat @2 misses 1% at its shadow terminator).
-    "96 $teapot@2:smooth 5 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
+    # The glossy teapot subdivided onto its smooth surface (its CI cases'
+    # configuration; flat @2 misses 1% at its shadow terminator).
     "256 $teapot@2:smooth 3 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
     "256 $teapot@2:smooth 5 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
     "256 sphere-plate 3 glossy-interreflected PRT_TRUTH_CONTRAST=interreflected"

@@ -122,10 +122,15 @@ endforeach
 # least squares on the glTF mesh (its samples on the facets' edges, open like
 # the vertices) +1.41% / +3.14%, with adaptive refinement 0.05 +1.38% (grace);
 # on the smooth surface the wedge shrinks with each level. Measured 2026-12-17
-# (machine shared): grace +0.20% (<= 0.43%, 2048 spp), studio +0.70% (<= 0.82%,
-# 8192 spp); 126 s CPU.
+# (machine shared; flat @2 at order 5 had +1.27% / +3.45%):
+# - order 3: grace +0.20% (<= 0.43%, 2048 spp), studio +0.70% (<= 0.82%, 8192
+#   spp); 126 s CPU.
+# - order 5: grace +0.42% (<= 0.61%, 2048 spp), studio +0.78% (<= 0.92%, 8192
+#   spp, resolution 0.49%); 206 s CPU, 1.7 GB.
 glossy_teapot_env = glossy_truth_env
 glossy_teapot_env.set('PRT_TRUTH_GLOSSY', '0.4,4')
-test('prt_truth_teapot_glossy_order3', truth_exe,
-  args : ['models/newell-teapot/teapot.glb@2:smooth', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
-  env : glossy_teapot_env, suite : ['gpu', 'integration'], timeout : 1200)
+foreach o : ['3', '5']
+  test('prt_truth_teapot_glossy_order' + o, truth_exe,
+    args : ['models/newell-teapot/teapot.glb@2:smooth', o, '1024', '0.01', '0.01', '0.01'] + truth_maps,
+    env : glossy_teapot_env, suite : ['gpu', 'integration'], timeout : 1200)
+endforeach
