@@ -52,6 +52,13 @@ s32=$(wc -c < "$tmp/box.prt"); s16=$(wc -c < "$tmp/box16.prt")
 expect 0 "bake --subdivide 1" -- "$prt" bake "$box" -o "$tmp/box4.prt" --samples 16 --subdivide 1
 one_line "wrote .*box4.prt: 54 vertices"
 expect 2 "subdivide 5" -- "$prt" bake "$box" -o "$tmp/a.prt" --subdivide 5
+# --smooth-subdivide: the same vertices (the box's faces are flat and its
+# edges hard, so nothing moves: scene/test_subdivide_smooth checks the
+# geometry); without --subdivide it warns.
+expect 0 "bake --subdivide 1 --smooth-subdivide" -- "$prt" bake "$box" -o "$tmp/box4s.prt" --samples 16 --subdivide 1 --smooth-subdivide
+one_line "wrote .*box4s.prt: 54 vertices"
+expect 0 "bake --smooth-subdivide alone" -- "$prt" bake "$box" -o "$tmp/box0s.prt" --samples 16 --smooth-subdivide
+grep -q "smooth-subdivide applies to --subdivide" "$tmp/err.txt" || { echo "FAIL: no --smooth-subdivide warning"; cat "$tmp/err.txt"; fail=1; }
 # The Newell teapot's spout and handle enter its body: the summary counts the
 # points found inside it, N = M baked just outside + K filled, N > 0, and the
 # same N, M, K at another sample count (the probes do not depend on S); the
