@@ -51,7 +51,12 @@
 # they fail until the method improves (issue 17):
 # - default@1 order 5, studio: S +1.07% (<= 1.23%), I +1.24% (<= 1.38%);
 #   0.93% / 1.38% already at the vertices (the bake's noise at order 5 or a
-#   disagreement of the two implementations, not interpolation).
+#   disagreement of the two implementations, not interpolation). Its
+#   order-5 claim is carried by the scene's own mesh fitted by least squares
+#   with adaptive refinement 0.02, depth 2, budget 2 (8086 vertices): every
+#   policy, both maps, and the knot under glossy-interreflected within 1%
+#   (worst +0.57%, <= 0.70%; 2026-12-17), at 230-470 s of CPU per map set,
+#   too long for CI: scripts/truth-full.sh.
 # - bunny@1 order 5, studio: S +1.07% (<= 1.18%), I +0.95% (<= 1.07%); at
 #   the vertices <= 0.35% (interpolation: bunny@2 is the configuration that
 #   carries the order-5 claim, 256 x 256 in scripts/truth-full.sh).
