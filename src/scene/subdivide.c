@@ -63,7 +63,8 @@ bool prt_scene_subdivide_once(prt_scene *s, uint32_t **parents, prt_error *err)
     uint32_t nv_max = (uint32_t)(s->vertex_count + edges_max);
     uint32_t *tris = malloc(sizeof *tris * 12 * nt);
     uint32_t *par = parents ? malloc(sizeof *par * 2 * (edges_max ? edges_max : 1)) : NULL;
-    bool ok = m.keys && m.values && tris && (!parents || par) && grow((void **)&s->positions, sizeof(float) * 3 * nv_max) &&
+    bool ok = m.keys && m.values && tris && (!parents || par) &&
+              grow((void **)&s->positions, sizeof(float) * 3 * nv_max) &&
               grow((void **)&s->normals, sizeof(float) * 3 * nv_max) &&
               (!s->uvs || grow((void **)&s->uvs, sizeof(float) * 2 * nv_max)) &&
               (!s->colors || grow((void **)&s->colors, sizeof(float) * 4 * nv_max)) &&
