@@ -61,7 +61,12 @@
 # they fail until the method improves (issue 17):
 # - default@1 order 5, studio: S +1.07% (<= 1.23%), I +1.24% (<= 1.38%);
 #   0.93% / 1.38% already at the vertices (the bake's noise at order 5 or a
-#   disagreement of the two implementations, not interpolation).
+#   disagreement of the two implementations, not interpolation). Its
+#   order-5 claim is carried by the scene's own mesh fitted by least squares
+#   with adaptive refinement 0.02, depth 2, budget 2 (8086 vertices): every
+#   policy, both maps, and the knot under glossy-interreflected within 1%
+#   (worst +0.57%, <= 0.70%; 2026-12-17), at 230-470 s of CPU per map set,
+#   too long for CI: scripts/truth-full.sh.
 # - bunny@1 order 5, studio: S +1.07% (<= 1.18%), I +0.95% (<= 1.07%); at
 #   the vertices <= 0.35% (interpolation: bunny@2 is the configuration that
 #   carries the order-5 claim, 256 x 256 in scripts/truth-full.sh).
@@ -117,4 +122,30 @@ foreach o : ['3', '5']
   test('prt_truth_sphere_plate_glossy_order' + o, truth_exe,
     args : ['sphere-plate', o, '1024', '0.01', '0.01', '0.01'] + truth_maps,
     env : glossy_contrast_env, suite : ['gpu', 'integration'], timeout : 1200)
+endforeach
+
+# The teapot made glossy (PRT_TRUTH_GLOSSY=0.4,4: k_s 0.4, Phong 4 on every
+# material, rho_d x 0.6; its glTF's k_s is 0.04), glossy-interreflected alone,
+# subdivided twice onto its smooth surface (MODEL@2:smooth, prt bake --subdivide
+# 2 --smooth-subdivide). Same metric and 1% limits. Why smooth: the glTF's flat
+# facets carry smooth normals, and a direction above a normal's horizon but
+# below the facet's plane is blocked for every point inside the facet (the
+# reference) but open at its corners and creases (the bake's vertices); at the
+# outline the Phong lobe about the grazing reflection sits on that wedge
+# (the shadow terminator, README "Accuracy"). Flat subdivision keeps the
+# wedge: teapot@2 measured grace +1.06% (<= 1.16%), studio +2.49% (<= 2.58%);
+# least squares on the glTF mesh (its samples on the facets' edges, open like
+# the vertices) +1.41% / +3.14%, with adaptive refinement 0.05 +1.38% (grace);
+# on the smooth surface the wedge shrinks with each level. Measured 2026-12-17
+# (machine shared; flat @2 at order 5 had +1.27% / +3.45%):
+# - order 3: grace +0.20% (<= 0.43%, 2048 spp), studio +0.70% (<= 0.82%, 8192
+#   spp); 126 s CPU.
+# - order 5: grace +0.42% (<= 0.61%, 2048 spp), studio +0.78% (<= 0.92%, 8192
+#   spp, resolution 0.49%); 206 s CPU, 1.7 GB.
+glossy_teapot_env = glossy_truth_env
+glossy_teapot_env.set('PRT_TRUTH_GLOSSY', '0.4,4')
+foreach o : ['3', '5']
+  test('prt_truth_teapot_glossy_order' + o, truth_exe,
+    args : ['models/newell-teapot/teapot.glb@2:smooth', o, '1024', '0.01', '0.01', '0.01'] + truth_maps,
+    env : glossy_teapot_env, suite : ['gpu', 'integration'], timeout : 1200)
 endforeach
