@@ -18,6 +18,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "bake/bake.h"
 #include "bake/bake_internal.h"
@@ -72,7 +76,7 @@ static void ctx_free(prt_bake_ctx *c)
     free(c->albedo);
     free(c->tsh);
     free(c->e_prev);
-    free(c->t_cur);
+    free(c->t_buf);
     free(c->var.point);
     free(c->var.glossy);
     free(c->var.out);
@@ -144,6 +148,27 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
 
 /* ---- Outputs ------------------------------------------------------------- */
 
+/* Asks for transparent huge pages on the whole pages of [p, p + bytes): the
+ * interreflected glossy output is the largest array of the bake (270 MB for
+ * the bunny at order 5), first touched by pass 0 and the last bounce, and
+ * with 4 KiB pages its page faults and TLB misses were ~4% of that bake
+ * (perf, development VM). Only a hint: the values are the same either way. */
+static void advise_huge_pages(void *p, size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const long page = sysconf(_SC_PAGESIZE);
+    if (page <= 0 || !p)
+        return;
+    const uintptr_t begin = ((uintptr_t)p + (uintptr_t)page - 1) & ~((uintptr_t)page - 1);
+    const uintptr_t end = ((uintptr_t)p + bytes) & ~((uintptr_t)page - 1);
+    if (end > begin)
+        (void)madvise((void *)begin, end - begin, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
 static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
 {
     memset(t, 0, sizeof *t);
@@ -159,6 +184,8 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
     t->glossy_count = c->G;
     t->glossy_slot = malloc(sizeof(int32_t) * (c->V ? c->V : 1));
     t->glossy = c->G ? calloc((size_t)c->G * t->channels * n2 * n2, sizeof(float)) : NULL;
+    if (t->glossy && t->channels == 3)
+        advise_huge_pages(t->glossy, sizeof(float) * (size_t)c->G * t->channels * n2 * n2);
     if (!t->diffuse || !t->glossy_slot || (c->G && !t->glossy)) {
         prt_transfer_free(t);
         return false;
@@ -243,6 +270,7 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
     char stage[64];
     c->pass.glossy = glossy;
     c->pass.out = out;
+    c->t_cur = c->P == c->V ? out->diffuse : c->t_buf;
     prt_bake_exit_transfer(c, c->tsh, 1);
     if (glossy)
         prt_bake_glossy_start(c);
@@ -267,7 +295,8 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
             c->g_cur = t;
         }
     }
-    memcpy(out->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
+    if (c->t_cur != out->diffuse)
+        memcpy(out->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
     return store_back_sides(c, out, glossy); /* the glossy matrices: store_glossy_chain */
 }
 
@@ -366,10 +395,10 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
         size_t n2 = (size_t)c->n2;
         c->tsh = calloc((size_t)c->P * n2 + 1, sizeof(float));
         c->e_prev = prt_bake_aligned_zalloc(sizeof(float) * c->P * 3 * (size_t)c->n2p);
-        c->t_cur = malloc(sizeof(float) * c->P * 3 * n2);
+        c->t_buf = c->P > c->V ? malloc(sizeof(float) * c->P * 3 * n2) : NULL; /* else the outputs' rows */
         c->hits.count = (c->P + PRT_BAKE_CHUNK - 1) / PRT_BAKE_CHUNK;
         c->hits.chunks = calloc(c->hits.count, sizeof(prt_bake_chunk_hits));
-        if (!c->tsh || !c->e_prev || !c->t_cur || !c->hits.chunks)
+        if (!c->tsh || !c->e_prev || (c->P > c->V && !c->t_buf) || !c->hits.chunks)
             goto oom;
     }
 

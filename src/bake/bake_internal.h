@@ -162,10 +162,12 @@ void prt_bake_accumulate(float *acc, int n2p, const float *y, const float *w, in
 /* m (n2 rows of n2p, 32-byte aligned) += y_r y_r^T for the n rows y_r of y
  * (n2p floats each, 32-byte aligned, zero padded), on and above the diagonal
  * in blocks of 8 columns. Each entry adds the rays' products one after
- * another in r order: the bits of n rank-1 updates. */
+ * another in r order: the bits of n rank-1 updates. Entries below the
+ * diagonal and in the padding columns (k >= n2) are undefined. */
 void prt_bake_rank_upper(float *m, int n2, int n2p, const float *y, int n);
 /* m (n2 rows of n2p) += a_r e_r^T for the rows a_r = a + r * as and
- * e_r = e + r * es (32-byte aligned), full matrix, rays in r order. */
+ * e_r = e + r * es (32-byte aligned), full matrix, rays in r order; the
+ * padding columns (k >= n2) are undefined. */
 void prt_bake_rank_full(float *m, int n2, int n2p, const float *a, int as, const float *e, int es, int n);
 
 /* ---- The context of one bake (bake.c) ------------------------------------- */
@@ -274,7 +276,11 @@ typedef struct prt_bake_ctx {
     /* outputs; interreflection's transfer between bounces (bake_bounce.c) */
     prt_transfer *out_u, *out_s, *out_i, *out_g;
     float *tsh;                 /* P * n2, interreflected policies only */
-    float *e_prev, *t_cur;      /* P * 3 * n2 */
+    float *e_prev;              /* P * 3 * n2p */
+    /* the bounce being gathered, P * 3 * n2: the output's own diffuse rows
+     * where there are no back sides (P == V; no copy, no second array),
+     * else t_buf */
+    float *t_cur, *t_buf;
     /* glossy-interreflected: per glossy point (point_glossy) the direct
      * (shadowed) matrix, n2 x n2, and the previous and current bounce's,
      * 3 channels of n2 rows of n2p (zero padded) */

@@ -130,6 +130,34 @@ PRT_SIMD_CLONES void prt_bake_accumulate(float *acc, int n2p, const float *y, co
 #define RAY_E const v8f *ev = (const v8f *)(e + (size_t)r * es) + kb
 #define RAY_A(i) const float a##i##f = a[(size_t)r * as + j + (i)]; const v8f a##i = splat(a##i##f)
 
+ALWAYS_INLINE void tile4x3(float *m, int n2p, int j, int kb, const float *a, int as, const float *e, int es, int n)
+{
+    v8f c00 = ROW(0)[0], c01 = ROW(0)[1], c02 = ROW(0)[2], c10 = ROW(1)[0], c11 = ROW(1)[1], c12 = ROW(1)[2];
+    v8f c20 = ROW(2)[0], c21 = ROW(2)[1], c22 = ROW(2)[2], c30 = ROW(3)[0], c31 = ROW(3)[1], c32 = ROW(3)[2];
+    for (int r = 0; r < n; r++) {
+        RAY_E;
+        const v8f e0 = ev[0], e1 = ev[1], e2 = ev[2];
+        RAY_A(0);
+        c00 += a0 * e0;
+        c01 += a0 * e1;
+        c02 += a0 * e2;
+        RAY_A(1);
+        c10 += a1 * e0;
+        c11 += a1 * e1;
+        c12 += a1 * e2;
+        RAY_A(2);
+        c20 += a2 * e0;
+        c21 += a2 * e1;
+        c22 += a2 * e2;
+        RAY_A(3);
+        c30 += a3 * e0;
+        c31 += a3 * e1;
+        c32 += a3 * e2;
+    }
+    ROW(0)[0] = c00, ROW(0)[1] = c01, ROW(0)[2] = c02, ROW(1)[0] = c10, ROW(1)[1] = c11, ROW(1)[2] = c12;
+    ROW(2)[0] = c20, ROW(2)[1] = c21, ROW(2)[2] = c22, ROW(3)[0] = c30, ROW(3)[1] = c31, ROW(3)[2] = c32;
+}
+
 ALWAYS_INLINE void tile4x2(float *m, int n2p, int j, int kb, const float *a, int as, const float *e, int es, int n)
 {
     v8f c00 = ROW(0)[0], c01 = ROW(0)[1], c10 = ROW(1)[0], c11 = ROW(1)[1];
@@ -199,12 +227,14 @@ ALWAYS_INLINE void tile1x1(float *m, int n2p, int j, int kb, const float *a, int
 #undef RAY_E
 #undef RAY_A
 
-/* Rows j .. j + 3 (four) or row j (one) over the blocks kb0 .. n2p / 8 - 1. */
-ALWAYS_INLINE void tile_rows(float *m, int n2p, int j, int kb0, int four, const float *a, int as, const float *e,
-                             int es, int n)
+/* Rows j .. j + 3 (four) or row j (one) over the blocks kb0 .. nb - 1. */
+ALWAYS_INLINE void tile_rows(float *m, int n2p, int j, int kb0, int nb, int four, const float *a, int as,
+                             const float *e, int es, int n)
 {
-    const int nb = n2p >> 3;
     int kb = kb0;
+    if (four) /* 12 accumulators: 7 loads per 12 products (4 x 2: 6 per 8) */
+        for (; kb + 3 <= nb; kb += 3)
+            tile4x3(m, n2p, j, kb, a, as, e, es, n);
     for (; kb + 2 <= nb; kb += 2) {
         if (four)
             tile4x2(m, n2p, j, kb, a, as, e, es, n);
@@ -219,23 +249,90 @@ ALWAYS_INLINE void tile_rows(float *m, int n2p, int j, int kb0, int four, const 
     }
 }
 
+/* Column k of rows 0 .. 8 * groups - 1 (groups <= 4 blocks of 8 rows, from
+ * row 8 * g0) += sum over r of a_r[rows] e_r[k], rays in order: the last,
+ * partial block of columns of an order whose n2 is no multiple of 8 (25 at
+ * order 5: a row tile there would spend 8 lanes on 1 column). The same
+ * products in the same order as the row tiles (a x e = e x a). */
+ALWAYS_INLINE void tile_column(float *m, int n2p, int g0, int groups, int k, const float *a, int as,
+                               const float *e, int es, int n)
+{
+#define COL(g, l) m[(size_t)(8 * (g0 + (g)) + (l)) * n2p + k]
+#define LOAD_COL(g) ((v8f){COL(g, 0), COL(g, 1), COL(g, 2), COL(g, 3), COL(g, 4), COL(g, 5), COL(g, 6), COL(g, 7)})
+    /* Named accumulators, not an array: GCC keeps an array in memory. */
+    const v8f zero = splat(0.0f);
+    v8f c0 = LOAD_COL(0), c1 = groups > 1 ? LOAD_COL(1) : zero;
+    v8f c2 = groups > 2 ? LOAD_COL(2) : zero, c3 = groups > 3 ? LOAD_COL(3) : zero;
+    for (int r = 0; r < n; r++) {
+        const v8f ek = splat(e[(size_t)r * es + k]);
+        const v8f *ar = (const v8f *)(a + (size_t)r * as) + g0;
+        c0 += ar[0] * ek;
+        if (groups > 1)
+            c1 += ar[1] * ek;
+        if (groups > 2)
+            c2 += ar[2] * ek;
+        if (groups > 3)
+            c3 += ar[3] * ek;
+    }
+    for (int l = 0; l < 8; l++) {
+        COL(0, l) = c0[l];
+        if (groups > 1)
+            COL(1, l) = c1[l];
+        if (groups > 2)
+            COL(2, l) = c2[l];
+        if (groups > 3)
+            COL(3, l) = c3[l];
+    }
+#undef LOAD_COL
+#undef COL
+}
+
+/* Columns nfull * 8 .. n2 - 1 of the rows 0 .. nfull * 8 - 1, by columns. */
+ALWAYS_INLINE void tail_columns(float *m, int n2, int n2p, const float *a, int as, const float *e, int es, int n)
+{
+    const int nfull = n2 >> 3;
+    for (int k = nfull * 8; k < n2; k++)
+        for (int g0 = 0; g0 < nfull; g0 += 4) {
+            switch (nfull - g0) { /* a constant count: the accumulators stay in registers */
+            case 1: tile_column(m, n2p, g0, 1, k, a, as, e, es, n); break;
+            case 2: tile_column(m, n2p, g0, 2, k, a, as, e, es, n); break;
+            case 3: tile_column(m, n2p, g0, 3, k, a, as, e, es, n); break;
+            default: tile_column(m, n2p, g0, 4, k, a, as, e, es, n); break;
+            }
+        }
+}
+
+/* Rows 0 .. nfull * 8 - 1 take their full blocks by row tiles and the columns
+ * past them by tail_columns; the rows past them (fewer than 8) their blocks
+ * from kb_last. The padding columns (n2 .. n2p - 1) of the first rows are
+ * left as they are: no caller reads them. */
 PRT_SIMD_CLONES void prt_bake_rank_upper(float *m, int n2, int n2p, const float *y, int n)
 {
+    const int nfull = n2 >> 3, nb = n2p >> 3, jfull = 8 * nfull;
     int j = 0;
-    for (; j + 4 <= n2; j += 4) /* rows j .. j + 3 start at the same block */
-        tile_rows(m, n2p, j, j >> 3, 1, y, n2p, y, n2p, n);
+    for (; j + 4 <= jfull; j += 4) /* rows j .. j + 3 start at the same block */
+        tile_rows(m, n2p, j, j >> 3, jfull < n2 ? nfull : nb, 1, y, n2p, y, n2p, n);
+    if (jfull < n2)
+        tail_columns(m, n2, n2p, y, n2p, y, n2p, n);
+    for (; j + 4 <= n2; j += 4)
+        tile_rows(m, n2p, j, j >> 3, nb, 1, y, n2p, y, n2p, n);
     for (; j < n2; j++)
-        tile_rows(m, n2p, j, j >> 3, 0, y, n2p, y, n2p, n);
+        tile_rows(m, n2p, j, j >> 3, nb, 0, y, n2p, y, n2p, n);
 }
 
 PRT_SIMD_CLONES void prt_bake_rank_full(float *m, int n2, int n2p, const float *a, int as, const float *e, int es,
                                         int n)
 {
+    const int nfull = n2 >> 3, nb = n2p >> 3, jfull = 8 * nfull;
     int j = 0;
+    for (; j + 4 <= jfull; j += 4)
+        tile_rows(m, n2p, j, 0, jfull < n2 ? nfull : nb, 1, a, as, e, es, n);
+    if (jfull < n2)
+        tail_columns(m, n2, n2p, a, as, e, es, n);
     for (; j + 4 <= n2; j += 4)
-        tile_rows(m, n2p, j, 0, 1, a, as, e, es, n);
+        tile_rows(m, n2p, j, 0, nb, 1, a, as, e, es, n);
     for (; j < n2; j++)
-        tile_rows(m, n2p, j, 0, 0, a, as, e, es, n);
+        tile_rows(m, n2p, j, 0, nb, 0, a, as, e, es, n);
 }
 
 /* prt_bake_frame_dir (bake_internal.h) for samples s0 .. s0 + n - 1 on eight
