@@ -128,7 +128,9 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
      * reflection about the hit's normal). */
     const int32_t gp = c->pass.glossy ? prt_bake_point_glossy(c, p) : -1;
     const bool glossy = c->pass.glossy ? gp >= 0 : c->pass.final_bounce && g >= 0;
-    const bool need_dir = f.uniform || c->pass.glossy;
+    /* Directions for the glossy chain's exit light and a uniform point's
+     * glossy sums; a uniform point's weight alone needs only cos(theta). */
+    const bool need_dir = c->pass.glossy || (glossy && f.uniform);
     uint32_t n = point_hits(c, ts, p, &f);
     memset(ts->acc_i, 0, sizeof(float) * 3 * n2p);
     if (glossy)
@@ -147,7 +149,9 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
                 prefetch_exit(c, &ts->ph[h0 + r + AHEAD]);
             prt_bake_interpolate_exit(c, &ts->ph[h0 + r], ts->eq + (size_t)r * es);
             w[r] = 1.0f;
-            if (need_dir) {
+            if (!need_dir && f.uniform)
+                w[r] = 2.0f * prt_bake_frame_cos(&f, &c->tab, (int)ts->ps[h0 + r]);
+            else if (need_dir) {
                 float dir[3];
                 const float cz = prt_bake_frame_dir(&f, &c->tab, (int)ts->ps[h0 + r], dir);
                 if (f.uniform)

@@ -69,13 +69,28 @@ void prt_bake_hash2(uint32_t seed, uint32_t point, float out[2]);
 void prt_bake_frame_init(prt_bake_frame *f, const float origin[3], const float n[3], uint32_t seed,
                          uint32_t point, int uniform);
 
-/* Direction of sample s; returns cos(theta) to the normal (> 0). */
-static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_samples *tab, int s,
-                                       float dir[3])
+/* The shifted first coordinate of sample s. */
+static inline float prt_bake_frame_u(const prt_bake_frame *f, const prt_bake_samples *tab, int s)
 {
     float u = tab->u[s] + f->shift;
     if (u >= 1.0f)
         u -= 1.0f;
+    return u;
+}
+
+/* cos(theta) of sample s to the normal: prt_bake_frame_dir's return value
+ * without the direction. */
+static inline float prt_bake_frame_cos(const prt_bake_frame *f, const prt_bake_samples *tab, int s)
+{
+    const float u = prt_bake_frame_u(f, tab, s);
+    return f->uniform ? 1.0f - u : sqrtf(1.0f - u);
+}
+
+/* Direction of sample s; returns cos(theta) to the normal (> 0). */
+static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_samples *tab, int s,
+                                       float dir[3])
+{
+    const float u = prt_bake_frame_u(f, tab, s);
     float z, r;
     if (f->uniform) {
         z = 1.0f - u;
