@@ -394,7 +394,8 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
     if (c->want_i || c->want_g) {
         size_t n2 = (size_t)c->n2;
         c->tsh = calloc((size_t)c->P * n2 + 1, sizeof(float));
-        c->e_prev = prt_bake_aligned_zalloc(sizeof(float) * c->P * 3 * (size_t)c->n2p);
+        c->e_row = (3 * c->n2 + 7) & ~7;
+        c->e_prev = prt_bake_aligned_zalloc(sizeof(float) * ((size_t)c->P * (size_t)c->e_row + 8));
         c->t_buf = c->P > c->V ? malloc(sizeof(float) * c->P * 3 * n2) : NULL; /* else the outputs' rows */
         c->hits.count = (c->P + PRT_BAKE_CHUNK - 1) / PRT_BAKE_CHUNK;
         c->hits.chunks = calloc(c->hits.count, sizeof(prt_bake_chunk_hits));

@@ -12,26 +12,43 @@
 
 /* ---- Exit transfer at hits ---------------------------------------------- */
 
-/* eq[c][k] (3 rows of n2p) = exit transfer of the previous bounce at a hit
- * (e_prev rows are n2p long, zero padded). */
+/* eq[c][k] (3 rows of n2p) = exit transfer of the previous bounce at a hit.
+ * e_prev rows are the 3 x n2 values of a point back to back, padded to 8
+ * (e_row floats: 80 at order 5 against 96 for three padded channels, one
+ * cache line less per cold corner row); a channel is read by unaligned
+ * loads, the lanes past n2 (the next channel's) cleared in eq. */
 PRT_SIMD_CLONES void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, float *eq)
 {
     uint32_t prim = rec->prim & ~PRT_BAKE_BACK_BIT;
     bool back = rec->prim & PRT_BAKE_BACK_BIT;
     const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
     float w1 = rec->b1 * (1.0f / 65535.0f), w2 = rec->b2 * (1.0f / 65535.0f), w0 = 1.0f - w1 - w2;
-    const int nb = 3 * c->n2p / 8;
-    const v8f *e[3];
+    const int n2 = c->n2, nb = c->n2p / 8;
+    const float *e[3];
     for (int corner = 0; corner < 3; corner++) {
         uint32_t v = tri[corner];
         uint32_t pt = back ? (uint32_t)c->back_point[v] : v;
-        e[corner] = (const v8f *)(c->e_prev + (size_t)pt * 3 * c->n2p);
+        e[corner] = c->e_prev + (size_t)pt * c->e_row;
     }
     v8f a = {w0, w0, w0, w0, w0, w0, w0, w0}, b = {w1, w1, w1, w1, w1, w1, w1, w1};
     v8f d = {w2, w2, w2, w2, w2, w2, w2, w2};
-    v8f *out = (v8f *)eq;
-    for (int k = 0; k < nb; k++)
-        out[k] = a * e[0][k] + b * e[1][k] + d * e[2][k];
+    typedef int v8i __attribute__((vector_size(32)));
+    const v8i lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    const v8i tail = lane < (n2 - 8 * (nb - 1)); /* lanes of the last block inside the channel */
+    for (int ch = 0; ch < 3; ch++) {
+        v8f *out = (v8f *)(eq + (size_t)ch * c->n2p);
+        const size_t o = (size_t)ch * n2;
+        for (int k = 0; k < nb; k++) {
+            v8f e0, e1, e2;
+            memcpy(&e0, e[0] + o + 8 * k, sizeof e0);
+            memcpy(&e1, e[1] + o + 8 * k, sizeof e1);
+            memcpy(&e2, e[2] + o + 8 * k, sizeof e2);
+            v8f r = a * e0 + b * e1 + d * e2;
+            if (k == nb - 1)
+                r = (v8f)((v8i)r & tail);
+            out[k] = r;
+        }
+    }
 }
 
 /* Asks the caches for the corner rows prt_bake_interpolate_exit will read
@@ -43,7 +60,7 @@ static void prefetch_exit(const prt_bake_ctx *c, const prt_bake_hit *rec)
     const uint32_t prim = rec->prim & ~PRT_BAKE_BACK_BIT;
     const bool back = rec->prim & PRT_BAKE_BACK_BIT;
     const uint32_t *tri = c->scene->indices + 3 * (size_t)prim;
-    const size_t row = 3 * (size_t)c->n2p;
+    const size_t row = (size_t)c->e_row;
     for (int corner = 0; corner < 3; corner++) {
         const uint32_t v = tri[corner];
         const uint32_t pt = back ? (uint32_t)c->back_point[v] : v;
@@ -58,14 +75,14 @@ static void prefetch_exit(const prt_bake_ctx *c, const prt_bake_hit *rec)
 /* e_prev, the light each point sends on, from its transfer t (bake_internal.h). */
 void prt_bake_exit_transfer(prt_bake_ctx *c, const float *t, int channels)
 {
-    const size_t n2 = (size_t)c->n2, n2p = (size_t)c->n2p;
+    const size_t n2 = (size_t)c->n2, row = (size_t)c->e_row;
     const size_t point_stride = (size_t)channels * n2, channel_stride = channels == 3 ? n2 : 0;
     for (uint32_t p = 0; p < c->P; p++) {
         const float *a = c->albedo + 3 * (size_t)c->point_vertex[p];
         const float *tp = t + p * point_stride;
         for (int ch = 0; ch < 3; ch++)
             for (size_t i = 0; i < n2; i++)
-                c->e_prev[(p * 3 + ch) * n2p + i] = a[ch] * tp[ch * channel_stride + i];
+                c->e_prev[p * row + ch * n2 + i] = a[ch] * tp[ch * channel_stride + i];
     }
 }
 

@@ -291,7 +291,8 @@ typedef struct prt_bake_ctx {
     /* outputs; interreflection's transfer between bounces (bake_bounce.c) */
     prt_transfer *out_u, *out_s, *out_i, *out_g;
     float *tsh;                 /* P * n2, interreflected policies only */
-    float *e_prev;              /* P * 3 * n2p */
+    float *e_prev;              /* P rows of e_row = 3 * n2 rounded up to 8 (+ 8 floats read past the last) */
+    int e_row;
     /* the bounce being gathered, P * 3 * n2: the output's own diffuse rows
      * where there are no back sides (P == V; no copy, no second array),
      * else t_buf */
@@ -409,7 +410,7 @@ void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
 
 /* ---- bake_bounce.c -------------------------------------------------------- */
 
-/* eq (3 rows of n2p) = exit transfer of the previous bounce at a hit. */
+/* eq (3 rows of n2p, the padding zero) = exit transfer of the previous bounce at a hit. */
 void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, float *eq);
 /* e_prev = albedo x t, t the transfer of every point: `channels` rows of n2
  * (1: the same row for r, g, b). */
