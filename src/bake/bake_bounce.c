@@ -52,9 +52,17 @@ PRT_SIMD_CLONES void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_
 }
 
 /* Asks the caches for the corner rows prt_bake_interpolate_exit will read
- * at hit rec: the hits land anywhere on the mesh, so the rows are cold. (The
- * interpolation is 5-8% of a glossy interreflected bake; on the shared
- * development VM the prefetch gave no gain above the noise.) */
+ * at hit rec: the hits land anywhere on the mesh, so the rows are cold. The
+ * rows' addresses need the triangle's corner indices, themselves a cache
+ * miss (a fifth of the interpolation's samples, perf): prefetch_corners
+ * fetches those further ahead, so that prefetch_exit finds them. */
+static void prefetch_corners(const prt_bake_ctx *c, const prt_bake_hit *rec)
+{
+    const uint32_t *tri = c->scene->indices + 3 * (size_t)(rec->prim & ~PRT_BAKE_BACK_BIT);
+    __builtin_prefetch(tri);
+    __builtin_prefetch(tri + 2);
+}
+
 static void prefetch_exit(const prt_bake_ctx *c, const prt_bake_hit *rec)
 {
     const uint32_t prim = rec->prim & ~PRT_BAKE_BACK_BIT;
@@ -156,12 +164,19 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
      * for the glossy sums, their directions' SH values (ts->y). */
     const int es = 3 * n2p;
     float w[PRT_BAKE_BATCH], x[PRT_BAKE_BATCH], y[PRT_BAKE_BATCH], z[PRT_BAKE_BATCH];
-    enum { AHEAD = 4 }; /* hits prefetched ahead */
+    /* Hits prefetched ahead: rows, corner indices. Against 4 and none, the
+     * bounces' CPU time fell 20-40% (bunny, order 5, S = 512, three
+     * alternating runs on the shared development VM; 6/16 and 16/32 between). */
+    enum { AHEAD = 8, AHEAD_TRI = 24 };
+    for (uint32_t h = 0; h < AHEAD_TRI && h < n; h++)
+        prefetch_corners(c, &ts->ph[h]);
     for (uint32_t h = 0; h < AHEAD && h < n; h++)
         prefetch_exit(c, &ts->ph[h]);
     for (uint32_t h0 = 0; h0 < n; h0 += PRT_BAKE_BATCH) {
         const int nb = n - h0 < PRT_BAKE_BATCH ? (int)(n - h0) : PRT_BAKE_BATCH;
         for (int r = 0; r < nb; r++) {
+            if (h0 + r + AHEAD_TRI < n)
+                prefetch_corners(c, &ts->ph[h0 + r + AHEAD_TRI]);
             if (h0 + r + AHEAD < n)
                 prefetch_exit(c, &ts->ph[h0 + r + AHEAD]);
             prt_bake_interpolate_exit(c, &ts->ph[h0 + r], ts->eq + (size_t)r * es);
