@@ -20,7 +20,6 @@
 #include <string.h>
 #if defined(__linux__)
 #include <sys/mman.h>
-#include <unistd.h>
 #endif
 
 #include "bake/bake.h"
@@ -148,24 +147,46 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
 
 /* ---- Outputs ------------------------------------------------------------- */
 
-/* Asks for transparent huge pages on the whole pages of [p, p + bytes): the
- * interreflected glossy output is the largest array of the bake (270 MB for
- * the bunny at order 5), first touched by pass 0 and the last bounce, and
- * with 4 KiB pages its page faults and TLB misses were ~4% of that bake
- * (perf, development VM). Only a hint: the values are the same either way. */
-static void advise_huge_pages(void *p, size_t bytes)
+/* Asks for transparent huge pages on the interreflected glossy output, the
+ * largest array of the bake (270 MB for the bunny at order 5), first touched
+ * by pass 0 and the last bounce: with 4 KiB pages its page faults and TLB
+ * misses were ~4% of that bake (perf, development VM). A huge page is whole
+ * on first touch, so only the 2 MiB regions that the bake writes in full get
+ * the advice: none holding a row of a vertex that is not baked (no triangle
+ * or no normal: its row stays zero and, with small pages, never resident).
+ * Only a hint: the values are the same either way. */
+#define HUGE_PAGE ((uintptr_t)2 << 20) /* the x86-64 and arm64 (4 KiB granule) PMD size */
+static void advise_huge_pages(const prt_bake_ctx *c, float *data, size_t row_bytes)
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const long page = sysconf(_SC_PAGESIZE);
-    if (page <= 0 || !p)
+    const uintptr_t begin = (uintptr_t)data, end = begin + (size_t)c->G * row_bytes;
+    const uintptr_t first = (begin + HUGE_PAGE - 1) / HUGE_PAGE, last = end / HUGE_PAGE; /* whole regions */
+    if (!data || last <= first)
         return;
-    const uintptr_t begin = ((uintptr_t)p + (uintptr_t)page - 1) & ~((uintptr_t)page - 1);
-    const uintptr_t end = ((uintptr_t)p + bytes) & ~((uintptr_t)page - 1);
-    if (end > begin)
-        (void)madvise((void *)begin, end - begin, MADV_HUGEPAGE);
+    uint8_t *partial = calloc(last - first, 1); /* region holds an unwritten row */
+    if (!partial)
+        return;
+    for (uint32_t v = 0; v < c->V; v++) {
+        if (c->glossy_slot[v] < 0 || c->active[v])
+            continue;
+        const uintptr_t r0 = begin + (size_t)c->glossy_slot[v] * row_bytes, r1 = r0 + row_bytes - 1;
+        for (uintptr_t q = r0 / HUGE_PAGE; q <= r1 / HUGE_PAGE; q++)
+            if (q >= first && q < last)
+                partial[q - first] = 1;
+    }
+    for (uintptr_t q = first; q < last;) {
+        uintptr_t e = q;
+        while (e < last && !partial[e - first])
+            e++;
+        if (e > q)
+            (void)madvise((void *)(q * HUGE_PAGE), (e - q) * HUGE_PAGE, MADV_HUGEPAGE);
+        q = e + 1;
+    }
+    free(partial);
 #else
-    (void)p;
-    (void)bytes;
+    (void)c;
+    (void)data;
+    (void)row_bytes;
 #endif
 }
 
@@ -185,7 +206,7 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
     t->glossy_slot = malloc(sizeof(int32_t) * (c->V ? c->V : 1));
     t->glossy = c->G ? calloc((size_t)c->G * t->channels * n2 * n2, sizeof(float)) : NULL;
     if (t->glossy && t->channels == 3)
-        advise_huge_pages(t->glossy, sizeof(float) * (size_t)c->G * t->channels * n2 * n2);
+        advise_huge_pages(c, t->glossy, sizeof(float) * t->channels * n2 * n2);
     if (!t->diffuse || !t->glossy_slot || (c->G && !t->glossy)) {
         prt_transfer_free(t);
         return false;
