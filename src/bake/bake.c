@@ -20,6 +20,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "bake/bake.h"
 #include "bake/bake_internal.h"
@@ -74,7 +77,7 @@ static void ctx_free(prt_bake_ctx *c)
     free(c->albedo);
     free(c->tsh);
     free(c->e_prev);
-    free(c->t_cur);
+    free(c->t_buf);
     free(c->var.point);
     free(c->var.glossy);
     free(c->var.out);
@@ -147,6 +150,49 @@ static bool ctx_init(prt_bake_ctx *c, const prt_scene *scene, const prt_bake_par
 
 /* ---- Outputs ------------------------------------------------------------- */
 
+/* Asks for transparent huge pages on the interreflected glossy output, the
+ * largest array of the bake (270 MB for the bunny at order 5), first touched
+ * by pass 0 and the last bounce: with 4 KiB pages its page faults and TLB
+ * misses were ~4% of that bake (perf, development VM). A huge page is whole
+ * on first touch, so only the 2 MiB regions that the bake writes in full get
+ * the advice: none holding a row of a vertex that is not baked (no triangle
+ * or no normal: its row stays zero and, with small pages, never resident).
+ * Only a hint: the values are the same either way. */
+#define HUGE_PAGE ((uintptr_t)2 << 20) /* the x86-64 and arm64 (4 KiB granule) PMD size */
+static void advise_huge_pages(const prt_bake_ctx *c, float *data, size_t row_bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t begin = (uintptr_t)data, end = begin + (size_t)c->G * row_bytes;
+    const uintptr_t first = (begin + HUGE_PAGE - 1) / HUGE_PAGE, last = end / HUGE_PAGE; /* whole regions */
+    if (!data || last <= first)
+        return;
+    uint8_t *partial = calloc(last - first, 1); /* region holds an unwritten row */
+    if (!partial)
+        return;
+    for (uint32_t v = 0; v < c->V; v++) {
+        if (c->glossy_slot[v] < 0 || c->active[v])
+            continue;
+        const uintptr_t r0 = begin + (size_t)c->glossy_slot[v] * row_bytes, r1 = r0 + row_bytes - 1;
+        for (uintptr_t q = r0 / HUGE_PAGE; q <= r1 / HUGE_PAGE; q++)
+            if (q >= first && q < last)
+                partial[q - first] = 1;
+    }
+    for (uintptr_t q = first; q < last;) {
+        uintptr_t e = q;
+        while (e < last && !partial[e - first])
+            e++;
+        if (e > q)
+            (void)madvise((void *)(q * HUGE_PAGE), (e - q) * HUGE_PAGE, MADV_HUGEPAGE);
+        q = e + 1;
+    }
+    free(partial);
+#else
+    (void)c;
+    (void)data;
+    (void)row_bytes;
+#endif
+}
+
 static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
 {
     memset(t, 0, sizeof *t);
@@ -162,6 +208,8 @@ static bool transfer_alloc(prt_bake_ctx *c, prt_transfer *t, prt_policy policy)
     t->glossy_count = c->G;
     t->glossy_slot = malloc(sizeof(int32_t) * (c->V ? c->V : 1));
     t->glossy = c->G ? calloc((size_t)c->G * t->channels * n2 * n2, sizeof(float)) : NULL;
+    if (t->glossy && t->channels == 3)
+        advise_huge_pages(c, t->glossy, sizeof(float) * t->channels * n2 * n2);
     if (!t->diffuse || !t->glossy_slot || (c->G && !t->glossy)) {
         prt_transfer_free(t);
         return false;
@@ -246,6 +294,7 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
     char stage[64];
     c->pass.glossy = glossy;
     c->pass.out = out;
+    c->t_cur = c->P == c->V ? out->diffuse : c->t_buf;
     prt_bake_exit_transfer(c, c->tsh, 1);
     if (glossy)
         prt_bake_glossy_start(c);
@@ -271,7 +320,8 @@ static bool run_bounces(prt_bake_ctx *c, prt_transfer *out, bool glossy, uint32_
             c->g_cur = t;
         }
     }
-    memcpy(out->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
+    if (c->t_cur != out->diffuse)
+        memcpy(out->diffuse, c->t_cur, sizeof(float) * c->V * 3 * n2);
     return store_back_sides(c, out, glossy); /* the glossy matrices: store_glossy_chain */
 }
 
@@ -369,11 +419,12 @@ bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfe
     if (c->want_i || c->want_g) {
         size_t n2 = (size_t)c->n2;
         c->tsh = calloc((size_t)c->P * n2 + 1, sizeof(float));
-        c->e_prev = prt_bake_aligned_zalloc(sizeof(float) * c->P * 3 * (size_t)c->n2p);
-        c->t_cur = malloc(sizeof(float) * c->P * 3 * n2);
+        c->e_row = (3 * c->n2 + 7) & ~7;
+        c->e_prev = prt_bake_aligned_zalloc(sizeof(float) * ((size_t)c->P * (size_t)c->e_row + 8));
+        c->t_buf = c->P > c->V ? malloc(sizeof(float) * c->P * 3 * n2) : NULL; /* else the outputs' rows */
         c->hits.count = (c->P + PRT_BAKE_CHUNK - 1) / PRT_BAKE_CHUNK;
         c->hits.chunks = calloc(c->hits.count, sizeof(prt_bake_chunk_hits));
-        if (!c->tsh || !c->e_prev || !c->t_cur || !c->hits.chunks)
+        if (!c->tsh || !c->e_prev || (c->P > c->V && !c->t_buf) || !c->hits.chunks)
             goto oom;
     }
 

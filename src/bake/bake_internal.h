@@ -69,13 +69,28 @@ void prt_bake_hash2(uint32_t seed, uint32_t point, float out[2]);
 void prt_bake_frame_init(prt_bake_frame *f, const float origin[3], const float n[3], uint32_t seed,
                          uint32_t point, int uniform);
 
-/* Direction of sample s; returns cos(theta) to the normal (> 0). */
-static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_samples *tab, int s,
-                                       float dir[3])
+/* The shifted first coordinate of sample s. */
+static inline float prt_bake_frame_u(const prt_bake_frame *f, const prt_bake_samples *tab, int s)
 {
     float u = tab->u[s] + f->shift;
     if (u >= 1.0f)
         u -= 1.0f;
+    return u;
+}
+
+/* cos(theta) of sample s to the normal: prt_bake_frame_dir's return value
+ * without the direction. */
+static inline float prt_bake_frame_cos(const prt_bake_frame *f, const prt_bake_samples *tab, int s)
+{
+    const float u = prt_bake_frame_u(f, tab, s);
+    return f->uniform ? 1.0f - u : sqrtf(1.0f - u);
+}
+
+/* Direction of sample s; returns cos(theta) to the normal (> 0). */
+static inline float prt_bake_frame_dir(const prt_bake_frame *f, const prt_bake_samples *tab, int s,
+                                       float dir[3])
+{
+    const float u = prt_bake_frame_u(f, tab, s);
     float z, r;
     if (f->uniform) {
         z = 1.0f - u;
@@ -162,10 +177,12 @@ void prt_bake_accumulate(float *acc, int n2p, const float *y, const float *w, in
 /* m (n2 rows of n2p, 32-byte aligned) += y_r y_r^T for the n rows y_r of y
  * (n2p floats each, 32-byte aligned, zero padded), on and above the diagonal
  * in blocks of 8 columns. Each entry adds the rays' products one after
- * another in r order: the bits of n rank-1 updates. */
+ * another in r order: the bits of n rank-1 updates. Entries below the
+ * diagonal and in the padding columns (k >= n2) are undefined. */
 void prt_bake_rank_upper(float *m, int n2, int n2p, const float *y, int n);
 /* m (n2 rows of n2p) += a_r e_r^T for the rows a_r = a + r * as and
- * e_r = e + r * es (32-byte aligned), full matrix, rays in r order. */
+ * e_r = e + r * es (32-byte aligned), full matrix, rays in r order; the
+ * padding columns (k >= n2) are undefined. */
 void prt_bake_rank_full(float *m, int n2, int n2p, const float *a, int as, const float *e, int es, int n);
 
 /* ---- The context of one bake (bake.c) ------------------------------------- */
@@ -275,7 +292,12 @@ typedef struct prt_bake_ctx {
     /* outputs; interreflection's transfer between bounces (bake_bounce.c) */
     prt_transfer *out_u, *out_s, *out_i, *out_g;
     float *tsh;                 /* P * n2, interreflected policies only */
-    float *e_prev, *t_cur;      /* P * 3 * n2 */
+    float *e_prev;              /* P rows of e_row = 3 * n2 rounded up to 8 (+ 8 floats read past the last) */
+    int e_row;
+    /* the bounce being gathered, P * 3 * n2: the output's own diffuse rows
+     * where there are no back sides (P == V; no copy, no second array),
+     * else t_buf */
+    float *t_cur, *t_buf;
     /* glossy-interreflected: per glossy point (point_glossy) the direct
      * (shadowed) matrix, n2 x n2, and the previous and current bounce's,
      * 3 channels of n2 rows of n2p (zero padded) */
@@ -395,7 +417,7 @@ void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
 
 /* ---- bake_bounce.c -------------------------------------------------------- */
 
-/* eq (3 rows of n2p) = exit transfer of the previous bounce at a hit. */
+/* eq (3 rows of n2p, the padding zero) = exit transfer of the previous bounce at a hit. */
 void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, float *eq);
 /* e_prev = albedo x t, t the transfer of every point: `channels` rows of n2
  * (1: the same row for r, g, b). */
