@@ -64,9 +64,10 @@
 #   disagreement of the two implementations, not interpolation). Its
 #   order-5 claim is carried by the scene's own mesh fitted by least squares
 #   with adaptive refinement 0.02, depth 2, budget 2 (8086 vertices): every
-#   policy, both maps, and the knot under glossy-interreflected within 1%
-#   (worst +0.57%, <= 0.70%; 2026-12-17), at 230-470 s of CPU per map set,
-#   too long for CI: scripts/truth-full.sh.
+#   policy, both maps within 1% (worst +0.59%, <= 0.72%; 2026-12-17, with
+#   reuse: 205 s of CPU for both maps), the CI case default_order5 below;
+#   the knot under glossy-interreflected in the same configuration (470 s of
+#   CPU) in scripts/truth-full.sh.
 # - bunny@1 order 5, studio: S +1.07% (<= 1.18%), I +0.95% (<= 1.07%); at
 #   the vertices <= 0.35% (interpolation: bunny@2 is the configuration that
 #   carries the order-5 claim, 256 x 256 in scripts/truth-full.sh).
@@ -85,6 +86,17 @@ foreach c : [
     args : [c[1], c[2], '1024', '0.01', '0.01', '0.01'] + truth_maps,
     env : truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 endforeach
+
+# The default scene at order 5 (issue 20): its own mesh fitted by least
+# squares with adaptive refinement (see above; default@1 misses 1% at order
+# 5 in the images), the reference starting at 2048 spp since the studio
+# image needs up to 16384 to resolve the 1% limit (resolution at most half
+# of it). Measured 2026-12-17 on the merged code: studio S/I +0.52% / +0.51%
+# (<= 0.65% / 0.64%), grace S/I +0.59% / +0.50% (<= 0.72% / 0.63%),
+# unshadowed <= 0.20%; 3.4 CPU minutes.
+test('prt_truth_default_order5', truth_exe,
+  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
+  env : truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 
 # glossy-interreflected (issue 18): the same harness with PRT_TRUTH_POLICY,
 # the policy alone (one bounce), the same metric and 1% limits. The default
