@@ -15,47 +15,8 @@
 #include <string.h>
 
 #include "scene/scene.h"
+#include "octahedron.h"
 #include "test.h"
-
-static const float octa[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-static const uint32_t octa_tris[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                                         {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-
-/* Vertices are not shared between materials (scene.h): the upper half
- * (faces 0-3, z >= 0) is material 0, the lower half material 1, each with
- * its own copy of the equator's vertices. */
-static void build(prt_scene *s)
-{
-    memset(s, 0, sizeof *s);
-    s->vertex_count = 10; /* 0-4: upper (equator 0-3, +z), 5-9: lower (equator, -z) */
-    s->triangle_count = 8;
-    s->positions = malloc(sizeof(float) * 3 * 10);
-    s->normals = malloc(sizeof(float) * 3 * 10);
-    s->uvs = malloc(sizeof(float) * 2 * 10);
-    s->colors = malloc(sizeof(float) * 4 * 10);
-    s->vertex_material = malloc(sizeof(uint32_t) * 10);
-    s->indices = malloc(sizeof(uint32_t) * 3 * 8);
-    const int map_upper[6] = {0, 1, 2, 3, 4, -1}, map_lower[6] = {5, 6, 7, 8, -1, 9};
-    for (int o = 0; o < 6; o++)
-        for (int half = 0; half < 2; half++) {
-            int v = half ? map_lower[o] : map_upper[o];
-            if (v < 0)
-                continue;
-            for (int k = 0; k < 3; k++)
-                s->positions[3 * v + k] = s->normals[3 * v + k] = octa[o][k];
-            s->uvs[2 * v] = 0.25f * (float)o;
-            s->uvs[2 * v + 1] = half ? 0.5f : 1.0f;
-            for (int k = 0; k < 4; k++)
-                s->colors[4 * v + k] = 0.125f * (float)(o + k);
-            s->vertex_material[v] = (uint32_t)half;
-        }
-    for (int t = 0; t < 8; t++)
-        for (int k = 0; k < 3; k++)
-            s->indices[3 * t + k] = (uint32_t)(t < 4 ? map_upper[octa_tris[t][k]] : map_lower[octa_tris[t][k]]);
-    s->material_count = 2;
-    s->materials = calloc(2, sizeof *s->materials);
-    prt_scene_update_bounds(s);
-}
 
 static void tri_normal(const prt_scene *s, uint32_t t, double n[3])
 {
@@ -120,13 +81,13 @@ int main(void)
 {
     prt_error err;
     prt_scene s;
-    build(&s);
+    octahedron_build(&s, false);
     CHECK(prt_scene_subdivide(&s, 0, &err) && s.triangle_count == 8 && s.vertex_count == 10, "L = 0 is a no-op");
     double area0 = total_area(&s);
     prt_scene_free(&s);
 
     for (int levels = 1; levels <= 3; levels++) {
-        build(&s);
+        octahedron_build(&s, false);
         uint32_t parents = s.triangle_count;
         double parent_n[8][3];
         for (uint32_t t = 0; t < parents; t++)

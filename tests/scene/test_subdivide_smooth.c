@@ -24,52 +24,8 @@
 #include <string.h>
 
 #include "scene/scene.h"
+#include "octahedron.h"
 #include "test.h"
-
-static const float octa[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-static const uint32_t octa_tris[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                                         {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-
-/* 0-4: upper half (equator 0-3 and +z), 5-9: lower half (its own equator
- * copies, -z), materials 0 and 1. hard: the lower copies' normals point
- * down-and-out instead (a hard edge at the equator). */
-static void build(prt_scene *s, bool hard)
-{
-    memset(s, 0, sizeof *s);
-    s->vertex_count = 10;
-    s->triangle_count = 8;
-    s->positions = malloc(sizeof(float) * 3 * 10);
-    s->normals = malloc(sizeof(float) * 3 * 10);
-    s->uvs = malloc(sizeof(float) * 2 * 10);
-    s->colors = malloc(sizeof(float) * 4 * 10);
-    s->vertex_material = malloc(sizeof(uint32_t) * 10);
-    s->indices = malloc(sizeof(uint32_t) * 3 * 8);
-    const int map_upper[6] = {0, 1, 2, 3, 4, -1}, map_lower[6] = {5, 6, 7, 8, -1, 9};
-    for (int o = 0; o < 6; o++)
-        for (int half = 0; half < 2; half++) {
-            int v = half ? map_lower[o] : map_upper[o];
-            if (v < 0)
-                continue;
-            for (int k = 0; k < 3; k++)
-                s->positions[3 * v + k] = s->normals[3 * v + k] = octa[o][k];
-            if (half && hard && o < 4) {
-                s->normals[3 * v + 0] *= (float)M_SQRT1_2;
-                s->normals[3 * v + 1] *= (float)M_SQRT1_2;
-                s->normals[3 * v + 2] = -(float)M_SQRT1_2;
-            }
-            s->uvs[2 * v] = 0.25f * (float)o;
-            s->uvs[2 * v + 1] = half ? 0.5f : 1.0f;
-            for (int k = 0; k < 4; k++)
-                s->colors[4 * v + k] = 0.125f * (float)(o + k);
-            s->vertex_material[v] = (uint32_t)half;
-        }
-    for (int t = 0; t < 8; t++)
-        for (int k = 0; k < 3; k++)
-            s->indices[3 * t + k] = (uint32_t)(t < 4 ? map_upper[octa_tris[t][k]] : map_lower[octa_tris[t][k]]);
-    s->material_count = 2;
-    s->materials = calloc(2, sizeof *s->materials);
-    prt_scene_update_bounds(s);
-}
 
 /* Every edge exactly twice, edges keyed by the exact bits of their ends. */
 static bool watertight(const prt_scene *s)
@@ -126,14 +82,14 @@ int main(void)
 {
     prt_error err;
     prt_scene s, f;
-    build(&s, false);
+    octahedron_build(&s, false);
     CHECK(prt_scene_subdivide_smooth(&s, 0, &err) && s.vertex_count == 10 && s.triangle_count == 8,
           "L = 0 is a no-op");
     double mean0, angle_smooth = worst_facet_angle(&s, &mean0), angle_flat = angle_smooth;
     prt_scene_free(&s);
     for (int levels = 1; levels <= 3; levels++) {
-        build(&s, false);
-        build(&f, false);
+        octahedron_build(&s, false);
+        octahedron_build(&f, false);
         bool ok = prt_scene_subdivide_smooth(&s, levels, &err) && prt_scene_subdivide(&f, levels, &err);
         CHECK(ok, "L = %d: %s", levels, ok ? "" : err.message);
         if (!ok) {
@@ -185,8 +141,8 @@ int main(void)
     }
 
     /* A hard edge at the equator: its points stay where the flat one puts them. */
-    build(&s, true);
-    build(&f, true);
+    octahedron_build(&s, true);
+    octahedron_build(&f, true);
     bool ok = prt_scene_subdivide_smooth(&s, 2, &err) && prt_scene_subdivide(&f, 2, &err);
     CHECK(ok, "hard edge: %s", ok ? "" : err.message);
     if (ok) {
@@ -207,13 +163,13 @@ int main(void)
     prt_scene_free(&f);
 
     /* A plane: every normal the face's, nothing moves. */
-    build(&s, false);
+    octahedron_build(&s, false);
     for (uint32_t v = 0; v < s.vertex_count; v++) {
         s.positions[3 * v + 2] = 0; /* squash onto z = 0 (the octahedron's caps coincide: still a mesh) */
         s.normals[3 * v + 0] = s.normals[3 * v + 1] = 0;
         s.normals[3 * v + 2] = 1;
     }
-    build(&f, false);
+    octahedron_build(&f, false);
     memcpy(f.positions, s.positions, sizeof(float) * 3 * 10);
     memcpy(f.normals, s.normals, sizeof(float) * 3 * 10);
     ok = prt_scene_subdivide_smooth(&s, 2, &err) && prt_scene_subdivide(&f, 2, &err);
