@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "bake/bake_fit_internal.h"
+#include "core/hash.h"
 
 /* ---- Mesh copies ---------------------------------------------------------- */
 
@@ -52,16 +53,6 @@ void prt_fit_mesh_free(prt_scene *s)
 
 /* ---- Hash tables ---------------------------------------------------------- */
 
-static uint64_t mix64(uint64_t k)
-{
-    k ^= k >> 33;
-    k *= 0xff51afd7ed558ccdull;
-    k ^= k >> 33;
-    k *= 0xc4ceb9fe1a85ec53ull;
-    k ^= k >> 33;
-    return k;
-}
-
 /* Open addressing, keys + 1 (0 = empty), power-of-two size >= 2 x count. */
 typedef struct u64_map {
     uint64_t *keys;
@@ -90,7 +81,7 @@ static void map_free(u64_map *m)
 static uint64_t map_slot(u64_map *m, uint64_t key, bool *found)
 {
     key += 1;
-    for (uint64_t i = mix64(key) & m->mask;; i = (i + 1) & m->mask) {
+    for (uint64_t i = prt_hash_mix64(key) & m->mask;; i = (i + 1) & m->mask) {
         if (m->keys[i] == key || m->keys[i] == 0) {
             *found = m->keys[i] == key;
             m->keys[i] = key;
@@ -119,7 +110,7 @@ static bool weld(const prt_scene *m, uint32_t *id)
         for (int k = 0; k < 3; k++)
             if (b[k] == 0x80000000u)
                 b[k] = 0; /* -0 = +0 */
-        uint64_t h = mix64((uint64_t)b[0] << 32 | b[1]) ^ mix64(b[2] + 0x9e3779b97f4a7c15ull);
+        uint64_t h = prt_hash_mix64((uint64_t)b[0] << 32 | b[1]) ^ prt_hash_mix64(b[2] + 0x9e3779b97f4a7c15ull);
         /* Probe on the hash, compare positions through the stored vertex. */
         for (uint64_t i = h & map.mask;; i = (i + 1) & map.mask) {
             if (map.keys[i] == 0) {
@@ -250,7 +241,7 @@ static int cmp_candidate(const void *x, const void *y)
 static bool map_has(const u64_map *m, uint64_t key)
 {
     key += 1;
-    for (uint64_t i = mix64(key) & m->mask; m->keys[i]; i = (i + 1) & m->mask)
+    for (uint64_t i = prt_hash_mix64(key) & m->mask; m->keys[i]; i = (i + 1) & m->mask)
         if (m->keys[i] == key)
             return true;
     return false;

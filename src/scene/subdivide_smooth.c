@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/hash.h"
 #include "scene/scene.h"
 #include "scene/subdivide_internal.h"
 
@@ -41,21 +42,11 @@ typedef struct pos_edge_map {
     uint64_t mask;
 } pos_edge_map;
 
-static uint64_t mix64(uint64_t k)
-{
-    k ^= k >> 33;
-    k *= 0xff51afd7ed558ccdull;
-    k ^= k >> 33;
-    k *= 0xc4ceb9fe1a85ec53ull;
-    k ^= k >> 33;
-    return k;
-}
-
 static uint64_t pos_hash(const float *p)
 {
     uint32_t u[3];
     memcpy(u, p, sizeof u);
-    return mix64(((uint64_t)u[0] << 32 | u[1]) ^ mix64(u[2] + 0x9e3779b97f4a7c15ull));
+    return prt_hash_mix64(((uint64_t)u[0] << 32 | u[1]) ^ prt_hash_mix64(u[2] + 0x9e3779b97f4a7c15ull));
 }
 
 static bool same3(const float *a, const float *b)
@@ -69,7 +60,7 @@ static uint64_t note_edge(pos_edge_map *m, const prt_scene *s, uint32_t a, uint3
 {
     const float *pa = s->positions + 3 * (size_t)a, *pb = s->positions + 3 * (size_t)b;
     uint64_t ha = pos_hash(pa), hb = pos_hash(pb);
-    uint64_t key = mix64(ha < hb ? ha * 31 + hb : hb * 31 + ha) | 1;
+    uint64_t key = prt_hash_mix64(ha < hb ? ha * 31 + hb : hb * 31 + ha) | 1;
     for (uint64_t i = key & m->mask;; i = (i + 1) & m->mask) {
         if (m->keys[i] == 0) {
             m->keys[i] = key;
