@@ -58,4 +58,18 @@ static void octahedron_build(prt_scene *s, bool hard)
     prt_scene_update_bounds(s);
 }
 
+/* Triangle t's geometric normal, |n| = twice its area (double). */
+static void tri_normal(const prt_scene *s, uint32_t t, double n[3])
+{
+    const uint32_t *c = &s->indices[3 * t];
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = s->positions[3 * c[1] + k] - s->positions[3 * c[0] + k];
+        e2[k] = s->positions[3 * c[2] + k] - s->positions[3 * c[0] + k];
+    }
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+}
+
 #endif

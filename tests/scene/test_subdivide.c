@@ -18,19 +18,6 @@
 #include "octahedron.h"
 #include "test.h"
 
-static void tri_normal(const prt_scene *s, uint32_t t, double n[3])
-{
-    const uint32_t *c = &s->indices[3 * t];
-    double e1[3], e2[3];
-    for (int k = 0; k < 3; k++) {
-        e1[k] = s->positions[3 * c[1] + k] - s->positions[3 * c[0] + k];
-        e2[k] = s->positions[3 * c[2] + k] - s->positions[3 * c[0] + k];
-    }
-    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
-}
-
 static double total_area(const prt_scene *s)
 {
     double a = 0;

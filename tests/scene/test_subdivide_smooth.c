@@ -58,14 +58,8 @@ static double worst_facet_angle(const prt_scene *s, double *mean)
     double worst = 0, sum = 0;
     for (uint32_t t = 0; t < s->triangle_count; t++) {
         const uint32_t *c = s->indices + 3 * t;
-        double e1[3], e2[3], n[3];
-        for (int k = 0; k < 3; k++) {
-            e1[k] = s->positions[3 * c[1] + k] - s->positions[3 * c[0] + k];
-            e2[k] = s->positions[3 * c[2] + k] - s->positions[3 * c[0] + k];
-        }
-        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
-        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
-        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        double n[3];
+        tri_normal(s, t, n);
         double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         for (int i = 0; i < 3; i++) {
             const float *sn = s->normals + 3 * c[i];
