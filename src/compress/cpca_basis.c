@@ -213,6 +213,20 @@ static void random_row(double *v, uint32_t row, uint32_t dim)
     }
 }
 
+/* The Rayleigh-Ritz step's small eigenproblem: T (q x q, from a product
+ * that is symmetric only up to rounding) symmetrised, then all its pairs by
+ * dsyevr (ascending); false when LAPACK fails or finds fewer than q. */
+static bool ritz_pairs(double *T, uint32_t q, double *theta, double *Z, lapack_int *support)
+{
+    for (uint32_t r = 0; r < q; r++)
+        for (uint32_t c = r + 1; c < q; c++)
+            T[(size_t)r * q + c] = T[(size_t)c * q + r] = 0.5 * (T[(size_t)r * q + c] + T[(size_t)c * q + r]);
+    lapack_int found = 0;
+    return LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)q, T, (lapack_int)q, 0.0, 0.0, 0, 0, 0.0,
+                          &found, theta, Z, (lapack_int)q, support) == 0 &&
+           found == (lapack_int)q;
+}
+
 /* The Krylov iteration (file comment): the top `want` pairs into w and the
  * rows of dirs, starting from the rows of start (start_rows x dim floats;
  * zero rows: none), where the b converged Ritz vectors go when start_rows
@@ -249,13 +263,7 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
         /* Rayleigh-Ritz: T = Q C Q^T, symmetrised. */
         cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)q, (int)q, (int)dim, 1.0, Q, (int)dim, CQ,
                     (int)dim, 0.0, T, (int)q);
-        for (uint32_t r = 0; r < q; r++)
-            for (uint32_t c = r + 1; c < q; c++)
-                T[(size_t)r * q + c] = T[(size_t)c * q + r] = 0.5 * (T[(size_t)r * q + c] + T[(size_t)c * q + r]);
-        lapack_int found = 0;
-        if (LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)q, T, (lapack_int)q, 0.0, 0.0, 0, 0, 0.0,
-                           &found, theta, Z, (lapack_int)q, support) != 0 ||
-            found != (lapack_int)q) {
+        if (!ritz_pairs(T, q, theta, Z, support)) {
             ok = false;
             break;
         }
@@ -375,13 +383,7 @@ static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want,
         }
         cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)b, (int)b, (int)dim, 1.0, Vd, (int)dim, Yd,
                     (int)dim, 0.0, T, (int)b);
-        for (uint32_t r = 0; r < b; r++)
-            for (uint32_t c = r + 1; c < b; c++)
-                T[(size_t)r * b + c] = T[(size_t)c * b + r] = 0.5 * (T[(size_t)r * b + c] + T[(size_t)c * b + r]);
-        lapack_int found = 0;
-        if (LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)b, T, (lapack_int)b, 0.0, 0.0, 0, 0, 0.0,
-                           &found, theta, Z, (lapack_int)b, support) != 0 ||
-            found != (lapack_int)b) {
+        if (!ritz_pairs(T, b, theta, Z, support)) {
             ok = false;
             break;
         }
