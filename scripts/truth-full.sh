@@ -12,15 +12,14 @@
 #     and subdivided twice (the 1% claim), and
 #   - the cases that do not meet 1% in the CI configuration today, at 96 x 96
 #     as the suite would run them (tests/integration/meson.build: the default
-#     scene and the bunny at order 5 under studio, 2026-12-17), the default
-#     scene at order 5 fitted by least squares with adaptive refinement (the
-#     configuration that carries its order-5 claim, every policy and the knot
-#     under glossy-interreflected), and the bunny subdivided twice at order 5
+#     scene and the bunny at order 5 under studio, 2026-12-17; the default
+#     scene's order-5 claim is carried by its fitted CI cases), and the bunny
+#     subdivided twice at order 5
 #     (557k vertices, ~12 GB, a 15-20 minute bake), the configuration meant
 #     to carry its order-5 claim, and
 #   - glossy-interreflected (issue 18) beyond the suite's default@1 order 3,
-#     sphere-plate and glossy teapot orders 3 and 5: the knot at order 5,
-#     the teapot made glossy (PRT_TRUTH_GLOSSY=0.4,4: k_s 0.4, Phong 4 on
+#     sphere-plate and glossy teapot orders 3 and 5 and the knot at order
+#     5 (CI): the teapot made glossy (PRT_TRUTH_GLOSSY=0.4,4: k_s 0.4, Phong 4 on
 #     every material; its glTF's k_s is 0.04) subdivided onto its smooth
 #     surface (@2:smooth) at 256 x 256, and the sphere over the plate at
 #     256 x 256.
@@ -47,15 +46,9 @@ cases=(
     "96 default@1 5"
     "96 $bunny@1 5"
     "256 $bunny@2 5"
-    # The default scene at order 5 as its claim needs it (README, Accuracy):
-    # vertex sampling at one level misses in the images even at S = 16384
-    # (studio: shadowed +0.91%, interreflected +1.06%; 2026-12-17), which is
-    # interpolation; least squares with adaptive refinement (0.02, two rounds,
-    # budget 2: 8086 vertices from 7773) at S = 4096 meets 1% (studio S / I
-    # +0.52% / +0.51%), the studio image with a reference of up to 16384 spp.
-    # The knot under glossy-interreflected in the same configuration.
-    "96 default:least-squares:adaptive=0.02:depth=2:budget=2 5 - 2048"
-    "96 default:least-squares:adaptive=0.02:depth=2:budget=2 5 glossy-interreflected 2048"
+    # The default scene's order-5 claim (every policy, and the knot under
+    # glossy-interreflected) is carried by its least-squares + adaptive
+    # configuration, the CI cases default_order5 / default_glossy_order5.
 )
 [ $only_failing = 1 ] || cases+=(
     "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3"

@@ -66,8 +66,8 @@
 #   with adaptive refinement 0.02, depth 2, budget 2 (8086 vertices): every
 #   policy, both maps within 1% (worst +0.59%, <= 0.72%; 2026-12-17, with
 #   reuse: 205 s of CPU for both maps), the CI case default_order5 below;
-#   the knot under glossy-interreflected in the same configuration (470 s of
-#   CPU) in scripts/truth-full.sh.
+#   the knot under glossy-interreflected in the same configuration is the
+#   CI case default_glossy_order5.
 # - bunny@1 order 5, studio: S +1.07% (<= 1.18%), I +0.95% (<= 1.07%); at
 #   the vertices <= 0.35% (interpolation: bunny@2 is the configuration that
 #   carries the order-5 claim, 256 x 256 in scripts/truth-full.sh).
@@ -102,13 +102,19 @@ test('prt_truth_default_order5', truth_exe,
 # the policy alone (one bounce), the same metric and 1% limits. The default
 # scene's knot (19200 of 30663 vertices glossy) reflects itself and lights
 # the backdrop. About 110 s of CPU time (bake 4096 samples: the glossy
-# chain's N^4 per hit on the knot). The teapot and order 5 with this policy
-# are longer: scripts/truth-full.sh runs them.
+# chain's N^4 per hit on the knot). At order 5 the knot is baked as
+# default_order5 above (default@1 misses there: studio +1.04%, <= 1.19%);
+# measured 2026-12-17: grace +0.51% (<= 0.64%), studio +0.51% (<= 0.64%),
+# about 470 s of CPU for both maps (glossy-interreflected bakes do not reuse
+# points).
 glossy_truth_env = truth_env
 glossy_truth_env.set('PRT_TRUTH_POLICY', 'glossy-interreflected')
 test('prt_truth_default_glossy_order3', truth_exe,
   args : ['default@1', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
   env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
+test('prt_truth_default_glossy_order5', truth_exe,
+  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
+  env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1800)
 
 # A glossy sphere over a diffuse plate (model "sphere-plate", built by the
 # harness: truth_scenes.h; rho_d 0.2, k_s 0.4, Phong 4 over rho_d 0.6): the
