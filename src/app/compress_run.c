@@ -2,10 +2,10 @@
 #include "app/compress_run.h"
 
 #include "app/app_util.h"
+#include "core/timer.h"
 
 #include <stdio.h>
 #include <string.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 typedef struct bar_state {
@@ -23,12 +23,6 @@ static void progress_bar(void *user, const prt_compress_progress *p)
     fprintf(stderr, "\rprt: compress [%s] %3.0f%% %6.1f s  %s %-24s", bar, 100 * p->fraction, p->seconds, b->policy,
             p->stage);
     fflush(stderr);
-}
-
-static double peak_mib(void)
-{
-    struct rusage ru;
-    return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss / 1024.0 : 0; /* kilobytes on Linux */
 }
 
 static void summary(const prt_transfer *t, const char *name, const prt_cpca *c, uint32_t vb)
@@ -69,7 +63,7 @@ bool prt_app_compress_file(prt_file *f, const prt_compress_params *p, uint32_t p
         fprintf(stderr, "prt: compress: %s: %d fit%s (%d iterations in the last) in %.2f s on %d threads, peak memory "
                         "%.0f MiB\n",
                 prt_policy_name(t->policy), st.fits, st.fits == 1 ? "" : "s", st.iterations, st.seconds, st.threads,
-                peak_mib());
+                prt_peak_mib());
     }
     return true;
 }

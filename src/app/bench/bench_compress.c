@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
 
 #include "app/bench/bench.h"
 #include "app/cli.h"
@@ -41,21 +40,6 @@ static const char usage[] =
     "directory). --glossy makes every material a white dielectric of roughness 0.4;\n"
     "--diffuse compresses the diffuse vectors too (same K and P; with --diffuse-error E\n"
     "the smallest P at K meeting relative error E instead).\n";
-
-static double peak_mib(void)
-{
-    struct rusage ru;
-    return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss / 1024.0 : 0;
-}
-
-/* The process's CPU seconds (all threads, user + system). */
-static double cpu_seconds(void)
-{
-    struct rusage ru;
-    if (getrusage(RUSAGE_SELF, &ru) != 0)
-        return 0;
-    return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-}
 
 static bool render_image(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env, int order,
                          prt_image *img, prt_error *err)
@@ -142,9 +126,9 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
     f.transfer_count = 1;
     f.transfers = calloc(1, sizeof *f.transfers);
     prt_bake_stats bs;
-    double t0 = prt_now_seconds(), c0 = cpu_seconds();
+    double t0 = prt_now_seconds(), c0 = prt_cpu_seconds();
     bool ok = f.transfers && prt_bake(&f.scene, &bp, f.transfers, &bs, err);
-    double bake_s = prt_now_seconds() - t0, bake_cpu = cpu_seconds() - c0, bake_mib = peak_mib();
+    double bake_s = prt_now_seconds() - t0, bake_cpu = prt_cpu_seconds() - c0, bake_mib = prt_peak_mib();
     prt_transfer *t = f.transfers;
     if (ok && !t->glossy_count) {
         prt_file_free(&f);
@@ -162,10 +146,10 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
             prt_compress_params cp = {.clusters = o->clusters[ki], .pca = o->pca[pi], .diffuse = o->diffuse,
                                       .diffuse_target_error = o->diffuse_error};
             prt_compress_stats cs;
-            double cc0 = cpu_seconds();
+            double cc0 = prt_cpu_seconds();
             ok = prt_compress_transfer(t, &cp, &cs, err);
-            double compress_cpu = cpu_seconds() - cc0;
-            double compress_mib = peak_mib();
+            double compress_cpu = prt_cpu_seconds() - cc0;
+            double compress_mib = prt_peak_mib();
             for (int e = 0; ok && e < 2; e++) {
                 prt_image_free(&packed[e]);
                 ok = render_image(gpu, &f, o->policy, &o->env[e], order, &packed[e], err);

@@ -10,7 +10,6 @@
  * dielectric, roughness 0.5: Phong s = 7.5), and renders 512 x 512 frames. */
 #include <math.h>
 #include <stdio.h>
-#include <sys/resource.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -63,16 +62,6 @@ static void gradient_env(prt_image *env)
             p[1] = (float)(0.8 + 0.4 * d[1]);
             p[2] = (float)(0.9 + 0.3 * d[1] - 0.2 * d[2]);
         }
-}
-
-/* CPU seconds of this process, all threads (lavapipe's included): the work
- * done, whatever else shares the cores. */
-static double cpu_seconds(void)
-{
-    struct rusage u;
-    getrusage(RUSAGE_SELF, &u);
-    return (double)u.ru_utime.tv_sec + (double)u.ru_stime.tv_sec +
-           1e-6 * ((double)u.ru_utime.tv_usec + (double)u.ru_stime.tv_usec);
 }
 
 typedef struct timing {
@@ -157,11 +146,11 @@ static bool run_pass(prt_gpu *gpu, prt_renderer *r, prt_offscreen *off, prt_rend
 {
     view->passes = pass;
     VkCommandBuffer cmd;
-    double c0 = cpu_seconds(), t0 = prt_now_seconds();
+    double c0 = prt_cpu_seconds(), t0 = prt_now_seconds();
     bool ok = prt_gpu_cmd_begin(gpu, &cmd, err) && prt_renderer_record(r, cmd, &off->target, view, err) &&
               prt_gpu_cmd_submit_wait(gpu, cmd, err);
     t->wall_ms = 1e3 * (prt_now_seconds() - t0);
-    t->cpu_ms = 1e3 * (cpu_seconds() - c0);
+    t->cpu_ms = 1e3 * (prt_cpu_seconds() - c0);
     double comp, rast;
     ok = ok && prt_renderer_timings(r, &comp, &rast, err);
     t->gpu_ms = pass == PRT_RENDER_RELIGHT ? comp : rast;
