@@ -8,6 +8,7 @@
 
 #include "bake/bake_fit.h"
 #include "bake/bake_fit_internal.h"
+#include "core/hash.h"
 #include "core/parallel.h"
 #include "core/timer.h"
 
@@ -99,12 +100,9 @@ static void vertex_key(const prt_scene *m, uint32_t v, uint32_t key[7])
 
 static uint64_t key_hash(const uint32_t key[7])
 {
-    uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (int k = 0; k < 7; k++) {
-        h ^= key[k];
-        h *= 0xBF58476D1CE4E5B9ull;
-        h ^= h >> 31;
-    }
+    uint64_t h = 0;
+    for (int k = 0; k < 7; k++)
+        h = prt_hash_mix64(h ^ key[k]);
     return h;
 }
 
