@@ -2,13 +2,13 @@
  * eigenpairs of the centred items' scatter matrix C = Xc^T Xc.
  *
  * Mostly by a restarted block Krylov iteration on C applied as
- * Xc^T (Xc V) (BLAS dgemm, never forming C or the Gram matrix Xc Xc^T):
+ * Xc^T (Xc V) (cpca_gemm.c, never forming C or the Gram matrix Xc Xc^T):
  * a block V of b = 2P (at least P + 4) orthonormal directions, warm-started
  * from the cluster's block of the previous CPCA iteration (the clusters
  * change by a few members per iteration, so its subspace is nearly right;
  * a fixed pseudo-random block the first time), is extended by C V, and the
- * Rayleigh-Ritz problem on span[V, C V] (at most 2b x 2b) goes to LAPACK's
- * dsyevr; its top b Ritz vectors are the next V. Converged when every
+ * Rayleigh-Ritz problem on span[V, C V] (at most 2b x 2b) goes to Eigen
+ * (cpca_eigen.cpp); its top b Ritz vectors are the next V. Converged when every
  * wanted Ritz pair's residual |C v - theta v| is below RESIDUAL_TOL
  * theta_1: v is then within RESIDUAL_TOL theta_1 / gap of the exact
  * eigenvector, about the float rounding (6e-8) of the stored basis where the
@@ -17,8 +17,8 @@
  * 4 m dim b multiply-adds, against m^2 dim / 2 for a Gram matrix and
  * 4/3 m^3 more to tridiagonalise it, which was the compressor's main cost.
  * When it does not converge in MAX_CYCLES (or the direct solve is estimated
- * cheaper: small clusters), LAPACK's dsyevr on the smaller of the Gram and
- * scatter matrices (both from dsyrk) gives the pairs directly.
+ * cheaper: small clusters), Eigen on the smaller of the Gram and scatter
+ * matrices gives the pairs directly.
  *
  * A "step" (the CPCA iteration's intermediate bases, which only have to
  * lower its residual) is one product of subspace iteration with
@@ -32,29 +32,29 @@
  * first step of a cluster, from the pseudo-random block, takes
  * COLD_PRODUCTS products.
  *
- * Everything runs on the calling thread in a fixed order (OpenBLAS held to
- * one thread), so the result depends on the cluster's members and its
- * previous block alone, whatever the thread count. */
+ * Everything runs on the calling thread in a fixed order (cpca_gemm.h,
+ * cpca_eigen.h: no BLAS, no LAPACK), so the result depends on the
+ * cluster's members and its previous block alone, whatever the thread
+ * count or the CPU. */
 #include "compress/cpca_basis.h"
+#include "compress/cpca_eigen.h"
+#include "compress/cpca_gemm.h"
 #include "compress/cpca_kernels.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <cblas.h>
 
 #define EXTRA_MIN 4        /* block directions beyond the wanted P: P, at least this */
 #define MAX_CYCLES 60      /* Krylov cycles before falling back to the direct solver */
 #define RESIDUAL_TOL 1e-7  /* converged: |C v - theta v| <= RESIDUAL_TOL theta_1 */
 #define COLD_PRODUCTS 3    /* products of a step from no block (the first CPCA iteration) */
 #define CYCLES_GUESS 6     /* cycles the direct-or-Krylov cost estimate assumes */
-
-void prt_cpca_blas_single_thread(void)
-{
-    openblas_set_num_threads(1);
-}
+/* Eigen's all-pairs solve of an n x n matrix takes about as long as
+ * EIGEN_COST n^3 multiply-adds of the products (measured: n = 256, 26 ms,
+ * scalar, against ~10 G double multiply-adds/s of cpca_gemm.c) */
+#define EIGEN_COST 16.0
 
 /* Orthonormalises v (dim doubles) against the rows of done (float, k rows)
  * in double; false when nothing is left of it. */
@@ -92,33 +92,19 @@ static bool orthonormalise(double *v, const float *done, uint32_t k, uint32_t di
 }
 
 /* The top `want` eigenpairs of the symmetric n x n matrix a (row major, upper
- * triangle used, destroyed): values descending into w, vectors as columns
- * of z (n x want). */
-static bool top_eigen(double *a, uint32_t n, uint32_t want, double *w, double *z)
+ * triangle used): values descending into w, vectors as columns of z
+ * (n x want). */
+static bool top_eigen(const double *a, uint32_t n, uint32_t want, double *w, double *z)
 {
-    lapack_int found = 0;
-    lapack_int *support = malloc(sizeof *support * 2 * (size_t)n);
-    double *wa = malloc(sizeof *wa * n);
-    if (!support || !wa) {
-        free(support);
-        free(wa);
-        return false;
+    double *values = malloc(sizeof(double) * n), *vectors = malloc(sizeof(double) * (size_t)n * n);
+    bool ok = values && vectors && prt_cpca_symmetric_eigen(a, n, values, vectors);
+    for (uint32_t j = 0; ok && j < want; j++) { /* ascending from the solver: the last want, reversed */
+        w[j] = values[n - 1 - j];
+        for (uint32_t r = 0; r < n; r++)
+            z[(size_t)r * want + j] = vectors[(size_t)r * n + (n - 1 - j)];
     }
-    lapack_int info = LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'I', 'U', (lapack_int)n, a, (lapack_int)n, 0.0, 0.0,
-                                     (lapack_int)(n - want + 1), (lapack_int)n, 0.0, &found, wa, z,
-                                     (lapack_int)want, support);
-    bool ok = info == 0 && found == (lapack_int)want;
-    /* dsyevr returns them ascending: reverse values and columns. */
-    for (uint32_t j = 0; ok && j < want; j++)
-        w[j] = wa[want - 1 - j];
-    for (uint32_t r = 0; ok && r < n; r++)
-        for (uint32_t j = 0; j < want / 2; j++) {
-            double t = z[(size_t)r * want + j];
-            z[(size_t)r * want + j] = z[(size_t)r * want + want - 1 - j];
-            z[(size_t)r * want + want - 1 - j] = t;
-        }
-    free(support);
-    free(wa);
+    free(values);
+    free(vectors);
     return ok;
 }
 
@@ -134,16 +120,20 @@ static bool direct_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
     bool ok = a && z;
     if (ok) {
         /* Gram: Xc Xc^T (m x m); scatter: Xc^T Xc (dim x dim); upper triangles. */
-        cblas_dsyrk(CblasRowMajor, CblasUpper, gram ? CblasNoTrans : CblasTrans, (int)n, gram ? (int)dim : (int)m,
-                    1.0, xc, (int)dim, 0.0, a, (int)n);
+        if (gram)
+            prt_cpca_gemm_nt_d(m, m, dim, xc, dim, xc, dim, a, n);
+        else
+            prt_cpca_gemm_tn_d(m, dim, dim, xc, dim, 1, xc, dim, a, n);
         ok = top_eigen(a, n, want, w, z);
     }
     for (uint32_t j = 0; ok && j < want; j++) {
         double *v = dirs + (size_t)j * dim;
-        if (gram) /* v = Xc^T u / sqrt(lambda) */
-            cblas_dgemv(CblasRowMajor, CblasTrans, (int)m, (int)dim, w[j] > 0 ? 1.0 / sqrt(w[j]) : 0.0, xc,
-                        (int)dim, z + j, (int)want, 0.0, v, 1);
-        else
+        if (gram) { /* v = Xc^T u / sqrt(lambda) */
+            prt_cpca_gemm_tn_d(m, 1, dim, z + j, want, 1, xc, dim, v, dim);
+            double s = w[j] > 0 ? 1.0 / sqrt(w[j]) : 0.0;
+            for (uint32_t e = 0; e < dim; e++)
+                v[e] *= s;
+        } else
             for (uint32_t e = 0; e < dim; e++)
                 v[e] = z[(size_t)e * want + j];
     }
@@ -156,10 +146,8 @@ static bool direct_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
 static void apply_scatter(const double *xc, uint32_t m, uint32_t dim, const double *in, uint32_t s, double *out,
                           double *tmp)
 {
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)s, (int)dim, 1.0, xc, (int)dim, in, (int)dim,
-                0.0, tmp, (int)s);
-    cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, (int)s, (int)dim, (int)m, 1.0, tmp, (int)s, xc, (int)dim,
-                0.0, out, (int)dim);
+    prt_cpca_gemm_nt_d(m, s, dim, xc, dim, in, dim, tmp, s);
+    prt_cpca_gemm_tn_d(m, s, dim, tmp, s, 1, xc, dim, out, dim);
 }
 
 static double dot_d(const double *a, const double *b, uint32_t n)
@@ -214,17 +202,14 @@ static void random_row(double *v, uint32_t row, uint32_t dim)
 }
 
 /* The Rayleigh-Ritz step's small eigenproblem: T (q x q, from a product
- * that is symmetric only up to rounding) symmetrised, then all its pairs by
- * dsyevr (ascending); false when LAPACK fails or finds fewer than q. */
-static bool ritz_pairs(double *T, uint32_t q, double *theta, double *Z, lapack_int *support)
+ * that is symmetric only up to rounding) symmetrised, then all its pairs
+ * (ascending; vectors as the columns of Z). */
+static bool ritz_pairs(double *T, uint32_t q, double *theta, double *Z)
 {
     for (uint32_t r = 0; r < q; r++)
         for (uint32_t c = r + 1; c < q; c++)
             T[(size_t)r * q + c] = T[(size_t)c * q + r] = 0.5 * (T[(size_t)r * q + c] + T[(size_t)c * q + r]);
-    lapack_int found = 0;
-    return LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)q, T, (lapack_int)q, 0.0, 0.0, 0, 0, 0.0,
-                          &found, theta, Z, (lapack_int)q, support) == 0 &&
-           found == (lapack_int)q;
+    return prt_cpca_symmetric_eigen(T, q, theta, Z);
 }
 
 /* The Krylov iteration (file comment): the top `want` pairs into w and the
@@ -241,8 +226,7 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
     double *tmp = malloc(sizeof(double) * (size_t)m * q2), *T = malloc(sizeof(double) * (size_t)q2 * q2);
     double *Z = malloc(sizeof(double) * (size_t)q2 * q2), *theta = malloc(sizeof(double) * q2);
     double *Zt = malloc(sizeof(double) * (size_t)b * q2);
-    lapack_int *support = malloc(sizeof(lapack_int) * 2 * q2);
-    bool ok = Q && CQ && V && CV && tmp && T && Z && theta && Zt && support, converged = false;
+    bool ok = Q && CQ && V && CV && tmp && T && Z && theta && Zt, converged = false;
     uint32_t q = 0, known = 0; /* rows of Q; of them, the first `known` have CQ */
     if (ok) {
         for (uint32_t j = 0; j < b; j++) {
@@ -261,20 +245,17 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
     for (int cycle = 0; ok && q > 0 && cycle < MAX_CYCLES; cycle++) {
         apply_scatter(xc, m, dim, Q + (size_t)known * dim, q - known, CQ + (size_t)known * dim, tmp);
         /* Rayleigh-Ritz: T = Q C Q^T, symmetrised. */
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)q, (int)q, (int)dim, 1.0, Q, (int)dim, CQ,
-                    (int)dim, 0.0, T, (int)q);
-        if (!ritz_pairs(T, q, theta, Z, support)) {
+        prt_cpca_gemm_nt_d(q, q, dim, Q, dim, CQ, dim, T, q);
+        if (!ritz_pairs(T, q, theta, Z)) {
             ok = false;
             break;
         }
-        uint32_t nb = q < b ? q : b; /* top nb Ritz vectors (ascending from LAPACK) */
+        uint32_t nb = q < b ? q : b; /* top nb Ritz vectors (ascending from the solver) */
         for (uint32_t j = 0; j < nb; j++)
             for (uint32_t r = 0; r < q; r++)
                 Zt[(size_t)j * q + r] = Z[(size_t)r * q + (q - 1 - j)];
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)nb, (int)dim, (int)q, 1.0, Zt, (int)q, Q,
-                    (int)dim, 0.0, V, (int)dim);
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)nb, (int)dim, (int)q, 1.0, Zt, (int)q, CQ,
-                    (int)dim, 0.0, CV, (int)dim);
+        prt_cpca_gemm_tn_d(q, nb, dim, Zt, 1, q, Q, dim, V, dim);
+        prt_cpca_gemm_tn_d(q, nb, dim, Zt, 1, q, CQ, dim, CV, dim);
         double top = theta[q - 1], worst = 0;
         for (uint32_t j = 0; j < want && j < nb; j++) {
             double t = theta[q - 1 - j], r2 = 0;
@@ -316,14 +297,14 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
     free(Z);
     free(theta);
     free(Zt);
-    free(support);
     return ok && converged;
 }
 
 /* Rows of Q (q x dim) orthonormalised in place, keeping the span of every
  * leading subset (as Gram-Schmidt does): each row scaled to unit length,
- * then Cholesky QR twice (Q Q^T = U^T U, Q <- U^-T Q; dsyrk, dpotrf, dtrsm).
- * False where a Cholesky factorisation fails (rank lost). */
+ * then Cholesky QR twice (Q Q^T = U^T U, Q <- U^-T Q), every sum in a
+ * fixed order (a q x q factorisation and q^2 dim / 2 row operations: small
+ * beside the products). False where a factorisation fails (rank lost). */
 static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
 {
     for (uint32_t j = 0; j < q; j++) {
@@ -334,14 +315,34 @@ static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
             Q[(size_t)j * dim + e] /= n;
     }
     for (int pass = 0; pass < 2; pass++) {
-        cblas_dsyrk(CblasRowMajor, CblasUpper, CblasNoTrans, (int)q, (int)dim, 1.0, Q, (int)dim, 0.0, G, (int)q);
-        if (LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'U', (lapack_int)q, G, (lapack_int)q) != 0)
-            return false;
-        for (uint32_t j = 0; j < q; j++)
-            if (!(G[(size_t)j * q + j] > 1e-6)) /* a row (nearly) in the span of those before it */
+        prt_cpca_gemm_nt_d(q, q, dim, Q, dim, Q, dim, G, q);
+        for (uint32_t j = 0; j < q; j++) { /* G <- U, upper (rows i < j of U done) */
+            double d = G[(size_t)j * q + j];
+            for (uint32_t i = 0; i < j; i++)
+                d -= G[(size_t)i * q + j] * G[(size_t)i * q + j];
+            if (!(d > 1e-12)) /* U_jj <= 1e-6: a row (nearly) in the span of those before it */
                 return false;
-        cblas_dtrsm(CblasRowMajor, CblasLeft, CblasUpper, CblasTrans, CblasNonUnit, (int)q, (int)dim, 1.0, G, (int)q,
-                    Q, (int)dim);
+            double u = sqrt(d);
+            G[(size_t)j * q + j] = u;
+            for (uint32_t l = j + 1; l < q; l++) {
+                double v = G[(size_t)j * q + l];
+                for (uint32_t i = 0; i < j; i++)
+                    v -= G[(size_t)i * q + j] * G[(size_t)i * q + l];
+                G[(size_t)j * q + l] = v / u;
+            }
+        }
+        for (uint32_t j = 0; j < q; j++) { /* U^T Y = Q by forward substitution, row j from rows i < j */
+            double *y = Q + (size_t)j * dim;
+            for (uint32_t i = 0; i < j; i++) {
+                double c = G[(size_t)i * q + j];
+                const double *x = Q + (size_t)i * dim;
+                for (uint32_t e = 0; e < dim; e++)
+                    y[e] -= c * x[e];
+            }
+            double u = G[(size_t)j * q + j];
+            for (uint32_t e = 0; e < dim; e++)
+                y[e] /= u;
+        }
     }
     return true;
 }
@@ -349,7 +350,7 @@ static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
 /* A step (file comment): subspace iteration with Rayleigh-Ritz on the
  * float centred items xc (m x dim). Each product Y = C V (two sgemm, b
  * columns) gives the Ritz pairs of span V for these members (T = V Y^T,
- * b x b, LAPACK dsyevr), and V advances to the orthonormalised Y Z, one
+ * b x b, by Eigen), and V advances to the orthonormalised Y Z, one
  * power step: the next call starts there. The last product's top `want`
  * Ritz pairs go to w and dirs. V starts from block (orthonormal rows left
  * by the last call; fixed pseudo-random rows when cold); block gets the
@@ -362,8 +363,7 @@ static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want,
     double *Vd = malloc(sizeof(double) * bd), *Yd = malloc(sizeof(double) * bd), *Q = malloc(sizeof(double) * bd);
     double *T = malloc(sizeof(double) * (size_t)b * b), *Z = malloc(sizeof(double) * (size_t)b * b);
     double *Zt = malloc(sizeof(double) * (size_t)b * b), *theta = malloc(sizeof(double) * b);
-    lapack_int *support = malloc(sizeof(lapack_int) * 2 * b);
-    bool ok = V && Y && tmp && Vd && Yd && Q && T && Z && Zt && theta && support;
+    bool ok = V && Y && tmp && Vd && Yd && Q && T && Z && Zt && theta;
     if (ok && cold) {
         for (uint32_t j = 0; j < b; j++)
             random_row(Q + (size_t)j * dim, j, dim);
@@ -373,17 +373,14 @@ static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want,
     } else if (ok)
         memcpy(V, block, sizeof(float) * bd);
     for (int s = 0; ok && s < products; s++) {
-        cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)b, (int)dim, 1.0f, xc, (int)dim, V,
-                    (int)dim, 0.0f, tmp, (int)b);
-        cblas_sgemm(CblasRowMajor, CblasTrans, CblasNoTrans, (int)b, (int)dim, (int)m, 1.0f, tmp, (int)b, xc,
-                    (int)dim, 0.0f, Y, (int)dim);
+        prt_cpca_gemm_nt_f(m, b, dim, xc, dim, V, dim, tmp, b);
+        prt_cpca_gemm_tn_f(m, b, dim, tmp, b, 1, xc, dim, Y, dim);
         for (size_t e = 0; e < bd; e++) {
             Vd[e] = V[e];
             Yd[e] = Y[e];
         }
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)b, (int)b, (int)dim, 1.0, Vd, (int)dim, Yd,
-                    (int)dim, 0.0, T, (int)b);
-        if (!ritz_pairs(T, b, theta, Z, support)) {
+        prt_cpca_gemm_nt_d(b, b, dim, Vd, dim, Yd, dim, T, b);
+        if (!ritz_pairs(T, b, theta, Z)) {
             ok = false;
             break;
         }
@@ -391,13 +388,11 @@ static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want,
             for (uint32_t r = 0; r < b; r++)
                 Zt[(size_t)j * b + r] = Z[(size_t)r * b + (b - 1 - j)];
         if (s + 1 == products) {
-            cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)want, (int)dim, (int)b, 1.0, Zt, (int)b, Vd,
-                        (int)dim, 0.0, dirs, (int)dim);
+            prt_cpca_gemm_tn_d(b, want, dim, Zt, 1, b, Vd, dim, dirs, dim);
             for (uint32_t j = 0; j < want; j++)
                 w[j] = theta[b - 1 - j];
         }
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, (int)b, (int)dim, (int)b, 1.0, Zt, (int)b, Yd,
-                    (int)dim, 0.0, Q, (int)dim);
+        prt_cpca_gemm_tn_d(b, b, dim, Zt, 1, b, Yd, dim, Q, dim);
         if (!cholesky_qr(Q, b, dim, T)) { /* rank lost: Gram-Schmidt, fresh directions for what is gone */
             uint32_t q = orthonormalise_rows(Q, 0, b, dim);
             for (uint32_t j = q; j < b && q == j; j++) {
@@ -421,7 +416,6 @@ static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want,
     free(Z);
     free(Zt);
     free(theta);
-    free(support);
     return ok;
 }
 
@@ -455,7 +449,8 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
     uint32_t n = m <= dim ? m : dim, want = pca < n ? pca : n;
     uint32_t b = prt_cpca_block_rows(want) < n ? prt_cpca_block_rows(want) : n;
     /* The Krylov iteration only where it is cheaper than the direct solve
-     * (dsyrk n^2 max(m, dim) / 2, tridiagonalisation 4/3 n^3). */
+     * (the Gram or scatter product n^2 max(m, dim), the eigensolver's
+     * EIGEN_COST n^3). */
     bool cold = true; /* the block has no rows yet */
     for (size_t e = 0; step && block && cold && e < (size_t)start_rows * dim; e++)
         cold = start[e] == 0;
@@ -463,7 +458,7 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
      * solve's CYCLES_GUESS cycles. */
     double krylov_cost = step && block ? (cold ? COLD_PRODUCTS : 1) * 2.0 * m * dim * b
                                        : (double)CYCLES_GUESS * 4 * m * dim * b,
-           direct_cost = 0.5 * (double)n * n * (m > dim ? m : dim) + 4.0 / 3 * (double)n * n * n;
+           direct_cost = (double)n * n * (m > dim ? m : dim) + EIGEN_COST * (double)n * n * n;
     if (b >= n || krylov_cost >= direct_cost)
         direct = true;
     /* A step from a block: float centred items; otherwise double. */

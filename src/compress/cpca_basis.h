@@ -16,18 +16,14 @@
  * Ritz vectors of the block's span for these members, not the converged
  * basis, and the block advanced by one power step; the CPCA iteration's
  * intermediate bases, which only have to lower its residual.
- * False when out of memory or LAPACK fails. */
+ * False when out of memory or the eigensolver fails. */
 bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
                             float *mean, float *basis, float *block, bool step);
 /* Rows of the iterative solver's block for P wanted directions. */
 uint32_t prt_cpca_block_rows(uint32_t pca);
-/* The same by the direct solver alone (dsyevr on the Gram or scatter
+/* The same by the direct solver alone (Eigen on the Gram or scatter
  * matrix): the iterative solver's fallback, and the tests' reference. */
 bool prt_cpca_cluster_basis_direct(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
                                    float *mean, float *basis);
-
-/* LAPACK's BLAS on one thread: the fit's own threads call it, one cluster
- * each, and its partial sums must not depend on a thread count. */
-void prt_cpca_blas_single_thread(void);
 
 #endif

@@ -30,14 +30,14 @@
  * Convergence: besides "no item moved", the iteration stops when the total
  * squared residual fell by less than CONVERGED (relative) in an iteration:
  * the later iterations move a few items for no visible gain. */
-#include <cblas.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "compress/compress.h"
 #include "compress/cpca_basis.h"
+#include "compress/cpca_eigen.h"
+#include "compress/cpca_gemm.h"
 #include "compress/cpca_kernels.h"
 #include "core/parallel.h"
 #include "core/timer.h"
@@ -155,8 +155,7 @@ static void nearest_fn(void *user, int thread, size_t item)
     uint32_t lo = (uint32_t)(item * ASSIGN_BLOCK), hi = lo + ASSIGN_BLOCK < f->n ? lo + ASSIGN_BLOCK : f->n;
     uint32_t kc = f->center_k;
     float *dots = f->scratch + (size_t)thread * f->scratch_stride;
-    cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)(hi - lo), (int)kc, (int)f->dim, 1.0f,
-                f->X + (size_t)lo * f->dim, (int)f->dim, f->centers, (int)f->dim, 0.0f, dots, (int)kc);
+    prt_cpca_gemm_nt_f(hi - lo, kc, f->dim, f->X + (size_t)lo * f->dim, f->dim, f->centers, f->dim, dots, kc);
     for (uint32_t i = lo; i < hi; i++) {
         const float *d = dots + (size_t)(i - lo) * kc;
         uint32_t best = 0;
@@ -297,8 +296,8 @@ static void update_fn(void *user, int thread, size_t item)
 static void cluster_products(fit *f, float *dots, const float *rows, uint32_t m, uint32_t k)
 {
     uint32_t nb = f->K * (f->P + 1);
-    cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)(f->P + 1), (int)f->dim, 1.0f, rows,
-                (int)f->dim, cluster_block(f, k), (int)f->dim, 0.0f, dots + (size_t)k * (f->P + 1), (int)nb);
+    prt_cpca_gemm_nt_f(m, f->P + 1, f->dim, rows, f->dim, cluster_block(f, k), f->dim, dots + (size_t)k * (f->P + 1),
+                       nb);
 }
 
 /* Squared residual of item i to cluster k from its products dk. */
@@ -376,8 +375,7 @@ static void assign_fn(void *user, int thread, size_t item)
                 }
     }
     if (!bounded) {
-        cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)m, (int)nb, (int)f->dim, 1.0f, rows, (int)f->dim,
-                    f->out->basis, (int)f->dim, 0.0f, dots, (int)nb);
+        prt_cpca_gemm_nt_f(m, nb, f->dim, rows, f->dim, f->out->basis, f->dim, dots, nb);
         memset(computed, 1, K);
     }
     for (uint32_t j = 0; j < m; j++) {
@@ -432,7 +430,8 @@ static void drift_fn(void *user, int thread, size_t item)
     }
     double *r = malloc(sizeof(double) * rank_old * (size_t)dim);
     double *G = malloc(sizeof(double) * rank_old * rank_old), *ev = malloc(sizeof(double) * rank_old);
-    if (r && G && ev) {
+    double *vec = malloc(sizeof(double) * rank_old * rank_old);
+    if (r && G && ev && vec) {
         for (uint32_t p = 0; p < rank_old; p++) {
             const float *b = old + (size_t)(p + 1) * dim;
             double *rp = r + (size_t)p * dim;
@@ -445,11 +444,11 @@ static void drift_fn(void *user, int thread, size_t item)
                     rp[e] -= d * c[e];
             }
         }
-        cblas_dsyrk(CblasRowMajor, CblasUpper, CblasNoTrans, (int)rank_old, (int)dim, 1.0, r, (int)dim, 0.0, G,
-                    (int)rank_old);
-        if (LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'N', 'U', (lapack_int)rank_old, G, (lapack_int)rank_old, ev) == 0)
+        prt_cpca_gemm_nt_d(rank_old, rank_old, dim, r, dim, r, dim, G, rank_old);
+        if (prt_cpca_symmetric_eigen(G, rank_old, ev, vec))
             f->tilt[k] = fmin(1.0, sqrt(fmax(ev[rank_old - 1], 0)) + 1e-6); /* + the float rows' rounding */
     }
+    free(vec);
     free(r);
     free(G);
     free(ev);
@@ -522,7 +521,6 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
     if (n == 0 || dim == 0 || clusters == 0 || clusters > n || pca > dim || pca > PRT_CPCA_MAX_PCA)
         return prt_fail(err, "compress: %u clusters and %u basis vectors do not fit %u items of %u values",
                         clusters, pca, n, dim);
-    prt_cpca_blas_single_thread();
     if (!prt_cpca_alloc(out, clusters, pca, n, dim))
         return prt_fail(err, "compress: out of memory");
     int threads = p->threads > 0 ? p->threads : prt_parallel_default_threads();
