@@ -5,3 +5,11 @@ test('compress_file', executable('test_compress_file', 'test_compress_file.c', d
   env : test_env, suite : ['cpu'])
 test('compress_cli', find_program('sh'), args : [files('test_compress_cli.sh')], env : test_env,
   depends : prt_exe, suite : ['cli'], timeout : 120)
+# The fixed-order kernels built a second time without target clones, under
+# other names: the test compares them with the clones the CPU picks.
+cpca_gemm_baseline = static_library('cpca_gemm_baseline', meson.project_source_root() / 'src/compress/cpca_gemm.c',
+  include_directories : prt_inc,
+  c_args : ['-DPRT_NO_SIMD_CLONES', '-Dprt_cpca_gemm_nt_f=baseline_gemm_nt_f', '-Dprt_cpca_gemm_nt_d=baseline_gemm_nt_d',
+            '-Dprt_cpca_gemm_tn_f=baseline_gemm_tn_f', '-Dprt_cpca_gemm_tn_d=baseline_gemm_tn_d'])
+test('compress_cpca_gemm', executable('test_cpca_gemm', 'test_cpca_gemm.c', dependencies : test_dep,
+  link_with : cpca_gemm_baseline), env : test_env, suite : ['cpu'])
