@@ -2,8 +2,9 @@
 # prt compress and prt bake --compress on the command line: usage errors exit
 # 2 and bad input 1, each with one line; a compression writes a version-2
 # file (through a temporary file: nothing else is left beside it) that prt
-# info describes; the output is byte-identical for 1 and 2 threads; and
-# --target-error and --diffuse-error meet their targets.
+# info describes; the output is byte-identical for 1 and 2 threads and for
+# any OPENBLAS_CORETYPE; and --target-error and --diffuse-error meet their
+# targets.
 prt="$PRT_EXE"
 tmp="$PRT_TEST_TMP/compress_cli"
 rm -rf "$tmp"
@@ -73,5 +74,21 @@ grep -q '"glossy_compressed": {"clusters": 8, "pca": 2' "$tmp/out.txt" ||
 expect 0 "bake --compress" -- "$prt" bake "$scene" -o "$tmp/b.prt" --order 3 --samples 32 --compress 8,2
 expect 0 "info of the baked file" -- "$prt" info "$tmp/b.prt"
 grep -q "glossy compressed: K 8 clusters, P 2" "$tmp/out.txt" || { echo "FAIL: bake --compress not applied"; fail=1; }
+# The same file on every CPU: the output must not follow the BLAS kernels
+# OpenBLAS picks per CPU model (OPENBLAS_CORETYPE forces them: AVX2,
+# SSE3-only and AVX-512 ones). Order 5, K 16 P 4 on the default scene
+# (300 glossy vertices per cluster, whose final bases take the Krylov path):
+# when the fit called OpenBLAS, these three runs wrote three different files.
+# An OpenBLAS that ignores the variable (no DYNAMIC_ARCH) makes this check
+# vacuous, not wrong; the kernels' own ISA check is compress_cpca_gemm.
+expect 0 "bake order 5" -- "$prt" bake "$scene" -o "$tmp/in5.prt" --order 5 --samples 32 --fit vertex
+for core in Haswell Prescott SkylakeX; do
+    expect 0 "compress under $core" -- env OPENBLAS_CORETYPE=$core "$prt" compress "$tmp/in5.prt" \
+        -o "$tmp/core_$core.prt" --clusters 16 --pca 4
+done
+for core in Prescott SkylakeX; do
+    cmp -s "$tmp/core_Haswell.prt" "$tmp/core_$core.prt" ||
+        { echo "FAIL: OPENBLAS_CORETYPE=$core wrote another file than Haswell"; fail=1; }
+done
 [ $fail = 0 ] && echo "compress cli: all checks passed"
 exit $fail
