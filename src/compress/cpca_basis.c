@@ -60,23 +60,15 @@
  * in double; false when nothing is left of it. */
 static bool orthonormalise(double *v, const float *done, uint32_t k, uint32_t dim)
 {
-    double n0 = 0;
-    for (uint32_t e = 0; e < dim; e++)
-        n0 += v[e] * v[e];
+    double n0 = prt_cpca_dot_d(v, v, dim);
     if (!(n0 > 0))
         return false;
     for (int pass = 0; pass < 2; pass++) /* twice is enough (Kahan, Parlett) */
         for (uint32_t q = 0; q < k; q++) {
             const float *b = done + (size_t)q * dim;
-            double d = 0;
-            for (uint32_t e = 0; e < dim; e++)
-                d += v[e] * b[e];
-            for (uint32_t e = 0; e < dim; e++)
-                v[e] -= d * b[e];
+            prt_cpca_sub_scaled_f(v, b, prt_cpca_dot_df(v, b, dim), dim);
         }
-    double n = 0;
-    for (uint32_t e = 0; e < dim; e++)
-        n += v[e] * v[e];
+    double n = prt_cpca_dot_d(v, v, dim);
     if (!(n > 1e-12 * n0))
         return false;
     /* Sign: the largest component (first of equals) positive, so the basis
@@ -152,10 +144,7 @@ static void apply_scatter(const double *xc, uint32_t m, uint32_t dim, const doub
 
 static double dot_d(const double *a, const double *b, uint32_t n)
 {
-    double s = 0;
-    for (uint32_t e = 0; e < n; e++)
-        s += a[e] * b[e];
-    return s;
+    return prt_cpca_dot_d(a, b, n);
 }
 
 /* Rows from .. q-1 of Q (dim doubles each) orthonormalised against every
@@ -174,9 +163,7 @@ static uint32_t orthonormalise_rows(double *Q, uint32_t from, uint32_t q, uint32
         for (int pass = 0; pass < 2; pass++)
             for (uint32_t j = 0; j < kept; j++) {
                 const double *u = Q + (size_t)j * dim;
-                double d = dot_d(v, u, dim);
-                for (uint32_t e = 0; e < dim; e++)
-                    v[e] -= d * u[e];
+                prt_cpca_sub_scaled(v, u, dot_d(v, u, dim), dim);
             }
         double n = dot_d(v, v, dim);
         if (!(n > 1e-20 * n0))
@@ -311,8 +298,7 @@ static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
         double n = sqrt(dot_d(Q + (size_t)j * dim, Q + (size_t)j * dim, dim));
         if (!(n > 0))
             return false;
-        for (uint32_t e = 0; e < dim; e++)
-            Q[(size_t)j * dim + e] /= n;
+        prt_cpca_divide(Q + (size_t)j * dim, n, dim);
     }
     for (int pass = 0; pass < 2; pass++) {
         prt_cpca_gemm_nt_d(q, q, dim, Q, dim, Q, dim, G, q);
@@ -333,15 +319,9 @@ static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
         }
         for (uint32_t j = 0; j < q; j++) { /* U^T Y = Q by forward substitution, row j from rows i < j */
             double *y = Q + (size_t)j * dim;
-            for (uint32_t i = 0; i < j; i++) {
-                double c = G[(size_t)i * q + j];
-                const double *x = Q + (size_t)i * dim;
-                for (uint32_t e = 0; e < dim; e++)
-                    y[e] -= c * x[e];
-            }
-            double u = G[(size_t)j * q + j];
-            for (uint32_t e = 0; e < dim; e++)
-                y[e] /= u;
+            for (uint32_t i = 0; i < j; i++)
+                prt_cpca_sub_scaled(y, Q + (size_t)i * dim, G[(size_t)i * q + j], dim);
+            prt_cpca_divide(y, G[(size_t)j * q + j], dim);
         }
     }
     return true;

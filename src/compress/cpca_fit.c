@@ -439,9 +439,7 @@ static void drift_fn(void *user, int thread, size_t item)
                 rp[e] = b[e];
             for (uint32_t q = 0; q < rank_cur; q++) {
                 const float *c = cur + (size_t)(q + 1) * dim;
-                double d = prt_cpca_dot(b, c, dim);
-                for (uint32_t e = 0; e < dim; e++)
-                    rp[e] -= d * c[e];
+                prt_cpca_sub_scaled_f(rp, c, prt_cpca_dot(b, c, dim), dim);
             }
         }
         prt_cpca_gemm_nt_d(rank_old, rank_old, dim, r, dim, r, dim, G, rank_old);

@@ -92,3 +92,77 @@ void prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, 
             out_f[i] = (float)d;
     }
 }
+
+void prt_cpca_sub_scaled(double *y, const double *x, double c, size_t n)
+{
+    v8d cv = (v8d){0} + c;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8d a, b;
+        memcpy(&a, y + i, sizeof a);
+        memcpy(&b, x + i, sizeof b);
+        a -= cv * b;
+        memcpy(y + i, &a, sizeof a);
+    }
+    for (; i < n; i++)
+        y[i] -= c * x[i];
+}
+
+void prt_cpca_sub_scaled_f(double *y, const float *x, double c, size_t n)
+{
+    v8d cv = (v8d){0} + c;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8d a, b;
+        memcpy(&a, y + i, sizeof a);
+        load8(x + i, &b);
+        a -= cv * b;
+        memcpy(y + i, &a, sizeof a);
+    }
+    for (; i < n; i++)
+        y[i] -= c * (double)x[i];
+}
+
+void prt_cpca_divide(double *y, double d, size_t n)
+{
+    v8d dv = (v8d){0} + d;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8d a;
+        memcpy(&a, y + i, sizeof a);
+        a /= dv;
+        memcpy(y + i, &a, sizeof a);
+    }
+    for (; i < n; i++)
+        y[i] /= d;
+}
+
+double prt_cpca_dot_d(const double *a, const double *b, size_t n)
+{
+    v8d s = {0};
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8d x, y;
+        memcpy(&x, a + i, sizeof x);
+        memcpy(&y, b + i, sizeof y);
+        s += x * y;
+    }
+    for (int l = 0; i < n; i++, l++)
+        s[l] += a[i] * b[i];
+    return combine(&s);
+}
+
+double prt_cpca_dot_df(const double *a, const float *b, size_t n)
+{
+    v8d s = {0};
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8d x, y;
+        memcpy(&x, a + i, sizeof x);
+        load8(b + i, &y);
+        s += x * y;
+    }
+    for (int l = 0; i < n; i++, l++)
+        s[l] += a[i] * (double)b[i];
+    return combine(&s);
+}
