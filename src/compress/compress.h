@@ -7,11 +7,11 @@
  * directions and move every item to the cluster whose affine P-dimensional
  * subspace reconstructs it best, until no item moves or the iteration limit.
  * Every item's result depends on the item and the clusters alone, every
- * sum over items runs in item order, and the BLAS / LAPACK calls (the
- * assignment's sgemm per fixed block of items, a cluster's dsyrk and
- * dsyevr) run single-threaded on fixed inputs, so the result is the same
- * for any thread count (on one machine: OpenBLAS picks its kernels by CPU).
- * The eigenproblems go to LAPACK (cpca_basis.c). */
+ * sum over items runs in item order, and the products (cpca_gemm.h) and
+ * the small symmetric eigenproblems (cpca_eigen.h, Eigen) run in a fixed
+ * order of operations on each thread, so the result is the same for any
+ * thread count, CPU model and vector ISA (no BLAS or LAPACK, whose kernels
+ * OpenBLAS picks per CPU). */
 #ifndef PRT_COMPRESS_COMPRESS_H
 #define PRT_COMPRESS_COMPRESS_H
 

@@ -23,7 +23,7 @@
  * A "step" (the CPCA iteration's intermediate bases, which only have to
  * lower its residual) is one product of subspace iteration with
  * Rayleigh-Ritz, in float: Y = C V (sgemm on the float centred members),
- * the Ritz pairs of span V for these members (V Y^T, b x b, dsyevr) are the
+ * the Ritz pairs of span V for these members (V Y^T, b x b, Eigen) are the
  * step's basis, and the block advances to the orthonormalised Y Z (a power
  * step, so over the CPCA iterations it keeps converging while the members
  * change). Half the products of a two-cycle Krylov step [V, C V], at half
@@ -100,7 +100,7 @@ static bool top_eigen(const double *a, uint32_t n, uint32_t want, double *w, dou
     return ok;
 }
 
-/* The direct solver: the top `want` eigenpairs from dsyevr on the smaller
+/* The direct solver: the top `want` eigenpairs from Eigen on the smaller
  * of the Gram (m x m) and scatter (dim x dim) matrices of the centred items
  * xc (m x dim): values descending into w, directions as rows of dirs
  * (want x dim, unit length). */

@@ -13,12 +13,13 @@
  *
  * The assignment's inner products, n K (P + 1) dim multiply-adds per
  * iteration without bounds, are matrix products per fixed chunk of up to
- * ASSIGN_BLOCK members of one cluster (BLAS sgemm, single-threaded: the
- * same chunk always gives the same numbers, whichever thread runs it).
- * From the second iteration on, bounds per item and cluster (assign_fn)
- * leave out the clusters no member of the chunk can prefer: on the bunny
- * (order 5, K 64, P 8) 12-22 of 64 are computed per item, the same
- * assignment as the full product. Float dots carry a relative error of
+ * ASSIGN_BLOCK members of one cluster (cpca_gemm.h: each product a fixed
+ * function of its item and basis row, whichever thread, CPU or chunk
+ * computes it). From the second iteration on, bounds per item and cluster
+ * (assign_fn) leave out the clusters no member of the chunk can prefer: on
+ * the bunny (order 5, K 64, P 8) 12-22 of 64 are computed per item, the
+ * same assignment as the full product (the products computed are the same
+ * numbers either way). Float dots carry a relative error of
  * about 1e-6 of |x| |b|; the residuals they decide between are 1e-4 of
  * |x|^2 and more at useful K and P, and ties go either way harmlessly (the
  * weights and the reported errors are computed in double afterwards).

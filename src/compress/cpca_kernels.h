@@ -1,4 +1,4 @@
-/* The inner products of the CPCA fit outside BLAS (seeding distances,
+/* The inner products of the CPCA fit outside the matrix products (seeding distances,
  * weights, error figures), summed in a fixed order (eight
  * double partial sums, combined pairwise) so that a result depends on its
  * inputs alone: not on the thread, the CPU or its vector width (the project

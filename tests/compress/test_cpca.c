@@ -8,7 +8,7 @@
  *     at the same K does not; the search (fits started from each other's
  *     clusters) gives the same answer on 1 and 2 threads;
  *   - the iterative (block Krylov) cluster basis, cold and warm-started,
- *     agrees with LAPACK's direct solve (limit derived below), and a fit
+ *     agrees with the direct solve (Eigen, limit derived below), and a fit
  *     large enough to take it is bit-identical for 1 and 2 threads.
  * "Exact" here is float arithmetic: an item x stored as floats (relative
  * rounding u = 2^-24 = 6e-8 per value), its mean and basis stored as
@@ -243,7 +243,7 @@ int main(void)
                 worst = fmax(worst, fabs((double)bi[e] - bd[e]));
             CHECK(worst <= 1.5e-6, "%s iterative basis differs from the direct one by %g (limit 1.5e-6)",
                   pass == 0 ? "cold" : "warm", worst);
-            printf("%s Krylov basis: largest difference from dsyevr %.3g\n", pass == 0 ? "cold" : "warm", worst);
+            printf("%s Krylov basis: largest difference from the direct solve %.3g\n", pass == 0 ? "cold" : "warm", worst);
         }
         /* Thread count with the iterative bases: two clusters of 500. */
         float *K2 = malloc(sizeof(float) * 1000 * kd);
