@@ -451,8 +451,7 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
         double trace = 0;
         for (uint32_t r = 0; r < m; r++) {
             const float *x = X + (size_t)idx[r] * dim;
-            prt_cpca_centre(x, mean, dim, xcf ? xcf + (size_t)r * dim : NULL, xc ? xc + (size_t)r * dim : NULL);
-            trace += prt_cpca_dist2(x, mean, dim);
+            trace += prt_cpca_centre(x, mean, dim, xcf ? xcf + (size_t)r * dim : NULL, xc ? xc + (size_t)r * dim : NULL);
         }
         if (!(trace > 0))
             want = 0;

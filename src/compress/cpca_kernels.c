@@ -70,27 +70,31 @@ void prt_cpca_accumulate(double *acc, const float *x, size_t n)
         acc[i] += (double)x[i];
 }
 
-void prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d)
+double prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d)
 {
+    v8d s = {0};
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
         v8d a, b;
         load8(x + i, &a);
         load8(mean + i, &b);
         a -= b;
+        s += a * a;
         if (out_d)
             memcpy(out_d + i, &a, sizeof a);
         else
             for (int l = 0; l < 8; l++)
                 out_f[i + l] = (float)a[l];
     }
-    for (; i < n; i++) {
+    for (int l = 0; i < n; i++, l++) {
         double d = (double)x[i] - (double)mean[i];
+        s[l] += d * d;
         if (out_d)
             out_d[i] = d;
         else
             out_f[i] = (float)d;
     }
+    return combine(&s);
 }
 
 void prt_cpca_sub_scaled(double *y, const double *x, double c, size_t n)

@@ -18,8 +18,8 @@ double prt_cpca_dist2(const float *a, const float *b, size_t n);
 /* acc_e += x_e (element-wise: the same sums as a scalar loop) */
 void prt_cpca_accumulate(double *acc, const float *x, size_t n);
 /* x - mean, element-wise in double, into out_d, or rounded into out_f when
- * out_d is NULL */
-void prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d);
+ * out_d is NULL; returns |x - mean|^2, the same sum as prt_cpca_dist2 */
+double prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d);
 /* Element-wise row operations (the same values as scalar loops):
  * y_e -= c x_e, from double or float rows; y_e /= d. */
 void prt_cpca_sub_scaled(double *y, const double *x, double c, size_t n);
