@@ -19,7 +19,7 @@ static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
     "                [--subdivide L [--smooth-subdivide]] [--fit vertex|least-squares]\n"
-    "                [--sample-levels L] [--smoothness W]\n"
+    "                [--sample-levels L [--sample-threshold T]] [--smoothness W]\n"
     "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R]]\n"
     "                [--compress K,P]\n"
     "\n"
@@ -48,6 +48,11 @@ static const char usage[] =
     "              vertex: each vertex keeps its own baked transfer\n"
     "  --sample-levels  least squares: midpoint subdivisions of the samples, 1..3\n"
     "              (default 1; 2 bakes 4x the samples, points inside the triangles)\n"
+    "  --sample-threshold  with --sample-levels 2: level-2 samples only inside the\n"
+    "              triangles one of whose level-1 samples (edge midpoints) differs\n"
+    "              from its edge's ends by more than T as --adaptive measures it\n"
+    "              (e.g. 0.05); level 1 elsewhere: most of level 2's accuracy for\n"
+    "              a fraction of its points\n"
     "  --smoothness  least squares: weight of the edge regulariser (default 0)\n"
     "  --adaptive  split only edges whose baked midpoint differs from the mean\n"
     "              of their ends by more than THRESHOLD x the largest exit\n"
@@ -94,7 +99,7 @@ int prt_cmd_bake(int argc, char **argv)
     /* Least squares by default: at the same bytes it had the lower image
      * error in every measured case (README "Accuracy", issue 17). */
     const char *fit_text = "least-squares";
-    double adaptive = 0, smoothness = 0, vertex_budget = 0;
+    double adaptive = 0, smoothness = 0, vertex_budget = 0, sample_threshold = 0;
     int max_depth = 0, sample_levels = 0;
     prt_cli cli = prt_cli_begin("bake", argc, argv, usage);
     while (prt_cli_next(&cli)) {
@@ -111,6 +116,7 @@ int prt_cmd_bake(int argc, char **argv)
         } else if (prt_cli_string(&cli, "--fit", &fit_text)) {
         } else if (prt_cli_double(&cli, "--smoothness", 0, 1e6, &smoothness)) {
         } else if (prt_cli_int(&cli, "--sample-levels", 1, PRT_FIT_MAX_SAMPLE_LEVELS, &sample_levels)) {
+        } else if (prt_cli_double(&cli, "--sample-threshold", 1e-6, 10, &sample_threshold)) {
         } else if (prt_cli_double(&cli, "--adaptive", 1e-6, 10, &adaptive)) {
         } else if (prt_cli_int(&cli, "--max-depth", 1, PRT_FIT_MAX_DEPTH, &max_depth)) {
         } else if (prt_cli_double(&cli, "--vertex-budget", 1, 1e6, &vertex_budget)) {
@@ -153,6 +159,10 @@ int prt_cmd_bake(int argc, char **argv)
         prt_warn("bake: --smoothness applies to --fit least-squares only");
     if (sample_levels && fit != PRT_FIT_LEAST_SQUARES)
         prt_warn("bake: --sample-levels applies to --fit least-squares only");
+    if (sample_threshold > 0 && fit != PRT_FIT_LEAST_SQUARES)
+        prt_warn("bake: --sample-threshold applies to --fit least-squares only");
+    else if (sample_threshold > 0 && sample_levels != 2)
+        return prt_cli_usage_error(&cli, "--sample-threshold wants --sample-levels 2");
 
     prt_file f;
     memset(&f, 0, sizeof f);
@@ -178,7 +188,7 @@ int prt_cmd_bake(int argc, char **argv)
     prt_bake_stats st;
     prt_bake_fit_params fp = {.fit = fit, .smoothness = (float)smoothness, .adaptive = (float)adaptive,
                               .max_depth = max_depth, .vertex_budget = (float)vertex_budget,
-                              .sample_levels = sample_levels};
+                              .sample_levels = sample_levels, .sample_threshold = (float)sample_threshold};
     prt_bake_fit_stats fst = {0};
     bool ok = prt_bake_fitted(&f.scene, &params, &fp, transfers, &st, &fst, &err);
     if (bar.tty)
@@ -223,6 +233,9 @@ int prt_cmd_bake(int argc, char **argv)
             n += snprintf(line + n, sizeof line - n, "; fit %s from %u sample points (%llu traced in all rounds, "
                           "%d CG iterations at most, %.2f s)", prt_fit_name(fit), fst.sample_points,
                           (unsigned long long)fst.traced_points, fst.cg_iterations, fst.fit_seconds);
+        if (fp.fit == PRT_FIT_LEAST_SQUARES && sample_threshold > 0 && n > 0 && (size_t)n < sizeof line)
+            n += snprintf(line + n, sizeof line - n, "; level-2 samples in %u of %u triangles", fst.dense_triangles,
+                          f.scene.triangle_count);
         if (adaptive > 0 && n > 0 && (size_t)n < sizeof line)
             n += snprintf(line + n, sizeof line - n, "; refinement added %u vertices to %u in %d round%s",
                           fst.added_vertices, fst.input_vertices, fst.depth, fst.depth == 1 ? "" : "s");

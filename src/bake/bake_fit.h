@@ -85,6 +85,8 @@
 typedef struct prt_bake_fit_params {
     int fit;               /* PRT_FIT_VERTEX or PRT_FIT_LEAST_SQUARES (prtfile/transfer.h) */
     int sample_levels;     /* least squares: subdivisions of the samples; 0 = default */
+    float sample_threshold; /* least squares: level-2 samples only in the triangles whose level-1
+                               samples score over this (the refinement's criterion); 0 = everywhere */
     float smoothness;      /* least squares: weight of E_edge; 0 = none */
     float adaptive;        /* refinement threshold, relative; 0 = no refinement */
     int max_depth;         /* refinement rounds at most; 0 = default */
@@ -97,6 +99,7 @@ typedef struct prt_bake_fit_stats {
     uint32_t added_vertices;   /* by refinement */
     int depth;                 /* refinement rounds that split something */
     uint32_t sample_points;    /* vertices of the last bake (samples included) */
+    uint32_t dense_triangles;  /* sample_threshold: triangles given level-2 samples */
     uint64_t traced_points;    /* bake points traced over all rounds (reused ones not counted) */
     int cg_iterations;         /* most over all right-hand sides */
     double cg_residual;        /* largest relative residual left */

@@ -61,4 +61,39 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *s, cons
 bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, uint32_t *split,
                     prt_error *err);
 
+/* from[v] = the vertex of prev with mesh vertex v's position, normal and
+ * material bits, or -1 (bake_fitted.c; the reuse match). NULL when out of
+ * memory. */
+int32_t *prt_fit_match_points(const prt_scene *prev, const prt_scene *mesh);
+
+/* The dense samples' choice (bake_refine.c): selected[t] = 1 for the
+ * triangles of mesh one of whose edges scores over threshold by the
+ * refinement's criterion on the samples s (prt_fit_refine); *count the
+ * triangles selected. */
+bool prt_fit_select_dense(const prt_scene *mesh, const prt_fit_samples *s, float threshold, uint8_t *selected,
+                          uint32_t *count, prt_error *err);
+/* Splits every edge of the selected triangles (selected[t], t of mesh) and
+ * closes the split as refinement does (crack-free: welded edges split on
+ * both sides, a neighbour with one split edge halved), keeping mesh's
+ * vertices first and each new vertex the midpoint 0.5 (a + b) of its edge
+ * (the bits prt_scene_subdivide gives it). *split: welded edges split. */
+bool prt_fit_split_triangles(prt_scene *mesh, const uint8_t *selected, uint32_t *split, prt_error *err);
+
+/* Dense samples (bake_dense.c, bake_fit.h "sample_threshold"): dense gets
+ * s1's sample mesh (mesh subdivided once) with the sample triangles of the
+ * mesh triangles s1 selects at threshold split once more
+ * (prt_fit_select_dense, prt_fit_split_triangles); *selected: those mesh
+ * triangles. */
+bool prt_fit_dense_mesh(const prt_scene *mesh, const prt_fit_samples *s1, float threshold, prt_scene *dense,
+                        uint32_t *selected, prt_error *err);
+/* out: the samples of mesh at level 2 for the fit, from the baked dense
+ * samples d (d->mesh from prt_fit_dense_mesh): a level-2 point that d
+ * baked carries its values; one d did not bake (the midpoint of a level-1
+ * sample edge outside the selection) the mean of its edge's ends, so that
+ * the piecewise-linear signal the fit integrates there is the level-1
+ * samples' own; buried where either end is (as a level-1 sample triangle
+ * with a buried corner is out of the integral, so are all four of its
+ * halves' triangles). */
+bool prt_fit_dense_assemble(const prt_scene *mesh, const prt_fit_samples *d, prt_fit_samples *out, prt_error *err);
+
 #endif

@@ -110,7 +110,7 @@ static uint64_t key_hash(const uint32_t key[7])
  * key, or -1: open addressing over prev's vertices (the first of equal
  * keys wins: a seam's copies that differ in uv only). NULL when out of
  * memory. */
-static int32_t *match_points(const prt_scene *prev, const prt_scene *mesh)
+int32_t *prt_fit_match_points(const prt_scene *prev, const prt_scene *mesh)
 {
     uint64_t size = 16;
     while (size < 2 * (uint64_t)prev->vertex_count)
@@ -171,6 +171,10 @@ static void add_stats(prt_bake_stats *sum, const prt_bake_stats *st)
  * With prev (the previous round's samples and their record), the points
  * met there are taken from it, not traced again; rec (may be NULL) gets
  * this bake's record for the next round. *traced: the points traced. */
+static bool bake_points(int round, const prt_bake_params *params, fit_progress *prog, const prt_fit_samples *prev,
+                        const prt_bake_record *prev_rec, prt_bake_record *rec, prt_fit_samples *s,
+                        prt_bake_stats *sum, uint64_t *traced, prt_error *err);
+
 static bool bake_samples(const prt_scene *mesh, int levels, int round, const prt_bake_params *params,
                          fit_progress *prog, const prt_fit_samples *prev, const prt_bake_record *prev_rec,
                          prt_bake_record *rec, prt_fit_samples *s, prt_bake_stats *sum, uint64_t *traced,
@@ -180,6 +184,14 @@ static bool bake_samples(const prt_scene *mesh, int levels, int round, const prt
     s->levels = levels;
     if (!prt_fit_mesh_clone(&s->mesh, mesh, err) || !prt_scene_subdivide(&s->mesh, levels, err))
         return false;
+    return bake_points(round, params, prog, prev, prev_rec, rec, s, sum, traced, err);
+}
+
+/* Bakes s->mesh's points into s (the rest as bake_samples). */
+static bool bake_points(int round, const prt_bake_params *params, fit_progress *prog, const prt_fit_samples *prev,
+                        const prt_bake_record *prev_rec, prt_bake_record *rec, prt_fit_samples *s,
+                        prt_bake_stats *sum, uint64_t *traced, prt_error *err)
+{
     s->buried = calloc(s->mesh.vertex_count + 1, 1);
     if (!s->buried)
         return prt_fail(err, "bake: out of memory");
@@ -197,7 +209,7 @@ static bool bake_samples(const prt_scene *mesh, int levels, int round, const prt
     if (prev && prev_rec) {
         reuse.record = prev_rec;
         reuse.t = prev->t;
-        reuse.from = match_points(&prev->mesh, &s->mesh);
+        reuse.from = prt_fit_match_points(&prev->mesh, &s->mesh);
         if (!reuse.from)
             return prt_fail(err, "bake: out of memory");
         p.reuse = &reuse;
@@ -246,7 +258,13 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         return prt_fail(err, "bake: the refinement threshold and smoothness must be finite and >= 0");
     if (!(fit->vertex_budget == 0 || (fit->vertex_budget >= 1 && isfinite(fit->vertex_budget))))
         return prt_fail(err, "bake: the vertex budget must be 0 (none) or a finite ratio >= 1");
+    if (!(fit->sample_threshold >= 0) || !isfinite(fit->sample_threshold))
+        return prt_fail(err, "bake: the sample threshold must be finite and >= 0");
     const bool ls = fit->fit == PRT_FIT_LEAST_SQUARES;
+    /* Dense samples where needed: level 1 everywhere, level 2 where chosen. */
+    const bool dense = ls && fit->sample_threshold > 0;
+    if (dense && levels != 2)
+        return prt_fail(err, "bake: a sample threshold wants 2 sample levels, not %d", levels);
     const int threads = params->threads > 0 ? params->threads : prt_parallel_default_threads();
     double t0 = prt_now_seconds();
     fstats->input_vertices = scene->vertex_count;
@@ -275,26 +293,27 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
     prt_bake_record rec = {0}, prev_rec = {0};
     /* Reuse of each round's points in the next (not for glossy-interreflected,
      * bake.h "Reuse"); off on request (to compare). */
-    const bool reuse = depth_max > 0 && !fit->no_reuse &&
+    const bool reuse = (depth_max > 0 || dense) && !fit->no_reuse &&
                        !(params->policies & PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED));
     bool ok = prt_fit_mesh_clone(&mesh, scene, err);
     fit_progress prog = {.outer = params};
     char prefix[48] = "";
-    /* Progress: each round's bake an equal share (the last one two). */
-    const double rounds = depth_max + 1;
+    /* Progress: each round's bake an equal share (the last one the rest,
+     * but for the dense samples' bake's share). */
+    const double rounds = depth_max + 1 + dense;
     for (int round = 0; ok; round++) {
         bool last = round == depth_max;
-        int lv = ls ? levels : last ? 0 : 1;
+        int lv = ls ? (dense ? 1 : levels) : last ? 0 : 1;
         if (depth_max)
             snprintf(prefix, sizeof prefix, "refine %d/%d: %s", round + 1, depth_max + 1, lv ? "samples, " : "");
         else
             snprintf(prefix, sizeof prefix, "samples: ");
         prog.prefix = prefix;
         prog.base = round / rounds;
-        prog.span = last ? 1 - prog.base : 1 / rounds;
+        prog.span = last && !dense ? 1 - prog.base : 1 / rounds;
         const bool have_prev = round > 0 && reuse;
         if (!bake_samples(&mesh, lv, round, params, &prog, have_prev ? &prev : NULL, have_prev ? &prev_rec : NULL,
-                          reuse && !last ? &rec : NULL, &sm, &sum, &fstats->traced_points, err)) {
+                          reuse && (!last || dense) ? &rec : NULL, &sm, &sum, &fstats->traced_points, err)) {
             ok = false;
             break;
         }
@@ -319,6 +338,27 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
                 fstats->depth = round + 1;
             else
                 last = true; /* nothing to split: these samples serve the fit */
+        }
+        if (last && dense) {
+            /* The level-1 samples of the final mesh choose where level 2
+             * goes; the dense sample mesh reuses their points. */
+            prt_fit_samples d = {0};
+            d.levels = 1;
+            snprintf(prefix, sizeof prefix, "dense samples: ");
+            prog.base = (round + 1) / rounds;
+            prog.span = 1 - prog.base;
+            ok = prt_fit_dense_mesh(&mesh, &sm, fit->sample_threshold, &d.mesh, &fstats->dense_triangles, err) &&
+                 bake_points(round + 1, params, &prog, reuse ? &sm : NULL, reuse ? &rec : NULL, NULL, &d, &sum,
+                             &fstats->traced_points, err);
+            prt_bake_record_free(&rec);
+            samples_free(&sm);
+            if (ok) {
+                fstats->sample_points = d.mesh.vertex_count;
+                ok = prt_fit_dense_assemble(&mesh, &d, &sm, err);
+            }
+            samples_free(&d);
+            if (!ok)
+                break;
         }
         if (last) {
             /* The refined mesh has its samples in sm (or, vertex fit at the

@@ -314,48 +314,58 @@ static bool grow(void **p, size_t bytes)
     return true;
 }
 
-bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, uint32_t *split,
-                    prt_error *err)
-{
-    *split = 0;
-    const uint32_t V = mesh->vertex_count, T = mesh->triangle_count, per = 1u << (2 * s->levels);
-    /* Fields: every transfer's diffuse rows and glossy matrices. An edge
-     * splits when its midpoint's exit radiance (bound per unit light,
-     * fit_weights) differs from its ends' mean by more than threshold x the
-     * largest such bound of a visible vertex of the same transfer: in
-     * exit-radiance units, so a field the shading scales down (a glossy
-     * lobe of k_s 0.04) spends vertices only where it shows. A field's
-     * disagreement counts only above the Monte Carlo noise of that
-     * difference (variance (1 + 1/4 + 1/4) sigma^2 per entry; sigma the
-     * bake's iid estimate, an upper one): refinement must not chase noise. */
-    /* The back sides of double-sided materials (transfer.h; what a back
-     * face shows, e.g. a room's inside where the normals point out) are
-     * fields of their own, rows found through a slot per sample vertex. */
+/* ---- The criterion -------------------------------------------------------- */
+
+/* Fields: every transfer's diffuse rows and glossy matrices. An edge's
+ * score is how far its midpoint's exit radiance (bound per unit light,
+ * fit_weights) is from its ends' mean, in units of threshold x the largest
+ * such bound of a visible vertex of the same transfer: in exit-radiance
+ * units, so a field the shading scales down (a glossy lobe of k_s 0.04)
+ * spends vertices only where it shows. A field's disagreement counts only
+ * above the Monte Carlo noise of that difference (variance (1 + 1/4 + 1/4)
+ * sigma^2 per entry; sigma the bake's iid estimate, an upper one):
+ * refinement must not chase noise. The back sides of double-sided
+ * materials (transfer.h; what a back face shows, e.g. a room's inside
+ * where the normals point out) are fields of their own, rows found through
+ * a slot per sample vertex. */
+typedef struct fit_criterion {
     fit_field_view fv[4 * PRT_POLICY_COUNT];
-    int32_t *back_slot[2 * PRT_POLICY_COUNT] = {0};
+    int32_t *back_slot[2 * PRT_POLICY_COUNT];
     int first[PRT_POLICY_COUNT + 1];
     double scale[PRT_POLICY_COUNT];
-    int nf = 0, nb = 0;
-    const uint32_t SV = s->mesh.vertex_count;
-    fit_weights w = {0};
-    uint32_t *wid = malloc(sizeof *wid * (V ? V : 1));
-    u64_map marked = {0}, mids = {0}, scratch = {0};
-    uint32_t *tris = NULL;
-    fit_candidate *cand = NULL;
-    bool ok = wid && weights_init(&w, mesh, s->count ? s->t[0].order : 1);
+    int nb;
+    fit_weights w;
+    uint32_t *wid; /* weld ids of the mesh's vertices */
+} fit_criterion;
+
+static void criterion_free(fit_criterion *cr)
+{
+    for (int i = 0; i < cr->nb; i++)
+        free(cr->back_slot[i]);
+    free(cr->wid);
+    weights_free(&cr->w);
+}
+
+static bool criterion_init(fit_criterion *cr, const prt_scene *mesh, const prt_fit_samples *s, float threshold)
+{
+    memset(cr, 0, sizeof *cr);
+    const uint32_t V = mesh->vertex_count, SV = s->mesh.vertex_count;
+    int nf = 0;
+    cr->wid = malloc(sizeof *cr->wid * (V ? V : 1));
+    bool ok = cr->wid && weights_init(&cr->w, mesh, s->count ? s->t[0].order : 1);
     for (int k = 0; ok && k < s->count; k++) {
         const prt_transfer *t = &s->t[k];
         size_t n2 = (size_t)t->order * t->order, dl = (size_t)t->channels * n2;
-        first[k] = nf;
-        fv[nf++] = (fit_field_view){t->diffuse, NULL, dl, 0, sqrt(1.5 * (double)dl) * t->diffuse_stderr};
+        cr->first[k] = nf;
+        cr->fv[nf++] = (fit_field_view){t->diffuse, NULL, dl, 0, sqrt(1.5 * (double)dl) * t->diffuse_stderr};
         if (t->glossy_count)
-            fv[nf++] = (fit_field_view){t->glossy, t->glossy_slot, dl * n2, 1,
-                                        sqrt(1.5 * (double)dl * n2) * t->glossy_stderr};
+            cr->fv[nf++] = (fit_field_view){t->glossy, t->glossy_slot, dl * n2, 1,
+                                            sqrt(1.5 * (double)dl * n2) * t->glossy_stderr};
         int32_t *bd = NULL, *bg = NULL;
         const int back_first = nf;
         if (t->back_count) {
-            bd = back_slot[nb++] = malloc(sizeof(int32_t) * (SV ? SV : 1));
-            bg = back_slot[nb++] = malloc(sizeof(int32_t) * (SV ? SV : 1));
+            bd = cr->back_slot[cr->nb++] = malloc(sizeof(int32_t) * (SV ? SV : 1));
+            bg = cr->back_slot[cr->nb++] = malloc(sizeof(int32_t) * (SV ? SV : 1));
             ok = bd && bg;
             for (uint32_t v = 0; ok && v < SV; v++)
                 bd[v] = bg[v] = -1;
@@ -366,10 +376,10 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
                 }
             if (!ok)
                 break;
-            fv[nf++] = (fit_field_view){t->back_diffuse, bd, dl, 0, sqrt(1.5 * (double)dl) * t->diffuse_stderr};
+            cr->fv[nf++] = (fit_field_view){t->back_diffuse, bd, dl, 0, sqrt(1.5 * (double)dl) * t->diffuse_stderr};
             if (t->back_glossy_count)
-                fv[nf++] = (fit_field_view){t->back_glossy, bg, dl * n2, 1,
-                                            sqrt(1.5 * (double)dl * n2) * t->glossy_stderr};
+                cr->fv[nf++] = (fit_field_view){t->back_glossy, bg, dl * n2, 1,
+                                                sqrt(1.5 * (double)dl * n2) * t->glossy_stderr};
         }
         /* The largest exit-radiance bound of a visible vertex, front
          * (diffuse + glossy) or back. */
@@ -378,88 +388,71 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
             if (s->buried[v])
                 continue;
             double side[2] = {0, 0};
-            for (int f = first[k]; f < nf; f++) {
-                const float *r = view_row(&fv[f], v);
+            for (int f = cr->first[k]; f < nf; f++) {
+                const float *r = view_row(&cr->fv[f], v);
                 if (r)
-                    side[f >= back_first] += (fv[f].glossy ? w.glossy[v] : w.diffuse[v]) * row_norm(r, fv[f].len);
+                    side[f >= back_first] +=
+                        (cr->fv[f].glossy ? cr->w.glossy[v] : cr->w.diffuse[v]) * row_norm(r, cr->fv[f].len);
             }
             big = fmax(big, fmax(side[0], side[1]));
         }
-        scale[k] = big > 0 ? 1 / (threshold * big) : 0;
+        cr->scale[k] = big > 0 ? 1 / (threshold * big) : 0;
     }
-    first[s->count] = nf;
-    ok = ok && weld(mesh, wid) && map_init(&marked, 3 * (size_t)T) && map_init(&mids, 3 * (size_t)T) &&
-         map_init(&scratch, 3 * (size_t)T);
-    cand = ok ? malloc(sizeof *cand * (3 * (size_t)T + 1)) : NULL;
-    if (!ok || !cand)
-        goto oom;
-    /* Candidates: edges (welded ends) over the threshold, the largest
-     * disagreement of their index edges. An end inside closed geometry
-     * counts with the value it carries (baked just outside or filled,
-     * bake.h), which is what the renderer interpolates toward it: the edges
-     * that cross into other geometry (a spout into a body) end in a crevice
-     * where transfer falls fastest. Only a buried midpoint, whose sample
-     * tells nothing of the visible surface, rules an edge out. */
-    size_t nc = 0;
-    for (uint32_t t = 0; t < T; t++) {
-        const uint32_t *c = &mesh->indices[3 * t];
-        for (int e = 0; e < 3; e++) {
-            uint32_t a = c[e], b = c[(e + 1) % 3];
-            uint32_t m = s->mesh.indices[3 * ((size_t)t * per + prt_fit_midpoint_child(s->levels, e)) + e];
-            if (s->buried[m] || wid[a] == wid[b])
-                continue;
-            double score = 0;
-            for (int k = 0; k < s->count; k++)
-                score = fmax(score, scale[k] * midpoint_error(fv + first[k], first[k + 1] - first[k], &w, a, b, m));
-            if (score > 1) {
-                bool found;
-                uint64_t slot = map_slot(&scratch, pair_key(wid[a], wid[b]), &found);
-                if (!found) {
-                    scratch.values[slot] = (uint32_t)nc;
-                    cand[nc++] = (fit_candidate){pair_key(wid[a], wid[b]), score};
-                } else if (score > cand[scratch.values[slot]].score) {
-                    cand[scratch.values[slot]].score = score;
-                }
-            }
-        }
-    }
-    /* The largest disagreements first, as many as the budget allows (the
-     * closure's extra edges counted): the largest k whose split adds at
-     * most max_new vertices, by bisection (added vertices grow with k). */
-    qsort(cand, nc, sizeof *cand, cmp_candidate);
-    size_t k_ok = nc;
-    if (mark_first(mesh, wid, cand, nc, &marked, &scratch) > max_new) {
-        size_t lo = 0, hi = nc; /* lo fits, hi does not */
-        while (hi - lo > 1) {
-            size_t mid = lo + (hi - lo) / 2;
-            if (mark_first(mesh, wid, cand, mid, &marked, &scratch) <= max_new)
-                lo = mid;
-            else
-                hi = mid;
-        }
-        k_ok = lo;
-        mark_first(mesh, wid, cand, k_ok, &marked, &scratch);
-    }
-    /* New vertices (one per split index edge) and triangles. */
+    cr->first[s->count] = nf;
+    return ok && weld(mesh, cr->wid);
+}
+
+/* Score of edge e (corners e, e + 1) of triangle t; 0 for an edge whose
+ * midpoint is buried or whose ends are welded. An end inside closed
+ * geometry counts with the value it carries (baked just outside or
+ * filled, bake.h), which is what the renderer interpolates toward it: the
+ * edges that cross into other geometry (a spout into a body) end in a
+ * crevice where transfer falls fastest. Only a buried midpoint, whose
+ * sample tells nothing of the visible surface, rules an edge out. */
+static double criterion_score(const fit_criterion *cr, const prt_scene *mesh, const prt_fit_samples *s, uint32_t t,
+                              int e)
+{
+    const uint32_t per = 1u << (2 * s->levels);
+    const uint32_t *c = &mesh->indices[3 * t];
+    uint32_t a = c[e], b = c[(e + 1) % 3];
+    uint32_t m = s->mesh.indices[3 * ((size_t)t * per + prt_fit_midpoint_child(s->levels, e)) + e];
+    if (s->buried[m] || cr->wid[a] == cr->wid[b])
+        return 0;
+    double score = 0;
+    for (int k = 0; k < s->count; k++)
+        score = fmax(score, cr->scale[k] * midpoint_error(cr->fv + cr->first[k], cr->first[k + 1] - cr->first[k],
+                                                          &cr->w, a, b, m));
+    return score;
+}
+
+/* Splits mesh's index edges whose welded ends are in marked (closed), one
+ * new vertex per index edge, and replaces mesh's arrays; *nsplit: the
+ * welded edges split (0: mesh unchanged). */
+static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *marked, uint32_t *nsplit_out,
+                         prt_error *err)
+{
+    const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
+    *nsplit_out = 0;
     uint64_t nsplit = 0;
-    for (uint64_t i = 0; i <= marked.mask; i++)
-        nsplit += marked.keys[i] != 0;
+    for (uint64_t i = 0; i <= marked->mask; i++)
+        nsplit += marked->keys[i] != 0;
     if (!nsplit)
-        goto done;
+        return true;
     uint64_t nv_max = (uint64_t)V + 3 * (uint64_t)T, nt_max = 4 * (uint64_t)T;
-    if (nv_max > UINT32_MAX || 3 * nt_max > UINT32_MAX) {
-        ok = false;
-        prt_fail(err, "bake: refining %u triangles would exceed the mesh's 32-bit indices", T);
-        goto done;
+    if (nv_max > UINT32_MAX || 3 * nt_max > UINT32_MAX)
+        return prt_fail(err, "bake: refining %u triangles would exceed the mesh's 32-bit indices", T);
+    u64_map mids = {0};
+    uint32_t *tris = malloc(sizeof *tris * 3 * nt_max);
+    bool ok = tris && map_init(&mids, 3 * (size_t)T) && grow((void **)&mesh->positions, sizeof(float) * 3 * nv_max) &&
+              grow((void **)&mesh->normals, sizeof(float) * 3 * nv_max) &&
+              (!mesh->uvs || grow((void **)&mesh->uvs, sizeof(float) * 2 * nv_max)) &&
+              (!mesh->colors || grow((void **)&mesh->colors, sizeof(float) * 4 * nv_max)) &&
+              grow((void **)&mesh->vertex_material, sizeof(uint32_t) * nv_max);
+    if (!ok) {
+        free(tris);
+        map_free(&mids);
+        return prt_fail(err, "bake: out of memory refining %u triangles", T);
     }
-    tris = malloc(sizeof *tris * 3 * nt_max);
-    ok = tris && grow((void **)&mesh->positions, sizeof(float) * 3 * nv_max) &&
-         grow((void **)&mesh->normals, sizeof(float) * 3 * nv_max) &&
-         (!mesh->uvs || grow((void **)&mesh->uvs, sizeof(float) * 2 * nv_max)) &&
-         (!mesh->colors || grow((void **)&mesh->colors, sizeof(float) * 4 * nv_max)) &&
-         grow((void **)&mesh->vertex_material, sizeof(uint32_t) * nv_max);
-    if (!ok)
-        goto oom;
     uint32_t nv = V, nt = 0;
     for (uint32_t t = 0; t < T; t++) {
         const uint32_t c[3] = {mesh->indices[3 * t], mesh->indices[3 * t + 1], mesh->indices[3 * t + 2]};
@@ -467,7 +460,7 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
         int n = 0;
         for (int e = 0; e < 3; e++) {
             uint32_t a = c[e], b = c[(e + 1) % 3];
-            bool in = map_has(&marked, pair_key(wid[a], wid[b]));
+            bool in = map_has(marked, pair_key(wid[a], wid[b]));
             mid[e] = -1;
             if (!in)
                 continue;
@@ -522,23 +515,120 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
     }
     free(mesh->indices);
     mesh->indices = tris;
-    tris = NULL;
-    *split = (uint32_t)nsplit;
+    map_free(&mids);
+    *nsplit_out = (uint32_t)nsplit;
     mesh->vertex_count = nv;
     mesh->triangle_count = nt;
-    goto done;
-oom:
-    ok = false;
-    prt_fail(err, "bake: out of memory refining %u triangles", T);
+    return true;
+}
+
+bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, uint32_t *split,
+                    prt_error *err)
+{
+    *split = 0;
+    const uint32_t T = mesh->triangle_count;
+    fit_criterion cr;
+    u64_map marked = {0}, scratch = {0};
+    fit_candidate *cand = NULL;
+    bool ok = criterion_init(&cr, mesh, s, threshold) && map_init(&marked, 3 * (size_t)T) &&
+              map_init(&scratch, 3 * (size_t)T);
+    cand = ok ? malloc(sizeof *cand * (3 * (size_t)T + 1)) : NULL;
+    if (!ok || !cand) {
+        ok = prt_fail(err, "bake: out of memory refining %u triangles", T);
+        goto done;
+    }
+    /* Candidates: edges (welded ends) over the threshold, the largest
+     * disagreement of their index edges. */
+    size_t nc = 0;
+    const uint32_t *wid = cr.wid;
+    for (uint32_t t = 0; t < T; t++) {
+        const uint32_t *c = &mesh->indices[3 * t];
+        for (int e = 0; e < 3; e++) {
+            double score = criterion_score(&cr, mesh, s, t, e);
+            if (score > 1) {
+                uint32_t a = c[e], b = c[(e + 1) % 3];
+                bool found;
+                uint64_t slot = map_slot(&scratch, pair_key(wid[a], wid[b]), &found);
+                if (!found) {
+                    scratch.values[slot] = (uint32_t)nc;
+                    cand[nc++] = (fit_candidate){pair_key(wid[a], wid[b]), score};
+                } else if (score > cand[scratch.values[slot]].score) {
+                    cand[scratch.values[slot]].score = score;
+                }
+            }
+        }
+    }
+    /* The largest disagreements first, as many as the budget allows (the
+     * closure's extra edges counted): the largest k whose split adds at
+     * most max_new vertices, by bisection (added vertices grow with k). */
+    qsort(cand, nc, sizeof *cand, cmp_candidate);
+    size_t k_ok = nc;
+    if (mark_first(mesh, wid, cand, nc, &marked, &scratch) > max_new) {
+        size_t lo = 0, hi = nc; /* lo fits, hi does not */
+        while (hi - lo > 1) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (mark_first(mesh, wid, cand, mid, &marked, &scratch) <= max_new)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        k_ok = lo;
+        mark_first(mesh, wid, cand, k_ok, &marked, &scratch);
+    }
+    ok = split_marked(mesh, wid, &marked, split, err);
 done:
-    for (int i = 0; i < nb; i++)
-        free(back_slot[i]);
-    free(wid);
-    free(tris);
+    criterion_free(&cr);
     free(cand);
-    weights_free(&w);
     map_free(&marked);
-    map_free(&mids);
     map_free(&scratch);
+    return ok;
+}
+
+bool prt_fit_select_dense(const prt_scene *mesh, const prt_fit_samples *s, float threshold, uint8_t *selected,
+                          uint32_t *count, prt_error *err)
+{
+    const uint32_t T = mesh->triangle_count;
+    fit_criterion cr;
+    *count = 0;
+    bool ok = criterion_init(&cr, mesh, s, threshold);
+    if (!ok) {
+        criterion_free(&cr);
+        return prt_fail(err, "bake: out of memory choosing the dense samples of %u triangles", T);
+    }
+    for (uint32_t t = 0; t < T; t++) {
+        selected[t] = 0;
+        for (int e = 0; e < 3 && !selected[t]; e++)
+            selected[t] = criterion_score(&cr, mesh, s, t, e) > 1;
+        *count += selected[t];
+    }
+    criterion_free(&cr);
+    return true;
+}
+
+bool prt_fit_split_triangles(prt_scene *mesh, const uint8_t *selected, uint32_t *split, prt_error *err)
+{
+    const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
+    uint32_t *wid = malloc(sizeof *wid * (V ? V : 1));
+    u64_map marked = {0};
+    bool ok = wid && weld(mesh, wid) && map_init(&marked, 3 * (size_t)T);
+    if (!ok) {
+        free(wid);
+        map_free(&marked);
+        return prt_fail(err, "bake: out of memory splitting %u triangles", T);
+    }
+    for (uint32_t t = 0; t < T; t++) {
+        if (!selected[t])
+            continue;
+        const uint32_t *c = &mesh->indices[3 * t];
+        for (int e = 0; e < 3; e++)
+            if (wid[c[e]] != wid[c[(e + 1) % 3]]) {
+                bool found;
+                map_slot(&marked, pair_key(wid[c[e]], wid[c[(e + 1) % 3]]), &found);
+            }
+    }
+    close_marks(mesh, wid, &marked);
+    ok = split_marked(mesh, wid, &marked, split, err);
+    free(wid);
+    map_free(&marked);
     return ok;
 }

@@ -19,3 +19,5 @@ test('bake_large', executable('test_bake_large', 'test_bake_large.c', dependenci
   env : test_env, suite : ['hard'], timeout : 180)
 test('bake_fit', executable('test_bake_fit', 'test_bake_fit.c', dependencies : test_dep),
   env : test_env, suite : ['cpu'], timeout : 180)
+test('bake_dense', executable('test_bake_dense', 'test_bake_dense.c', dependencies : test_dep),
+  env : test_env, suite : ['cpu'], timeout : 180)

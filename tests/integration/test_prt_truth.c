@@ -9,8 +9,10 @@
  * for the bundled scene with its glossy knot; @L bakes it subdivided L times,
  * prt bake --subdivide L; :least-squares, :adaptive=T, :depth=D, :budget=R,
  * :smoothness=W, :levels=L (the least-squares samples' subdivision levels,
- * bake_fit.h) bake it as prt bake --fit least-squares, --adaptive T,
- * --max-depth D, --vertex-budget R, --smoothness W do, bake/bake_fit.h;
+ * bake_fit.h), :sample-threshold=T (level 2 only where the level-1 samples
+ * disagree) bake it as prt bake --fit least-squares, --adaptive T,
+ * --max-depth D, --vertex-budget R, --smoothness W, --sample-levels L,
+ * --sample-threshold T do, bake/bake_fit.h;
  * :smooth subdivides onto the smooth surface, prt bake --smooth-subdivide; SPP: the reference's samples per pixel
  * to start with; limits are relative RMSE, their reasons in meson.build;
  * PRT_TRUTH_SAMPLES=S overrides the bake's 4096 samples, PRT_TRUTH_DUMP=DIR
@@ -520,6 +522,8 @@ int main(int argc, char **argv)
                 fp.smoothness = (float)atof(tok + 11);
             else if (strncmp(tok, "levels=", 7) == 0)
                 fp.sample_levels = atoi(tok + 7);
+            else if (strncmp(tok, "sample-threshold=", 17) == 0)
+                fp.sample_threshold = (float)atof(tok + 17);
             else {
                 fprintf(stderr, "test_prt_truth: unknown model option '%s'\n", tok);
                 return 2;
@@ -628,10 +632,10 @@ int main(int argc, char **argv)
         printf("materials overridden: k_s %.3f, Phong %.1f, rho_d x %.3f\n", glossy_ks, glossy_s, 1 - glossy_ks);
     printf("%s: %u vertices (%u glossy, %u inside closed geometry, %u of them moved), order %d, S = %d: "
            "bake %.1f s (%llu points traced); fit %s (%.1f s, %d CG iterations), %u vertices in, %u added by "
-           "refinement; reference %d spp at %d x %d\n", model, f.scene.vertex_count, st.glossy_vertices,
+           "refinement, level-2 samples in %u triangles; reference %d spp at %d x %d\n", model, f.scene.vertex_count, st.glossy_vertices,
            st.buried_points, st.buried_moved, order, samples, st.seconds, (unsigned long long)fst.traced_points,
-           prt_fit_name(fp.fit), fst.fit_seconds, fst.cg_iterations, input_vertices, fst.added_vertices, spp,
-           image_size(), image_size());
+           prt_fit_name(fp.fit), fst.fit_seconds, fst.cg_iterations, input_vertices, fst.added_vertices,
+           fst.dense_triangles, spp, image_size(), image_size());
 
     for (int e = 7; e < argc; e++) {
         const char *env_path = prt_test_asset(argv[e]);
