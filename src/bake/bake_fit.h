@@ -33,6 +33,19 @@
  * tens of iterations reach 1e-8). Glossy matrices are fitted the same way
  * over the glossy vertices' triangles.
  *
+ * Dense samples where needed (sample_threshold > 0, with sample_levels 2;
+ * bake_dense.c): the level-1 samples of the final mesh (its edge
+ * midpoints, baked anyway for the last refinement round's criterion) are
+ * scored by the refinement's criterion below; only inside the triangles
+ * with an edge over sample_threshold are the level-1 sample triangles
+ * split again (crack-free, the points met before reused), so level-2
+ * points are baked where the transfer bends within a triangle. Elsewhere
+ * the level-2 midpoints the fit integrates over carry the mean of their
+ * level-1 edge's ends: the level-1 samples' piecewise-linear signal, the
+ * same integral as a level-1 fit there. With no triangle chosen it is the
+ * level-1 fit, with every one the level-2 fit; it still reproduces a
+ * linear signal exactly.
+ *
  * Adaptive refinement (adaptive > 0) bakes the mesh's edge midpoints
  * (one subdivision's samples) and compares each with the mean of its edge's
  * ends, in exit-radiance units: the diffuse row's difference (L2 over its
