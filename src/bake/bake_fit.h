@@ -36,7 +36,11 @@
  * Dense samples where needed (sample_threshold > 0, with sample_levels 2;
  * bake_dense.c): the level-1 samples of the final mesh (its edge
  * midpoints, baked anyway for the last refinement round's criterion) are
- * scored by the refinement's criterion below; only inside the triangles
+ * scored by the refinement's criterion below, but without its noise gate
+ * (denser samples shrink the fit's noise as well as its interpolation
+ * bias, and the bias, below the noise at one midpoint, adds up over many
+ * in the integral: with the gate, teapot order 5 chose 20% of its
+ * triangles at any threshold and gained little); only inside the triangles
  * with an edge over sample_threshold are the level-1 sample triangles
  * split again (crack-free, the points met before reused), so level-2
  * points are baked where the transfer bends within a triangle. Elsewhere

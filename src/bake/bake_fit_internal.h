@@ -68,8 +68,8 @@ int32_t *prt_fit_match_points(const prt_scene *prev, const prt_scene *mesh);
 
 /* The dense samples' choice (bake_refine.c): selected[t] = 1 for the
  * triangles of mesh one of whose edges scores over threshold by the
- * refinement's criterion on the samples s (prt_fit_refine); *count the
- * triangles selected. */
+ * refinement's criterion on the samples s (prt_fit_refine), the bake's
+ * noise not taken out (bake_fit.h); *count the triangles selected. */
 bool prt_fit_select_dense(const prt_scene *mesh, const prt_fit_samples *s, float threshold, uint8_t *selected,
                           uint32_t *count, prt_error *err);
 /* Splits every edge of the selected triangles (selected[t], t of mesh) and

@@ -346,7 +346,11 @@ static void criterion_free(fit_criterion *cr)
     weights_free(&cr->w);
 }
 
-static bool criterion_init(fit_criterion *cr, const prt_scene *mesh, const prt_fit_samples *s, float threshold)
+/* noise_gate: count each field's disagreement only above its noise
+ * (refinement); off, all of it (the dense samples' choice: denser samples
+ * shrink the fit's noise as well as its bias). */
+static bool criterion_init(fit_criterion *cr, const prt_scene *mesh, const prt_fit_samples *s, float threshold,
+                           bool noise_gate)
 {
     memset(cr, 0, sizeof *cr);
     const uint32_t V = mesh->vertex_count, SV = s->mesh.vertex_count;
@@ -399,6 +403,8 @@ static bool criterion_init(fit_criterion *cr, const prt_scene *mesh, const prt_f
         cr->scale[k] = big > 0 ? 1 / (threshold * big) : 0;
     }
     cr->first[s->count] = nf;
+    for (int f = 0; !noise_gate && f < nf; f++)
+        cr->fv[f].noise = 0;
     return ok && weld(mesh, cr->wid);
 }
 
@@ -530,7 +536,7 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
     fit_criterion cr;
     u64_map marked = {0}, scratch = {0};
     fit_candidate *cand = NULL;
-    bool ok = criterion_init(&cr, mesh, s, threshold) && map_init(&marked, 3 * (size_t)T) &&
+    bool ok = criterion_init(&cr, mesh, s, threshold, true) && map_init(&marked, 3 * (size_t)T) &&
               map_init(&scratch, 3 * (size_t)T);
     cand = ok ? malloc(sizeof *cand * (3 * (size_t)T + 1)) : NULL;
     if (!ok || !cand) {
@@ -590,7 +596,7 @@ bool prt_fit_select_dense(const prt_scene *mesh, const prt_fit_samples *s, float
     const uint32_t T = mesh->triangle_count;
     fit_criterion cr;
     *count = 0;
-    bool ok = criterion_init(&cr, mesh, s, threshold);
+    bool ok = criterion_init(&cr, mesh, s, threshold, false);
     if (!ok) {
         criterion_free(&cr);
         return prt_fail(err, "bake: out of memory choosing the dense samples of %u triangles", T);

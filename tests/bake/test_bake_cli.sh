@@ -92,12 +92,19 @@ expect 0 "bake --sample-levels 2" -- "$prt" bake "$box" -o "$tmp/boxls2.prt" --s
 one_line "wrote .*boxls2.prt: 24 vertices.*fit least-squares from 150 sample points"
 expect 2 "sample levels 4" -- "$prt" bake "$box" -o "$tmp/a.prt" --sample-levels 4
 one_line "sample-levels"
-# Level 2 only where the level-1 samples disagree: the box's flat faces carry
-# one transfer each (up to noise, which the criterion does not chase), so no
-# triangle gets level-2 samples and the fit bakes level 1's 54 points.
-expect 0 "bake --sample-threshold" -- "$prt" bake "$box" -o "$tmp/boxst.prt" --samples 16 --sample-levels 2 \
-    --sample-threshold 0.05
+# Level 2 only where the level-1 samples disagree (by more than T x the
+# largest exit-radiance bound; a midpoint's disagreement is at most its own
+# value plus its ends' mean, on the box's faces (one transfer each, up to
+# noise) about twice that bound, so T = 10 chooses nothing: level 1's 54
+# points); at T = 1e-6
+# the 16-sample bake's own noise (about a tenth of the transfer) chooses
+# every triangle: level 2's 150 points.
+expect 0 "bake --sample-threshold 10" -- "$prt" bake "$box" -o "$tmp/boxst.prt" --samples 16 --sample-levels 2 \
+    --sample-threshold 10
 one_line "wrote .*boxst.prt: 24 vertices.*from 54 sample points.*level-2 samples in 0 of 12 triangles"
+expect 0 "bake --sample-threshold 1e-6" -- "$prt" bake "$box" -o "$tmp/boxst.prt" --samples 16 --sample-levels 2 \
+    --sample-threshold 1e-6
+one_line "wrote .*boxst.prt: 24 vertices.*from 150 sample points.*level-2 samples in 12 of 12 triangles"
 expect 2 "sample threshold without 2 levels" -- "$prt" bake "$box" -o "$tmp/a.prt" --sample-threshold 0.05
 one_line "sample-threshold wants --sample-levels 2"
 "$prt" info "$tmp/boxls.prt" | grep -q "fit: least squares" || { echo "FAIL: prt info lacks the fit"; fail=1; }
