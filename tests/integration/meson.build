@@ -19,7 +19,13 @@
 # order 5 the fitted bake meets 1% only with denser least-squares samples
 # (:levels=2, 4750 vertices: studio S/I +0.76% / +0.74%, <= 0.83% / 0.82%,
 # every check passes, 2026-12-17), which trace 71k points, more than @2's
-# 52.6k: teapot_order5 keeps @2. The bunny's and the default scene's fitted
+# 52.6k; with level 2 only inside the triangles whose level-1 samples
+# disagree (:sample-threshold=0.03, bake_fit.h: 3223 of 8406 triangles)
+# it traces 39.7k and still passes every check (4744 vertices, 1.30x:
+# studio S/I +0.83% / +0.83%, <= 0.90% / 0.92%, 2026-12-17), so
+# teapot_order5 bakes that instead of @2 (CPU seconds of both cases below,
+# README Accuracy). The least-squares fit is not checked at the vertices
+# (51 checks against @2's 70: its vertices are not its samples). The bunny's and the default scene's fitted
 # bakes trace at least their @1's points (round 0 is @1's point set), so
 # those cases keep @1.
 #
@@ -44,7 +50,7 @@
 # Measured 2026-12-17 (machine shared, seeds fixed; image rel RMSE, signed,
 # and its 2 sd upper bound, worst policy; the full per-case table is in
 # README, Accuracy):
-# - teapot@2 order 5: studio S/I +0.53% / +0.69% (<= 0.71% / 0.79%), grace
+# - teapot@2 order 5 (the CI case until 2026-12-17): studio S/I +0.53% / +0.69% (<= 0.71% / 0.79%), grace
 #   <= 0.49%; unshadowed <= 0.21%; vertices <= 0.27%.
 # - default@1 order 3: studio S/I +0.77% / +0.85% (<= 0.88% / 0.94%, the
 #   reference at 8192 spp), grace <= 0.63%.
@@ -78,7 +84,7 @@ truth_maps = ['env/debevec/grace_latlong.hdr', 'env/polyhaven-1k/studio_small_03
 foreach c : [
     # name, model@subdivision or model:fit options, order
     ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
-    ['teapot_order5', 'models/newell-teapot/teapot.glb@2', '5'],
+    ['teapot_order5', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03', '5'],
     ['bunny_order3', 'models/stanford-bunny/bunny.glb@1', '3'],
     ['default_order3', 'default@1', '3'],
   ]
