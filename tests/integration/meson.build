@@ -23,8 +23,8 @@
 # disagree (:sample-threshold=0.03, bake_fit.h: 3223 of 8406 triangles)
 # it traces 39.7k and still passes every check (4744 vertices, 1.30x:
 # studio S/I +0.83% / +0.83%, <= 0.90% / 0.92%, 2026-12-17), so
-# teapot_order5 bakes that instead of @2 (CPU seconds of both cases below,
-# README Accuracy). The least-squares fit is not checked at the vertices
+# teapot_order5 bakes that instead of @2: 141 CPU s for the whole case
+# against @2's 175 (back to back, machine shared; README Performance). The least-squares fit is not checked at the vertices
 # (51 checks against @2's 70: its vertices are not its samples). The bunny's and the default scene's fitted
 # bakes trace at least their @1's points (round 0 is @1's point set), so
 # those cases keep @1.
