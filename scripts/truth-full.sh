@@ -54,9 +54,9 @@ cases=(
     "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3"
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 3"
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 5"
-    # Level 2 only where the level-1 samples disagree (the CI case teapot_order5; not run at
-    # 256: uniform level 2 missed here), and with a second refinement round (1.46x vertices:
-    # misses, studio S +1.00%, 2026-12-17).
+    # Level 2 only where the level-1 samples disagree (the CI case teapot_order5), and with a
+    # second refinement round (1.46x vertices): both miss here, studio S/I +1.01%/+1.01% and
+    # +1.00%/+1.00% (2026-12-17), like uniform level 2.
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03 5"
     "256 $teapot:least-squares:adaptive=0.05:depth=2:budget=1.5:levels=2:sample-threshold=0.03 5"
     "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
