@@ -42,7 +42,8 @@
  * in the integral: with the gate, teapot order 5 chose 20% of its
  * triangles at any threshold and gained little); only inside the triangles
  * with an edge over sample_threshold are the level-1 sample triangles
- * split again (crack-free, the points met before reused), so level-2
+ * split again (crack-free, the points met before reused but under
+ * glossy-interreflected or no_reuse, as for refinement), so level-2
  * points are baked where the transfer bends within a triangle. Elsewhere
  * the level-2 midpoints the fit integrates over carry the mean of their
  * level-1 edge's ends: the level-1 samples' piecewise-linear signal, the
