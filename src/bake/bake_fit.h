@@ -33,6 +33,24 @@
  * tens of iterations reach 1e-8). Glossy matrices are fitted the same way
  * over the glossy vertices' triangles.
  *
+ * Dense samples where needed (sample_threshold > 0, with sample_levels 2;
+ * bake_dense.c): the level-1 samples of the final mesh (its edge
+ * midpoints, baked anyway for the last refinement round's criterion) are
+ * scored by the refinement's criterion below, but without its noise gate
+ * (denser samples shrink the fit's noise as well as its interpolation
+ * bias, and the bias, below the noise at one midpoint, adds up over many
+ * in the integral: with the gate, teapot order 5 chose 20% of its
+ * triangles at any threshold and gained little); only inside the triangles
+ * with an edge over sample_threshold are the level-1 sample triangles
+ * split again (crack-free, the points met before reused but under
+ * glossy-interreflected or no_reuse, as for refinement), so level-2
+ * points are baked where the transfer bends within a triangle. Elsewhere
+ * the level-2 midpoints the fit integrates over carry the mean of their
+ * level-1 edge's ends: the level-1 samples' piecewise-linear signal, the
+ * same integral as a level-1 fit there. With no triangle chosen it is the
+ * level-1 fit, with every one the level-2 fit; it still reproduces a
+ * linear signal exactly.
+ *
  * Adaptive refinement (adaptive > 0) bakes the mesh's edge midpoints
  * (one subdivision's samples) and compares each with the mean of its edge's
  * ends, in exit-radiance units: the diffuse row's difference (L2 over its
@@ -85,6 +103,8 @@
 typedef struct prt_bake_fit_params {
     int fit;               /* PRT_FIT_VERTEX or PRT_FIT_LEAST_SQUARES (prtfile/transfer.h) */
     int sample_levels;     /* least squares: subdivisions of the samples; 0 = default */
+    float sample_threshold; /* least squares: level-2 samples only in the triangles whose level-1
+                               samples score over this (the refinement's criterion); 0 = everywhere */
     float smoothness;      /* least squares: weight of E_edge; 0 = none */
     float adaptive;        /* refinement threshold, relative; 0 = no refinement */
     int max_depth;         /* refinement rounds at most; 0 = default */
@@ -97,6 +117,7 @@ typedef struct prt_bake_fit_stats {
     uint32_t added_vertices;   /* by refinement */
     int depth;                 /* refinement rounds that split something */
     uint32_t sample_points;    /* vertices of the last bake (samples included) */
+    uint32_t dense_triangles;  /* sample_threshold: triangles given level-2 samples */
     uint64_t traced_points;    /* bake points traced over all rounds (reused ones not counted) */
     int cg_iterations;         /* most over all right-hand sides */
     double cg_residual;        /* largest relative residual left */
