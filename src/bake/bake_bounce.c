@@ -234,6 +234,8 @@ void prt_bake_bounce_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
 {
     uint32_t first = chunk * PRT_BAKE_CHUNK;
     uint32_t end = first + PRT_BAKE_CHUNK < c->P ? first + PRT_BAKE_CHUNK : c->P;
+    /* bounce_point writes every point's row of t_cur */
+    prt_bake_populate(c->t_cur + (size_t)first * 3 * c->n2, sizeof(float) * (end - first) * 3 * c->n2);
     for (uint32_t p = first; p < end; p++)
         bounce_point(c, ts, p);
 }

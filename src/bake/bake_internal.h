@@ -346,12 +346,33 @@ typedef struct prt_bake_ctx {
     } progress;
 } prt_bake_ctx;
 
+/* ---- bake_pages.c -------------------------------------------------------- */
+
+/* Maps the pages holding [p, p + bytes), which the caller is about to write
+ * in full, in one call instead of a page fault per page (a hint: the same
+ * pages become resident either way). */
+void prt_bake_populate(void *p, size_t bytes);
+/* Which row of an array belongs to bake point p: p, p if a vertex (p < V),
+ * glossy_slot[p] (p < V), prt_bake_point_glossy(p); -1: none. */
+typedef enum prt_bake_slots {
+    PRT_BAKE_SLOT_POINT,
+    PRT_BAKE_SLOT_VERTEX,
+    PRT_BAKE_SLOT_GLOSSY,
+    PRT_BAKE_SLOT_POINT_GLOSSY
+} prt_bake_slots;
+/* prt_bake_populate of the rows (row_floats each) in base of the points of
+ * [first, end) that pass 0 traces (active, not reused) and have a row. */
+void prt_bake_populate_rows(const prt_bake_ctx *c, uint32_t first, uint32_t end, float *base, size_t row_floats,
+                            prt_bake_slots slots);
+
 static inline void *prt_bake_aligned_zalloc(size_t bytes)
 {
     bytes = (bytes + 63) & ~(size_t)63;
     void *p = aligned_alloc(64, bytes ? bytes : 64);
-    if (p)
+    if (p) {
+        prt_bake_populate(p, bytes);
         memset(p, 0, bytes);
+    }
     return p;
 }
 

@@ -376,6 +376,21 @@ void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
     uint32_t end = first + PRT_BAKE_CHUNK < c->P ? first + PRT_BAKE_CHUNK : c->P;
     ts->tmp_n = 0;
     ts->tmp_failed = 0;
+    /* The glossy rows this chunk writes (interreflected: all three
+     * channels, the last bounce writes channels 1 and 2). */
+    const size_t n2 = (size_t)c->n2;
+    if (c->out_u) {
+        prt_bake_populate_rows(c, first, end, c->out_u->diffuse, n2, PRT_BAKE_SLOT_VERTEX);
+        prt_bake_populate_rows(c, first, end, c->out_u->glossy, n2 * n2, PRT_BAKE_SLOT_GLOSSY);
+    }
+    if (c->out_s) {
+        prt_bake_populate_rows(c, first, end, c->out_s->diffuse, n2, PRT_BAKE_SLOT_VERTEX);
+        prt_bake_populate_rows(c, first, end, c->out_s->glossy, n2 * n2, PRT_BAKE_SLOT_GLOSSY);
+    }
+    if (c->out_i)
+        prt_bake_populate_rows(c, first, end, c->out_i->glossy, 3 * n2 * n2, PRT_BAKE_SLOT_GLOSSY);
+    prt_bake_populate_rows(c, first, end, c->tsh, n2, PRT_BAKE_SLOT_POINT);
+    prt_bake_populate_rows(c, first, end, c->g_direct, n2 * n2, PRT_BAKE_SLOT_POINT_GLOSSY);
     for (uint32_t p = first; p < end; p++)
         trace_point(c, ts, p, p - first);
 #if defined(__SSE2__)
@@ -407,8 +422,11 @@ void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
         atomic_store(&c->hits.retraced, 1);
         return;
     }
+    prt_bake_populate(ch->mask, mask_bytes);
     memcpy(ch->mask, ts->tmp_mask, mask_bytes);
-    if (ts->tmp_n)
+    if (ts->tmp_n) {
+        prt_bake_populate(ch->recs, ts->tmp_n * sizeof(prt_bake_hit));
         memcpy(ch->recs, ts->tmp_recs, ts->tmp_n * sizeof(prt_bake_hit));
+    }
     memcpy(ch->start, ts->tmp_start, sizeof ch->start);
 }

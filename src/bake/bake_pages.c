@@ -1,0 +1,66 @@
+/* Page residency of the bake's large arrays: memory about to be written in
+ * full is mapped in one call instead of one page fault per 4 KiB page.
+ *
+ * Why: a glossy order-5 interreflected bake of the bunny first-touches
+ * ~350 MB (the glossy output, the stored hits, e_prev), ~85,000 page
+ * faults; on the development VM (paravirtualised) a fault costs ~7 us of
+ * kernel time besides the page's own zeroing, ~8% of that bake's CPU time
+ * (perf). MADV_POPULATE_WRITE (Linux 5.14) maps a range's pages in one
+ * system call. Only the pages the caller's writes would touch are mapped,
+ * so the resident set, and the peak memory, are the same; the values are
+ * the same either way (it is only a hint: ignored where unsupported). */
+#include <stdint.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
+#include "bake/bake_internal.h"
+
+void prt_bake_populate(void *p, size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+    static size_t page;
+    if (!page) {
+        long ps = sysconf(_SC_PAGESIZE);
+        page = ps > 0 ? (size_t)ps : 4096;
+    }
+    if (!p || !bytes)
+        return;
+    const uintptr_t begin = (uintptr_t)p & ~(uintptr_t)(page - 1);
+    const uintptr_t end = ((uintptr_t)p + bytes + page - 1) & ~(uintptr_t)(page - 1);
+    (void)madvise((void *)begin, end - begin, MADV_POPULATE_WRITE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+/* One call per run of consecutive slots: a chunk's points are mostly
+ * consecutive rows. */
+void prt_bake_populate_rows(const prt_bake_ctx *c, uint32_t first, uint32_t end, float *base, size_t row_floats,
+                            prt_bake_slots slots)
+{
+    if (!base)
+        return;
+    int64_t run0 = -1, run1 = -1; /* slots [run0, run1) */
+    for (uint32_t p = first; p <= end; p++) {
+        int64_t g = -1;
+        if (p < end && c->active[p] && prt_bake_known(c, p) < 0) {
+            switch (slots) {
+            case PRT_BAKE_SLOT_POINT: g = p; break;
+            case PRT_BAKE_SLOT_VERTEX: g = p < c->V ? (int64_t)p : -1; break;
+            case PRT_BAKE_SLOT_GLOSSY: g = p < c->V ? c->glossy_slot[p] : -1; break;
+            default: g = prt_bake_point_glossy(c, p); break;
+            }
+        }
+        if (g >= 0 && g == run1) {
+            run1++;
+            continue;
+        }
+        if (run0 >= 0)
+            prt_bake_populate(base + (size_t)run0 * row_floats, (size_t)(run1 - run0) * row_floats * sizeof(float));
+        run0 = g >= 0 ? g : -1;
+        run1 = g >= 0 ? g + 1 : -1;
+    }
+}
