@@ -523,7 +523,7 @@ void prt_bake_bare_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk)
         rtcOccluded1(c->dev.scene, &ictx, &c->bare.rays[i]);
 }
 
-bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *params, uint32_t stride,
+bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *params, uint32_t rounds,
                              uint64_t *rays, double *seconds, double *cpu_seconds, prt_error *err)
 {
     prt_bake_params p = *params;
@@ -535,39 +535,47 @@ bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *para
     bool ok = false;
     if (!ctx_init(c, scene, &p, err))
         goto done;
-    if (stride < 1)
-        stride = 1;
-    uint64_t n = 0;
-    for (uint32_t v = 0; v < c->V; v += stride)
-        n += c->active[v] ? (uint64_t)c->S : 0;
-    c->bare.rays = malloc(sizeof(struct RTCRay) * (n ? n : 1));
+    if (rounds < 1)
+        rounds = 1;
+    uint64_t most = 0; /* rays of the largest round */
+    for (uint32_t k = 0; k < rounds; k++) {
+        uint64_t n = 0;
+        for (uint32_t v = k; v < c->V; v += rounds)
+            n += c->active[v] ? (uint64_t)c->S : 0;
+        most = n > most ? n : most;
+    }
+    c->bare.rays = malloc(sizeof(struct RTCRay) * (most ? most : 1));
     if (!c->bare.rays) {
-        prt_fail(err, "bake: out of memory for %llu rays", (unsigned long long)n);
+        prt_fail(err, "bake: out of memory for %llu rays", (unsigned long long)most);
         goto done;
     }
-    uint64_t k = 0;
-    for (uint32_t v = 0; v < c->V; v += stride) {
-        if (!c->active[v])
-            continue;
-        prt_bake_frame f;
-        prt_bake_point_frame(c, v, &f);
-        float dir[3];
-        for (int s = 0; s < c->S; s++) {
-            prt_bake_frame_dir(&f, &c->tab, s, dir);
-            prt_bake_ray_init(&c->bare.rays[k++], f.origin, dir);
-        }
-    }
-    c->bare.count = n;
-    c->pass.per_chunk = 4096;
-    const uint32_t items = (uint32_t)((n + c->pass.per_chunk - 1) / c->pass.per_chunk);
-    double units = 0;
-    double t0 = prt_now_seconds();
-    prt_bake_run_pass(c, PRT_BAKE_PASS_BARE, items, &units, 1);
-    *seconds = prt_now_seconds() - t0;
-    *rays = n;
+    *rays = 0;
+    *seconds = 0;
     *cpu_seconds = 0;
-    for (int i = 0; i < c->threads; i++)
-        *cpu_seconds += c->ts[i].cpu_seconds;
+    for (uint32_t round = 0; round < rounds; round++) {
+        uint64_t k = 0;
+        for (uint32_t v = round; v < c->V; v += rounds) {
+            if (!c->active[v])
+                continue;
+            prt_bake_frame f;
+            prt_bake_point_frame(c, v, &f);
+            float dir[3];
+            for (int s = 0; s < c->S; s++) {
+                prt_bake_frame_dir(&f, &c->tab, s, dir);
+                prt_bake_ray_init(&c->bare.rays[k++], f.origin, dir);
+            }
+        }
+        c->bare.count = k;
+        c->pass.per_chunk = 4096;
+        const uint32_t items = (uint32_t)((k + c->pass.per_chunk - 1) / c->pass.per_chunk);
+        double units = 0;
+        double t0 = prt_now_seconds();
+        prt_bake_run_pass(c, PRT_BAKE_PASS_BARE, items, &units, 1);
+        *seconds += prt_now_seconds() - t0;
+        *rays += k;
+        for (int i = 0; i < c->threads; i++)
+            *cpu_seconds += c->ts[i].cpu_seconds;
+    }
     ok = true;
 done:
     ctx_free(c);

@@ -188,13 +188,15 @@ int prt_bake_policy_count(const prt_bake_params *params);
 bool prt_bake(const prt_scene *scene, const prt_bake_params *params, prt_transfer *out,
               prt_bake_stats *stats, prt_error *err);
 
-/* Benchmark baseline: the rays a shadowed bake casts from every stride-th
- * vertex (same origins and directions), generated beforehand and then traced
- * with bare rtcOccluded1 calls on params->threads threads in the same Embree
- * scene set-up. Reports the rays traced, the wall-clock seconds of the
- * tracing alone and the CPU seconds of the tracing threads (robust against
- * other processes sharing the cores). */
-bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *params, uint32_t stride,
+/* Benchmark baseline: the rays a shadowed bake casts from every vertex (same
+ * origins and directions), traced with bare rtcOccluded1 calls on
+ * params->threads threads in the same Embree scene set-up, in `rounds`
+ * rounds (round k: vertices k, k + rounds, ...; each round's rays generated
+ * before its timing, so that the stored rays stay 1/rounds of them).
+ * Reports the rays traced, the wall-clock seconds of the tracing alone and
+ * the CPU seconds of the tracing threads (robust against other processes
+ * sharing the cores), summed over the rounds. */
+bool prt_bake_bare_occlusion(const prt_scene *scene, const prt_bake_params *params, uint32_t rounds,
                              uint64_t *rays, double *seconds, double *cpu_seconds, prt_error *err);
 
 #endif

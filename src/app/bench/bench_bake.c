@@ -66,7 +66,7 @@ static void set_glossy(prt_scene *s, int glossy)
 
 /* Runs one measurement in a child; returns its result and peak RSS (KiB). */
 static bench_result run_child(const prt_scene *scene, const bench_config *cfg, int samples, int threads,
-                              uint32_t bare_stride, long *maxrss_kib)
+                              uint32_t bare_rounds, long *maxrss_kib)
 {
     bench_result r = {0};
     int fd[2];
@@ -96,7 +96,7 @@ static bench_result run_child(const prt_scene *scene, const bench_config *cfg, i
                 uint64_t rays = 0;
                 double secs = 0, cpu = 0;
                 set_glossy(&s, cfg->glossy); /* glossy vertices cast uniform rays */
-                if (prt_bake_bare_occlusion(&s, &p, bare_stride, &rays, &secs, &cpu, &err)) {
+                if (prt_bake_bare_occlusion(&s, &p, bare_rounds, &rays, &secs, &cpu, &err)) {
                     c.ok = 1;
                     c.seconds = secs;
                     c.cpu_seconds = cpu;
@@ -169,9 +169,12 @@ int prt_bench_bake(int argc, char **argv)
     printf("bench bake: %s, %u vertices, %u triangles, S = %d, %d runs, %d threads of %ld cores\n", model,
            scene.vertex_count, scene.triangle_count, samples, runs, threads ? threads : (int)cores, cores);
 
-    /* The bare loop stores its rays (48 bytes each): at most ~2M of them. */
+    /* The bare loop traces every vertex's rays (the bake's pass 0 rays), in
+     * rounds that each store at most ~2M of them (48 bytes a ray). A fraction
+     * of them (every 18th vertex of the bunny, ~0.2 s) made the baseline, and
+     * so every "vs bare", vary by 10-45% between runs on a shared machine. */
     uint64_t total = (uint64_t)scene.vertex_count * samples;
-    uint32_t stride = (uint32_t)(total / (2u << 20) + 1);
+    uint32_t rounds = (uint32_t)(total / (2u << 20) + 1);
     const uint32_t sh = PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED), ir = PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED);
     const uint32_t gi = PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED);
     const bench_config cfgs[] = {
@@ -203,7 +206,7 @@ int prt_bench_bake(int argc, char **argv)
         int good = 0;
         for (int k = 0; k < runs; k++) {
             long rss;
-            bench_result r = run_child(&scene, &cfgs[c], samples, threads, stride, &rss);
+            bench_result r = run_child(&scene, &cfgs[c], samples, threads, rounds, &rss);
             if (!r.ok)
                 continue;
             secs[good] = r.seconds;
@@ -232,11 +235,12 @@ int prt_bench_bake(int argc, char **argv)
                bare_cpu_rate > 0 ? 100 * cpurate / bare_cpu_rate : 0, peak / 1024.0, se);
         fflush(stdout);
     }
-    printf("bare loop: every %u-th vertex's rays, generated before timing. Bake times include the BVH\n"
-           "build and the error estimate. M rays/cpu-s: rays per CPU second of the run (bare: of the\n"
-           "tracing threads), robust against other processes on the cores. stderr = RMS Monte Carlo\n"
-           "error diffuse/glossy. peak = ru_maxrss of the run's process (the loaded model included).\n",
-           stride);
+    printf("bare loop: every vertex's rays, in %u rounds of every %u-th vertex, each generated before\n"
+           "its timing. Bake times include the BVH build and the error estimate. M rays/cpu-s: rays per\n"
+           "CPU second of the run (bare: of the tracing threads), robust against other processes on the\n"
+           "cores. stderr = RMS Monte Carlo error diffuse/glossy. peak = ru_maxrss of the run's process\n"
+           "(the loaded model included).\n",
+           rounds, rounds);
     prt_scene_free(&scene);
     return status;
 }
