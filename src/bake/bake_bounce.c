@@ -96,26 +96,27 @@ void prt_bake_exit_transfer(prt_bake_ctx *c, const float *t, int channels)
 
 /* ---- Bounce passes ------------------------------------------------------- */
 
-/* The reflecting hits of point p: from storage, or traced again. */
-static uint32_t point_hits(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, const prt_bake_frame *f)
+/* The reflecting hits of point p (*hits; their sample indices in ts->ps):
+ * from storage (read in place), or traced again (into ts->ph). */
+static uint32_t point_hits(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, const prt_bake_frame *f,
+                           const prt_bake_hit **hits)
 {
     const prt_bake_chunk_hits *ch = &c->hits.chunks[p / PRT_BAKE_CHUNK];
     uint32_t li = p % PRT_BAKE_CHUNK, n = 0;
     if (ch->mask) {
         const uint64_t *mask = ch->mask + (size_t)li * c->hits.mask_words;
-        const prt_bake_hit *r = ch->recs + ch->start[li];
+        *hits = ch->recs + ch->start[li];
         for (int w = 0; w < c->hits.mask_words; w++) {
             uint64_t bits = mask[w];
             while (bits) {
                 int b = __builtin_ctzll(bits);
                 bits &= bits - 1;
-                ts->ps[n] = (uint32_t)(w * 64 + b);
-                ts->ph[n] = r[n];
-                n++;
+                ts->ps[n++] = (uint32_t)(w * 64 + b);
             }
         }
         return n;
     }
+    *hits = ts->ph;
     /* Traced as pass 0 traces them (the same packets: the same answers). */
     float x[PRT_BAKE_BATCH], y[PRT_BAKE_BATCH], z[PRT_BAKE_BATCH], w[PRT_BAKE_BATCH];
     uint8_t h[PRT_BAKE_BATCH];
@@ -160,7 +161,8 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
     /* Directions for the glossy chain's exit light and a uniform point's
      * glossy sums; a uniform point's weight alone needs only cos(theta). */
     const bool need_dir = c->pass.glossy || (glossy && f.uniform);
-    uint32_t n = point_hits(c, ts, p, &f);
+    const prt_bake_hit *ph;
+    uint32_t n = point_hits(c, ts, p, &f, &ph);
     memset(ts->acc_i, 0, sizeof(float) * 3 * n2p);
     if (glossy)
         memset(ts->gm_i, 0, sizeof(float) * 3 * n2 * n2p);
@@ -173,17 +175,17 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
      * alternating runs on the shared development VM; 6/16 and 16/32 between). */
     enum { AHEAD = 8, AHEAD_TRI = 24 };
     for (uint32_t h = 0; h < AHEAD_TRI && h < n; h++)
-        prefetch_corners(c, &ts->ph[h]);
+        prefetch_corners(c, &ph[h]);
     for (uint32_t h = 0; h < AHEAD && h < n; h++)
-        prefetch_exit(c, &ts->ph[h]);
+        prefetch_exit(c, &ph[h]);
     for (uint32_t h0 = 0; h0 < n; h0 += PRT_BAKE_BATCH) {
         const int nb = n - h0 < PRT_BAKE_BATCH ? (int)(n - h0) : PRT_BAKE_BATCH;
         for (int r = 0; r < nb; r++) {
             if (h0 + r + AHEAD_TRI < n)
-                prefetch_corners(c, &ts->ph[h0 + r + AHEAD_TRI]);
+                prefetch_corners(c, &ph[h0 + r + AHEAD_TRI]);
             if (h0 + r + AHEAD < n)
-                prefetch_exit(c, &ts->ph[h0 + r + AHEAD]);
-            prt_bake_interpolate_exit(c, &ts->ph[h0 + r], ts->eq + (size_t)r * es);
+                prefetch_exit(c, &ph[h0 + r + AHEAD]);
+            prt_bake_interpolate_exit(c, &ph[h0 + r], ts->eq + (size_t)r * es);
             w[r] = 1.0f;
             if (!need_dir && f.uniform)
                 w[r] = 2.0f * prt_bake_frame_cos(&f, &c->tab, (int)ts->ps[h0 + r]);
@@ -196,7 +198,7 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
                 y[r] = dir[1];
                 z[r] = dir[2];
                 if (c->pass.glossy)
-                    prt_bake_glossy_exit(c, &ts->ph[h0 + r], dir, ts->eq + (size_t)r * es);
+                    prt_bake_glossy_exit(c, &ph[h0 + r], dir, ts->eq + (size_t)r * es);
             }
         }
         if (glossy && f.uniform) {
