@@ -1,14 +1,19 @@
 /* Page residency of the bake's large arrays: memory about to be written in
  * full is mapped in one call instead of one page fault per 4 KiB page.
  *
- * Why: a glossy order-5 interreflected bake of the bunny first-touches
- * ~350 MB (the glossy output, the stored hits, e_prev), ~85,000 page
- * faults; on the development VM (paravirtualised) a fault costs ~7 us of
- * kernel time besides the page's own zeroing, ~8% of that bake's CPU time
- * (perf). MADV_POPULATE_WRITE (Linux 5.14) maps a range's pages in one
- * system call. Only the pages the caller's writes would touch are mapped,
- * so the resident set, and the peak memory, are the same; the values are
- * the same either way (it is only a hint: ignored where unsupported). */
+ * Why: a glossy order-5 interreflected bake of the bunny (S = 1024) took
+ * ~85,000 page faults (the glossy output's rows, the stored hits, e_prev,
+ * the diffuse rows), and the kernel was 8% of its CPU time on the
+ * development VM (paravirtualised: a fault's entry and exit are dear, ~7 us
+ * a page in a micro benchmark). MADV_POPULATE_WRITE (Linux 5.14) maps a
+ * range's pages in one system call: ~8,000 faults and ~2.5% kernel time
+ * after. Only the pages the caller's writes would touch are mapped, so the
+ * resident set and the peak memory are the same; so are the values (it is
+ * only a hint, ignored where unsupported). What stays is the VM's cost of a
+ * user page's first access (~6 us per 4 KiB page there, none with huge
+ * pages): huge pages on the whole glossy output would also map the rows of
+ * the vertices that are not baked (+3.8 MB for the bunny), so they stay
+ * limited to the regions the bake writes in full (bake.c). */
 #include <stdint.h>
 #if defined(__linux__)
 #include <sys/mman.h>
