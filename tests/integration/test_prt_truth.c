@@ -45,7 +45,11 @@
  * and from any disagreement of the two implementations. Vertices the bake
  * found inside closed geometry (bake.h, "Buried points") carry the light
  * just outside instead, by design: the shadowed and interreflected checks
- * leave them out (the unshadowed one keeps them: it is baked at the vertex). */
+ * leave them out (the unshadowed one keeps them: it is baked at the vertex).
+ * A third, for the interreflected policies of an every-policy bake, goes to
+ * the points their bounce gathers from, seen by the camera or not
+ * (hit_point_check): the shadowed transfer interpolated there against the
+ * reference, the premise of the interreflected vertex limit. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -53,6 +57,9 @@
 #include <string.h>
 
 #include "compress/compress.h"
+#include "core/hash.h"
+#include "core/parallel.h"
+#include "core/timer.h"
 #include "bake/bake.h"
 #include "bake/bake_fit.h"
 #include "gpu/gpu.h"
@@ -60,6 +67,7 @@
 #include "image/image.h"
 #include "prtfile/prtfile.h"
 #include "reference/reference.h"
+#include "reference/reference_internal.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "sh/sh.h"
@@ -463,6 +471,287 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
     return ok;
 }
 
+/* ---- The bounce's hit points --------------------------------------------- */
+
+/* Premise (2) of the interreflected vertex limit (see main) checked where the
+ * camera need not look: at the points the bounce gathers from. For each
+ * vertex of the vertex check (the same set, buried ones left out) HIT_RAYS
+ * cosine-distributed directions about its normal (a fixed pattern: seeded by
+ * vertex and ray alone) are traced in the reference's scene; at a hit q on
+ * the front of a triangle (a single-sided back face blocks and emits nothing,
+ * for the bake as for the reference; a double-sided one reflects from its
+ * back side) two values of the light q reflects, per unit albedo:
+ *   E~(q) = sum_k w_k T_k . L_N  the shadowed transfer interpolated over the
+ *                               hit triangle (barycentrics w_k, the back rows
+ *                               on a back side): what the bake's bounce takes
+ *                               from q (bake_bounce.c), here from the
+ *                               renderer's own relight output;
+ *   E(q)                         the reference's shadowed diffuse integral at
+ *                               q (its shading normal and side), HIT_SAMPLES
+ *                               samples.
+ * With rho_q the albedo there (the reference's), X_i = rho_q (E~ - E) and
+ * Y_i = rho_q E per ray (0 where it escapes), the vertex's K-ray quadrature
+ * of its bounce's interpolation error and of its bounce are
+ *   D_p = mean X_i  (E D_p = dG(p), the interpolation part of premise (2))
+ *   M_p = mean Y_i  (E M_p = G(p), under L_N: as in bounce_shares)
+ * and their noise (the rays' directions and the reference's at each q, all
+ * independent) is the sample variance over the K rays / K, v_p and w_p, so
+ *   B = sum (D_p^2 - v_p)   estimates ||dG||^2 without bias,
+ *   T = sum (M_p^2 - w_p)   estimates ||G||^2,
+ * and Var B = sum 4 b^2 v + v^2 (2 + 2 / (K - 1)) as in compare_noisy.h
+ * (b^2 by its estimate): the same B + 2 sd <= L^2 T check at the image limit,
+ * which is what the derivation assumes e_G's interpolation part to be
+ * within; a resolution above the limit fails as unresolved. Printed beside
+ * it: the same error point by point (each hit its own term, e_H: the
+ * interpolation error at the hit points in the bounce's own measure, not
+ * averaged over a hemisphere), and split by the hit's material. K = 16 rays
+ * of 1024 samples: about the vertex check's cost in shadowed paths. */
+#define HIT_RAYS 256
+#define HIT_SAMPLES 256
+static int hit_env(const char *name, int dflt)
+{
+    const char *e = getenv(name);
+    return e && atoi(e) >= 2 ? atoi(e) : dflt;
+}
+
+/* The estimator above from per-vertex sums; out like compare_noisy's. */
+static void hit_measure(long n, int hit_rays, const double *d, const double *v, const double *m, const double *w,
+                        prt_noisy_compare *out)
+{
+    double b2 = 0, t2 = 0, var_cross = 0, var_sq = 0, d2 = 0, v_sum = 0;
+    for (long i = 0; i < 3 * n; i++) {
+        b2 += d[i] * d[i] - v[i];
+        t2 += m[i] * m[i] - w[i];
+        d2 += d[i] * d[i];
+        v_sum += v[i];
+        var_cross += 4 * (d[i] * d[i] - v[i]) * v[i];
+        var_sq += v[i] * v[i] * (2 + 2.0 / (hit_rays - 1));
+    }
+    double sd = sqrt(fmax(var_cross, 0) + var_sq);
+    *out = (prt_noisy_compare){.compared = n, .sum_b2 = b2, .sd_b2 = sd, .sum_t2 = t2};
+    if (t2 > 0) {
+        out->rel = copysign(sqrt(fabs(b2) / t2), b2);
+        out->rel_upper = sqrt(fmax(b2 + 2 * sd, 0) / t2);
+        out->resolution = sqrt(2 * sd / t2);
+        out->rel_raw = sqrt(d2 / t2);
+        out->rel_noise = sqrt(v_sum / t2);
+    }
+}
+
+/* The shadowed transfer's diffuse value at vertex v (back side: row b)
+ * under coeffs, channel c: what the relight pass computes. */
+static double transfer_at(const prt_transfer *t, const float *row, int c, const double *coeffs)
+{
+    const int n2 = t->order * t->order;
+    const float *r = row + (size_t)(t->channels == 3 ? c : 0) * n2;
+    double s = 0;
+    for (int i = 0; i < n2; i++)
+        s += r[i] * coeffs[3 * i + c];
+    return s;
+}
+
+static const float *back_row(const prt_transfer *t, uint32_t v)
+{
+    uint32_t lo = 0, hi = t->back_count;
+    while (lo < hi) {
+        uint32_t mid = (lo + hi) / 2;
+        if (t->back_vertex[mid] < v)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < t->back_count && t->back_vertex[lo] == v
+               ? t->back_diffuse + (size_t)lo * t->channels * t->order * t->order
+               : NULL;
+}
+
+static double hit_rand(uint64_t *s)
+{
+    *s += 0x9e3779b97f4a7c15ull;
+    return (double)(prt_hash_mix64(*s) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* One vertex's rays (a parallel-for item: its result depends on the vertex
+ * alone). Per vertex: d, v, m, w (3 each, see above); per vertex and hit
+ * material (stats, 4 each): sum of (rho dE)^2 - var, of (rho E)^2 - var, of
+ * var, and the hits; back sides counted in stats[4 * nmat]. */
+typedef struct hit_job {
+    const prt_scene *sc;
+    const prt_reference *ref;
+    const prt_transfer *ts;
+    const float *relight;
+    const double *coeffs;
+    const uint32_t *vs;
+    int rays, samples;
+    double *dvmw, *stats;
+} hit_job;
+
+static void hit_vertex(void *user, int thread, size_t i)
+{
+    (void)thread;
+    const hit_job *j = user;
+    const prt_scene *sc = j->sc;
+    const prt_ref_scene *rs = &j->ref->scene;
+    const prt_transfer *ts = j->ts;
+    const uint32_t vi = j->vs[i], nmat = sc->material_count;
+    double *out = j->dvmw + 12 * i, *st = j->stats + (4 * (size_t)nmat + 1) * i;
+    const float *nf = sc->normals + 3 * (size_t)vi;
+    double nn[3] = {nf[0], nf[1], nf[2]}, t1[3], t2[3], o[3];
+    prt_ref_normalize3(nn);
+    /* A frame about n (Duff et al. 2017). */
+    double sg = copysign(1.0, nn[2]), a = -1 / (sg + nn[2]), b = nn[0] * nn[1] * a;
+    t1[0] = 1 + sg * nn[0] * nn[0] * a, t1[1] = sg * b, t1[2] = -sg * nn[0];
+    t2[0] = b, t2[1] = sg + nn[1] * nn[1] * a, t2[2] = -nn[1];
+    for (int k = 0; k < 3; k++)
+        o[k] = sc->positions[3 * (size_t)vi + k] - rs->centre[k] + rs->offset * nn[k];
+    double sx[3] = {0, 0, 0}, sxx[3] = {0, 0, 0}, sy[3] = {0, 0, 0}, syy[3] = {0, 0, 0};
+    uint64_t seed = prt_hash_mix64(0x68697473ull ^ ((uint64_t)vi << 20));
+    for (int r = 0; r < j->rays; r++) {
+        /* Stratified in the radius: ray r in [r, r + 1) / K of u1. */
+        double u1 = (r + hit_rand(&seed)) / j->rays, u2 = hit_rand(&seed), rad = sqrt(u1), ph = 2 * M_PI * u2,
+               z = sqrt(fmax(1 - u1, 0)), dir[3];
+        for (int k = 0; k < 3; k++)
+            dir[k] = rad * cos(ph) * t1[k] + rad * sin(ph) * t2[k] + z * nn[k];
+        struct RTCRayHit rh = {0};
+        rh.ray.org_x = (float)o[0], rh.ray.org_y = (float)o[1], rh.ray.org_z = (float)o[2];
+        rh.ray.dir_x = (float)dir[0], rh.ray.dir_y = (float)dir[1], rh.ray.dir_z = (float)dir[2];
+        rh.ray.tfar = INFINITY;
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        struct RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        rtcIntersect1(rs->rtc, &ctx, &rh);
+        prt_ref_surface q;
+        const double wo[3] = {-dir[0], -dir[1], -dir[2]};
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ||
+            !prt_ref_surface_at(j->ref, rh.hit.primID, rh.hit.u, rh.hit.v, wo, false, &q))
+            continue; /* escapes, or a single-sided back face: nothing for either */
+        const uint32_t prim = rh.hit.primID, *tri = sc->indices + 3 * (size_t)prim;
+        const double *ng = rs->tri_ng + 3 * (size_t)prim;
+        const bool back = ng[0] * wo[0] + ng[1] * wo[1] + ng[2] * wo[2] < 0;
+        const double bw[3] = {1.0 - rh.hit.u - rh.hit.v, rh.hit.u, rh.hit.v};
+        double et[3] = {0, 0, 0}, e[3], se[3];
+        const size_t rlen = (size_t)ts->channels * ts->order * ts->order;
+        for (int k = 0; k < 3; k++) {
+            const float *row = back ? back_row(ts, tri[k]) : NULL;
+            for (int c = 0; c < 3; c++)
+                et[c] += bw[k] * (row || !j->relight ? transfer_at(ts, row ? row : ts->diffuse + tri[k] * rlen, c, j->coeffs)
+                                                     : j->relight[4 * tri[k] + c]);
+        }
+        prt_reference_point pt = {.rho_d = {1, 1, 1}};
+        for (int k = 0; k < 3; k++) {
+            pt.p[k] = q.p[k] + rs->centre[k];
+            pt.n[k] = q.n[k];
+            pt.ng[k] = q.ng[k];
+        }
+        prt_reference_exit_radiance(j->ref, &pt, pt.n, j->samples, prt_hash_mix64(seed), e, se);
+        double *sm = st + 4 * (size_t)rs->tri_mat[prim];
+        for (int c = 0; c < 3; c++) {
+            double x = q.rho[c] * (et[c] - e[c]), y = q.rho[c] * e[c], vq = q.rho[c] * q.rho[c] * se[c] * se[c];
+            sx[c] += x, sxx[c] += x * x, sy[c] += y, syy[c] += y * y;
+            sm[0] += x * x - vq, sm[1] += y * y - vq, sm[2] += vq;
+        }
+        sm[3] += 1;
+        st[4 * nmat] += back;
+    }
+    const double K = j->rays;
+    for (int c = 0; c < 3; c++) {
+        out[c] = sx[c] / K;
+        out[3 + c] = fmax(sxx[c] - sx[c] * sx[c] / K, 0) / (K - 1) / K;
+        out[6 + c] = sy[c] / K;
+        out[9 + c] = fmax(syy[c] - sy[c] * sy[c] / K, 0) / (K - 1) / K;
+    }
+}
+
+/* checked: apply the limit (vertex sampling, where the derived vertex limit
+ * rests on it); else print only. */
+static bool hit_point_check(const prt_scene *sc, const prt_image *env, int order, const prt_transfer *ts,
+                            const float *ts_relight, const double *coeffs, const uint8_t *skip,
+                            const uint8_t *drawn, double limit, bool checked, prt_error *err)
+{
+    const double t0 = prt_now_seconds();
+    const int rays = hit_env("PRT_TRUTH_HIT_RAYS", HIT_RAYS), samples = hit_env("PRT_TRUTH_HIT_SAMPLES", HIT_SAMPLES);
+    const uint32_t nmat = sc->material_count;
+    prt_reference *ref = NULL;
+    prt_reference_params rpar = {.policy = PRT_POLICY_SHADOWED, .env_order = order};
+    uint32_t *vs = malloc(sizeof(uint32_t) * (sc->vertex_count + 1));
+    const size_t nv = sc->vertex_count / (sc->vertex_count / 400 + 1) + 2;
+    double *dvmw = malloc(sizeof(double) * 12 * nv), *stats = calloc((4 * (size_t)nmat + 1) * nv, sizeof(double));
+    double *part = malloc(sizeof(double) * 12 * nv);
+    bool ok = vs && dvmw && stats && part ? prt_reference_create(&ref, sc, env, &rpar, err)
+                                          : prt_fail(err, "out of memory");
+    const prt_ref_scene *rs = ok ? &ref->scene : NULL;
+    if (ok && (rs->triangle_count != sc->triangle_count ||
+               memcmp(rs->idx, sc->indices, sizeof(uint32_t) * 3 * (size_t)sc->triangle_count) != 0))
+        ok = prt_fail(err, "the reference's triangles are not the scene's");
+    long n = ok ? pick_vertices(sc, skip, drawn, vs) : 0;
+    /* The relight output is the transfer's dot product with the light
+     * (what transfer_at computes for the back rows). */
+    double max_dev = 0, max_val = 0;
+    const size_t row = (size_t)ts->channels * ts->order * ts->order;
+    for (long i = 0; ok && ts_relight && i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            double x = transfer_at(ts, ts->diffuse + vs[i] * row, c, coeffs);
+            max_dev = fmax(max_dev, fabs(x - ts_relight[4 * (size_t)vs[i] + c]));
+            max_val = fmax(max_val, fabs(x));
+        }
+    if (ok) {
+        hit_job job = {sc, ref, ts, ts_relight, coeffs, vs, rays, samples, dvmw, stats};
+        prt_parallel_for(prt_parallel_default_threads(), (size_t)n, hit_vertex, &job, NULL, NULL);
+    }
+    if (ok) {
+        double pm[4 * 64 + 4] = {0}, bh = 0, th = 0, vh = 0, hits = 0, backs = 0;
+        for (long i = 0; i < n; i++) {
+            const double *st = stats + (4 * (size_t)nmat + 1) * i;
+            for (uint32_t k = 0; k < nmat; k++) {
+                bh += st[4 * k], th += st[4 * k + 1], vh += st[4 * k + 2], hits += st[4 * k + 3];
+                if (k < 64)
+                    for (int q = 0; q < 4; q++)
+                        pm[4 * k + q] += st[4 * k + q];
+            }
+            backs += st[4 * nmat];
+        }
+        printf("  bounce hit points: %ld vertices x %d rays, %.0f hits (%.0f on back sides), %d reference samples "
+               "each, %.1f s; ", n, rays, hits, backs, samples, prt_now_seconds() - t0);
+        if (ts_relight)
+            printf("relight = transfer . L within %.2g (of %.3g)\n", max_dev, max_val);
+        else
+            printf("the shadowed transfer baked beside the policy, dotted with L here\n");
+        CHECK(max_dev <= 1e-4 * max_val + 1e-6, "hit points: the relight output is not the transfer's dot "
+              "product with the light (%.3g off)", max_dev);
+        if (th > 0)
+            printf("  at the hit points one by one: rel RMSE %+.4f (reference noise %.4f)\n",
+                   copysign(sqrt(fabs(bh) / th), bh), sqrt(vh / th));
+        for (uint32_t k = 0; k < nmat && k < 64; k++)
+            if (pm[4 * k + 3] > 0 && pm[4 * k + 1] > 0)
+                printf("  at hit points on material %u (%.0f): rel RMSE %+.4f\n", k, pm[4 * k + 3],
+                       copysign(sqrt(fabs(pm[4 * k]) / pm[4 * k + 1]), pm[4 * k]));
+        double *d = part, *v = d + 3 * n, *m = v + 3 * n, *w = m + 3 * n;
+        for (long i = 0; i < n; i++)
+            for (int c = 0; c < 3; c++) {
+                d[3 * i + c] = dvmw[12 * i + c];
+                v[3 * i + c] = dvmw[12 * i + 3 + c];
+                m[3 * i + c] = dvmw[12 * i + 6 + c];
+                w[3 * i + c] = dvmw[12 * i + 9 + c];
+            }
+        prt_noisy_compare c;
+        hit_measure(n, rays, d, v, m, w, &c);
+        if (!(c.sum_t2 > 0))
+            printf("  bounce at the vertices: no bounced light above its noise (nothing to check)\n");
+        else if (checked)
+            check_measure("bounce's interpolation error, vertices", &c, limit, false);
+        else
+            printf("  %-44s rel RMSE %+.4f (+2sd: %.4f, resolution %.4f; least squares: not checked)\n",
+                   "bounce's interpolation error, vertices", c.rel, c.rel_upper, c.resolution);
+    }
+    prt_reference_destroy(&ref);
+    free(vs);
+    free(dvmw);
+    free(stats);
+    free(part);
+    return ok;
+}
+
 /* PRT_TRUTH_CONTRAST: the contrast policy's image (file fc, the same scene)
  * against the checked policy's reference r, rv (spp samples): its error's
  * lower bound, sqrt(max(B - 2 sd, 0) / T) (compare_noisy.h), must exceed the
@@ -572,8 +861,15 @@ int main(int argc, char **argv)
     CHECK(!contrast_env || !*contrast_env || (contrast_parsed >= 0 && only >= 0 && contrast_parsed != only),
           "PRT_TRUTH_CONTRAST: '%s' must name a policy other than PRT_TRUTH_POLICY's", contrast_env);
     const int contrast = only >= 0 && contrast_parsed != only ? contrast_parsed : -1; /* -1: none */
+    /* The bounce hit-point check (hit_point_check) needs the shadowed
+     * transfer: a case of an interreflected policy alone, vertex sampled,
+     * bakes it too, unchecked (the policies share pass 0's rays, bake.h, so
+     * the checked transfers do not change). */
+    const bool extra_shadowed = only >= 0 && prt_policy_interreflects((prt_policy)only) &&
+                                contrast != PRT_POLICY_SHADOWED && fp.fit == PRT_FIT_VERTEX;
     prt_bake_params bp = {
-        .policies = only >= 0 ? PRT_BAKE_POLICY_BIT(only) | (contrast >= 0 ? PRT_BAKE_POLICY_BIT(contrast) : 0)
+        .policies = only >= 0 ? PRT_BAKE_POLICY_BIT(only) | (contrast >= 0 ? PRT_BAKE_POLICY_BIT(contrast) : 0) |
+                                    (extra_shadowed ? PRT_BAKE_POLICY_BIT(PRT_POLICY_SHADOWED) : 0)
                               : PRT_BAKE_ALL_POLICIES,
         .bounces = 1, .order = order, .samples = samples,
     };
@@ -597,6 +893,16 @@ int main(int argc, char **argv)
     }
     f.transfers = transfers;
     f.transfer_count = (uint32_t)prt_bake_policy_count(&bp);
+    prt_transfer shadowed_extra = {0}; /* extra_shadowed: out of f, for hit_point_check alone */
+    if (extra_shadowed) {
+        uint32_t k = 0;
+        while (transfers[k].policy != PRT_POLICY_SHADOWED)
+            k++;
+        shadowed_extra = transfers[k];
+        for (; k + 1 < f.transfer_count; k++)
+            transfers[k] = transfers[k + 1];
+        f.transfer_count--;
+    }
     /* The contrast policy's transfer renders from a file of its own (same
      * scene); f keeps the checked ones. */
     const uint32_t baked = f.transfer_count;
@@ -642,6 +948,9 @@ int main(int argc, char **argv)
             continue;
         double coeffs[3 * PRT_SH_MAX_ORDER * PRT_SH_MAX_ORDER];
         prt_sh_project_latlong(&env, order, coeffs);
+        /* The shadowed policy's relight output under this map (it comes
+         * before the interreflected ones): what their bounce gathers. */
+        float *shadowed_relight = NULL;
         for (int p = 0; p < PRT_POLICY_COUNT; p++) {
             prt_policy policy = (prt_policy)p;
             if (!prt_file_find(&f, policy))
@@ -706,15 +1015,16 @@ int main(int argc, char **argv)
                  *   s = ||E_S|| / ||E_I||, g = ||G|| / ||E_I||  (1 <= s + g, and
                  *   <= sqrt 2 where E_S and G are non-negative),
                  * so the limit is s limit_v + g limit, s and g from the
-                 * reference (bounce_shares). Premise (2) holds only for hit
-                 * points the camera could see: a vertex whose bounce comes from
-                 * hidden surfaces carries their interpolation error unbounded
-                 * (the default scene's thin plate: its underside gathers from
-                 * the floor beneath it, whose triangles interpolate across the
-                 * plate's contact shadow: +3.3% over its 22 vertices at order 3,
-                 * 2026-12-17): their error goes into e_G, which this check then
-                 * holds to the image limit in the RMS over all the vertices.
-                 * This replaces a fixed +0.5% that came from measurement. */
+                 * reference (bounce_shares). The image check bounds (2) only
+                 * where the camera looks; a vertex whose bounce comes from
+                 * hidden surfaces (the default scene's thin plate: its
+                 * underside gathers from the floor beneath it, whose triangles
+                 * interpolate across the plate's contact shadow: +3.3% over its
+                 * 22 vertices at order 3, 2026-12-17) would carry their error
+                 * unbounded, so hit_point_check measures e_G's interpolation
+                 * part itself at the bounce's own hit points, against the
+                 * same image limit. This replaces a fixed +0.5% that came
+                 * from measurement. */
                 double lv = limit_v;
                 if (prt_policy_interreflects(policy)) {
                     double s_share = 1, g_share = 0;
@@ -725,6 +1035,20 @@ int main(int argc, char **argv)
                     lv = fmax(limit_v, s_share * limit_v + g_share * limit);
                     printf("  interreflected vertex limit: s %.3f x %.4f + g %.3f x %.4f = %.4f\n", s_share,
                            limit_v, g_share, limit, lv);
+                    /* Premise (2) at the bounce's own hit points, seen or
+                     * not (hit_point_check): checked where the vertex limit
+                     * uses it (vertex sampling; a least-squares bake gathers
+                     * from its sample mesh, not from the fitted values
+                     * measured here). Needs the shadowed transfer, baked by
+                     * every-policy cases (not by PRT_TRUTH_POLICY alone). */
+                    const prt_transfer *ts = extra_shadowed ? &shadowed_extra : prt_file_find(&f, PRT_POLICY_SHADOWED);
+                    if (ts && (shadowed_relight || extra_shadowed)) {
+                        ok = hit_point_check(&f.scene, &env, order, ts, shadowed_relight, coeffs, skip, drawn,
+                                             limit, fp.fit == PRT_FIT_VERTEX, &err);
+                        CHECK(ok, "%s", err.message);
+                    } else {
+                        printf("  bounce hit points: not checked (no shadowed transfer in this bake)\n");
+                    }
                 }
                 /* A least-squares fit moves the vertex values off the
                  * vertices' own transfer on purpose (to fit the triangles'
@@ -740,16 +1064,23 @@ int main(int argc, char **argv)
                     CHECK(ok, "%s", err.message);
                 }
             }
+            if (policy == PRT_POLICY_SHADOWED && ok) {
+                free(shadowed_relight);
+                shadowed_relight = vdiff;
+                vdiff = NULL;
+            }
             free(vdiff);
             prt_reference_destroy(&ref);
             prt_image_free(&a);
             prt_image_free(&r);
             prt_image_free(&rv);
         }
+        free(shadowed_relight);
         prt_image_free(&env);
     }
     for (uint32_t i = 0; i < baked; i++)
         prt_transfer_free(&transfers[i]);
+    prt_transfer_free(&shadowed_extra);
     free(buried);
     free(drawn);
     f.transfers = NULL;
