@@ -54,6 +54,10 @@ cases=(
     "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3"
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 3"
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 5" "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
+    # The default scene's CI configuration (default_order5; order 3 likewise)
+    # at full size: both pass every check (2026-12-17, README Accuracy).
+    "256 default:least-squares:adaptive=0.02:depth=2:budget=2 3"
+    "256 default:least-squares:adaptive=0.02:depth=2:budget=2 5 - 2048"
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
     # The glossy teapot subdivided onto its smooth surface (its CI cases'
