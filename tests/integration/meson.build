@@ -40,6 +40,17 @@
 # no SH truncation difference per diffuse bounce, and Minkowski's inequality
 # adds the two parts (derived in test_prt_truth.c, where a measured +0.5%
 # allowance used to be; default@1 order 3, studio: 1.12% against +0.89%).
+# That premise, the bounce's interpolation error within the image limit, is
+# checked at the bounce's own hit points (hit_point_check, issue 20: 256
+# cosine rays from each vertex of the vertex check, the shadowed transfer
+# interpolated at each hit against the reference there, the error of the
+# bounce relative to the bounce, B + 2 sd <= (1%)^2 T), where the camera does
+# not look too. Measured 2026-12-17 (machine shared): teapot@2 order 5 grace
+# +0.22% (<= 0.32%), sphere-plate order 3 <= 0.20%, but default@1 order 3
+# FAILS it: grace +1.20% (<= 1.33%), studio see README (the floor under the
+# thin plate and the knot, interpolated across their contact shadows: hits
+# on the backdrop +1.9% one by one under grace), so its derived
+# interreflected vertex limit is not backed by the method there.
 #
 # Measured 2026-12-17 (machine shared, seeds fixed; image rel RMSE, signed,
 # and its 2 sd upper bound, worst policy; the full per-case table is in

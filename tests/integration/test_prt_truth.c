@@ -504,8 +504,13 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
  * within; a resolution above the limit fails as unresolved. Printed beside
  * it: the same error point by point (each hit its own term, e_H: the
  * interpolation error at the hit points in the bounce's own measure, not
- * averaged over a hemisphere), and split by the hit's material. K = 16 rays
- * of 1024 samples: about the vertex check's cost in shadowed paths. */
+ * averaged over a hemisphere), and split by the hit's material. Why K = 256
+ * rays of M = 256 samples: the noise of D_p is (R + N / M) / K, R the
+ * spread of rho dE over the rays, N / M the reference's at a hit; on the
+ * default scene (order 3, studio) N / 1024 was about 1.6 R, so rays buy more
+ * than samples, and 16 x 1024 or 64 x 256 left the check unresolved
+ * (resolution 2-3%); 256 x 256 resolves it to about 0.2-0.6% for 10-45 s
+ * on the shared 2-core machine (about the vertex check's reference cost). */
 #define HIT_RAYS 256
 #define HIT_SAMPLES 256
 static int hit_env(const char *name, int dflt)
@@ -607,8 +612,10 @@ static void hit_vertex(void *user, int thread, size_t i)
     double sx[3] = {0, 0, 0}, sxx[3] = {0, 0, 0}, sy[3] = {0, 0, 0}, syy[3] = {0, 0, 0};
     uint64_t seed = prt_hash_mix64(0x68697473ull ^ ((uint64_t)vi << 20));
     for (int r = 0; r < j->rays; r++) {
-        /* Stratified in the radius: ray r in [r, r + 1) / K of u1. */
-        double u1 = (r + hit_rand(&seed)) / j->rays, u2 = hit_rand(&seed), rad = sqrt(u1), ph = 2 * M_PI * u2,
+        /* Independent rays (not stratified): the sample variance over them
+         * is then the variance of their mean without bias (over strata it
+         * would overstate it, and B would lose more than the noise). */
+        double u1 = hit_rand(&seed), u2 = hit_rand(&seed), rad = sqrt(u1), ph = 2 * M_PI * u2,
                z = sqrt(fmax(1 - u1, 0)), dir[3];
         for (int k = 0; k < 3; k++)
             dir[k] = rad * cos(ph) * t1[k] + rad * sin(ph) * t2[k] + z * nn[k];
