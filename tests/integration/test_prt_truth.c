@@ -696,7 +696,9 @@ static bool hit_point_check(const prt_scene *sc, const prt_image *env, int order
      * (what transfer_at computes for the back rows). */
     double max_dev = 0, max_val = 0;
     const size_t row = (size_t)ts->channels * ts->order * ts->order;
-    for (long i = 0; ok && ts_relight && i < n; i++)
+    /* (Not when PRT_TRUTH_COMPRESS compressed the diffuse rows: the relight
+     * output is then the compressed form's, the rows the dense ones.) */
+    for (long i = 0; ok && ts_relight && !ts->diffuse_cpca && i < n; i++)
         for (int c = 0; c < 3; c++) {
             double x = transfer_at(ts, ts->diffuse + vs[i] * row, c, coeffs);
             max_dev = fmax(max_dev, fabs(x - ts_relight[4 * (size_t)vs[i] + c]));
