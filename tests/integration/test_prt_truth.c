@@ -46,8 +46,9 @@
  * found inside closed geometry (bake.h, "Buried points") carry the light
  * just outside instead, by design: the shadowed and interreflected checks
  * leave them out (the unshadowed one keeps them: it is baked at the vertex).
- * A third, for the interreflected policies of an every-policy bake, goes to
- * the points their bounce gathers from, seen by the camera or not
+ * A third, for the interreflected policies (with the shadowed transfer
+ * baked beside a policy checked alone), goes to the points their bounce
+ * gathers from, seen by the camera or not
  * (hit_point_check): the shadowed transfer interpolated there against the
  * reference, the premise of the interreflected vertex limit. */
 #include <math.h>
@@ -485,7 +486,9 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
  *                               hit triangle (barycentrics w_k, the back rows
  *                               on a back side): what the bake's bounce takes
  *                               from q (bake_bounce.c), here from the
- *                               renderer's own relight output;
+ *                               renderer's own relight output (or the
+ *                               same dot product on the CPU where the
+ *                               shadowed transfer was baked beside);
  *   E(q)                         the reference's shadowed diffuse integral at
  *                               q (its shading normal and side), HIT_SAMPLES
  *                               samples.
