@@ -6,7 +6,7 @@ PACKAGES="build-essential pkg-config meson ninja-build
   libembree-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev openimageio-tools
   glslang-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglfw3-dev libimgui-dev libx11-dev xvfb xauth clang libclang-rt-14-dev gnuplot-nox python3
-  liblapacke-dev libopenblas-dev libeigen3-dev"
+  libeigen3-dev"
 missing=""
 for p in $PACKAGES; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
