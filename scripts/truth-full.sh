@@ -44,6 +44,10 @@ teapot=models/newell-teapot/teapot.glb bunny=models/stanford-bunny/bunny.glb
 # size model[@L|:fit spec] order [policy alone (PRT_TRUTH_POLICY), or - for all] [SPP] [VAR=VALUE... for the harness]
 cases=(
     "96 default@1 5"
+    # default@1 order 3 meets 1% in its images but fails the bounce premise at
+    # its hidden hit points (hit_point_check, studio +3.25%, 2026-12-17): its
+    # CI cases bake the fitted configuration instead.
+    "96 default@1 3" "96 default@1 3 glossy-interreflected"
     "96 $bunny@1 5"
     "256 $bunny@2 5"
     # The default scene's order-5 claim (every policy, and the knot under

@@ -25,9 +25,16 @@
 # studio S/I +0.83% / +0.83%, <= 0.90% / 0.92%, 2026-12-17), so
 # teapot_order5 bakes that instead of @2: 141 CPU s for the whole case
 # against @2's 175 (back to back, machine shared; README Performance). The least-squares fit is not checked at the vertices
-# (51 checks against @2's 70: its vertices are not its samples). The bunny's and the default scene's fitted
-# bakes trace at least their @1's points (round 0 is @1's point set), so
-# those cases keep @1.
+# (51 checks against @2's 70: its vertices are not its samples). The bunny's fitted
+# bake traces at least its @1's points (round 0 is @1's point set), so that
+# case keeps @1. The default scene at order 3 (default_order3 and
+# default_glossy_order3) bakes its fitted configuration (as default_order5)
+# since 2026-12-17: default@1 fails the bounce premise below (hit_point_check,
+# studio +3.25%, <= 3.56%), so its derived interreflected vertex limit is not
+# backed; the fitted bake meets 1% in every image check at 96 and 256 (README
+# Accuracy) and traces fewer points (84 vs 111 s wall, 2026-12-17), but, as a
+# least-squares fit, gets no vertex check. default@1 stays in
+# scripts/truth-full.sh.
 #
 # Metric (image/compare_noisy.h): relative RMSE over the object against the
 # band-limited truth, the reference's own per-pixel noise taken out
@@ -97,7 +104,7 @@ foreach c : [
     ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
     ['teapot_order5', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03', '5'],
     ['bunny_order3', 'models/stanford-bunny/bunny.glb@1', '3'],
-    ['default_order3', 'default@1', '3'],
+    ['default_order3', 'default:least-squares:adaptive=0.02:depth=2:budget=2', '3'],
   ]
   test('prt_truth_' + c[0], truth_exe,
     args : [c[1], c[2], '1024', '0.01', '0.01', '0.01'] + truth_maps,
@@ -127,7 +134,7 @@ test('prt_truth_default_order5', truth_exe,
 glossy_truth_env = truth_env
 glossy_truth_env.set('PRT_TRUTH_POLICY', 'glossy-interreflected')
 test('prt_truth_default_glossy_order3', truth_exe,
-  args : ['default@1', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
+  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
   env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 test('prt_truth_default_glossy_order5', truth_exe,
   args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
