@@ -30,6 +30,8 @@ typedef struct prt_fit_samples {
     int count;
     uint8_t *buried;
 } prt_fit_samples;
+/* Frees s's mesh, transfers and buried flags and zeroes it. */
+void prt_fit_samples_free(prt_fit_samples *s);
 
 /* Barycentric coordinates (with respect to its coarse triangle) of the
  * corners of local child `local` (0 .. 4^levels - 1) of a coarse triangle. */

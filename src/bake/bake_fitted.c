@@ -75,7 +75,7 @@ static void forward_progress(void *user, const prt_bake_progress *p)
     fp->outer->progress(fp->outer->progress_user, &q);
 }
 
-static void samples_free(prt_fit_samples *s)
+void prt_fit_samples_free(prt_fit_samples *s)
 {
     prt_fit_mesh_free(&s->mesh);
     for (int k = 0; k < s->count; k++)
@@ -317,7 +317,7 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
             ok = false;
             break;
         }
-        samples_free(&prev);
+        prt_fit_samples_free(&prev);
         prt_bake_record_free(&prev_rec);
         fstats->sample_points = sm.mesh.vertex_count;
         uint32_t split = 0;
@@ -351,12 +351,12 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
                  bake_points(round + 1, params, &prog, reuse ? &sm : NULL, reuse ? &rec : NULL, NULL, &d, &sum,
                              &fstats->traced_points, err);
             prt_bake_record_free(&rec);
-            samples_free(&sm);
+            prt_fit_samples_free(&sm);
             if (ok) {
                 fstats->sample_points = d.mesh.vertex_count;
                 ok = prt_fit_dense_assemble(&mesh, &d, &sm, err);
             }
-            samples_free(&d);
+            prt_fit_samples_free(&d);
             if (!ok)
                 break;
         }
@@ -384,8 +384,8 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         memset(&sm, 0, sizeof sm);
         memset(&rec, 0, sizeof rec);
     }
-    samples_free(&sm);
-    samples_free(&prev);
+    prt_fit_samples_free(&sm);
+    prt_fit_samples_free(&prev);
     prt_bake_record_free(&rec);
     prt_bake_record_free(&prev_rec);
     if (!ok) {

@@ -73,15 +73,6 @@ static void level_samples(const prt_scene *mesh, int levels, int order, signal_f
     fill(s, order, f);
 }
 
-static void samples_free(prt_fit_samples *s)
-{
-    prt_fit_mesh_free(&s->mesh);
-    for (int k = 0; k < s->count; k++)
-        prt_transfer_free(&s->t[k]);
-    free(s->buried);
-    memset(s, 0, sizeof *s);
-}
-
 /* The grid [-1, 1]^2 in x, z at y = 0, n x n cells, albedo 0.8. */
 static void grid(prt_scene *s, int n)
 {
@@ -125,74 +116,12 @@ static void check_choice(void)
           got >> 31 ? ", others too" : "", want, g.triangle_count);
     got = chosen(&g, &s1, (float)(1.05 * t_crit), &want) & 0x7fffffffu;
     CHECK(got == 0, "at 1.05 T* none is chosen (%u)", got);
-    samples_free(&s1);
+    prt_fit_samples_free(&s1);
     level_samples(&g, 1, 1, linear, &s1);
     got = chosen(&g, &s1, 1e-6f, &want) & 0x7fffffffu;
     CHECK(got == 0, "a linear signal chooses no triangle, even at threshold 1e-6 (%u)", got);
-    samples_free(&s1);
+    prt_fit_samples_free(&s1);
     tm_free(&g);
-}
-
-static double tri_area3(const float *p, const uint32_t *c)
-{
-    double e1[3], e2[3];
-    for (int k = 0; k < 3; k++) {
-        e1[k] = (double)p[3 * c[1] + k] - p[3 * c[0] + k];
-        e2[k] = (double)p[3 * c[2] + k] - p[3 * c[0] + k];
-    }
-    double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2], z = e1[0] * e2[1] - e1[1] * e2[0];
-    return 0.5 * sqrt(x * x + y * y + z * z);
-}
-
-static double total_area(const prt_scene *s)
-{
-    double a = 0;
-    for (uint32_t t = 0; t < s->triangle_count; t++)
-        a += tri_area3(s->positions, &s->indices[3 * t]);
-    return a;
-}
-
-typedef struct pos_edge {
-    float a[3], b[3];
-} pos_edge;
-
-static int cmp_pos_edge(const void *x, const void *y)
-{
-    return memcmp(x, y, sizeof(pos_edge));
-}
-
-/* Edges (position pairs) of non-degenerate triangles not shared by exactly two. */
-static long unshared_edges(const prt_scene *s)
-{
-    pos_edge *e = calloc(3 * (size_t)s->triangle_count + 1, sizeof *e);
-    size_t n = 0;
-    for (uint32_t t = 0; t < s->triangle_count; t++) {
-        const uint32_t *c = &s->indices[3 * t];
-        if (!(tri_area3(s->positions, c) > 1e-12))
-            continue;
-        for (int k = 0; k < 3; k++) {
-            const float *p = &s->positions[3 * c[k]], *q = &s->positions[3 * c[(k + 1) % 3]];
-            bool swap = memcmp(p, q, 12) > 0;
-            memcpy(e[n].a, swap ? q : p, 12);
-            memcpy(e[n].b, swap ? p : q, 12);
-            for (int j = 0; j < 3; j++) {
-                e[n].a[j] += 0.0f;
-                e[n].b[j] += 0.0f;
-            }
-            n++;
-        }
-    }
-    qsort(e, n, sizeof *e, cmp_pos_edge);
-    long bad = 0;
-    for (size_t i = 0; i < n;) {
-        size_t j = i;
-        while (j < n && cmp_pos_edge(&e[i], &e[j]) == 0)
-            j++;
-        bad += j - i != 2;
-        i = j;
-    }
-    free(e);
-    return bad;
 }
 
 static void check_dense_mesh(void)
@@ -234,8 +163,8 @@ static void check_dense_mesh(void)
         free(from);
     }
     prt_fit_mesh_free(&d);
-    samples_free(&s1);
-    samples_free(&s2);
+    prt_fit_samples_free(&s1);
+    prt_fit_samples_free(&s2);
     tm_free(&box);
 }
 
@@ -255,8 +184,8 @@ static bool assembled(const prt_scene *mesh, int order, signal_fn f, float thres
         ok = prt_fit_dense_assemble(mesh, &d, out, &err);
         CHECK(ok, "assemble: %s", ok ? "" : err.message);
     }
-    samples_free(&s1);
-    samples_free(&d);
+    prt_fit_samples_free(&s1);
+    prt_fit_samples_free(&d);
     return ok;
 }
 
@@ -301,7 +230,7 @@ static void check_assembly(void)
             CHECK(w2 < 1e-4, "the fit reproduces the linear signal (worst %.3g)", w2);
             prt_transfer_free(&t);
         }
-        samples_free(&a);
+        prt_fit_samples_free(&a);
     }
     /* Nothing chosen: the level-1 fit (same integral; left: the CG
      * tolerance as above). */
@@ -318,9 +247,9 @@ static void check_assembly(void)
             prt_transfer_free(&t2);
         }
         prt_transfer_free(&t1);
-        samples_free(&a);
+        prt_fit_samples_free(&a);
     }
-    samples_free(&s1);
+    prt_fit_samples_free(&s1);
     /* Everything chosen (wavy varies everywhere): the level-2 samples. */
     prt_fit_samples s2;
     level_samples(&g, 2, order, wavy, &s2);
@@ -329,9 +258,9 @@ static void check_assembly(void)
         CHECK(a.mesh.vertex_count == s2.mesh.vertex_count &&
                   memcmp(a.t[0].diffuse, s2.t[0].diffuse, sizeof(float) * n2 * s2.mesh.vertex_count) == 0,
               "everything chosen: the level-2 samples bit for bit");
-        samples_free(&a);
+        prt_fit_samples_free(&a);
     }
-    samples_free(&s2);
+    prt_fit_samples_free(&s2);
     tm_free(&g);
 }
 

@@ -5,6 +5,7 @@
 #define PRT_TESTS_BAKE_TEST_MESHES_H
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -231,6 +232,72 @@ static inline void tm_scale_scene(prt_scene *s, double scale, const double off[3
             for (int k = 0; k < 3; k++)
                 s->positions[3 * i + k] = (float)((double)s->positions[3 * i + k] - off[k]);
     tm_bounds(s);
+}
+
+static inline double tri_area3(const float *p, const uint32_t *c)
+{
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = (double)p[3 * c[1] + k] - p[3 * c[0] + k];
+        e2[k] = (double)p[3 * c[2] + k] - p[3 * c[0] + k];
+    }
+    double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2], z = e1[0] * e2[1] - e1[1] * e2[0];
+    return 0.5 * sqrt(x * x + y * y + z * z);
+}
+
+/* Closedness and area of a mesh, for the tests of refinement and dense
+ * samples: an edge is a pair of positions (-0 = +0). */
+typedef struct pos_edge {
+    float a[3], b[3];
+} pos_edge;
+
+static inline int cmp_pos_edge(const void *x, const void *y)
+{
+    return memcmp(x, y, sizeof(pos_edge));
+}
+
+/* Every edge of a non-degenerate triangle, as a pair of positions, is
+ * shared by exactly two such triangles. Returns the edges used once or
+ * more than twice. */
+static inline long unshared_edges(const prt_scene *s)
+{
+    pos_edge *e = calloc(3 * (size_t)s->triangle_count + 1, sizeof *e);
+    size_t n = 0;
+    for (uint32_t t = 0; t < s->triangle_count; t++) {
+        const uint32_t *c = &s->indices[3 * t];
+        if (!(tri_area3(s->positions, c) > 1e-12))
+            continue;
+        for (int k = 0; k < 3; k++) {
+            const float *p = &s->positions[3 * c[k]], *q = &s->positions[3 * c[(k + 1) % 3]];
+            bool swap = memcmp(p, q, 12) > 0;
+            memcpy(e[n].a, swap ? q : p, 12);
+            memcpy(e[n].b, swap ? p : q, 12);
+            for (int j = 0; j < 3; j++) { /* -0 = +0 for memcmp */
+                e[n].a[j] += 0.0f;
+                e[n].b[j] += 0.0f;
+            }
+            n++;
+        }
+    }
+    qsort(e, n, sizeof *e, cmp_pos_edge);
+    long bad = 0;
+    for (size_t i = 0; i < n;) {
+        size_t j = i;
+        while (j < n && cmp_pos_edge(&e[i], &e[j]) == 0)
+            j++;
+        bad += j - i != 2;
+        i = j;
+    }
+    free(e);
+    return bad;
+}
+
+static inline double total_area(const prt_scene *s)
+{
+    double a = 0;
+    for (uint32_t t = 0; t < s->triangle_count; t++)
+        a += tri_area3(s->positions, &s->indices[3 * t]);
+    return a;
 }
 
 #endif
