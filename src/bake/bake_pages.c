@@ -25,13 +25,10 @@
 void prt_bake_populate(void *p, size_t bytes)
 {
 #if defined(__linux__) && defined(MADV_POPULATE_WRITE)
-    static size_t page;
-    if (!page) {
-        long ps = sysconf(_SC_PAGESIZE);
-        page = ps > 0 ? (size_t)ps : 4096;
-    }
     if (!p || !bytes)
         return;
+    const long ps = sysconf(_SC_PAGESIZE); /* per call: a cached static would be shared by the threads */
+    const size_t page = ps > 0 ? (size_t)ps : 4096;
     const uintptr_t begin = (uintptr_t)p & ~(uintptr_t)(page - 1);
     const uintptr_t end = ((uintptr_t)p + bytes + page - 1) & ~(uintptr_t)(page - 1);
     (void)madvise((void *)begin, end - begin, MADV_POPULATE_WRITE);
