@@ -22,6 +22,7 @@
 #include "bake/bake_fit_internal.h"
 #include "test.h"
 #include "test_meshes.h"
+#include "sphere_over_box.h"
 
 typedef double (*signal_fn)(int entry, const float *p);
 
@@ -264,57 +265,6 @@ static void check_assembly(void)
     tm_free(&g);
 }
 
-/* Sphere (radius 1, centre height 2) over a box whose top is y = 0. */
-static void sphere_over_box(prt_scene *s)
-{
-    tm_begin(s, 2);
-    tm_material(s, 0, 0.8f, 0, 0);
-    tm_material(s, 1, 0.3f, 0, 0);
-    double bc[3] = {0, -5, 0}, c[3] = {0, 2, 0};
-    tm_box(s, bc, 5, 0, 8, 0);
-    tm_sphere(s, c, 1, 0, 12, 24, 0, 1);
-    for (size_t k = 0; k < 3 * (size_t)s->vertex_count; k++)
-        if (fabsf(s->positions[k]) < 1e-6f)
-            s->positions[k] = 0;
-    tm_bounds(s);
-}
-
-/* RMS of the interpolated shadowed exit radiance on the box top (as
- * test_bake_fit.c's plane_rms: a (1 - r^2 h / D^3), a = 0.8, r = 1, h = 2). */
-static double plane_rms(const prt_scene *s, const prt_transfer *t)
-{
-    const int n2 = t->order * t->order;
-    double sum = 0;
-    int n = 0;
-    for (int i = 0; i <= 40; i++)
-        for (int j = 0; j <= 40; j++) {
-            double x = -4 + 0.2 * i + 0.0123, z = -4 + 0.2 * j + 0.0071;
-            for (uint32_t f = 0; f < s->triangle_count; f++) {
-                const uint32_t *c = &s->indices[3 * f];
-                const float *p0 = &s->positions[3 * c[0]], *p1 = &s->positions[3 * c[1]], *p2 = &s->positions[3 * c[2]];
-                if (p0[1] != 0 || p1[1] != 0 || p2[1] != 0 || s->vertex_material[c[0]] != 0)
-                    continue;
-                double d = (p1[0] - p0[0]) * (p2[2] - p0[2]) - (p2[0] - p0[0]) * (p1[2] - p0[2]);
-                if (d == 0)
-                    continue;
-                double u = ((x - p0[0]) * (p2[2] - p0[2]) - (p2[0] - p0[0]) * (z - p0[2])) / d;
-                double v = ((p1[0] - p0[0]) * (z - p0[2]) - (x - p0[0]) * (p1[2] - p0[2])) / d;
-                if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9)
-                    continue;
-                double w[3] = {1 - u - v, u, v}, e = 0;
-                for (int k = 0; k < 3; k++)
-                    e += w[k] * t->diffuse[(size_t)c[k] * n2];
-                double D2 = x * x + 4 + z * z, want = 0.8 * (1 - 2 / (D2 * sqrt(D2)));
-                e *= 0.8 * 2 * sqrt(M_PI);
-                sum += (e - want) * (e - want);
-                n++;
-                break;
-            }
-        }
-    CHECK(n == 41 * 41, "every grid point on the plane (%d)", n);
-    return sqrt(sum / (n ? n : 1));
-}
-
 static void check_bake(void)
 {
     enum { CASES = 4 };
@@ -333,7 +283,7 @@ static void check_bake(void)
     prt_error err;
     for (int k = 0; k < CASES; k++) {
         prt_scene s;
-        sphere_over_box(&s);
+        sphere_over_box(&s, 8);
         prt_transfer t;
         prt_bake_fit_stats fs = {0};
         bool ok = prt_bake_fitted(&s, &bp, &fits[k], &t, NULL, &fs, &err);
@@ -350,7 +300,7 @@ static void check_bake(void)
             CHECK(fs.dense_triangles > 0 && fs.dense_triangles < s.triangle_count / 2,
                   "level 2 in some triangles, not most (%u of %u)", fs.dense_triangles, s.triangle_count);
             prt_scene s1;
-            sphere_over_box(&s1);
+            sphere_over_box(&s1, 8);
             prt_bake_params b1 = bp;
             b1.threads = 1;
             prt_transfer t1;
@@ -371,7 +321,7 @@ static void check_bake(void)
     CHECK(rms[3] < rms[0], "never worse than vertex sampling (%.5f vs %.5f)", rms[3], rms[0]);
     /* A sample threshold wants 2 levels. */
     prt_scene s;
-    sphere_over_box(&s);
+    sphere_over_box(&s, 8);
     prt_bake_fit_params bad = {.fit = PRT_FIT_LEAST_SQUARES, .sample_threshold = 0.01f, .sample_levels = 3};
     prt_transfer t;
     CHECK(!prt_bake_fitted(&s, &bp, &bad, &t, NULL, NULL, &err), "3 levels with a sample threshold refused");
