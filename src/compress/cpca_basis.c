@@ -40,6 +40,7 @@
 #include "compress/cpca_eigen.h"
 #include "compress/cpca_gemm.h"
 #include "compress/cpca_kernels.h"
+#include "compress/cpca_work.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -86,17 +87,16 @@ static bool orthonormalise(double *v, const float *done, uint32_t k, uint32_t di
 /* The top `want` eigenpairs of the symmetric n x n matrix a (row major, upper
  * triangle used): values descending into w, vectors as columns of z
  * (n x want). */
-static bool top_eigen(const double *a, uint32_t n, uint32_t want, double *w, double *z)
+static bool top_eigen(const double *a, uint32_t n, uint32_t want, double *w, double *z, prt_cpca_work *work)
 {
-    double *values = malloc(sizeof(double) * n), *vectors = malloc(sizeof(double) * (size_t)n * n);
+    double *values = prt_cpca_work_take(work, sizeof(double) * n);
+    double *vectors = prt_cpca_work_take(work, sizeof(double) * (size_t)n * n);
     bool ok = values && vectors && prt_cpca_symmetric_eigen(a, n, values, vectors);
     for (uint32_t j = 0; ok && j < want; j++) { /* ascending from the solver: the last want, reversed */
         w[j] = values[n - 1 - j];
         for (uint32_t r = 0; r < n; r++)
             z[(size_t)r * want + j] = vectors[(size_t)r * n + (n - 1 - j)];
     }
-    free(values);
-    free(vectors);
     return ok;
 }
 
@@ -104,19 +104,21 @@ static bool top_eigen(const double *a, uint32_t n, uint32_t want, double *w, dou
  * of the Gram (m x m) and scatter (dim x dim) matrices of the centred items
  * xc (m x dim): values descending into w, directions as rows of dirs
  * (want x dim, unit length). */
-static bool direct_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t want, double *w, double *dirs)
+static bool direct_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t want, double *w, double *dirs,
+                         prt_cpca_work *work)
 {
     bool gram = m <= dim;
     uint32_t n = gram ? m : dim;
-    double *a = malloc(sizeof(double) * (size_t)n * n), *z = malloc(sizeof(double) * (size_t)n * want);
+    double *a = prt_cpca_work_take(work, sizeof(double) * (size_t)n * n);
+    double *z = prt_cpca_work_take(work, sizeof(double) * (size_t)n * want);
     bool ok = a && z;
     if (ok) {
         /* Gram: Xc Xc^T (m x m); scatter: Xc^T Xc (dim x dim); upper triangles. */
-        if (gram)
-            prt_cpca_gemm_nt_d(m, m, dim, xc, dim, xc, dim, a, n);
+        if (gram) /* (the eigensolver reads the upper triangle) */
+            prt_cpca_gemm_nt_upper_d(m, dim, xc, dim, a, n);
         else
             prt_cpca_gemm_tn_d(m, dim, dim, xc, dim, 1, xc, dim, a, n);
-        ok = top_eigen(a, n, want, w, z);
+        ok = top_eigen(a, n, want, w, z, work);
     }
     for (uint32_t j = 0; ok && j < want; j++) {
         double *v = dirs + (size_t)j * dim;
@@ -129,8 +131,6 @@ static bool direct_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
             for (uint32_t e = 0; e < dim; e++)
                 v[e] = z[(size_t)e * want + j];
     }
-    free(a);
-    free(z);
     return ok;
 }
 
@@ -205,14 +205,18 @@ static bool ritz_pairs(double *T, uint32_t q, double *theta, double *Z)
  * >= b (the next call's warm start). False when it did not converge (or out
  * of memory). */
 static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t want, uint32_t b, float *start,
-                         uint32_t start_rows, double *w, double *dirs)
+                         uint32_t start_rows, double *w, double *dirs, prt_cpca_work *work)
 {
     uint32_t q2 = 2 * b;
-    double *Q = malloc(sizeof(double) * (size_t)q2 * dim), *CQ = malloc(sizeof(double) * (size_t)q2 * dim);
-    double *V = malloc(sizeof(double) * (size_t)b * dim), *CV = malloc(sizeof(double) * (size_t)b * dim);
-    double *tmp = malloc(sizeof(double) * (size_t)m * q2), *T = malloc(sizeof(double) * (size_t)q2 * q2);
-    double *Z = malloc(sizeof(double) * (size_t)q2 * q2), *theta = malloc(sizeof(double) * q2);
-    double *Zt = malloc(sizeof(double) * (size_t)b * q2);
+    double *Q = prt_cpca_work_take(work, sizeof(double) * (size_t)q2 * dim);
+    double *CQ = prt_cpca_work_take(work, sizeof(double) * (size_t)q2 * dim);
+    double *V = prt_cpca_work_take(work, sizeof(double) * (size_t)b * dim);
+    double *CV = prt_cpca_work_take(work, sizeof(double) * (size_t)b * dim);
+    double *tmp = prt_cpca_work_take(work, sizeof(double) * (size_t)m * q2);
+    double *T = prt_cpca_work_take(work, sizeof(double) * (size_t)q2 * q2);
+    double *Z = prt_cpca_work_take(work, sizeof(double) * (size_t)q2 * q2);
+    double *theta = prt_cpca_work_take(work, sizeof(double) * q2);
+    double *Zt = prt_cpca_work_take(work, sizeof(double) * (size_t)b * q2);
     bool ok = Q && CQ && V && CV && tmp && T && Z && theta && Zt, converged = false;
     uint32_t q = 0, known = 0; /* rows of Q; of them, the first `known` have CQ */
     if (ok) {
@@ -275,15 +279,6 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
         known = nb;
         q = orthonormalise_rows(Q, nb, 2 * nb, dim);
     }
-    free(Q);
-    free(CQ);
-    free(V);
-    free(CV);
-    free(tmp);
-    free(T);
-    free(Z);
-    free(theta);
-    free(Zt);
     return ok && converged;
 }
 
@@ -301,7 +296,7 @@ static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
         prt_cpca_divide(Q + (size_t)j * dim, n, dim);
     }
     for (int pass = 0; pass < 2; pass++) {
-        prt_cpca_gemm_nt_d(q, q, dim, Q, dim, Q, dim, G, q);
+        prt_cpca_gemm_nt_upper_d(q, dim, Q, dim, G, q); /* the factorisation reads the upper triangle */
         for (uint32_t j = 0; j < q; j++) { /* G <- U, upper (rows i < j of U done) */
             double d = G[(size_t)j * q + j];
             for (uint32_t i = 0; i < j; i++)
@@ -336,13 +331,17 @@ static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
  * by the last call; fixed pseudo-random rows when cold); block gets the
  * advanced V. */
 static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want, uint32_t b, float *block,
-                       bool cold, int products, double *w, double *dirs)
+                       bool cold, int products, double *w, double *dirs, prt_cpca_work *work)
 {
     size_t bd = (size_t)b * dim;
-    float *V = malloc(sizeof(float) * bd), *Y = malloc(sizeof(float) * bd), *tmp = malloc(sizeof(float) * (size_t)m * b);
-    double *Vd = malloc(sizeof(double) * bd), *Yd = malloc(sizeof(double) * bd), *Q = malloc(sizeof(double) * bd);
-    double *T = malloc(sizeof(double) * (size_t)b * b), *Z = malloc(sizeof(double) * (size_t)b * b);
-    double *Zt = malloc(sizeof(double) * (size_t)b * b), *theta = malloc(sizeof(double) * b);
+    float *V = prt_cpca_work_take(work, sizeof(float) * bd), *Y = prt_cpca_work_take(work, sizeof(float) * bd);
+    float *tmp = prt_cpca_work_take(work, sizeof(float) * (size_t)m * b);
+    double *Vd = prt_cpca_work_take(work, sizeof(double) * bd), *Yd = prt_cpca_work_take(work, sizeof(double) * bd);
+    double *Q = prt_cpca_work_take(work, sizeof(double) * bd);
+    double *T = prt_cpca_work_take(work, sizeof(double) * (size_t)b * b);
+    double *Z = prt_cpca_work_take(work, sizeof(double) * (size_t)b * b);
+    double *Zt = prt_cpca_work_take(work, sizeof(double) * (size_t)b * b);
+    double *theta = prt_cpca_work_take(work, sizeof(double) * b);
     bool ok = V && Y && tmp && Vd && Yd && Q && T && Z && Zt && theta;
     if (ok && cold) {
         for (uint32_t j = 0; j < b; j++)
@@ -386,45 +385,30 @@ static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want,
     }
     if (ok)
         memcpy(block, V, sizeof(float) * bd);
-    free(V);
-    free(Y);
-    free(tmp);
-    free(Vd);
-    free(Yd);
-    free(Q);
-    free(T);
-    free(Z);
-    free(Zt);
-    free(theta);
     return ok;
 }
 
+/* Everything from work, which it resets first. */
 static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca, float *mean,
-                          float *basis, float *block, bool step, bool direct)
+                          float *basis, float *block, bool step, bool direct, prt_cpca_work *work)
 {
+    prt_cpca_work_reset(work);
     /* Warm start: the block of the previous call, or the previous basis. */
     uint32_t start_rows = block ? prt_cpca_block_rows(pca) : pca;
-    float *start = block ? block : malloc(sizeof(float) * pca * (size_t)dim + 1);
-    if (!start)
+    float *start = block ? block : prt_cpca_work_take(work, sizeof(float) * pca * (size_t)dim);
+    double *acc = prt_cpca_work_take(work, sizeof(double) * dim);
+    if (!start || !acc)
         return false;
     if (!block)
         memcpy(start, basis, sizeof(float) * pca * (size_t)dim);
     memset(basis, 0, sizeof(float) * pca * (size_t)dim);
-    double *acc = calloc(dim, sizeof *acc);
-    if (!acc) {
-        free(start);
-        return false;
-    }
+    memset(acc, 0, sizeof(double) * dim);
     for (uint32_t a = 0; a < m; a++)
         prt_cpca_accumulate(acc, X + (size_t)idx[a] * dim, dim);
     for (uint32_t e = 0; e < dim; e++)
         mean[e] = m ? (float)(acc[e] / m) : 0.0f;
-    free(acc);
-    if (pca == 0 || m < 2) {
-        if (!block)
-            free(start);
+    if (pca == 0 || m < 2)
         return true;
-    }
 
     uint32_t n = m <= dim ? m : dim, want = pca < n ? pca : n;
     uint32_t b = prt_cpca_block_rows(want) < n ? prt_cpca_block_rows(want) : n;
@@ -443,9 +427,10 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
         direct = true;
     /* A step from a block: float centred items; otherwise double. */
     bool stepping = step && block && !direct;
-    double *xc = stepping ? NULL : malloc(sizeof(double) * (size_t)m * dim); /* centred items, [a][e] */
-    float *xcf = stepping ? malloc(sizeof(float) * (size_t)m * dim) : NULL;
-    double *w = malloc(sizeof(double) * want), *dirs = malloc(sizeof(double) * (size_t)want * dim);
+    double *xc = stepping ? NULL : prt_cpca_work_take(work, sizeof(double) * (size_t)m * dim); /* centred, [a][e] */
+    float *xcf = stepping ? prt_cpca_work_take(work, sizeof(float) * (size_t)m * dim) : NULL;
+    double *w = prt_cpca_work_take(work, sizeof(double) * want);
+    double *dirs = prt_cpca_work_take(work, sizeof(double) * (size_t)want * dim);
     bool ok = (xc || xcf) && w && dirs;
     if (ok) {
         double trace = 0;
@@ -456,9 +441,9 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
         if (!(trace > 0))
             want = 0;
         else if (stepping) {
-            ok = step_pairs(xcf, m, dim, want, b, start, cold, cold ? COLD_PRODUCTS : 1, w, dirs);
-        } else if (direct || !krylov_pairs(xc, m, dim, want, b, start, start_rows, w, dirs))
-            ok = direct_pairs(xc, m, dim, want, w, dirs);
+            ok = step_pairs(xcf, m, dim, want, b, start, cold, cold ? COLD_PRODUCTS : 1, w, dirs, work);
+        } else if (direct || !krylov_pairs(xc, m, dim, want, b, start, start_rows, w, dirs, work))
+            ok = direct_pairs(xc, m, dim, want, w, dirs, work);
         uint32_t kept = 0;
         for (uint32_t j = 0; ok && j < want; j++) {
             /* Directions of no variance (rounding noise) stay zero. */
@@ -472,12 +457,6 @@ static bool cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uin
             kept++;
         }
     }
-    if (!block)
-        free(start);
-    free(xc);
-    free(xcf);
-    free(w);
-    free(dirs);
     return ok;
 }
 
@@ -487,13 +466,19 @@ uint32_t prt_cpca_block_rows(uint32_t pca)
 }
 
 bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
-                            float *mean, float *basis, float *block, bool step)
+                            float *mean, float *basis, float *block, bool step, prt_cpca_work *work)
 {
-    return cluster_basis(X, dim, idx, m, pca, mean, basis, block, step, false);
+    prt_cpca_work own = {0};
+    bool ok = cluster_basis(X, dim, idx, m, pca, mean, basis, block, step, false, work ? work : &own);
+    prt_cpca_work_free(&own);
+    return ok;
 }
 
 bool prt_cpca_cluster_basis_direct(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
                                    float *mean, float *basis)
 {
-    return cluster_basis(X, dim, idx, m, pca, mean, basis, NULL, false, true);
+    prt_cpca_work own = {0};
+    bool ok = cluster_basis(X, dim, idx, m, pca, mean, basis, NULL, false, true, &own);
+    prt_cpca_work_free(&own);
+    return ok;
 }

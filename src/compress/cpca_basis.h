@@ -5,6 +5,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "compress/cpca_work.h"
+
 /* The cluster of items idx[0 .. m-1] (rows of X, dim floats each, ascending
  * so that sums run in item order): mean (dim floats) and basis (P rows of
  * dim floats, orthonormal, largest variance first; rows beyond the
@@ -15,10 +17,11 @@
  * (and a block), one subspace-iteration product in float (cpca_basis.c): the
  * Ritz vectors of the block's span for these members, not the converged
  * basis, and the block advanced by one power step; the CPCA iteration's
- * intermediate bases, which only have to lower its residual.
- * False when out of memory or the eigensolver fails. */
+ * intermediate bases, which only have to lower its residual. Scratch memory
+ * from work (reset first; NULL: allocated and freed here), the same result
+ * either way. False when out of memory or the eigensolver fails. */
 bool prt_cpca_cluster_basis(const float *X, uint32_t dim, const uint32_t *idx, uint32_t m, uint32_t pca,
-                            float *mean, float *basis, float *block, bool step);
+                            float *mean, float *basis, float *block, bool step, prt_cpca_work *work);
 /* Rows of the iterative solver's block for P wanted directions. */
 uint32_t prt_cpca_block_rows(uint32_t pca);
 /* The same by the direct solver alone (Eigen on the Gram or scatter

@@ -40,6 +40,7 @@
 #include "compress/cpca_eigen.h"
 #include "compress/cpca_gemm.h"
 #include "compress/cpca_kernels.h"
+#include "compress/cpca_work.h"
 #include "core/parallel.h"
 #include "core/timer.h"
 #include "prtfile/half.h"
@@ -62,6 +63,7 @@ typedef struct fit {
     unsigned char *stepped; /* K: the basis is a step, not converged */
     bool step;              /* this update takes steps */
     float *block;           /* K blocks of prt_cpca_block_rows(P) x dim: each cluster's warm start */
+    prt_cpca_work *work;    /* per thread: the cluster bases' and drifts' scratch */
     float *scratch;         /* per thread: ASSIGN_BLOCK x K (P + 1) products */
     size_t scratch_stride;
     double *resid;          /* n: residual at next */
@@ -286,7 +288,7 @@ static void update_fn(void *user, int thread, size_t item)
     float *b = cluster_block(f, k);
     float *block = f->block + (size_t)k * prt_cpca_block_rows(f->P) * f->dim;
     if (!prt_cpca_cluster_basis(f->X, f->dim, f->members + f->start[k], f->count[k], f->P, b, b + f->dim, block,
-                                f->step))
+                                f->step, f->work + thread))
         f->failed = true;
     f->stepped[k] = f->step;
     cluster_dots(f, k);
@@ -429,9 +431,12 @@ static void drift_fn(void *user, int thread, size_t item)
             f->tilt[k] = 0;
         return;
     }
-    double *r = malloc(sizeof(double) * rank_old * (size_t)dim);
-    double *G = malloc(sizeof(double) * rank_old * rank_old), *ev = malloc(sizeof(double) * rank_old);
-    double *vec = malloc(sizeof(double) * rank_old * rank_old);
+    prt_cpca_work *work = f->work + thread;
+    prt_cpca_work_reset(work);
+    double *r = prt_cpca_work_take(work, sizeof(double) * rank_old * (size_t)dim);
+    double *G = prt_cpca_work_take(work, sizeof(double) * rank_old * rank_old);
+    double *ev = prt_cpca_work_take(work, sizeof(double) * rank_old);
+    double *vec = prt_cpca_work_take(work, sizeof(double) * rank_old * rank_old);
     if (r && G && ev && vec) {
         for (uint32_t p = 0; p < rank_old; p++) {
             const float *b = old + (size_t)(p + 1) * dim;
@@ -447,10 +452,6 @@ static void drift_fn(void *user, int thread, size_t item)
         if (prt_cpca_symmetric_eigen(G, rank_old, ev, vec))
             f->tilt[k] = fmin(1.0, sqrt(fmax(ev[rank_old - 1], 0)) + 1e-6); /* + the float rows' rounding */
     }
-    free(vec);
-    free(r);
-    free(G);
-    free(ev);
 }
 
 static void assign_progress(void *user, size_t done)
@@ -542,6 +543,7 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
     f.changed = malloc(clusters);
     f.stepped = calloc(clusters, 1);
     f.block = calloc((size_t)clusters * prt_cpca_block_rows(pca) * dim + 1, sizeof(float));
+    f.work = calloc((size_t)threads, sizeof *f.work);
     if (f.changed)
         memset(f.changed, 1, clusters);
     f.scratch_stride = (size_t)ASSIGN_BLOCK * clusters * (pca + 1);
@@ -560,7 +562,7 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
      * float dot product of dim terms, four times over */
     f.rounding = 4 * sqrt((double)dim) * 0x1p-24;
     bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
-              f.dist && f.scratch && f.changed && f.block && f.stepped && f.center_item && f.center_dist && f.centers && f.center2 &&
+              f.dist && f.scratch && f.changed && f.block && f.work && f.stepped && f.center_item && f.center_dist && f.centers && f.center2 &&
               f.prev && f.shift && f.tilt && f.flags && f.chunk_start && f.rows && (f.lower != NULL) == (f.upper != NULL);
     double last_total = INFINITY;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
@@ -646,6 +648,9 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
     free(f.scratch);
     free(f.changed);
     free(f.block);
+    for (int t = 0; f.work && t < threads; t++)
+        prt_cpca_work_free(f.work + t);
+    free(f.work);
     free(f.stepped);
     free(f.prev);
     free(f.shift);

@@ -21,6 +21,12 @@ void prt_cpca_gemm_nt_f(uint32_t m, uint32_t n, uint32_t k, const float *A, size
 void prt_cpca_gemm_nt_d(uint32_t m, uint32_t n, uint32_t k, const double *A, size_t lda, const double *B,
                         size_t ldb, double *C, size_t ldc);
 
+/* The upper triangle (j >= i) of A A^T (m x m, rows of length k), the same
+ * values as prt_cpca_gemm_nt_* gives there (x y = y x, summed alike); some
+ * entries below the diagonal are written, the others left as they were. */
+void prt_cpca_gemm_nt_upper_f(uint32_t m, uint32_t k, const float *A, size_t lda, float *C, size_t ldc);
+void prt_cpca_gemm_nt_upper_d(uint32_t m, uint32_t k, const double *A, size_t lda, double *C, size_t ldc);
+
 /* C[j][e] = sum_r a(r, j) B[r][e] summed over r = 0 .. rows-1 in order, for
  * j < n, e < k; a(r, j) = A[r * a_row + j * a_col]: A^T B with
  * (a_row, a_col) = (lda, 1), A B with (1, lda). */

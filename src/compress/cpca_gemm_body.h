@@ -9,6 +9,7 @@
 #define NT_TILE CAT(nt_tile_, S)
 #define TN_TILE CAT(tn_tile_, S)
 #define NT CAT(prt_cpca_gemm_nt_, S)
+#define NT_UPPER CAT(prt_cpca_gemm_nt_upper_, S)
 #define TN CAT(prt_cpca_gemm_tn_, S)
 
 INLINE void LOAD(const T *p, uint32_t count, V *v)
@@ -85,6 +86,18 @@ CLONES void NT(uint32_t m, uint32_t n, uint32_t k, const T *A, size_t lda, const
         for (uint32_t j = 0; j < n; j += 3) {
             int nr = n - j < 3 ? (int)(n - j) : 3;
             const T *b0 = B + j * ldb, *b1 = nr > 1 ? b0 + ldb : b0, *b2 = nr > 2 ? b0 + 2 * ldb : b0;
+            NT_TILE(mr, nr, k, a0, a1, a2, b0, b1, b2, C + i * ldc + j, ldc);
+        }
+    }
+}
+CLONES void NT_UPPER(uint32_t m, uint32_t k, const T *A, size_t lda, T *C, size_t ldc)
+{
+    for (uint32_t i = 0; i < m; i += 3) {
+        int mr = m - i < 3 ? (int)(m - i) : 3;
+        const T *a0 = A + i * lda, *a1 = mr > 1 ? a0 + lda : a0, *a2 = mr > 2 ? a0 + 2 * lda : a0;
+        for (uint32_t j = i; j < m; j += 3) { /* the tiles on and above the diagonal */
+            int nr = m - j < 3 ? (int)(m - j) : 3;
+            const T *b0 = A + j * lda, *b1 = nr > 1 ? b0 + lda : b0, *b2 = nr > 2 ? b0 + 2 * lda : b0;
             NT_TILE(mr, nr, k, a0, a1, a2, b0, b1, b2, C + i * ldc + j, ldc);
         }
     }
@@ -171,6 +184,7 @@ CLONES void TN(uint32_t rows, uint32_t n, uint32_t k, const T *A, size_t a_row,
 #undef NT_TILE
 #undef TN_TILE
 #undef NT
+#undef NT_UPPER
 #undef TN
 #undef CAT
 #undef CAT2

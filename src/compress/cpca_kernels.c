@@ -1,172 +1,229 @@
 /* Fixed-order inner products (cpca_kernels.h). The eight partial sums are
- * the lanes of a GCC vector (vector extensions are lane-wise IEEE
- * operations, lowered to whatever the target has: AVX-512, AVX2 pairs,
- * SSE2 quads or scalar code), so the sums are the same on every ISA and
- * several times faster than a scalar loop the compiler may not reorder. */
+ * lanes 0-3 and 4-7 of two GCC vectors of four doubles (vector extensions
+ * are lane-wise IEEE operations, lowered to whatever the target has: AVX2
+ * registers, SSE2 pairs or scalar code), so the sums are the same on every
+ * ISA and several times faster than a scalar loop the compiler may not
+ * reorder. The 32-byte halves are the widest vectors AVX2 holds in a
+ * register (one 64-byte vector went through the stack on every step), and
+ * the AVX2 clones (GCC function multi-versioning, picked at load time)
+ * round exactly as the baseline build. */
 #include "compress/cpca_kernels.h"
 
 #include <string.h>
 
-typedef double v8d __attribute__((vector_size(64)));
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(PRT_NO_SIMD_CLONES)
+#define CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CLONES
+#endif
+#define INLINE static inline __attribute__((always_inline))
+
+typedef double v4d __attribute__((vector_size(32), may_alias));
+typedef float v4f __attribute__((vector_size(16), may_alias));
+
+/* Eight partial sums: lanes 0-3 in lo, 4-7 in hi. */
+typedef struct lanes {
+    v4d lo, hi;
+} lanes;
 
 /* (Helpers take and give pointers: a vector passed by value would change
  * with the ABI of the widest ISA.) */
-static double combine(const v8d *s)
+INLINE void zero(lanes *s)
 {
-    return (((*s)[0] + (*s)[4]) + ((*s)[1] + (*s)[5])) + (((*s)[2] + (*s)[6]) + ((*s)[3] + (*s)[7]));
+    s->lo = (v4d){0};
+    s->hi = (v4d){0};
 }
 
-static void load8(const float *p, v8d *v)
+INLINE void load8(const float *p, v4d *lo, v4d *hi)
 {
-    float f[8];
-    memcpy(f, p, sizeof f);
-    *v = (v8d){f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7]};
+    v4f a, b;
+    memcpy(&a, p, sizeof a);
+    memcpy(&b, p + 4, sizeof b);
+    *lo = __builtin_convertvector(a, v4d);
+    *hi = __builtin_convertvector(b, v4d);
 }
 
-double prt_cpca_dot(const float *a, const float *b, size_t n)
+INLINE void load8d(const double *p, v4d *lo, v4d *hi)
 {
-    v8d s = {0};
+    memcpy(lo, p, sizeof *lo);
+    memcpy(hi, p + 4, sizeof *hi);
+}
+
+INLINE void store8d(double *p, const v4d *lo, const v4d *hi)
+{
+    memcpy(p, lo, sizeof *lo);
+    memcpy(p + 4, hi, sizeof *hi);
+}
+
+/* (s0 + s4 + s1 + s5) + (s2 + s6 + s3 + s7) pairwise, after the tail's
+ * scalar terms went to lanes 0, 1, ... in order. */
+INLINE double combine(const lanes *s, const double *tail_a, const double *tail_b, const float *tail_af,
+                      const float *tail_bf, size_t tail, int diff)
+{
+    double l[8];
+    store8d(l, &s->lo, &s->hi);
+    for (size_t t = 0; t < tail; t++) {
+        double a = tail_a ? tail_a[t] : (double)tail_af[t], b = tail_b ? tail_b[t] : (double)tail_bf[t];
+        if (diff) {
+            double d = a - b;
+            l[t] += d * d;
+        } else
+            l[t] += a * b;
+    }
+    return ((l[0] + l[4]) + (l[1] + l[5])) + ((l[2] + l[6]) + (l[3] + l[7]));
+}
+
+CLONES double prt_cpca_dot(const float *a, const float *b, size_t n)
+{
+    lanes s;
+    zero(&s);
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d x, y;
-        load8(a + i, &x);
-        load8(b + i, &y);
-        s += x * y;
+        v4d x0, x1, y0, y1;
+        load8(a + i, &x0, &x1);
+        load8(b + i, &y0, &y1);
+        s.lo += x0 * y0;
+        s.hi += x1 * y1;
     }
-    for (int l = 0; i < n; i++, l++)
-        s[l] += (double)a[i] * (double)b[i];
-    return combine(&s);
+    return combine(&s, NULL, NULL, a + i, b + i, n - i, 0);
 }
 
-double prt_cpca_dist2(const float *a, const float *b, size_t n)
+CLONES double prt_cpca_dist2(const float *a, const float *b, size_t n)
 {
-    v8d s = {0};
+    lanes s;
+    zero(&s);
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d x, y;
-        load8(a + i, &x);
-        load8(b + i, &y);
-        v8d d = x - y;
-        s += d * d;
+        v4d x0, x1, y0, y1;
+        load8(a + i, &x0, &x1);
+        load8(b + i, &y0, &y1);
+        v4d d0 = x0 - y0, d1 = x1 - y1;
+        s.lo += d0 * d0;
+        s.hi += d1 * d1;
     }
-    for (int l = 0; i < n; i++, l++) {
-        double d = (double)a[i] - (double)b[i];
-        s[l] += d * d;
-    }
-    return combine(&s);
+    return combine(&s, NULL, NULL, a + i, b + i, n - i, 1);
 }
 
-void prt_cpca_accumulate(double *acc, const float *x, size_t n)
+CLONES void prt_cpca_accumulate(double *acc, const float *x, size_t n)
 {
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d a, v;
-        memcpy(&a, acc + i, sizeof a);
-        load8(x + i, &v);
-        a += v;
-        memcpy(acc + i, &a, sizeof a);
+        v4d a0, a1, v0, v1;
+        load8d(acc + i, &a0, &a1);
+        load8(x + i, &v0, &v1);
+        a0 += v0;
+        a1 += v1;
+        store8d(acc + i, &a0, &a1);
     }
     for (; i < n; i++)
         acc[i] += (double)x[i];
 }
 
-double prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d)
+CLONES double prt_cpca_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d)
 {
-    v8d s = {0};
+    lanes s;
+    zero(&s);
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d a, b;
-        load8(x + i, &a);
-        load8(mean + i, &b);
-        a -= b;
-        s += a * a;
+        v4d a0, a1, b0, b1;
+        load8(x + i, &a0, &a1);
+        load8(mean + i, &b0, &b1);
+        a0 -= b0;
+        a1 -= b1;
+        s.lo += a0 * a0;
+        s.hi += a1 * a1;
         if (out_d)
-            memcpy(out_d + i, &a, sizeof a);
-        else
-            for (int l = 0; l < 8; l++)
-                out_f[i + l] = (float)a[l];
+            store8d(out_d + i, &a0, &a1);
+        else {
+            v4f f0 = __builtin_convertvector(a0, v4f), f1 = __builtin_convertvector(a1, v4f);
+            memcpy(out_f + i, &f0, sizeof f0);
+            memcpy(out_f + i + 4, &f1, sizeof f1);
+        }
     }
-    for (int l = 0; i < n; i++, l++) {
-        double d = (double)x[i] - (double)mean[i];
-        s[l] += d * d;
+    for (size_t t = i; t < n; t++) {
+        double d = (double)x[t] - (double)mean[t];
         if (out_d)
-            out_d[i] = d;
+            out_d[t] = d;
         else
-            out_f[i] = (float)d;
+            out_f[t] = (float)d;
     }
-    return combine(&s);
+    return combine(&s, NULL, NULL, x + i, mean + i, n - i, 1);
 }
 
-void prt_cpca_sub_scaled(double *y, const double *x, double c, size_t n)
+CLONES void prt_cpca_sub_scaled(double *y, const double *x, double c, size_t n)
 {
-    v8d cv = (v8d){0} + c;
+    v4d cv = (v4d){0} + c;
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d a, b;
-        memcpy(&a, y + i, sizeof a);
-        memcpy(&b, x + i, sizeof b);
-        a -= cv * b;
-        memcpy(y + i, &a, sizeof a);
+        v4d a0, a1, b0, b1;
+        load8d(y + i, &a0, &a1);
+        load8d(x + i, &b0, &b1);
+        a0 -= cv * b0;
+        a1 -= cv * b1;
+        store8d(y + i, &a0, &a1);
     }
     for (; i < n; i++)
         y[i] -= c * x[i];
 }
 
-void prt_cpca_sub_scaled_f(double *y, const float *x, double c, size_t n)
+CLONES void prt_cpca_sub_scaled_f(double *y, const float *x, double c, size_t n)
 {
-    v8d cv = (v8d){0} + c;
+    v4d cv = (v4d){0} + c;
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d a, b;
-        memcpy(&a, y + i, sizeof a);
-        load8(x + i, &b);
-        a -= cv * b;
-        memcpy(y + i, &a, sizeof a);
+        v4d a0, a1, b0, b1;
+        load8d(y + i, &a0, &a1);
+        load8(x + i, &b0, &b1);
+        a0 -= cv * b0;
+        a1 -= cv * b1;
+        store8d(y + i, &a0, &a1);
     }
     for (; i < n; i++)
         y[i] -= c * (double)x[i];
 }
 
-void prt_cpca_divide(double *y, double d, size_t n)
+CLONES void prt_cpca_divide(double *y, double d, size_t n)
 {
-    v8d dv = (v8d){0} + d;
+    v4d dv = (v4d){0} + d;
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d a;
-        memcpy(&a, y + i, sizeof a);
-        a /= dv;
-        memcpy(y + i, &a, sizeof a);
+        v4d a0, a1;
+        load8d(y + i, &a0, &a1);
+        a0 /= dv;
+        a1 /= dv;
+        store8d(y + i, &a0, &a1);
     }
     for (; i < n; i++)
         y[i] /= d;
 }
 
-double prt_cpca_dot_d(const double *a, const double *b, size_t n)
+CLONES double prt_cpca_dot_d(const double *a, const double *b, size_t n)
 {
-    v8d s = {0};
+    lanes s;
+    zero(&s);
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d x, y;
-        memcpy(&x, a + i, sizeof x);
-        memcpy(&y, b + i, sizeof y);
-        s += x * y;
+        v4d x0, x1, y0, y1;
+        load8d(a + i, &x0, &x1);
+        load8d(b + i, &y0, &y1);
+        s.lo += x0 * y0;
+        s.hi += x1 * y1;
     }
-    for (int l = 0; i < n; i++, l++)
-        s[l] += a[i] * b[i];
-    return combine(&s);
+    return combine(&s, a + i, b + i, NULL, NULL, n - i, 0);
 }
 
-double prt_cpca_dot_df(const double *a, const float *b, size_t n)
+CLONES double prt_cpca_dot_df(const double *a, const float *b, size_t n)
 {
-    v8d s = {0};
+    lanes s;
+    zero(&s);
     size_t i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8d x, y;
-        memcpy(&x, a + i, sizeof x);
-        load8(b + i, &y);
-        s += x * y;
+        v4d x0, x1, y0, y1;
+        load8d(a + i, &x0, &x1);
+        load8(b + i, &y0, &y1);
+        s.lo += x0 * y0;
+        s.hi += x1 * y1;
     }
-    for (int l = 0; i < n; i++, l++)
-        s[l] += a[i] * (double)b[i];
-    return combine(&s);
+    return combine(&s, a + i, NULL, NULL, b + i, n - i, 0);
 }

@@ -236,7 +236,7 @@ int main(void)
         for (int pass = 0; pass < 2; pass++) {
             uint32_t mm = pass == 0 ? km : km - 40;
             const uint32_t *ii = pass == 0 ? idx : idx + 40;
-            CHECK(prt_cpca_cluster_basis(K6, kd, ii, mm, kp, mi, bi, block, false), "iterative basis failed");
+            CHECK(prt_cpca_cluster_basis(K6, kd, ii, mm, kp, mi, bi, block, false, NULL), "iterative basis failed");
             CHECK(prt_cpca_cluster_basis_direct(K6, kd, ii, mm, kp, md, bd), "direct basis failed");
             double worst = 0;
             for (size_t e = 0; e < (size_t)kp * kd; e++)

@@ -1,11 +1,14 @@
 /* The CPCA fit's fixed-order kernels (src/compress/cpca_gemm.c) and its
  * eigensolver adapter (cpca_eigen.cpp), the parts that make prt compress's
  * output independent of the CPU:
- *   - every product is bit-identical between the kernels picked at load
+ *   - every product, and every inner product and row operation of
+ *     cpca_kernels.c, is bit-identical between the kernels picked at load
  *     time (GCC target clones: AVX2 on a CPU that has it) and the same file
  *     built without clones (baseline SSE2 code, linked here as baseline_*):
  *     the vector width does not change a sum (on a CPU without AVX2 both
  *     are the baseline code and this check cannot fail there);
+ *   - the upper-triangle product A A^T gives the full product's values on
+ *     and above the diagonal (the factorisations read those alone);
  *   - every element is bit-identical to the same product computed alone
  *     (1 x 1): the tiling, the matrix size and a row's position in it do
  *     not change it (this is what keeps the bounded assignment, which
@@ -30,6 +33,7 @@
 
 #include "compress/cpca_eigen.h"
 #include "compress/cpca_gemm.h"
+#include "compress/cpca_kernels.h"
 
 /* the same kernels without target clones (tests/compress/meson.build) */
 void baseline_gemm_nt_f(uint32_t m, uint32_t n, uint32_t k, const float *A, size_t lda, const float *B, size_t ldb,
@@ -40,6 +44,18 @@ void baseline_gemm_tn_f(uint32_t rows, uint32_t n, uint32_t k, const float *A, s
                         const float *B, size_t ldb, float *C, size_t ldc);
 void baseline_gemm_tn_d(uint32_t rows, uint32_t n, uint32_t k, const double *A, size_t a_row, size_t a_col,
                         const double *B, size_t ldb, double *C, size_t ldc);
+
+void baseline_gemm_nt_upper_f(uint32_t m, uint32_t k, const float *A, size_t lda, float *C, size_t ldc);
+void baseline_gemm_nt_upper_d(uint32_t m, uint32_t k, const double *A, size_t lda, double *C, size_t ldc);
+double baseline_dot(const float *a, const float *b, size_t n);
+double baseline_dot_d(const double *a, const double *b, size_t n);
+double baseline_dot_df(const double *a, const float *b, size_t n);
+double baseline_dist2(const float *a, const float *b, size_t n);
+void baseline_accumulate(double *acc, const float *x, size_t n);
+double baseline_centre(const float *x, const float *mean, size_t n, float *out_f, double *out_d);
+void baseline_sub_scaled(double *y, const double *x, double c, size_t n);
+void baseline_sub_scaled_f(double *y, const float *x, double c, size_t n);
+void baseline_divide(double *y, double d, size_t n);
 
 static uint32_t rng_state = 2024;
 
@@ -186,6 +202,89 @@ static void check_double(uint32_t m, uint32_t n, uint32_t k)
     free(F);
 }
 
+/* A A^T's upper triangle against the full product (and the clones against
+ * the baseline). */
+static void check_upper(uint32_t m, uint32_t k)
+{
+    float *A = malloc(sizeof(float) * m * k), *C = malloc(sizeof(float) * m * m), *U = calloc(m * m, sizeof(float));
+    float *Ub = calloc(m * m, sizeof(float));
+    double *Ad = malloc(sizeof(double) * m * k), *Cd = malloc(sizeof(double) * m * m);
+    double *Ud = calloc(m * m, sizeof(double)), *Udb = calloc(m * m, sizeof(double));
+    for (size_t e = 0; e < (size_t)m * k; e++)
+        A[e] = (float)rnd(), Ad[e] = rnd();
+    prt_cpca_gemm_nt_f(m, m, k, A, k, A, k, C, m);
+    prt_cpca_gemm_nt_upper_f(m, k, A, k, U, m);
+    baseline_gemm_nt_upper_f(m, k, A, k, Ub, m);
+    prt_cpca_gemm_nt_d(m, m, k, Ad, k, Ad, k, Cd, m);
+    prt_cpca_gemm_nt_upper_d(m, k, Ad, k, Ud, m);
+    baseline_gemm_nt_upper_d(m, k, Ad, k, Udb, m);
+    int same = 1, same_d = 1;
+    for (uint32_t i = 0; i < m; i++)
+        for (uint32_t j = i; j < m; j++) {
+            same &= memcmp(&U[(size_t)i * m + j], &C[(size_t)i * m + j], sizeof(float)) == 0;
+            same_d &= memcmp(&Ud[(size_t)i * m + j], &Cd[(size_t)i * m + j], sizeof(double)) == 0;
+        }
+    CHECK(same, "upper float %ux%u: differs from the full product", m, k);
+    CHECK(same_d, "upper double %ux%u: differs from the full product", m, k);
+    CHECK(memcmp(U, Ub, sizeof(float) * m * m) == 0, "upper float %ux%u: clones differ from the baseline", m, k);
+    CHECK(memcmp(Ud, Udb, sizeof(double) * m * m) == 0, "upper double %ux%u: clones differ from the baseline", m, k);
+    free(A);
+    free(C);
+    free(U);
+    free(Ub);
+    free(Ad);
+    free(Cd);
+    free(Ud);
+    free(Udb);
+}
+
+#define SAME_DOUBLE(a, b) (memcmp(&(double){a}, &(double){b}, sizeof(double)) == 0)
+
+/* cpca_kernels.c: the clones against the baseline, bit for bit. */
+static void check_kernels(uint32_t n)
+{
+    float *a = malloc(sizeof(float) * n), *b = malloc(sizeof(float) * n);
+    float *of = malloc(sizeof(float) * n), *ofb = malloc(sizeof(float) * n);
+    double *x = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+    double *u = malloc(sizeof(double) * n), *ub = malloc(sizeof(double) * n);
+    for (uint32_t e = 0; e < n; e++) {
+        a[e] = (float)rnd();
+        b[e] = (float)rnd();
+        x[e] = rnd();
+        y[e] = rnd();
+    }
+    CHECK(SAME_DOUBLE(prt_cpca_dot(a, b, n), baseline_dot(a, b, n)), "dot %u: clones differ", n);
+    CHECK(SAME_DOUBLE(prt_cpca_dot_d(x, y, n), baseline_dot_d(x, y, n)), "dot_d %u: clones differ", n);
+    CHECK(SAME_DOUBLE(prt_cpca_dot_df(x, a, n), baseline_dot_df(x, a, n)), "dot_df %u: clones differ", n);
+    CHECK(SAME_DOUBLE(prt_cpca_dist2(a, b, n), baseline_dist2(a, b, n)), "dist2 %u: clones differ", n);
+    CHECK(SAME_DOUBLE(prt_cpca_centre(a, b, n, of, NULL), baseline_centre(a, b, n, ofb, NULL)) &&
+              memcmp(of, ofb, sizeof(float) * n) == 0,
+          "centre (float) %u: clones differ", n);
+    CHECK(SAME_DOUBLE(prt_cpca_centre(a, b, n, NULL, u), baseline_centre(a, b, n, NULL, ub)) &&
+              memcmp(u, ub, sizeof(double) * n) == 0,
+          "centre (double) %u: clones differ", n);
+    CHECK(SAME_DOUBLE(prt_cpca_centre(a, b, n, NULL, u), prt_cpca_dist2(a, b, n)), "centre %u: not dist2's sum", n);
+    memcpy(u, x, sizeof(double) * n);
+    memcpy(ub, x, sizeof(double) * n);
+    prt_cpca_accumulate(u, a, n);
+    baseline_accumulate(ub, a, n);
+    prt_cpca_sub_scaled(u, y, 0.3, n);
+    baseline_sub_scaled(ub, y, 0.3, n);
+    prt_cpca_sub_scaled_f(u, b, -1.7, n);
+    baseline_sub_scaled_f(ub, b, -1.7, n);
+    prt_cpca_divide(u, 3.1, n);
+    baseline_divide(ub, 3.1, n);
+    CHECK(memcmp(u, ub, sizeof(double) * n) == 0, "row operations %u: clones differ", n);
+    free(a);
+    free(b);
+    free(of);
+    free(ofb);
+    free(x);
+    free(y);
+    free(u);
+    free(ub);
+}
+
 static void check_eigen(uint32_t n)
 {
     double *a = malloc(sizeof(double) * n * n), *w = malloc(sizeof(double) * n), *v = malloc(sizeof(double) * n * n);
@@ -233,6 +332,12 @@ int main(void)
         check_float(shapes[s][0], shapes[s][1], shapes[s][2]);
         check_double(shapes[s][0], shapes[s][1], shapes[s][2]);
     }
+    static const uint32_t upper[][2] = {{1, 1}, {2, 7}, {16, 625}, {17, 81}, {5, 25}};
+    for (size_t s = 0; s < sizeof upper / sizeof upper[0]; s++)
+        check_upper(upper[s][0], upper[s][1]);
+    static const uint32_t lengths[] = {1, 7, 8, 9, 25, 81, 625};
+    for (size_t s = 0; s < sizeof lengths / sizeof lengths[0]; s++)
+        check_kernels(lengths[s]);
     static const uint32_t sizes[] = {1, 2, 16, 33, 100};
     for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++)
         check_eigen(sizes[s]);
