@@ -120,10 +120,11 @@ static bool direct_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
             prt_cpca_gemm_tn_d(m, dim, dim, xc, dim, 1, xc, dim, a, n);
         ok = top_eigen(a, n, want, w, z, work);
     }
+    if (ok && gram) /* v_j = Xc^T u_j / sqrt(lambda_j), every j in one product */
+        prt_cpca_gemm_tn_d(m, want, dim, z, want, 1, xc, dim, dirs, dim);
     for (uint32_t j = 0; ok && j < want; j++) {
         double *v = dirs + (size_t)j * dim;
-        if (gram) { /* v = Xc^T u / sqrt(lambda) */
-            prt_cpca_gemm_tn_d(m, 1, dim, z + j, want, 1, xc, dim, v, dim);
+        if (gram) {
             double s = w[j] > 0 ? 1.0 / sqrt(w[j]) : 0.0;
             for (uint32_t e = 0; e < dim; e++)
                 v[e] *= s;

@@ -76,7 +76,8 @@ typedef struct fit {
     float *lower, *upper;   /* n x K; NULL: no bounds (too many items x clusters) */
     double *shift, *tilt;   /* K: |mu' - mu|, a bound on ||P' - P|| (projectors) */
     double rounding;        /* relative rounding of the float products */
-    unsigned char *flags;   /* per thread: 2 K, clusters computed / wanted for the chunk */
+    unsigned char *flags;   /* per thread: ASSIGN_BLOCK x K, per chunk row and cluster: computed / wanted */
+    uint32_t *pick;         /* per thread: ASSIGN_BLOCK, the chunk rows of one product */
     uint32_t *chunk_start;  /* chunks of members (chunk_count + 1 offsets) */
     size_t chunk_count;
     float *rows;            /* per thread: ASSIGN_BLOCK x dim, a chunk's rows */
@@ -294,13 +295,30 @@ static void update_fn(void *user, int thread, size_t item)
     cluster_dots(f, k);
 }
 
-/* Products of block rows lo .. hi-1 with cluster k's (P + 1) rows into
- * dots (row stride K (P + 1), the full product's layout). */
-static void cluster_products(fit *f, float *dots, const float *rows, uint32_t m, uint32_t k)
+/* Products of the chunk rows pick[0 .. count-1] with cluster k's (P + 1)
+ * rows into dots (row stride K (P + 1), the full product's layout). */
+static void cluster_products(fit *f, float *dots, const float *rows, const uint32_t *pick, uint32_t count,
+                             uint32_t k)
 {
     uint32_t nb = f->K * (f->P + 1);
-    prt_cpca_gemm_nt_f(m, f->P + 1, f->dim, rows, f->dim, cluster_block(f, k), f->dim, dots + (size_t)k * (f->P + 1),
-                       nb);
+    prt_cpca_gemm_nt_rows_f(count, f->P + 1, f->dim, pick, rows, f->dim, cluster_block(f, k), f->dim,
+                            dots + (size_t)k * (f->P + 1), nb);
+}
+
+/* Products of cluster k with the chunk rows whose flag (row stride K) is
+ * state; their flags become COMPUTED. */
+enum { SKIPPED, COMPUTED, WANTED };
+static void flagged_products(fit *f, float *dots, const float *rows, unsigned char *flags, uint32_t m, uint32_t k,
+                             unsigned char state, uint32_t *pick)
+{
+    uint32_t count = 0;
+    for (uint32_t j = 0; j < m; j++)
+        if (flags[(size_t)j * f->K + k] == state) {
+            pick[count++] = j;
+            flags[(size_t)j * f->K + k] = COMPUTED;
+        }
+    if (count)
+        cluster_products(f, dots, rows, pick, count, k);
 }
 
 /* Squared residual of item i to cluster k from its products dk. */
@@ -316,17 +334,21 @@ static double residual(const fit *f, uint32_t i, uint32_t k, const float *dk)
 
 /* One chunk of a cluster's members (up to ASSIGN_BLOCK, gathered: members
  * of one cluster mostly hesitate between the same few others): each to
- * the cluster of least residual. With bounds,
- * only the clusters some item of the block may prefer are computed: the
- * items' own clusters, then every cluster k whose lower bound for an item
- * is below that item's residual to its own (a cluster of larger bound
- * cannot be nearer). The bounds move with the clusters: the distance to
+ * the cluster of least residual. With bounds, only the clusters an item may
+ * prefer are computed, for that item alone: its own cluster, then every
+ * cluster k whose lower bound for it is below its residual to its own (a
+ * cluster of larger bound cannot be nearer); per cluster one product of
+ * the rows that want it (on the bunny, order 5, K 64, P 8: about 5 clusters
+ * per item, where the chunk's union of them was 15). The bounds move with
+ * the clusters: the distance to
  * cluster k's subspace changes by at most |mu'_k - mu_k| + ||P'_k - P_k||
  * |x - mu_k| (triangle inequality on (I - P')(x - mu') - (I - P)(x - mu)),
  * and |x - mu_k| by at most |mu'_k - mu_k|; computed values reset them,
- * less (lower) or plus (upper) the float products' rounding. Where more than
- * half the clusters are wanted, one product with all of them. Which
- * clusters a chunk computes depends on its items and the clusters alone. */
+ * less (lower) or plus (upper) the float products' rounding. Where items
+ * want more than half the clusters on average, one product with all of
+ * them. Which products a chunk computes depends on its items and the
+ * clusters alone, and a product is the same number whichever rows share
+ * it (cpca_gemm.h). */
 static void assign_fn(void *user, int thread, size_t item)
 {
     fit *f = user;
@@ -336,11 +358,11 @@ static void assign_fn(void *user, int thread, size_t item)
     float *rows = f->rows + (size_t)thread * ASSIGN_BLOCK * f->dim;
     for (uint32_t j = 0; j < m; j++)
         memcpy(rows + (size_t)j * f->dim, f->X + (size_t)idx[j] * f->dim, sizeof(float) * f->dim);
-    unsigned char *computed = f->flags + (size_t)thread * 2 * K, *wanted = computed + K;
+    unsigned char *flags = f->flags + (size_t)thread * ASSIGN_BLOCK * K; /* [j][k] */
+    uint32_t *pick = f->pick + (size_t)thread * ASSIGN_BLOCK;
     bool bounded = f->bounded && f->lower;
     if (bounded) {
-        memset(computed, 0, 2 * (size_t)K);
-        uint32_t n_wanted = 0;
+        memset(flags, SKIPPED, (size_t)m * K);
         for (uint32_t j = 0; j < m; j++) {
             uint32_t i = idx[j];
             float *lw = f->lower + (size_t)i * K, *up = f->upper + (size_t)i * K;
@@ -348,49 +370,45 @@ static void assign_fn(void *user, int thread, size_t item)
                 lw[k] = (float)((double)lw[k] - f->shift[k] - f->tilt[k] * up[k]);
                 up[k] = (float)(((double)up[k] + f->shift[k]) * (1 + 1e-6));
             }
-            if (!wanted[f->assign[i]]++)
-                n_wanted++;
+            flags[(size_t)j * K + f->assign[i]] = WANTED;
         }
-        for (uint32_t k = 0; k < K; k++)
-            if (wanted[k]) {
-                cluster_products(f, dots, rows, m, k);
-                computed[k] = 1;
-                wanted[k] = 0;
-            }
+        for (uint32_t j = 0; j < m; j++) /* the items' own clusters (one, mostly) */
+            if (flags[(size_t)j * K + f->assign[idx[j]]] == WANTED)
+                flagged_products(f, dots, rows, flags, m, f->assign[idx[j]], WANTED, pick);
+        size_t pairs = m;
         for (uint32_t j = 0; j < m; j++) {
             uint32_t i = idx[j];
             uint32_t a = f->assign[i];
             double ra = sqrt(residual(f, i, a, dots + (size_t)j * nb + (size_t)a * (f->P + 1)));
             const float *lw = f->lower + (size_t)i * K;
+            unsigned char *fj = flags + (size_t)j * K;
             for (uint32_t k = 0; k < K; k++)
-                if (!computed[k] && !wanted[k] && f->count[k] && lw[k] < ra) {
-                    wanted[k] = 1;
-                    n_wanted++;
+                if (fj[k] == SKIPPED && f->count[k] && lw[k] < ra) {
+                    fj[k] = WANTED;
+                    pairs++;
                 }
         }
-        if (2 * n_wanted > K)
+        if (2 * pairs > (size_t)m * K)
             bounded = false;
         else
             for (uint32_t k = 0; k < K; k++)
-                if (wanted[k]) {
-                    cluster_products(f, dots, rows, m, k);
-                    computed[k] = 1;
-                }
+                flagged_products(f, dots, rows, flags, m, k, WANTED, pick);
     }
     if (!bounded) {
         prt_cpca_gemm_nt_f(m, nb, f->dim, rows, f->dim, f->out->basis, f->dim, dots, nb);
-        memset(computed, 1, K);
+        memset(flags, COMPUTED, (size_t)m * K);
     }
     for (uint32_t j = 0; j < m; j++) {
-            uint32_t i = idx[j];
+        uint32_t i = idx[j];
         const float *d = dots + (size_t)j * nb;
+        const unsigned char *fj = flags + (size_t)j * K;
         float *lw = f->lower ? f->lower + (size_t)i * K : NULL, *up = f->upper ? f->upper + (size_t)i * K : NULL;
         uint32_t best = f->assign[i];
         double br = INFINITY;
         for (uint32_t k = 0; k < K; k++) {
             if (!f->count[k] && lw) /* in no bound until reseeded (then every bound is reset) */
                 lw[k] = up[k] = 0;
-            if (!f->count[k] || !computed[k])
+            if (!f->count[k] || fj[k] != COMPUTED)
                 continue;
             const float *dk = d + (size_t)k * (f->P + 1);
             double r = residual(f, i, k, dk);
@@ -551,7 +569,8 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
     f.prev = malloc(sizeof(float) * ((size_t)clusters * (pca + 1) * dim));
     f.shift = malloc(sizeof(double) * clusters);
     f.tilt = malloc(sizeof(double) * clusters);
-    f.flags = malloc(2 * (size_t)clusters * (size_t)threads);
+    f.flags = malloc((size_t)ASSIGN_BLOCK * clusters * (size_t)threads);
+    f.pick = malloc(sizeof(uint32_t) * ASSIGN_BLOCK * (size_t)threads);
     f.chunk_start = malloc(sizeof(uint32_t) * ((size_t)n / ASSIGN_BLOCK + clusters + 1));
     f.rows = malloc(sizeof(float) * (size_t)ASSIGN_BLOCK * dim * (size_t)threads);
     if ((size_t)n * clusters <= BOUNDS_MAX_ENTRIES) {
@@ -563,7 +582,7 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
     f.rounding = 4 * sqrt((double)dim) * 0x1p-24;
     bool ok = f.norm2 && f.mu2 && f.mub && f.count && f.start && f.members && f.assign && f.next && f.resid &&
               f.dist && f.scratch && f.changed && f.block && f.work && f.stepped && f.center_item && f.center_dist && f.centers && f.center2 &&
-              f.prev && f.shift && f.tilt && f.flags && f.chunk_start && f.rows && (f.lower != NULL) == (f.upper != NULL);
+              f.prev && f.shift && f.tilt && f.flags && f.pick && f.chunk_start && f.rows && (f.lower != NULL) == (f.upper != NULL);
     double last_total = INFINITY;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
     if (ok) {
@@ -656,6 +675,7 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
     free(f.shift);
     free(f.tilt);
     free(f.flags);
+    free(f.pick);
     free(f.chunk_start);
     free(f.rows);
     free(f.lower);

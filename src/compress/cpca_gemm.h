@@ -21,6 +21,14 @@ void prt_cpca_gemm_nt_f(uint32_t m, uint32_t n, uint32_t k, const float *A, size
 void prt_cpca_gemm_nt_d(uint32_t m, uint32_t n, uint32_t k, const double *A, size_t lda, const double *B,
                         size_t ldb, double *C, size_t ldc);
 
+/* C[r][j] = sum_e A[r][e] B[j][e] for the m rows r = rows[0 .. m-1] of A
+ * and C alone (the others are neither read nor written): the same values as
+ * prt_cpca_gemm_nt_* gives for those rows. */
+void prt_cpca_gemm_nt_rows_f(uint32_t m, uint32_t n, uint32_t k, const uint32_t *rows, const float *A, size_t lda,
+                             const float *B, size_t ldb, float *C, size_t ldc);
+void prt_cpca_gemm_nt_rows_d(uint32_t m, uint32_t n, uint32_t k, const uint32_t *rows, const double *A, size_t lda,
+                             const double *B, size_t ldb, double *C, size_t ldc);
+
 /* The upper triangle (j >= i) of A A^T (m x m, rows of length k), the same
  * values as prt_cpca_gemm_nt_* gives there (x y = y x, summed alike); some
  * entries below the diagonal are written, the others left as they were. */

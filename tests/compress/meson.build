@@ -18,6 +18,7 @@ cpca_gemm_baseline = static_library('cpca_gemm_baseline', meson.project_source_r
   include_directories : prt_inc,
   c_args : ['-DPRT_NO_SIMD_CLONES', '-Dprt_cpca_gemm_nt_f=baseline_gemm_nt_f', '-Dprt_cpca_gemm_nt_d=baseline_gemm_nt_d',
             '-Dprt_cpca_gemm_tn_f=baseline_gemm_tn_f', '-Dprt_cpca_gemm_tn_d=baseline_gemm_tn_d',
-            '-Dprt_cpca_gemm_nt_upper_f=baseline_gemm_nt_upper_f', '-Dprt_cpca_gemm_nt_upper_d=baseline_gemm_nt_upper_d'])
+            '-Dprt_cpca_gemm_nt_upper_f=baseline_gemm_nt_upper_f', '-Dprt_cpca_gemm_nt_upper_d=baseline_gemm_nt_upper_d',
+            '-Dprt_cpca_gemm_nt_rows_f=baseline_gemm_nt_rows_f', '-Dprt_cpca_gemm_nt_rows_d=baseline_gemm_nt_rows_d'])
 test('compress_cpca_gemm', executable('test_cpca_gemm', 'test_cpca_gemm.c', dependencies : test_dep,
   link_with : [cpca_gemm_baseline, cpca_kernels_baseline]), env : test_env, suite : ['cpu'])

@@ -7,6 +7,9 @@
  *     built without clones (baseline SSE2 code, linked here as baseline_*):
  *     the vector width does not change a sum (on a CPU without AVX2 both
  *     are the baseline code and this check cannot fail there);
+ *   - the product of chosen rows gives the full product's values on those
+ *     rows and leaves the others alone (the bounded assignment computes
+ *     each cluster for the items that may prefer it);
  *   - the upper-triangle product A A^T gives the full product's values on
  *     and above the diagonal (the factorisations read those alone);
  *   - every element is bit-identical to the same product computed alone
@@ -47,6 +50,8 @@ void baseline_gemm_tn_d(uint32_t rows, uint32_t n, uint32_t k, const double *A, 
 
 void baseline_gemm_nt_upper_f(uint32_t m, uint32_t k, const float *A, size_t lda, float *C, size_t ldc);
 void baseline_gemm_nt_upper_d(uint32_t m, uint32_t k, const double *A, size_t lda, double *C, size_t ldc);
+void baseline_gemm_nt_rows_f(uint32_t m, uint32_t n, uint32_t k, const uint32_t *rows, const float *A, size_t lda,
+                             const float *B, size_t ldb, float *C, size_t ldc);
 double baseline_dot(const float *a, const float *b, size_t n);
 double baseline_dot_d(const double *a, const double *b, size_t n);
 double baseline_dot_df(const double *a, const float *b, size_t n);
@@ -238,6 +243,45 @@ static void check_upper(uint32_t m, uint32_t k)
     free(Udb);
 }
 
+/* Rows 0, 2, 3, ... of an m-row product (every third left out) against the
+ * full product; the rows left out keep their marker. */
+static void check_rows(uint32_t m, uint32_t n, uint32_t k)
+{
+    float *A = malloc(sizeof(float) * m * k), *B = malloc(sizeof(float) * n * k), *C = malloc(sizeof(float) * m * n);
+    float *R = malloc(sizeof(float) * m * n), *Rb = malloc(sizeof(float) * m * n);
+    uint32_t *rows = malloc(sizeof(uint32_t) * m), count = 0;
+    for (size_t e = 0; e < (size_t)m * k; e++)
+        A[e] = (float)rnd();
+    for (size_t e = 0; e < (size_t)n * k; e++)
+        B[e] = (float)rnd();
+    for (uint32_t i = 0; i < m; i++)
+        if (i % 3 != 1)
+            rows[count++] = i;
+    for (size_t e = 0; e < (size_t)m * n; e++)
+        R[e] = Rb[e] = -7.0f;
+    prt_cpca_gemm_nt_f(m, n, k, A, k, B, k, C, n);
+    prt_cpca_gemm_nt_rows_f(count, n, k, rows, A, k, B, k, R, n);
+    baseline_gemm_nt_rows_f(count, n, k, rows, A, k, B, k, Rb, n);
+    int same = 1, kept = 1;
+    for (uint32_t i = 0; i < m; i++)
+        for (uint32_t j = 0; j < n; j++) {
+            if (i % 3 != 1)
+                same &= memcmp(&R[(size_t)i * n + j], &C[(size_t)i * n + j], sizeof(float)) == 0;
+            else
+                kept &= R[(size_t)i * n + j] == -7.0f;
+        }
+    CHECK(same, "rows float %ux%ux%u: differ from the full product", m, n, k);
+    CHECK(kept, "rows float %ux%ux%u: wrote a row not asked for", m, n, k);
+    CHECK(memcmp(R, Rb, sizeof(float) * m * n) == 0, "rows float %ux%ux%u: clones differ from the baseline", m, n,
+          k);
+    free(A);
+    free(B);
+    free(C);
+    free(R);
+    free(Rb);
+    free(rows);
+}
+
 #define SAME_DOUBLE(a, b) (memcmp(&(double){a}, &(double){b}, sizeof(double)) == 0)
 
 /* cpca_kernels.c: the clones against the baseline, bit for bit. */
@@ -332,6 +376,8 @@ int main(void)
         check_float(shapes[s][0], shapes[s][1], shapes[s][2]);
         check_double(shapes[s][0], shapes[s][1], shapes[s][2]);
     }
+    for (size_t s = 0; s < sizeof shapes / sizeof shapes[0]; s++)
+        check_rows(shapes[s][0], shapes[s][1], shapes[s][2]);
     static const uint32_t upper[][2] = {{1, 1}, {2, 7}, {16, 625}, {17, 81}, {5, 25}};
     for (size_t s = 0; s < sizeof upper / sizeof upper[0]; s++)
         check_upper(upper[s][0], upper[s][1]);
