@@ -12,7 +12,7 @@
 
 static const char usage[] =
     "usage: prt compress IN.prt -o OUT.prt [--clusters K] [--pca P] [--target-error E]\n"
-    "                    [--policy P[,P...]|all] [--diffuse [--diffuse-error E]] [--iterations N]\n"
+    "                    [--policy P[,P...]|all] [--diffuse [--diffuse-error E] | --joint] [--iterations N]\n"
     "                    [--threads T] [--seed X]\n"
     "\n"
     "Compresses per-vertex transfer by clustered PCA (Sloan et al. 2003): each\n"
@@ -29,6 +29,12 @@ static const char usage[] =
     "  --diffuse-error E: the diffuse vectors' own target: the smallest P (at K) whose\n"
     "                  relative error is at most E, whatever --pca / --target-error\n"
     "                  choose for the glossy matrices (e.g. 0.005)\n"
+    "  --joint         one item per vertex: its diffuse vector (weighted by what its\n"
+    "                  error costs the image, from the materials) beside its glossy\n"
+    "                  matrix, one cluster id and one set of P float16 weights for\n"
+    "                  both (default P 16; --clusters, --pca, --target-error apply to\n"
+    "                  the joint items); transfers without glossy vertices get\n"
+    "                  --diffuse\n"
     "  --iterations    most CPCA iterations (default 12; stops earlier when no vertex\n"
     "                  moves or the total error fell by less than 0.1% in one)\n"
     "  --threads       worker threads (default: every core); results do not depend on it\n"
@@ -41,7 +47,7 @@ int prt_cmd_compress(int argc, char **argv)
     const char *in_path = NULL, *out_path = NULL, *policy_text = "all";
     int clusters = 0, pca = -1, iterations = 0, threads = 0, seed = 0;
     double target = 0, diffuse_target = 0;
-    bool diffuse = false;
+    bool diffuse = false, joint = false;
     prt_cli cli = prt_cli_begin("compress", argc, argv, usage);
     while (prt_cli_next(&cli)) {
         if (prt_cli_string(&cli, "-o", &out_path)) {
@@ -52,6 +58,8 @@ int prt_cmd_compress(int argc, char **argv)
         } else if (prt_cli_flag(&cli, "--diffuse")) {
             diffuse = true;
         } else if (prt_cli_double(&cli, "--diffuse-error", 1e-9, 1, &diffuse_target)) {
+        } else if (prt_cli_flag(&cli, "--joint")) {
+            joint = true;
         } else if (prt_cli_int(&cli, "--iterations", 1, 1000, &iterations)) {
         } else if (prt_cli_int(&cli, "--threads", 1, 256, &threads)) {
         } else if (prt_cli_int(&cli, "--seed", 0, INT_MAX, &seed)) {
@@ -67,6 +75,9 @@ int prt_cmd_compress(int argc, char **argv)
         return prt_cli_usage_error(&cli, "-o OUT.prt is required");
     if (diffuse_target > 0 && !diffuse)
         return prt_cli_usage_error(&cli, "--diffuse-error needs --diffuse");
+    if (joint && diffuse)
+        return prt_cli_usage_error(&cli, "--joint compresses the diffuse vectors with the glossy matrices: not with "
+                                         "--diffuse");
     uint32_t policies;
     char bad[256];
     if (!prt_parse_policies(policy_text, &policies, bad, sizeof bad))
@@ -85,7 +96,7 @@ int prt_cmd_compress(int argc, char **argv)
         return 1;
     }
     prt_compress_params p = {.clusters = (uint32_t)clusters, .pca = pca, .target_error = target, .diffuse = diffuse,
-                             .diffuse_target_error = diffuse_target, .iterations = iterations, .threads = threads, .seed = (uint64_t)seed};
+                             .diffuse_target_error = diffuse_target, .joint = joint, .iterations = iterations, .threads = threads, .seed = (uint64_t)seed};
     bool half = f.stored_half != 0;
     bool ok = prt_app_compress_file(&f, &p, policies, half, &err);
     prt_write_options opt = {.half = half};

@@ -29,17 +29,15 @@ static transfer_stats stats_of(const prt_transfer *t, bool half)
     uint64_t n2 = (uint64_t)t->order * (uint64_t)t->order, vb = half ? 2 : 4;
     uint64_t nd = (uint64_t)t->vertex_count * (uint64_t)t->channels * n2;
     uint64_t ng = (uint64_t)t->glossy_count * (uint64_t)t->channels * n2 * n2;
-    uint64_t slots = t->glossy_count ? (uint64_t)t->vertex_count * 4 : 0;
     /* back sides: their rows, vertex and glossy slot indices, a 16-byte header */
     uint64_t nbd = (uint64_t)t->back_count * (uint64_t)t->channels * n2;
     uint64_t nbg = (uint64_t)t->back_glossy_count * (uint64_t)t->channels * n2 * n2;
     uint64_t back = t->back_count ? 16 + 8ull * t->back_count : 0;
     /* A compressed array is stored and held (glossy) in its compressed form. */
-    uint64_t dfile = t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, (uint32_t)vb) : nd * vb;
-    uint64_t gfile = t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, (uint32_t)vb) : ng * vb;
+    uint64_t front = prt_file_transfer_bytes(t, (uint32_t)vb);
     uint64_t dmem = nd * 4 + (t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, 4) : 0);
     uint64_t gmem = t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, 4) : ng * 4;
-    return (transfer_stats){dfile + gfile + (nbd + nbg) * vb + slots + back,
+    return (transfer_stats){front + (nbd + nbg) * vb + back,
                             dmem + gmem + (nbd + nbg) * 4 + (uint64_t)t->vertex_count * 4 + back};
 }
 
@@ -82,6 +80,56 @@ static void print_cpca_text(const char *name, const prt_cpca *c, bool half)
            "", name, c->clusters, c->pca, cs.record_bytes, cs.basis_bytes / 1e3, cs.bytes_per_item, cs.ratio);
     printf("%20s%s approximation error: %.3g relative (Frobenius, all vertices), worst vertex %.3g\n", "", name,
            c->rel_error, c->worst_error);
+}
+
+/* A joint form (one item per vertex for both arrays): what it stores per
+ * vertex against the dense arrays, and both parts' errors. */
+typedef struct joint_stats {
+    double record_bytes, basis_bytes, bytes_per_vertex, dense_per_vertex, ratio;
+} joint_stats;
+
+static joint_stats joint_stats_of(const prt_transfer *t, bool half)
+{
+    uint32_t vb = half ? 2 : 4;
+    const prt_cpca *d = t->diffuse_cpca, *g = t->glossy_cpca;
+    prt_transfer dense = {.order = t->order, .channels = t->channels, .vertex_count = t->vertex_count,
+                          .glossy_count = t->glossy_count, .glossy_slot = t->glossy_slot};
+    double bytes = (double)prt_file_transfer_bytes(t, vb), dense_bytes = (double)prt_file_transfer_bytes(&dense, vb);
+    double basis = (double)vb * d->clusters * (d->pca + 1) * (d->dim + g->dim);
+    return (joint_stats){(bytes - basis) / t->vertex_count, basis, bytes / t->vertex_count,
+                         dense_bytes / t->vertex_count, dense_bytes / bytes};
+}
+
+static void print_joint_json(const prt_transfer *t, bool half)
+{
+    if (!t->cpca_joint) {
+        printf(", \"joint_compressed\": null");
+        return;
+    }
+    joint_stats js = joint_stats_of(t, half);
+    const prt_cpca *d = t->diffuse_cpca, *g = t->glossy_cpca;
+    printf(", \"joint_compressed\": {\"clusters\": %u, \"pca\": %u, \"diffuse_weight\": %.6g, "
+           "\"bytes_per_vertex\": %.2f, \"record_bytes_per_vertex\": %.2f, \"basis_bytes\": %.0f, "
+           "\"dense_bytes_per_vertex\": %.2f, \"compression_ratio\": %.2f, \"diffuse_rel_error\": %.6g, "
+           "\"diffuse_worst_vertex_rel_error\": %.6g, \"glossy_rel_error\": %.6g, "
+           "\"glossy_worst_vertex_rel_error\": %.6g}",
+           d->clusters, d->pca, t->cpca_joint_weight, js.bytes_per_vertex, js.record_bytes, js.basis_bytes,
+           js.dense_per_vertex, js.ratio, d->rel_error, d->worst_error, g->rel_error, g->worst_error);
+}
+
+static void print_joint_text(const prt_transfer *t, bool half)
+{
+    joint_stats js = joint_stats_of(t, half);
+    const prt_cpca *d = t->diffuse_cpca, *g = t->glossy_cpca;
+    printf("%20sjoint compressed (diffuse vector x %g beside the glossy matrix, one item per vertex): K %u clusters, "
+           "P %u basis vectors; %.1f B/vertex (cluster id, float16 weights%s) + %.1f KB basis = %.1f B/vertex, "
+           "%.1fx smaller than %.1f\n",
+           "", t->cpca_joint_weight, d->clusters, d->pca, js.record_bytes,
+           t->glossy_count == t->vertex_count ? "" : ", glossy slot", js.basis_bytes / 1e3, js.bytes_per_vertex,
+           js.ratio, js.dense_per_vertex);
+    printf("%20sjoint approximation error: diffuse %.3g relative (Frobenius, all vertices), worst vertex %.3g; "
+           "glossy %.3g, worst vertex %.3g\n",
+           "", d->rel_error, d->worst_error, g->rel_error, g->worst_error);
 }
 
 static uint64_t mesh_bytes(const prt_scene *s)
@@ -145,8 +193,9 @@ static void print_json(const char *path, const prt_file *f)
                (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error,
                t->back_count, t->back_glossy_count, prt_fit_name(t->fit), t->refined_vertices,
                t->refine_threshold);
-        print_cpca_json("glossy", t->glossy_cpca, f->stored_half);
-        print_cpca_json("diffuse", t->diffuse_cpca, f->stored_half);
+        print_cpca_json("glossy", t->cpca_joint ? NULL : t->glossy_cpca, f->stored_half);
+        print_cpca_json("diffuse", t->cpca_joint ? NULL : t->diffuse_cpca, f->stored_half);
+        print_joint_json(t, f->stored_half);
         printf("}");
     }
     printf("],\n \"materials\": [");
@@ -212,8 +261,12 @@ static void print_text(const char *path, const prt_file *f)
         if (t->back_count)
             printf("%20sback sides of double-sided materials: %u vertices (%u with a glossy matrix)\n", "",
                    t->back_count, t->back_glossy_count);
-        print_cpca_text("glossy", t->glossy_cpca, f->stored_half);
-        print_cpca_text("diffuse", t->diffuse_cpca, f->stored_half);
+        if (t->cpca_joint) {
+            print_joint_text(t, f->stored_half);
+        } else {
+            print_cpca_text("glossy", t->glossy_cpca, f->stored_half);
+            print_cpca_text("diffuse", t->diffuse_cpca, f->stored_half);
+        }
         printf("%20s%.2f MB in the file (%.1f B/vertex), %.2f MB in memory as float32\n", "",
                st.file_bytes / 1e6, (double)st.file_bytes / t->vertex_count, st.memory_bytes / 1e6);
         if (f->stored_half)

@@ -53,13 +53,27 @@ bool prt_app_compress_file(prt_file *f, const prt_compress_params *p, uint32_t p
         if (!prt_compress_expand(t, err))
             return false;
         prt_compress_stats st;
-        bool ok = prt_compress_transfer(t, &q, &st, err);
+        prt_compress_params tq = q;
+        if (q.joint)
+            prt_compress_joint_params(&f->scene, t, &tq);
+        bool ok = prt_compress_transfer(t, &tq, &st, err);
         if (bar.tty)
             fputc('\n', stderr);
         if (!ok)
             return false;
-        summary(t, "glossy", t->glossy_cpca, half ? 2 : 4);
-        summary(t, "diffuse", t->diffuse_cpca, half ? 2 : 4);
+        summary(t, t->cpca_joint ? "glossy (joint)" : "glossy", t->glossy_cpca, half ? 2 : 4);
+        summary(t, t->cpca_joint ? "diffuse (joint)" : "diffuse", t->diffuse_cpca, half ? 2 : 4);
+        if (t->cpca_joint)
+            fprintf(stderr, "prt: compress: %s: joint items, diffuse weight %g: %.1f B per vertex stored "
+                            "(ids, float16 weights, bases) against %.1f dense\n",
+                    prt_policy_name(t->policy), t->cpca_joint_weight,
+                    (double)prt_file_transfer_bytes(t, half ? 2 : 4) / t->vertex_count,
+                    (double)prt_file_transfer_bytes(&(prt_transfer){.order = t->order, .channels = t->channels,
+                                                                     .vertex_count = t->vertex_count,
+                                                                     .glossy_count = t->glossy_count,
+                                                                     .glossy_slot = t->glossy_slot},
+                                                    half ? 2 : 4) /
+                        t->vertex_count);
         fprintf(stderr, "prt: compress: %s: %d fit%s (%d iterations in the last) in %.2f s on %d threads, peak memory "
                         "%.0f MiB\n",
                 prt_policy_name(t->policy), st.fits, st.fits == 1 ? "" : "s", st.iterations, st.seconds, st.threads,

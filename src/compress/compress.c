@@ -10,6 +10,8 @@
 #include "compress/cpca_kernels.h"
 #include "core/parallel.h"
 #include "core/timer.h"
+#include "prtfile/half.h"
+#include "sh/sh.h"
 
 typedef struct truncation {
     const prt_cpca *c;
@@ -190,6 +192,124 @@ static bool compress_array(const float *X, uint32_t n, uint32_t dim, const prt_c
     return true;
 }
 
+/* The joint fit's diffuse (columns 0 .. dd) or glossy (dd ..) part as an
+ * array of its own: basis columns copied (diffuse ones divided by the
+ * weight they were fitted with), ids and weights those of the item's
+ * vertex (item i = vertex[i], or i when vertex is NULL). */
+static prt_cpca *joint_part(const prt_cpca *j, uint32_t first, uint32_t dim, double scale, uint32_t items,
+                            const uint32_t *vertex)
+{
+    prt_cpca *c = calloc(1, sizeof *c);
+    if (!c || !prt_cpca_alloc(c, j->clusters, j->pca, items, dim)) {
+        free(c);
+        return NULL;
+    }
+    for (size_t r = 0; r < (size_t)j->clusters * (j->pca + 1); r++)
+        for (uint32_t e = 0; e < dim; e++)
+            c->basis[r * dim + e] = (float)(j->basis[r * j->dim + first + e] / scale);
+    for (uint32_t i = 0; i < items; i++) {
+        uint32_t v = vertex ? vertex[i] : i;
+        c->cluster[i] = j->cluster[v];
+        memcpy(c->weights + (size_t)i * j->pca, j->weights + (size_t)v * j->pca, sizeof(float) * j->pca);
+    }
+    return c;
+}
+
+double prt_compress_joint_weight(const prt_scene *s, const prt_transfer *t)
+{
+    double diffuse = 0, glossy = 0, f[32] /* orders up to 16 */;
+    int n = t->order;
+    for (uint32_t v = 0; v < t->vertex_count && v < s->vertex_count; v++) {
+        if (!t->glossy_slot || t->glossy_slot[v] < 0 || !s->material_count)
+            continue;
+        const prt_material *m = &s->materials[s->vertex_material[v] < s->material_count ? s->vertex_material[v] : 0];
+        prt_sh_kernel_phong(n, m->phong_s, f);
+        double rows = 0; /* mean over the N^2 rows of f_l^2 / (4 pi) */
+        for (int l = 0; l < n; l++)
+            rows += (2 * l + 1) * f[l] * f[l];
+        rows /= 4 * M_PI * n * n;
+        for (int c = 0; c < 3; c++) {
+            diffuse += (double)m->rho_d[c] * m->rho_d[c];
+            glossy += (double)m->k_s[c] * m->k_s[c] * rows;
+        }
+    }
+    if (!(glossy > 0) || !(diffuse > 0))
+        return diffuse > 0 ? 1 << 20 : 1.0 / (1 << 20);
+    double e = round(0.5 * log2(diffuse / glossy));
+    return ldexp(1.0, e < -20 ? -20 : e > 20 ? 20 : (int)e);
+}
+
+void prt_compress_joint_params(const prt_scene *s, const prt_transfer *t, prt_compress_params *p)
+{
+    if (!t->glossy_count) {
+        p->joint = false;
+        p->diffuse = true;
+        return;
+    }
+    p->joint = true;
+    p->diffuse = false;
+    p->joint_weight = prt_compress_joint_weight(s, t);
+    if (p->pca < 0 && !(p->target_error > 0))
+        p->pca = PRT_COMPRESS_DEFAULT_JOINT_PCA;
+}
+
+static bool compress_joint(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st, prt_error *err)
+{
+    uint32_t n2 = (uint32_t)(t->order * t->order), ch = (uint32_t)t->channels;
+    uint32_t dd = ch * n2, dg = ch * n2 * n2, dim = dd + dg, nv = t->vertex_count;
+    double w = p->joint_weight > 0 ? p->joint_weight : 1;
+    float *X = malloc(sizeof(float) * (size_t)nv * dim + 1);
+    uint32_t *vertex = malloc(sizeof(uint32_t) * (t->glossy_count + 1));
+    if (!X || !vertex) {
+        free(X);
+        free(vertex);
+        return prt_fail(err, "compress: out of memory stacking the joint items");
+    }
+    for (uint32_t v = 0; v < nv; v++) {
+        float *x = X + (size_t)v * dim;
+        for (uint32_t e = 0; e < dd; e++)
+            x[e] = (float)(w * t->diffuse[(size_t)v * dd + e]);
+        int32_t g = t->glossy_slot ? t->glossy_slot[v] : -1;
+        if (g >= 0) {
+            memcpy(x + dd, t->glossy + (size_t)g * dg, sizeof(float) * dg);
+            vertex[g] = v;
+        } else
+            memset(x + dd, 0, sizeof(float) * dg);
+    }
+    prt_cpca *j = NULL;
+    bool ok = compress_array(X, nv, dim, p, "joint", &j, st, err);
+    free(X);
+    if (!ok) {
+        free(vertex);
+        return false;
+    }
+    /* The file stores the shared weights as float16 (their rounding,
+     * 2^-11 of a weight, is far below the fit's error); measured after. */
+    for (size_t e = 0; e < (size_t)nv * j->pca; e++) {
+        float v = j->weights[e] > 65504.0f ? 65504.0f : j->weights[e] < -65504.0f ? -65504.0f : j->weights[e];
+        j->weights[e] = prt_half_to_float(prt_float_to_half(v));
+    }
+    prt_cpca *dc = joint_part(j, 0, dd, w, nv, NULL);
+    prt_cpca *gc = t->glossy_count ? joint_part(j, dd, dg, 1, t->glossy_count, vertex) : NULL;
+    prt_cpca_destroy(&j);
+    free(vertex);
+    if (!dc || (t->glossy_count && !gc)) {
+        prt_cpca_destroy(&dc);
+        prt_cpca_destroy(&gc);
+        return prt_fail(err, "compress: out of memory");
+    }
+    prt_cpca_measure(dc, t->diffuse, p->threads);
+    if (gc)
+        prt_cpca_measure(gc, t->glossy, p->threads);
+    prt_cpca_destroy(&t->diffuse_cpca);
+    prt_cpca_destroy(&t->glossy_cpca);
+    t->diffuse_cpca = dc;
+    t->glossy_cpca = gc;
+    t->cpca_joint = true;
+    t->cpca_joint_weight = (float)w;
+    return true;
+}
+
 bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st, prt_error *err)
 {
     double t0 = prt_now_seconds();
@@ -200,6 +320,16 @@ bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_co
     uint32_t n2 = (uint32_t)(t->order * t->order), ch = (uint32_t)t->channels;
     if (t->glossy_count && !t->glossy)
         return prt_fail(err, "compress: the glossy transfer is already compressed (expand it first)");
+    if (p->joint && t->glossy_count) {
+        if (!compress_joint(t, p, st, err))
+            return false;
+        if (st)
+            st->seconds = prt_now_seconds() - t0;
+        return true;
+    }
+    if (t->cpca_joint) /* the diffuse part of an earlier joint fit */
+        prt_cpca_destroy(&t->diffuse_cpca);
+    t->cpca_joint = false;
     if (t->glossy_count &&
         !compress_array(t->glossy, t->glossy_count, ch * n2 * n2, p, "glossy", &t->glossy_cpca, st, err))
         return false;
@@ -208,7 +338,7 @@ bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_co
         dp.target_error = p->diffuse_target_error;
         dp.pca = -1;
     }
-    if (p->diffuse && !compress_array(t->diffuse, t->vertex_count, ch * n2, &dp, "diffuse", &t->diffuse_cpca, st, err))
+    if ((p->diffuse || p->joint) && !compress_array(t->diffuse, t->vertex_count, ch * n2, &dp, "diffuse", &t->diffuse_cpca, st, err))
         return false;
     if (st)
         st->seconds = prt_now_seconds() - t0;
@@ -236,5 +366,6 @@ bool prt_compress_expand(prt_transfer *t, prt_error *err)
         }
         prt_cpca_destroy(&t->diffuse_cpca);
     }
+    t->cpca_joint = false;
     return true;
 }

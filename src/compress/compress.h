@@ -21,10 +21,14 @@
 #include "core/error.h"
 #include "prtfile/cpca.h"
 #include "prtfile/transfer.h"
+#include "scene/scene.h"
 
 #define PRT_COMPRESS_DEFAULT_CLUSTERS 64
 #define PRT_COMPRESS_DEFAULT_PCA 8
 #define PRT_COMPRESS_DEFAULT_ITERATIONS 12
+/* The joint items' default P: the order-5 bunny's diffuse part needs 16 for
+ * 0.5% (README, Performance). */
+#define PRT_COMPRESS_DEFAULT_JOINT_PCA 16
 
 typedef struct prt_compress_progress {
     double fraction;          /* of the current fit, 0 .. 1 */
@@ -48,6 +52,13 @@ typedef struct prt_compress_params {
      * its brightest term: at the glossy matrices' error it dominates the
      * image error, while its vectors (N^2 values) cost little per P. */
     double diffuse_target_error;
+    /* One item per vertex: its diffuse vector, scaled by joint_weight,
+     * beside its glossy matrix (zeros for a vertex without one), one
+     * cluster id and one set of P weights for both (K, P, target_error as
+     * for the glossy matrices). Sets both glossy_cpca and diffuse_cpca,
+     * sharing cluster and weights (t->cpca_joint). */
+    bool joint;
+    double joint_weight;      /* > 0; a power of two keeps the split exact */
     bool half;                /* the file stores float16: round basis and weights, measure after */
     int iterations;           /* 0: PRT_COMPRESS_DEFAULT_ITERATIONS */
     int threads;              /* 0: every core; the result does not depend on it */
@@ -85,6 +96,21 @@ void prt_cpca_measure(prt_cpca *c, const float *X, int threads);
  * transfer read compressed has no dense glossy: expand it first. */
 bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st,
                            prt_error *err);
+
+/* The joint fit's diffuse weight for t's vertices (their materials in s):
+ * the squared image error of a transfer error, for light of equal power in
+ * every coefficient, is rho_d^2 |dT|^2 for the diffuse vector and
+ * k_s^2 / (4 pi) sum_j f_l(j)^2 |dM_j|^2 for the glossy matrix's rows (f_l
+ * the Phong lobe's zonal factors, the reflection direction taken as
+ * uniform), so the diffuse part counts sqrt(sum rho_d^2 / sum k_s^2
+ * mean_j f_l(j)^2 / (4 pi)) times a glossy value, summed over the glossy
+ * vertices; rounded to a power of two (2^-20 .. 2^20), so that dividing
+ * the fitted basis by it is exact. */
+double prt_compress_joint_weight(const prt_scene *s, const prt_transfer *t);
+/* p's joint settings for t: joint_weight from s, P 16 unless given
+ * (PRT_COMPRESS_DEFAULT_JOINT_PCA); without glossy vertices, the diffuse
+ * vectors compressed alone instead. */
+void prt_compress_joint_params(const prt_scene *s, const prt_transfer *t, prt_compress_params *p);
 
 /* Rebuilds t's dense glossy (and diffuse) arrays from its compressed
  * forms, which it drops: what a recompression starts from. */

@@ -51,6 +51,10 @@
 #define CPCA_HEADER_SIZE 32u
 #define COMPRESSED_GLOSSY 1u
 #define COMPRESSED_DIFFUSE 2u
+#define COMPRESSED_JOINT 4u   /* both arrays in one 'JCPC' section */
+#define SLOTS_IMPLICIT 8u     /* every vertex glossy, slot v = v: no 'GSLT' */
+#define JOINT_HEADER_SIZE 64u
+#define JOINT_WEIGHT_BYTES 2u /* float16 weights, whatever the value size */
 #define HEADER_SIZE 128u
 #define ENTRY_SIZE 24u
 #define MATERIAL_SIZE 128u
@@ -80,6 +84,7 @@ enum {
     TAG_GLOS = TAG('G', 'L', 'O', 'S'),
     TAG_GCPC = TAG('G', 'C', 'P', 'C'),
     TAG_DCPC = TAG('D', 'C', 'P', 'C'),
+    TAG_JCPC = TAG('J', 'C', 'P', 'C'),
     TAG_BACK = TAG('B', 'A', 'C', 'K'),
 };
 #define BACK_HEADER_SIZE 16u
@@ -127,9 +132,59 @@ static uint64_t cpca_section_bytes(const prt_cpca *c, uint64_t vb)
            vb * ((uint64_t)c->items * c->pca + (uint64_t)c->clusters * (c->pca + 1) * c->dim);
 }
 
+/* Bytes per cluster id in a joint section: the fewest that hold K - 1. */
+static uint32_t joint_id_bytes(uint32_t clusters)
+{
+    return clusters <= 256u ? 1u : clusters <= 65536u ? 2u : 4u;
+}
+
+static uint64_t align4(uint64_t x)
+{
+    return (x + 3) & ~(uint64_t)3;
+}
+
+/* A joint section's size: header, ids (padded to 4 bytes), float16 weights,
+ * basis rows [diffuse dd | glossy dg] in the value size. */
+static uint64_t joint_section_bytes(uint32_t K, uint32_t P, uint32_t items, uint32_t dd, uint32_t dg, uint32_t idb,
+                                    uint32_t wb, uint64_t vb)
+{
+    return JOINT_HEADER_SIZE + align4((uint64_t)items * idb) + (uint64_t)wb * items * P +
+           vb * (uint64_t)K * (P + 1) * ((uint64_t)dd + dg);
+}
+
+/* Compressed transfers where every vertex is glossy in vertex order store
+ * no slots. (Dense files keep them: 4 of 2504+ bytes per vertex, and their
+ * layout stays that of version 2 before the bit.) */
+static bool slots_implicit(const prt_transfer *t)
+{
+    if ((!t->glossy_cpca && !t->diffuse_cpca) || !t->glossy_count || t->glossy_count != t->vertex_count)
+        return false;
+    for (uint32_t v = 0; v < t->vertex_count; v++)
+        if (t->glossy_slot[v] != (int32_t)v)
+            return false;
+    return true;
+}
+
 static uint32_t compressed_bits(const prt_transfer *t)
 {
-    return (t->glossy_cpca ? COMPRESSED_GLOSSY : 0) | (t->diffuse_cpca ? COMPRESSED_DIFFUSE : 0);
+    uint32_t arrays = t->cpca_joint ? COMPRESSED_JOINT
+                                    : (t->glossy_cpca ? COMPRESSED_GLOSSY : 0) | (t->diffuse_cpca ? COMPRESSED_DIFFUSE : 0);
+    return arrays | (slots_implicit(t) ? SLOTS_IMPLICIT : 0);
+}
+
+uint64_t prt_file_transfer_bytes(const prt_transfer *t, uint32_t value_bytes)
+{
+    uint64_t vb = value_bytes;
+    uint64_t slots = t->glossy_count && !slots_implicit(t) ? 4ull * t->vertex_count : 0;
+    if (t->cpca_joint && t->diffuse_cpca && t->glossy_cpca) {
+        const prt_cpca *d = t->diffuse_cpca;
+        return slots + joint_section_bytes(d->clusters, d->pca, d->items, d->dim, t->glossy_cpca->dim,
+                                           joint_id_bytes(d->clusters), JOINT_WEIGHT_BYTES, vb) -
+               JOINT_HEADER_SIZE;
+    }
+    uint64_t diffuse = t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, value_bytes) : vb * diffuse_count(t);
+    uint64_t glossy = t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, value_bytes) : vb * glossy_count(t);
+    return slots + diffuse + glossy;
 }
 
 static uint64_t back_diffuse_count(const prt_transfer *t)
@@ -321,6 +376,44 @@ static void write_cpca(unsigned char *p, const prt_cpca *c, bool half)
     write_floats(p + nw * vb, c->basis, (uint64_t)c->clusters * (c->pca + 1) * c->dim, half);
 }
 
+/* Transfer t's joint section: ids and weights from the diffuse part (one
+ * item per vertex; a glossy slot's equal its vertex's, checked by
+ * validate), basis rows of both parts side by side. */
+static void write_joint(unsigned char *p, const prt_transfer *t, bool half)
+{
+    if (!p)
+        return;
+    const prt_cpca *d = t->diffuse_cpca, *g = t->glossy_cpca;
+    uint32_t idb = joint_id_bytes(d->clusters);
+    memset(p, 0, JOINT_HEADER_SIZE);
+    put32(p, d->clusters);
+    put32(p + 4, d->pca);
+    put32(p + 8, d->items);
+    put32(p + 12, d->dim);
+    put32(p + 16, g->dim);
+    put32(p + 20, idb);
+    put32(p + 24, JOINT_WEIGHT_BYTES);
+    putf(p + 28, d->rel_error);
+    putf(p + 32, d->worst_error);
+    put32(p + 36, d->worst_item);
+    putf(p + 40, g->rel_error);
+    putf(p + 44, g->worst_error);
+    put32(p + 48, g->worst_item);
+    putf(p + 52, t->cpca_joint_weight);
+    p += JOINT_HEADER_SIZE;
+    for (uint32_t i = 0; i < d->items; i++)
+        memcpy(p + (size_t)i * idb, &d->cluster[i], idb); /* little-endian: the low bytes */
+    p += align4((uint64_t)d->items * idb);
+    uint64_t nw = (uint64_t)d->items * d->pca, vb = half ? 2 : 4;
+    write_floats(p, d->weights, nw, true);
+    p += nw * JOINT_WEIGHT_BYTES;
+    for (uint64_t r = 0; r < (uint64_t)d->clusters * (d->pca + 1); r++) {
+        write_floats(p, d->basis + r * d->dim, d->dim, half);
+        write_floats(p + vb * d->dim, g->basis + r * g->dim, g->dim, half);
+        p += vb * ((uint64_t)d->dim + g->dim);
+    }
+}
+
 static void lay_out(out_file *o, const prt_file *f, bool half)
 {
     const prt_scene *s = &f->scene;
@@ -360,16 +453,23 @@ static void lay_out(out_file *o, const prt_file *f, bool half)
         const prt_transfer *t = &f->transfers[k];
         if ((p = add_section(o, TAG_XFER, k, TRANSFER_HEADER_SIZE)))
             write_transfer_header(p, t, half);
-        if (t->diffuse_cpca) {
+        if (t->cpca_joint) {
+            const prt_cpca *d = t->diffuse_cpca;
+            write_joint(add_section(o, TAG_JCPC, k,
+                                    joint_section_bytes(d->clusters, d->pca, d->items, d->dim, t->glossy_cpca->dim,
+                                                        joint_id_bytes(d->clusters), JOINT_WEIGHT_BYTES, vb)),
+                        t, half);
+        } else if (t->diffuse_cpca) {
             write_cpca(add_section(o, TAG_DCPC, k, cpca_section_bytes(t->diffuse_cpca, vb)), t->diffuse_cpca, half);
         } else {
             p = add_section(o, TAG_DIFF, k, diffuse_count(t) * vb);
             write_floats(p, t->diffuse, diffuse_count(t), half);
         }
         if (t->glossy_count) {
-            if ((p = add_section(o, TAG_GSLT, k, nv * 4)))
+            if (!slots_implicit(t) && (p = add_section(o, TAG_GSLT, k, nv * 4)))
                 memcpy(p, t->glossy_slot, nv * 4);
-            if (t->glossy_cpca) {
+            if (t->cpca_joint) {
+            } else if (t->glossy_cpca) {
                 write_cpca(add_section(o, TAG_GCPC, k, cpca_section_bytes(t->glossy_cpca, vb)), t->glossy_cpca,
                            half);
             } else {
@@ -394,10 +494,30 @@ static void lay_out(out_file *o, const prt_file *f, bool half)
     }
 }
 
-/* A compressed array's consistency with its transfer (what the reader checks). */
-static bool cpca_consistent(const prt_cpca *c, uint32_t items, uint32_t dim)
+/* A joint form: both parts, the same K and P, and every glossy slot with
+ * the cluster and weights of the one vertex that has it. */
+static bool joint_consistent(const prt_transfer *t)
 {
-    if (c->items != items || c->dim != dim || !c->clusters || c->clusters > items || c->pca > dim ||
+    const prt_cpca *d = t->diffuse_cpca, *g = t->glossy_cpca;
+    if (!d || !g || d->clusters != g->clusters || d->pca != g->pca)
+        return false;
+    uint32_t *seen = calloc((size_t)t->glossy_count + 1, sizeof *seen);
+    bool ok = seen != NULL;
+    for (uint32_t v = 0; ok && v < t->vertex_count; v++) {
+        int32_t s = t->glossy_slot[v];
+        if (s < 0)
+            continue;
+        ok = !seen[s]++ && g->cluster[s] == d->cluster[v] &&
+             !memcmp(g->weights + (size_t)s * g->pca, d->weights + (size_t)v * d->pca, sizeof(float) * d->pca);
+    }
+    free(seen);
+    return ok;
+}
+
+/* A compressed array's consistency with its transfer (what the reader checks). */
+static bool cpca_consistent(const prt_cpca *c, uint32_t items, uint32_t dim, uint32_t max_clusters, uint32_t max_pca)
+{
+    if (c->items != items || c->dim != dim || !c->clusters || c->clusters > max_clusters || c->pca > max_pca ||
         c->pca > PRT_CPCA_MAX_PCA || !c->cluster || !c->weights || !c->basis || !isfinite(c->rel_error) ||
         !isfinite(c->worst_error) || c->rel_error < 0 || c->worst_error < 0 || c->worst_item >= items)
         return false;
@@ -447,14 +567,21 @@ static bool check_for_write(const char *path, const prt_file *f, prt_error *err)
             (t->glossy_count && !t->glossy_cpca && !all_finite(t->glossy, glossy_count(t))))
             return prt_fail(err, "%s: cannot write: transfer %u has NaN or infinite values", path, k);
         uint32_t n2 = (uint32_t)coeffs(t->order), ch = (uint32_t)t->channels;
-        if ((t->glossy_cpca && !cpca_consistent(t->glossy_cpca, t->glossy_count, ch * n2 * n2)) ||
-            (t->diffuse_cpca && !cpca_consistent(t->diffuse_cpca, t->vertex_count, ch * n2)))
+        /* A joint fit's K and P are bounded by its items (the vertices) and
+         * its dimension (both parts'), not by either part's. */
+        uint32_t dd = ch * n2, dg = ch * n2 * n2, nv = t->vertex_count;
+        bool joint = t->cpca_joint;
+        if ((t->glossy_cpca && !cpca_consistent(t->glossy_cpca, t->glossy_count, dg, joint ? nv : t->glossy_count,
+                                                joint ? dd + dg : dg)) ||
+            (t->diffuse_cpca && !cpca_consistent(t->diffuse_cpca, nv, dd, nv, joint ? dd + dg : dd)))
             return prt_fail(err, "%s: cannot write: transfer %u's compressed form is inconsistent", path, k);
         if (t->glossy_count)
             for (uint32_t v = 0; v < t->vertex_count; v++)
                 if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
                     return prt_fail(err, "%s: cannot write: glossy slot %d of vertex %u out of range", path,
                                     t->glossy_slot[v], v);
+        if (t->cpca_joint && !joint_consistent(t))
+            return prt_fail(err, "%s: cannot write: transfer %u's joint compressed form is inconsistent", path, k);
         if (t->back_count) {
             bool bad = t->back_count > t->vertex_count || t->back_glossy_count > t->back_count || !t->back_vertex ||
                        !t->back_diffuse || !t->back_glossy_slot || (t->back_glossy_count && !t->back_glossy);
@@ -659,6 +786,103 @@ static bool read_cpca(in_file *in, uint32_t tag, uint32_t k, uint32_t items, uin
     return true;
 }
 
+/* Transfer k's joint section ('JCPC', after its glossy slots are read)
+ * into t->diffuse_cpca (one item per vertex) and t->glossy_cpca (one per
+ * glossy slot, with its vertex's id and weights). */
+static bool read_joint(in_file *in, uint32_t k, uint32_t value_bytes, prt_transfer *t)
+{
+    const unsigned char *p;
+    uint64_t sz;
+    if (!find_section(in, TAG_JCPC, k, UINT64_MAX, true, &p, &sz))
+        return false;
+    if (sz < JOINT_HEADER_SIZE)
+        return CORRUPT(in, "transfer %u: joint compressed section too short", k);
+    uint32_t n2 = (uint32_t)coeffs(t->order), ch = (uint32_t)t->channels, nv = t->vertex_count, G = t->glossy_count;
+    uint32_t K = get32(p), P = get32(p + 4), n = get32(p + 8), dd = get32(p + 12), dg = get32(p + 16);
+    uint32_t idb = get32(p + 20), wb = get32(p + 24);
+    if (n != nv || dd != ch * n2 || dg != ch * n2 * n2)
+        return CORRUPT(in, "transfer %u: joint compressed section holds %u items of %u + %u values, expected %u of %u + %u",
+                       k, n, dd, dg, nv, ch * n2, ch * n2 * n2);
+    if (!K || K > n || P > dd + dg || P > PRT_CPCA_MAX_PCA || (idb != 1 && idb != 2 && idb != 4) ||
+        (idb < 4 && K > 1u << (8 * idb)) || (wb != 2 && wb != 4))
+        return CORRUPT(in, "transfer %u: joint compressed section has K %u, P %u, %u-byte ids, %u-byte weights", k, K,
+                       P, idb, wb);
+    uint64_t want = joint_section_bytes(K, P, n, dd, dg, idb, wb, value_bytes);
+    if (sz != want)
+        return CORRUPT(in, "transfer %u: joint compressed section has %llu bytes, expected %llu", k,
+                       (unsigned long long)sz, (unsigned long long)want);
+    prt_cpca *d = calloc(1, sizeof *d), *g = calloc(1, sizeof *g);
+    bool allocated = d && g && prt_cpca_alloc(d, K, P, nv, dd) && prt_cpca_alloc(g, K, P, G, dg);
+    t->diffuse_cpca = d;
+    t->glossy_cpca = g;
+    t->cpca_joint = true;
+    if (!allocated)
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    d->rel_error = getf(p + 28);
+    d->worst_error = getf(p + 32);
+    d->worst_item = get32(p + 36);
+    g->rel_error = getf(p + 40);
+    g->worst_error = getf(p + 44);
+    g->worst_item = get32(p + 48);
+    t->cpca_joint_weight = getf(p + 52);
+    if (!(d->rel_error >= 0) || !(d->worst_error >= 0) || !isfinite(d->rel_error) || !isfinite(d->worst_error) ||
+        !(g->rel_error >= 0) || !(g->worst_error >= 0) || !isfinite(g->rel_error) || !isfinite(g->worst_error) ||
+        d->worst_item >= nv || g->worst_item >= G || !(t->cpca_joint_weight > 0) || !isfinite(t->cpca_joint_weight))
+        return CORRUPT(in, "transfer %u: joint compressed section has bad error figures", k);
+    p += JOINT_HEADER_SIZE;
+    for (uint32_t i = 0; i < nv; i++) {
+        uint32_t id = 0;
+        memcpy(&id, p + (size_t)i * idb, idb);
+        if (id >= K)
+            return CORRUPT(in, "transfer %u: joint compressed item %u in cluster %u of %u", k, i, id, K);
+        d->cluster[i] = id;
+    }
+    p += align4((uint64_t)nv * idb);
+    uint64_t nw = (uint64_t)nv * P;
+    float *w = read_values(p, nw, wb);
+    if (!w)
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    free(d->weights);
+    d->weights = w;
+    p += nw * wb;
+    for (uint64_t r = 0; r < (uint64_t)K * (P + 1); r++) {
+        float *bd = read_values(p, dd, value_bytes), *bg = read_values(p + (uint64_t)dd * value_bytes, dg, value_bytes);
+        if (bd && bg) {
+            memcpy(d->basis + r * dd, bd, sizeof(float) * dd);
+            memcpy(g->basis + r * dg, bg, sizeof(float) * dg);
+        }
+        free(bd);
+        free(bg);
+        if (!bd || !bg)
+            return prt_fail(in->err, "%s: out of memory", in->path);
+        p += (uint64_t)value_bytes * (dd + dg);
+    }
+    if (!all_finite(w, nw) || !all_finite(d->basis, (uint64_t)K * (P + 1) * dd) ||
+        !all_finite(g->basis, (uint64_t)K * (P + 1) * dg))
+        return CORRUPT(in, "transfer %u: joint compressed section has NaN or infinite values", k);
+    /* Each glossy slot takes its vertex's id and weights: one vertex per slot. */
+    uint32_t *seen = calloc((size_t)G + 1, sizeof *seen);
+    if (!seen)
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    uint32_t covered = 0;
+    for (uint32_t v = 0; v < nv; v++) {
+        int32_t s = t->glossy_slot[v];
+        if (s < 0)
+            continue;
+        if (seen[s]++) {
+            free(seen);
+            return CORRUPT(in, "transfer %u: glossy slot %d of a joint compressed form has two vertices", k, s);
+        }
+        covered++;
+        g->cluster[s] = d->cluster[v];
+        memcpy(g->weights + (size_t)s * P, d->weights + (size_t)v * P, sizeof(float) * P);
+    }
+    free(seen);
+    if (covered != G)
+        return CORRUPT(in, "transfer %u: joint compressed form needs one vertex per glossy slot", k);
+    return true;
+}
+
 /* The optional back sides of transfer k (section 'BACK'). */
 static bool read_back(in_file *in, uint32_t k, uint32_t value_bytes, prt_transfer *t)
 {
@@ -737,10 +961,15 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
     if (value_bytes != ((flags & FLAG_HALF) ? 2u : 4u))
         return CORRUPT(in, "transfer %u stores %u-byte values, the header says %s", k, value_bytes,
                        (flags & FLAG_HALF) ? "float16" : "float32");
-    if (compressed & ~(COMPRESSED_GLOSSY | COMPRESSED_DIFFUSE))
+    if (compressed & ~(COMPRESSED_GLOSSY | COMPRESSED_DIFFUSE | COMPRESSED_JOINT | SLOTS_IMPLICIT))
         return CORRUPT(in, "transfer %u has unknown compression bits 0x%x", k, compressed);
-    if ((compressed & COMPRESSED_GLOSSY) && !t->glossy_count)
+    if ((compressed & COMPRESSED_JOINT) && (compressed & (COMPRESSED_GLOSSY | COMPRESSED_DIFFUSE)))
+        return CORRUPT(in, "transfer %u is compressed both jointly and per array", k);
+    if ((compressed & (COMPRESSED_GLOSSY | COMPRESSED_JOINT)) && !t->glossy_count)
         return CORRUPT(in, "transfer %u has compressed glossy data but no glossy vertices", k);
+    if ((compressed & SLOTS_IMPLICIT) && t->glossy_count != nv)
+        return CORRUPT(in, "transfer %u has implicit glossy slots but %u glossy vertices of %u", k, t->glossy_count,
+                       nv);
     if (!(t->diffuse_stderr >= 0) || !(t->glossy_stderr >= 0) || !isfinite(t->diffuse_stderr) ||
         !isfinite(t->glossy_stderr) || !(t->half_max_rel_error >= 0) || !(t->half_rms_rel_error >= 0) ||
         !isfinite(t->half_max_rel_error) || !isfinite(t->half_rms_rel_error))
@@ -748,10 +977,31 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
     /* All sizes below are < 2^52 (counts < 2^32, channels <= 3, order <= 16). */
     uint64_t nd = diffuse_count(t), ng = glossy_count(t);
     uint32_t n2 = (uint32_t)coeffs(t->order), ch = (uint32_t)t->channels;
-    if (compressed & COMPRESSED_DIFFUSE) {
-        /* The dense diffuse array is small: rebuilt for every consumer. */
-        if (!read_cpca(in, TAG_DCPC, k, nv, ch * n2, value_bytes, &t->diffuse_cpca))
+    /* Slots first: a joint section's glossy part is gathered through them. */
+    if (!(t->glossy_slot = malloc((size_t)nv * 4 + 1)))
+        return prt_fail(in->err, "%s: out of memory", in->path);
+    if (!t->glossy_count) { /* still a slot array for consumers, all -1 */
+        for (uint32_t v = 0; v < nv; v++)
+            t->glossy_slot[v] = -1;
+    } else if (compressed & SLOTS_IMPLICIT) {
+        for (uint32_t v = 0; v < nv; v++)
+            t->glossy_slot[v] = (int32_t)v;
+    } else {
+        if (!find_section(in, TAG_GSLT, k, (uint64_t)nv * 4, true, &p, NULL))
             return false;
+        memcpy(t->glossy_slot, p, (size_t)nv * 4);
+        for (uint32_t v = 0; v < nv; v++)
+            if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
+                return CORRUPT(in, "transfer %u: vertex %u has glossy slot %d of %u", k, v, t->glossy_slot[v],
+                               t->glossy_count);
+    }
+    if (compressed & (COMPRESSED_DIFFUSE | COMPRESSED_JOINT)) {
+        if (compressed & COMPRESSED_JOINT) {
+            if (!read_joint(in, k, value_bytes, t))
+                return false;
+        } else if (!read_cpca(in, TAG_DCPC, k, nv, ch * n2, value_bytes, &t->diffuse_cpca))
+            return false;
+        /* The dense diffuse array is small: rebuilt for every consumer. */
         if (!(t->diffuse = malloc((size_t)nd * sizeof(float) + 1)))
             return prt_fail(in->err, "%s: out of memory", in->path);
         prt_cpca_reconstruct_all(t->diffuse_cpca, t->diffuse);
@@ -765,15 +1015,7 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
         if (!all_finite(t->diffuse, nd))
             return CORRUPT(in, "transfer %u has NaN or infinite diffuse values", k);
     }
-    if (t->glossy_count) {
-        if (!find_section(in, TAG_GSLT, k, (uint64_t)nv * 4, true, &p, NULL))
-            return false;
-        if (!(t->glossy_slot = dup_bytes(p, (uint64_t)nv * 4)))
-            return prt_fail(in->err, "%s: out of memory", in->path);
-        for (uint32_t v = 0; v < nv; v++)
-            if (t->glossy_slot[v] < -1 || t->glossy_slot[v] >= (int32_t)t->glossy_count)
-                return CORRUPT(in, "transfer %u: vertex %u has glossy slot %d of %u", k, v, t->glossy_slot[v],
-                               t->glossy_count);
+    if (t->glossy_count && !(compressed & COMPRESSED_JOINT)) {
         if (compressed & COMPRESSED_GLOSSY) { /* stays compressed: the renderer relights it so */
             if (!read_cpca(in, TAG_GCPC, k, t->glossy_count, ch * n2 * n2, value_bytes, &t->glossy_cpca))
                 return false;
@@ -785,12 +1027,6 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
             if (!all_finite(t->glossy, ng))
                 return CORRUPT(in, "transfer %u has NaN or infinite glossy values", k);
         }
-    } else {
-        /* No glossy vertices: still give consumers a slot array, all -1. */
-        if (!(t->glossy_slot = malloc((size_t)nv * 4 + 1)))
-            return prt_fail(in->err, "%s: out of memory", in->path);
-        for (uint32_t v = 0; v < nv; v++)
-            t->glossy_slot[v] = -1;
     }
     return read_back(in, k, value_bytes, t);
 }

@@ -40,6 +40,10 @@ void prt_transfer_half_error(const prt_transfer *t, double *max_rel, double *rms
 /* Rounds every transfer value to float16 in place: what a --half file
  * holds when read back (its prt_file.stored_half set). */
 void prt_transfer_round_half(prt_transfer *t);
+/* Bytes the file stores for t's front transfer (diffuse, glossy slots,
+ * glossy, compressed or not; section headers and back sides left out) with
+ * value_bytes (4 or 2) per value: what the compression ratio compares. */
+uint64_t prt_file_transfer_bytes(const prt_transfer *t, uint32_t value_bytes);
 /* The transfer of a policy, or NULL. */
 const prt_transfer *prt_file_find(const prt_file *f, prt_policy policy);
 

@@ -25,6 +25,7 @@
 #ifndef PRT_PRTFILE_TRANSFER_H
 #define PRT_PRTFILE_TRANSFER_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "prtfile/cpca.h"
@@ -84,6 +85,11 @@ typedef struct prt_transfer {
      * relights; a transfer read from a file has no dense glossy array then
      * (glossy NULL) and a dense diffuse array rebuilt from diffuse_cpca. */
     prt_cpca *glossy_cpca, *diffuse_cpca;
+    /* Both set from one fit of items [diffuse | glossy] per vertex: the two
+     * share K, P, each vertex's cluster id and weights (a glossy slot's are
+     * its vertex's), and the file stores them once ('JCPC'). */
+    bool cpca_joint;
+    float cpca_joint_weight;  /* the diffuse part's scale in that fit (for prt info) */
 } prt_transfer;
 
 void prt_transfer_free(prt_transfer *t);

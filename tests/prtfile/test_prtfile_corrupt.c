@@ -231,8 +231,10 @@ int main(void)
     crafted("XFER", 1, 40, &half_bytes, 4, "float32", "value size disagrees with the flags");
     int32_t dup = 0;
     crafted("XFER", 1, 0, &dup, 4, "two unshadowed", "duplicate policy");
-    uint32_t bits = 1, bad_bits = 8;
+    uint32_t bits = 1, bad_bits = 16, implicit = 8, both = 5;
     crafted("XFER", 0, 52, &bad_bits, 4, "compression bits", "unknown compression bits");
+    crafted("XFER", 0, 52, &implicit, 4, "implicit glossy slots", "implicit slots with non-glossy vertices");
+    crafted("XFER", 0, 52, &both, 4, "both jointly and per array", "joint and per-array bits together");
     crafted("XFER", 0, 52, &bits, 4, "missing", "compressed bit without its section");
     /* The optional back sides: {count, glossy count, 0, 0}, vertices, slots, values. */
     crafted("BACK", 2, 0, &big, 4, "back sides", "huge back-side count");

@@ -23,7 +23,7 @@ static const char usage[] =
     "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K[,K...]]\n"
     "                          [--pca P[,P...]]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
-    "                          [--glossy] [--diffuse [--diffuse-error E]] [--device N|NAME]\n"
+    "                          [--glossy] [--diffuse [--diffuse-error E] | --joint] [--device N|NAME]\n"
     "\n"
     "For each model and order: bakes (shadowed by default; S = 256 samples, prt bake's\n"
     "default, with the vertex fit: a quarter of the default least-squares bake's\n"
@@ -39,7 +39,9 @@ static const char usage[] =
     "and ../shared/assets/env/debevec/grace_latlong.hdr (paths relative to the working\n"
     "directory). --glossy makes every material a white dielectric of roughness 0.4;\n"
     "--diffuse compresses the diffuse vectors too (same K and P; with --diffuse-error E\n"
-    "the smallest P at K meeting relative error E instead).\n";
+    "the smallest P at K meeting relative error E instead); --joint fits each vertex's\n"
+    "diffuse vector and glossy matrix as one item (prt compress --joint; P 16 unless\n"
+    "--pca).\n";
 
 static bool render_image(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env, int order,
                          prt_image *img, prt_error *err)
@@ -78,19 +80,19 @@ static double relative_rmse(const prt_image *a, const prt_image *b)
     return den > 0 ? sqrt(num / den) : NAN;
 }
 
+/* What the file stores per transfer, float32 values (prtfile.h): the
+ * compressed form's ids, weights and bases (and glossy slots unless every
+ * vertex is glossy) against the dense arrays and slots. */
 static uint64_t dense_bytes(const prt_transfer *t)
 {
-    uint64_t n2 = (uint64_t)t->order * t->order;
-    return 4 * ((uint64_t)t->vertex_count * t->channels * n2 + (uint64_t)t->glossy_count * t->channels * n2 * n2) +
-           (t->glossy_count ? 4ull * t->vertex_count : 0);
+    prt_transfer dense = {.order = t->order, .channels = t->channels, .vertex_count = t->vertex_count,
+                          .glossy_count = t->glossy_count, .glossy_slot = t->glossy_slot};
+    return prt_file_transfer_bytes(&dense, 4);
 }
 
 static uint64_t packed_bytes(const prt_transfer *t)
 {
-    uint64_t n2 = (uint64_t)t->order * t->order;
-    uint64_t diffuse = t->diffuse_cpca ? prt_cpca_bytes(t->diffuse_cpca, 4) : 4ull * t->vertex_count * t->channels * n2;
-    return diffuse + (t->glossy_cpca ? prt_cpca_bytes(t->glossy_cpca, 4) : 0) +
-           (t->glossy_count ? 4ull * t->vertex_count : 0);
+    return prt_file_transfer_bytes(t, 4);
 }
 
 #define MAX_SWEEP 8
@@ -101,6 +103,7 @@ typedef struct bench_opts {
     prt_policy policy;
     bool glossy, diffuse;
     double diffuse_error;
+    bool joint;
     prt_image env[2];
     const char *env_name[2];
 } bench_opts;
@@ -145,6 +148,8 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
         for (int pi = 0; ok && pi < o->n_pca; pi++) {
             prt_compress_params cp = {.clusters = o->clusters[ki], .pca = o->pca[pi], .diffuse = o->diffuse,
                                       .diffuse_target_error = o->diffuse_error};
+            if (o->joint)
+                prt_compress_joint_params(&f.scene, t, &cp);
             prt_compress_stats cs;
             double cc0 = prt_cpu_seconds();
             ok = prt_compress_transfer(t, &cp, &cs, err);
@@ -168,7 +173,13 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
                    dense_relight, packed_relight, dense_relight / packed_relight, dense_frame, packed_frame,
                    dense_frame / packed_frame, bake_s, cs.seconds, bake_cpu, compress_cpu, compress_cpu / bake_cpu,
                    bake_mib, compress_mib);
-            if (t->diffuse_cpca)
+            if (t->cpca_joint)
+                printf("%-14s   joint items (diffuse weight %g, float16 weights, %u-byte ids): diffuse T err %.4f, "
+                       "%.1f B/vertex of %.1f dense\n",
+                       "", t->cpca_joint_weight, c->clusters <= 256 ? 1u : c->clusters <= 65536 ? 2u : 4u,
+                       t->diffuse_cpca->rel_error, (double)packed_bytes(t) / t->vertex_count,
+                       (double)dense_bytes(t) / t->vertex_count);
+            else if (t->diffuse_cpca)
                 printf("%-14s   diffuse compressed too: K %u P %u, T err %.4f (%.0f B/vertex of %.0f dense)\n", "",
                        t->diffuse_cpca->clusters, t->diffuse_cpca->pca, t->diffuse_cpca->rel_error,
                        (double)prt_cpca_bytes(t->diffuse_cpca, 4) / t->vertex_count,
@@ -188,7 +199,7 @@ int prt_bench_compress(int argc, char **argv)
     const char *models = "../shared/assets/models/newell-teapot/teapot.glb,data/default.glb", *orders = "3,5";
     const char *envs = "data/sky.exr,../shared/assets/env/debevec/grace_latlong.hdr", *policy = "shadowed";
     const char *device = NULL;
-    const char *clusters = "64", *pcas = "8";
+    const char *clusters = "64", *pcas = NULL;
     bench_opts o = {.samples = PRT_BAKE_DEFAULT_SAMPLES, .frames = 10};
     prt_cli cli = prt_cli_begin("bench compress", argc, argv, usage);
     while (prt_cli_next(&cli)) {
@@ -207,6 +218,8 @@ int prt_bench_compress(int argc, char **argv)
         } else if (prt_cli_flag(&cli, "--diffuse")) {
             o.diffuse = true;
         } else if (prt_cli_double(&cli, "--diffuse-error", 1e-9, 1, &o.diffuse_error)) {
+        } else if (prt_cli_flag(&cli, "--joint")) {
+            o.joint = true;
         } else
             prt_cli_unknown(&cli);
     }
@@ -222,6 +235,8 @@ int prt_bench_compress(int argc, char **argv)
     for (char *k = strtok_r(lb, ",", &sv); k && o.n_clusters < MAX_SWEEP; k = strtok_r(NULL, ",", &sv))
         if (atoi(k) >= 1)
             o.clusters[o.n_clusters++] = (uint32_t)atoi(k);
+    if (!pcas)
+        pcas = o.joint ? "16" : "8";
     snprintf(lb, sizeof lb, "%s", pcas);
     for (char *k = strtok_r(lb, ",", &sv); k && o.n_pca < MAX_SWEEP; k = strtok_r(NULL, ",", &sv))
         if (atoi(k) >= 0 && atoi(k) <= PRT_CPCA_MAX_PCA)
