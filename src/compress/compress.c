@@ -253,6 +253,77 @@ void prt_compress_joint_params(const prt_scene *s, const prt_transfer *t, prt_co
         p->pca = PRT_COMPRESS_DEFAULT_JOINT_PCA;
 }
 
+typedef struct joint_measure {
+    const prt_cpca *j;
+    const float *X;
+    uint32_t dd;
+    double *r2; /* per item: diffuse residual, diffuse norm, glossy residual, glossy norm (squared) */
+    float *scratch;
+} joint_measure;
+
+static void joint_measure_fn(void *user, int thread, size_t item)
+{
+    joint_measure *m = user;
+    uint32_t dim = m->j->dim, dd = m->dd;
+    float *rec = m->scratch + (size_t)thread * dim;
+    const float *x = m->X + item * dim;
+    prt_cpca_reconstruct(m->j, (uint32_t)item, rec);
+    double *r = m->r2 + 4 * item;
+    r[0] = prt_cpca_dist2(x, rec, dd);
+    r[1] = prt_cpca_dot(x, x, dd);
+    r[2] = prt_cpca_dist2(x + dd, rec + dd, dim - dd);
+    r[3] = prt_cpca_dot(x + dd, x + dd, dim - dd);
+}
+
+/* prt_cpca_measure's figures for one part (offset 0 diffuse, 2 glossy) of
+ * the joint items, over the items with slot[i] >= 0 (all when slot is
+ * NULL), the worst as an index into the part's own items. */
+static void part_errors(const double *r2, int part, uint32_t n, const int32_t *slot, prt_cpca *c)
+{
+    double r = 0, x = 0, worst = 0;
+    uint32_t count = 0, wi = 0;
+    for (uint32_t i = 0; i < n; i++)
+        if (!slot || slot[i] >= 0) {
+            r += r2[4 * i + part];
+            x += r2[4 * i + part + 1];
+            count++;
+        }
+    double floor2 = count ? x / count : 0;
+    for (uint32_t i = 0; i < n; i++) {
+        if (slot && slot[i] < 0)
+            continue;
+        double n2 = r2[4 * i + part + 1] > floor2 ? r2[4 * i + part + 1] : floor2;
+        double e = n2 > 0 ? sqrt(r2[4 * i + part] / n2) : (r2[4 * i + part] > 0 ? INFINITY : 0);
+        if (e > worst) {
+            worst = e;
+            wi = slot ? (uint32_t)slot[i] : i;
+        }
+    }
+    c->rel_error = (float)(x > 0 ? sqrt(r / x) : (r > 0 ? INFINITY : 0));
+    c->worst_error = (float)worst;
+    c->worst_item = wi;
+}
+
+/* The diffuse part's figures are those of the scaled items: a power-of-two
+ * scale cancels exactly in every ratio. */
+static bool joint_errors(const prt_cpca *j, const float *X, uint32_t dd, const int32_t *slot, int threads,
+                         prt_cpca *dc, prt_cpca *gc)
+{
+    if (threads <= 0)
+        threads = prt_parallel_default_threads();
+    joint_measure m = {j, X, dd, malloc(sizeof(double) * 4 * j->items + 1),
+                       malloc(sizeof(float) * (size_t)j->dim * PRT_PARALLEL_MAX_THREADS)};
+    bool ok = m.r2 && m.scratch;
+    if (ok) {
+        prt_parallel_for(threads, j->items, joint_measure_fn, &m, NULL, NULL);
+        part_errors(m.r2, 0, j->items, NULL, dc);
+        part_errors(m.r2, 2, j->items, slot, gc);
+    }
+    free(m.r2);
+    free(m.scratch);
+    return ok;
+}
+
 static bool compress_joint(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st, prt_error *err)
 {
     uint32_t n2 = (uint32_t)(t->order * t->order), ch = (uint32_t)t->channels;
@@ -276,10 +347,14 @@ static bool compress_joint(prt_transfer *t, const prt_compress_params *p, prt_co
         } else
             memset(x + dd, 0, sizeof(float) * dg);
     }
+    if (p->release_dense) { /* X holds it now */
+        free(t->glossy);
+        t->glossy = NULL;
+    }
     prt_cpca *j = NULL;
     bool ok = compress_array(X, nv, dim, p, "joint", &j, st, err);
-    free(X);
     if (!ok) {
+        free(X);
         free(vertex);
         return false;
     }
@@ -290,17 +365,16 @@ static bool compress_joint(prt_transfer *t, const prt_compress_params *p, prt_co
         j->weights[e] = prt_half_to_float(prt_float_to_half(v));
     }
     prt_cpca *dc = joint_part(j, 0, dd, w, nv, NULL);
-    prt_cpca *gc = t->glossy_count ? joint_part(j, dd, dg, 1, t->glossy_count, vertex) : NULL;
-    prt_cpca_destroy(&j);
+    prt_cpca *gc = joint_part(j, dd, dg, 1, t->glossy_count, vertex);
     free(vertex);
-    if (!dc || (t->glossy_count && !gc)) {
+    ok = dc && gc && joint_errors(j, X, dd, t->glossy_slot, p->threads, dc, gc);
+    prt_cpca_destroy(&j);
+    free(X);
+    if (!ok) {
         prt_cpca_destroy(&dc);
         prt_cpca_destroy(&gc);
         return prt_fail(err, "compress: out of memory");
     }
-    prt_cpca_measure(dc, t->diffuse, p->threads);
-    if (gc)
-        prt_cpca_measure(gc, t->glossy, p->threads);
     prt_cpca_destroy(&t->diffuse_cpca);
     prt_cpca_destroy(&t->glossy_cpca);
     t->diffuse_cpca = dc;

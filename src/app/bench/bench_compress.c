@@ -148,8 +148,12 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
         for (int pi = 0; ok && pi < o->n_pca; pi++) {
             prt_compress_params cp = {.clusters = o->clusters[ki], .pca = o->pca[pi], .diffuse = o->diffuse,
                                       .diffuse_target_error = o->diffuse_error};
-            if (o->joint)
+            if (o->joint) {
                 prt_compress_joint_params(&f.scene, t, &cp);
+                /* One fit (the last row): the dense glossy matrices, whose
+                 * images are made, need not stay beside the joint items. */
+                cp.release_dense = ki == o->n_clusters - 1 && pi == o->n_pca - 1;
+            }
             prt_compress_stats cs;
             double cc0 = prt_cpu_seconds();
             ok = prt_compress_transfer(t, &cp, &cs, err);
