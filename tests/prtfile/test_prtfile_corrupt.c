@@ -173,14 +173,18 @@ static void add_back_sides(prt_transfer *t, const prt_scene *s)
  * and its interreflected glossy and diffuse arrays clustered-PCA compressed. */
 static size_t nback;
 
-static void make_good(const char *name, bool compress)
+/* compress: 0 plain, 1 per array (GCPC, DCPC), 2 joint (JCPC, transfer 0). */
+static void make_good(const char *name, int compress)
 {
     prt_file f;
     prt_error err;
     synth_file(&f, 3, 6);
     add_back_sides(&f.transfers[2], &f.scene);
     nback = f.transfers[2].back_count;
-    if (compress) {
+    if (compress == 2) {
+        prt_compress_params cp = {.clusters = 3, .pca = 2, .threads = 1, .joint = true, .joint_weight = 2};
+        CHECK(prt_compress_transfer(&f.transfers[0], &cp, NULL, &err), "compress: %s", err.message);
+    } else if (compress) {
         prt_compress_params cp = {.clusters = 3, .pca = 2, .threads = 1};
         CHECK(prt_compress_transfer(&f.transfers[1], &cp, NULL, &err), "compress: %s", err.message);
         cp.diffuse = true;
@@ -200,7 +204,7 @@ int main(void)
 {
     prt_file f;
     prt_error err;
-    make_good("corrupt_good.prt", false);
+    make_good("corrupt_good.prt", 0);
     damage_everywhere();
     uint64_t table;
     memcpy(&table, good + 40, 8);
@@ -245,7 +249,7 @@ int main(void)
     crafted("BACK", 2, 16 + 8 * nback, &nan, 4, "NaN", "NaN back-side value");
 
     /* Version 2's compressed sections ('GCPC', 'DCPC'). */
-    make_good("corrupt_good_compressed.prt", true);
+    make_good("corrupt_good_compressed.prt", 1);
     damage_everywhere();
     uint32_t zero = 0, many = 1000, pca = 5, cluster = 3;
     crafted("GCPC", 1, 0, &zero, 4, "clusters", "no clusters");
@@ -264,6 +268,28 @@ int main(void)
      * the dense arrays are then missing. */
     uint32_t v1 = 1;
     crafted(NULL, 0, 8, &v1, 4, "missing", "compressed file labelled version 1");
+
+    /* The joint form ('JCPC' 0: 64-byte header, 1-byte ids padded to 4,
+     * float16 weights, basis rows). */
+    make_good("corrupt_good_joint.prt", 2);
+    damage_everywhere();
+    uint8_t id3 = 3;
+    uint32_t idb3 = 3, wb4 = 4;
+    crafted("JCPC", 0, 0, &zero, 4, "K 0", "joint: no clusters");
+    crafted("JCPC", 0, 0, &many, 4, "K 1000", "joint: more clusters than items");
+    crafted("JCPC", 0, 8, &many, 4, "items", "joint: item count disagrees with the transfer");
+    crafted("JCPC", 0, 16, &many, 4, "values", "joint: glossy dimension disagrees with the transfer");
+    crafted("JCPC", 0, 20, &idb3, 4, "3-byte ids", "joint: id width not 1, 2 or 4");
+    crafted("JCPC", 0, 24, &wb4, 4, "bytes", "joint: weight size disagrees with the section size");
+    crafted("JCPC", 0, 28, &nan, 4, "error figures", "joint: NaN error figure");
+    crafted("JCPC", 0, 48, &many, 4, "error figures", "joint: glossy worst item out of range");
+    crafted("JCPC", 0, 52, &zero, 4, "error figures", "joint: zero diffuse weight");
+    crafted("JCPC", 0, 64 + 5, &id3, 1, "cluster 3 of 3", "joint: cluster id out of range");
+    uint64_t jsize;
+    CHECK(section("JCPC", 0, &jsize) && jsize > 8, "JCPC 0 found");
+    crafted("JCPC", 0, (size_t)jsize - 4, &nan, 4, "NaN", "joint: NaN basis value");
+    uint32_t per_array = 1;
+    crafted("XFER", 0, 52, &per_array, 4, "missing", "joint section labelled per-array glossy");
 
     /* Not a .prt at all, and a missing file. */
     expect_reject((const unsigned char *)"glTF....", 8, "not a .prt", "a glb");

@@ -21,6 +21,7 @@ foreach c : ['teapot_unshadowed', 'teapot_shadowed', 'bunny_shadowed', 'teapot_i
 endforeach
 # Compressed (clustered PCA) against uncompressed renders of the same bake.
 cpca_exe = executable('test_render_cpca', 'test_render_cpca.c', dependencies : test_dep)
-foreach c : ['default_order3', 'teapot_glossy_order5', 'default_exact']
+foreach c : ['default_order3', 'teapot_glossy_order5', 'default_exact', 'teapot_glossy_order5_joint',
+             'default_order3_joint', 'default_joint_exact']
   test('render_cpca_' + c, cpca_exe, args : [c], env : render_env, suite : ['gpu'], timeout : 120)
 endforeach

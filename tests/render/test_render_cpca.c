@@ -12,6 +12,15 @@
  *     rounding only (the two-stage relight's outputs are within 1e-5 of the
  *     magnitudes they sum, gpu_relight_cpca, and pixels are sums of them
  *     with positive factors);
+ * and, compressed jointly (prt compress --joint: one item per vertex for the
+ * diffuse vector and the glossy matrix, float16 weights, written to a file
+ * and read back, so the 'JCPC' section is what the renderer gets):
+ *   - the teapot made glossy, order 5, K 64 P 16: <= 5e-3, the same target
+ *     (the issue's 50x case is this fit on the bunny, README);
+ *   - the default scene, order 3, K 64 P 16 (glossy and Lambertian vertices:
+ *     explicit glossy slots): <= 5e-3;
+ *   - the default scene with one cluster per vertex (K = V, 2-byte ids,
+ *     P = 0): <= 1e-5, float rounding only as above;
  * and the compressed image must differ from the uncompressed one at all in
  * the first two (K < V is lossy on these bakes), so a renderer that ignored
  * the compressed data could not pass. */
@@ -29,13 +38,18 @@ typedef struct cpca_case {
     uint32_t clusters;   /* 0: one per glossy vertex */
     int pca;
     double limit;
+    int joint;           /* prt compress --joint, through the file */
 } cpca_case;
 
 static const cpca_case cases[] = {
-    {"default_order3", "data/default.glb", "data/sky.exr", 3, 64, 0, 64, 8, 5e-3},
+    {"default_order3", "data/default.glb", "data/sky.exr", 3, 64, 0, 64, 8, 5e-3, 0},
     {"teapot_glossy_order5", "models/newell-teapot/teapot.glb", "env/debevec/grace_latlong.hdr", 5, 64, 1, 64, 8,
-     5e-3},
-    {"default_exact", "data/default.glb", "data/sky.exr", 3, 64, 0, 0, 0, 1e-5},
+     5e-3, 0},
+    {"default_exact", "data/default.glb", "data/sky.exr", 3, 64, 0, 0, 0, 1e-5, 0},
+    {"teapot_glossy_order5_joint", "models/newell-teapot/teapot.glb", "env/debevec/grace_latlong.hdr", 5, 64, 1, 64,
+     16, 5e-3, 1},
+    {"default_order3_joint", "data/default.glb", "data/sky.exr", 3, 64, 0, 64, 16, 5e-3, 1},
+    {"default_joint_exact", "data/default.glb", "data/sky.exr", 3, 64, 0, 0, 0, 1e-5, 1},
 };
 
 static bool render(prt_gpu *gpu, const prt_file *f, const prt_image *env, int order, prt_image *img, prt_error *err)
@@ -86,10 +100,32 @@ static void run_case(prt_gpu *gpu, const cpca_case *c)
     CHECK(ok, "%s: bake / render: %s", c->name, err.message);
     prt_transfer *t = &f.transfers[0];
     CHECK(!ok || t->glossy_count > 0, "%s: the bake has glossy vertices", c->name);
-    prt_compress_params cp = {.clusters = c->clusters ? c->clusters : t->glossy_count, .pca = c->pca};
+    prt_compress_params cp = {.clusters = c->clusters ? c->clusters : c->joint ? t->vertex_count : t->glossy_count,
+                              .pca = c->pca};
+    if (c->joint)
+        prt_compress_joint_params(&f.scene, t, &cp);
     prt_compress_stats st;
     ok = ok && prt_compress_transfer(t, &cp, &st, &err);
     CHECK(ok, "%s: compress: %s", c->name, err.message);
+    CHECK(!ok || t->cpca_joint == (c->joint != 0), "%s: joint form as asked", c->name);
+    if (ok && c->joint) { /* what the file holds is what gets rendered */
+        const char *path = prt_test_tmp(c->name);
+        prt_file g;
+        ok = prt_file_write(path, &f, NULL, &err) && prt_file_read(path, &g, &err);
+        CHECK(ok, "%s: write / read: %s", c->name, err.message);
+        if (ok) {
+            CHECK(g.transfers[0].cpca_joint && !g.transfers[0].glossy, "%s: read back joint, glossy compressed",
+                  c->name);
+            printf("%s: diffuse error %.3g, %.1f B/vertex in the file (dense %.1f)\n", c->name,
+                   g.transfers[0].diffuse_cpca->rel_error,
+                   (double)prt_file_transfer_bytes(&g.transfers[0], 4) / t->vertex_count,
+                   4.0 * t->channels * t->order * t->order * (1 + (double)t->order * t->order * t->glossy_count /
+                                                                      t->vertex_count));
+            prt_file_free(&f);
+            f = g;
+            t = &f.transfers[0];
+        }
+    }
     if (ok) {
         /* The renderer must use the compressed form: drop the dense one. */
         free(t->glossy);
