@@ -71,6 +71,19 @@ awk -v e="$derr" 'BEGIN { exit !(e != "" && e <= 0.01) }' || { echo "FAIL: --dif
 grep -q '"glossy_compressed": {"clusters": 8, "pca": 2' "$tmp/out.txt" ||
     { echo "FAIL: --diffuse-error changed the glossy K, P"; fail=1; }
 
+# --joint: one item per vertex; both parts' errors in info; 1 and 2 threads
+# write the same file; not with --diffuse.
+expect 2 "--joint with --diffuse" -- "$prt" compress "$tmp/in.prt" -o "$tmp/x.prt" --joint --diffuse
+one_line "not with --diffuse"
+expect 0 "joint, 1 thread" -- "$prt" compress "$tmp/in.prt" -o "$tmp/j1.prt" --joint --clusters 8 --threads 1
+expect 0 "joint, 2 threads" -- "$prt" compress "$tmp/in.prt" -o "$tmp/j2.prt" --joint --clusters 8 --threads 2
+cmp -s "$tmp/j1.prt" "$tmp/j2.prt" || { echo "FAIL: --joint on 1 and 2 threads wrote different files"; fail=1; }
+expect 0 "info of the joint file" -- "$prt" info "$tmp/j1.prt"
+grep -q "joint compressed (diffuse vector x [0-9.e+-]* beside the glossy matrix, one item per vertex): K 8 clusters, P 16" \
+    "$tmp/out.txt" || { echo "FAIL: info lacks the joint line"; cat "$tmp/out.txt"; fail=1; }
+expect 0 "info --json of the joint file" -- "$prt" info --json "$tmp/j1.prt"
+grep -q '"joint_compressed": {"clusters": 8, "pca": 16' "$tmp/out.txt" || { echo "FAIL: json lacks the joint K, P"; fail=1; }
+
 expect 0 "bake --compress" -- "$prt" bake "$scene" -o "$tmp/b.prt" --order 3 --samples 32 --compress 8,2
 expect 0 "info of the baked file" -- "$prt" info "$tmp/b.prt"
 grep -q "glossy compressed: K 8 clusters, P 2" "$tmp/out.txt" || { echo "FAIL: bake --compress not applied"; fail=1; }
