@@ -29,6 +29,19 @@
  * f32 worst item's relative error, u32 worst item, u32 0; then u32 cluster
  * ids[items], weights[items][P] and basis[K][P + 1][dim] values (f32 or f16 as
  * above).
+ * Bit 4 (joint, prt compress --joint; never with bits 1 or 2): both arrays
+ * in 'JCPC' k, one item per vertex (transfer.h cpca_joint): u32 K, P,
+ * items (V), dd (diffuse values per item), dg (glossy values), id bytes
+ * (1, 2 or 4: the fewest holding K - 1), weight bytes (2), f32 diffuse
+ * relative error, worst item's, u32 worst vertex, f32 glossy relative
+ * error, worst item's, u32 worst glossy slot, f32 the diffuse part's weight
+ * in the fit, u32 0[2]; then cluster ids[V] (padded to 4 bytes), float16
+ * weights[V][P] and basis[K][P + 1] rows of dd diffuse then dg glossy
+ * values (f32 or f16 as above). A glossy slot's id and weights are its
+ * vertex's; a vertex without a slot has a glossy part that is not used.
+ * Bit 8 (compressed transfers only): every vertex is glossy with slot v = v,
+ * and 'GSLT' k is not stored. Readers before bits 4 and 8 reject such files
+ * ("unknown compression bits").
  * Optional, per transfer k with back sides
  * (transfer.h): 'BACK' k {u32 back count B, u32 back glossy count GB, u32 0[2]},
  * u32[B] vertices (increasing), i32[B] back glossy slots, then the back
