@@ -1,5 +1,5 @@
 /* Writes the generated fuzz seeds: small valid .prt files (float32 and
- * float16, and one with compressed sections) and the same synthetic scene as .glb and .gltf (with an embedded
+ * float16, one with compressed sections, one with a joint one) and the same synthetic scene as .glb and .gltf (with an embedded
  * PNG texture, uvs and vertex colours):  make_fuzz_seeds PRT_DIR GLTF_DIR */
 #include <stdio.h>
 
@@ -35,6 +35,17 @@ int main(int argc, char **argv)
         }
     }
     snprintf(path, sizeof path, "%s/seed_compressed.prt", argv[1]);
+    if (!prt_file_write(path, &f, NULL, &err)) {
+        fprintf(stderr, "%s\n", err.message);
+        return 1;
+    }
+    /* The joint form ('JCPC', K 2, P 1) on the first transfer. */
+    prt_compress_params jp = {.clusters = 2, .pca = 1, .threads = 1, .joint = true, .joint_weight = 2};
+    if (!prt_compress_expand(&f.transfers[0], &err) || !prt_compress_transfer(&f.transfers[0], &jp, NULL, &err)) {
+        fprintf(stderr, "%s\n", err.message);
+        return 1;
+    }
+    snprintf(path, sizeof path, "%s/seed_joint.prt", argv[1]);
     if (!prt_file_write(path, &f, NULL, &err)) {
         fprintf(stderr, "%s\n", err.message);
         return 1;

@@ -19,7 +19,9 @@
  * keeps the images, PRT_TRUTH_SIZE=W renders W x W instead of 96 x 96,
  * PRT_TRUTH_COMPRESS=K,P renders the bake's glossy matrices compressed by
  * clustered PCA, K clusters of P basis vectors: the same limits then bound
- * the whole error of the compressed runtime, PRT_TRUTH_POLICY=P bakes and
+ * the whole error of the compressed runtime (with PRT_TRUTH_COMPRESS_JOINT=1
+ * as prt compress --joint: the diffuse vectors with the glossy matrices, one
+ * item per vertex), PRT_TRUTH_POLICY=P bakes and
  * checks policy P alone, with the interreflected policies' one bounce;
  * with it, PRT_TRUTH_CONTRAST=Q also bakes policy Q and requires Q's image
  * to miss P's reference by more than the limit (the case tells P from Q),
@@ -936,8 +938,11 @@ int main(int argc, char **argv)
     const char *c_env = getenv("PRT_TRUTH_COMPRESS");
     int ck = 0, cp = 0;
     if (c_env && sscanf(c_env, "%d,%d", &ck, &cp) == 2 && ck > 0 && cp >= 0) {
-        prt_compress_params cparams = {.clusters = (uint32_t)ck, .pca = cp};
+        const char *joint = getenv("PRT_TRUTH_COMPRESS_JOINT");
         for (uint32_t k = 0; k < f.transfer_count && ok; k++) {
+            prt_compress_params cparams = {.clusters = (uint32_t)ck, .pca = cp};
+            if (joint && strcmp(joint, "1") == 0)
+                prt_compress_joint_params(&f.scene, &transfers[k], &cparams);
             ok = prt_compress_transfer(&transfers[k], &cparams, NULL, &err);
             CHECK(ok, "compress: %s", err.message);
             if (ok && transfers[k].glossy_cpca)
