@@ -59,7 +59,8 @@ typedef struct prt_compress_params {
      * sharing cluster and weights (t->cpca_joint). */
     bool joint;
     double joint_weight;      /* > 0; a power of two keeps the split exact */
-    bool release_dense;       /* joint: free t->glossy once stacked (the caller needs it no more) */
+    bool release_dense;       /* joint: free t->glossy once stacked (the caller needs it no more;
+                                 lost too when the fit then fails) */
     bool half;                /* the file stores float16: round basis and weights, measure after */
     int iterations;           /* 0: PRT_COMPRESS_DEFAULT_ITERATIONS */
     int threads;              /* 0: every core; the result does not depend on it */
