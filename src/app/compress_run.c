@@ -61,12 +61,17 @@ bool prt_app_compress_file(prt_file *f, const prt_compress_params *p, uint32_t p
             fputc('\n', stderr);
         if (!ok)
             return false;
-        summary(t, t->cpca_joint ? "glossy (joint)" : "glossy", t->glossy_cpca, half ? 2 : 4);
-        summary(t, t->cpca_joint ? "diffuse (joint)" : "diffuse", t->diffuse_cpca, half ? 2 : 4);
-        if (t->cpca_joint)
-            fprintf(stderr, "prt: compress: %s: joint items, diffuse weight %g: %.1f B per vertex stored "
-                            "(ids, float16 weights, bases) against %.1f dense\n",
-                    prt_policy_name(t->policy), t->cpca_joint_weight,
+        if (!t->cpca_joint) {
+            summary(t, "glossy", t->glossy_cpca, half ? 2 : 4);
+            summary(t, "diffuse", t->diffuse_cpca, half ? 2 : 4);
+        } else
+            fprintf(stderr, "prt: compress: %s joint: %u items of %u + %u values -> K %u, P %u, diffuse weight %g: "
+                            "relative error diffuse %.3g (worst vertex %.3g), glossy %.3g (worst vertex %.3g); "
+                            "%.1f B per vertex stored (ids, float16 weights, bases) against %.1f dense\n",
+                    prt_policy_name(t->policy), t->vertex_count, t->diffuse_cpca->dim, t->glossy_cpca->dim,
+                    t->diffuse_cpca->clusters, t->diffuse_cpca->pca, t->cpca_joint_weight,
+                    t->diffuse_cpca->rel_error, t->diffuse_cpca->worst_error, t->glossy_cpca->rel_error,
+                    t->glossy_cpca->worst_error,
                     (double)prt_file_transfer_bytes(t, half ? 2 : 4) / t->vertex_count,
                     (double)prt_file_transfer_bytes(&(prt_transfer){.order = t->order, .channels = t->channels,
                                                                      .vertex_count = t->vertex_count,
