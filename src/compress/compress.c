@@ -10,6 +10,8 @@
 #include "compress/cpca_kernels.h"
 #include "core/parallel.h"
 #include "core/timer.h"
+#include "prtfile/half.h"
+#include "sh/sh.h"
 
 typedef struct truncation {
     const prt_cpca *c;
@@ -190,6 +192,198 @@ static bool compress_array(const float *X, uint32_t n, uint32_t dim, const prt_c
     return true;
 }
 
+/* The joint fit's diffuse (columns 0 .. dd) or glossy (dd ..) part as an
+ * array of its own: basis columns copied (diffuse ones divided by the
+ * weight they were fitted with), ids and weights those of the item's
+ * vertex (item i = vertex[i], or i when vertex is NULL). */
+static prt_cpca *joint_part(const prt_cpca *j, uint32_t first, uint32_t dim, double scale, uint32_t items,
+                            const uint32_t *vertex)
+{
+    prt_cpca *c = calloc(1, sizeof *c);
+    if (!c || !prt_cpca_alloc(c, j->clusters, j->pca, items, dim)) {
+        free(c);
+        return NULL;
+    }
+    for (size_t r = 0; r < (size_t)j->clusters * (j->pca + 1); r++)
+        for (uint32_t e = 0; e < dim; e++)
+            c->basis[r * dim + e] = (float)(j->basis[r * j->dim + first + e] / scale);
+    for (uint32_t i = 0; i < items; i++) {
+        uint32_t v = vertex ? vertex[i] : i;
+        c->cluster[i] = j->cluster[v];
+        memcpy(c->weights + (size_t)i * j->pca, j->weights + (size_t)v * j->pca, sizeof(float) * j->pca);
+    }
+    return c;
+}
+
+double prt_compress_joint_weight(const prt_scene *s, const prt_transfer *t)
+{
+    double diffuse = 0, glossy = 0, f[32] /* orders up to 16 */;
+    int n = t->order;
+    for (uint32_t v = 0; v < t->vertex_count && v < s->vertex_count; v++) {
+        if (!t->glossy_slot || t->glossy_slot[v] < 0 || !s->material_count)
+            continue;
+        const prt_material *m = &s->materials[s->vertex_material[v] < s->material_count ? s->vertex_material[v] : 0];
+        prt_sh_kernel_phong(n, m->phong_s, f);
+        double rows = 0; /* mean over the N^2 rows of f_l^2 / (4 pi) */
+        for (int l = 0; l < n; l++)
+            rows += (2 * l + 1) * f[l] * f[l];
+        rows /= 4 * M_PI * n * n;
+        for (int c = 0; c < 3; c++) {
+            diffuse += (double)m->rho_d[c] * m->rho_d[c];
+            glossy += (double)m->k_s[c] * m->k_s[c] * rows;
+        }
+    }
+    if (!(glossy > 0) || !(diffuse > 0))
+        return diffuse > 0 ? 1 << 20 : 1.0 / (1 << 20);
+    double e = round(0.5 * log2(diffuse / glossy));
+    return ldexp(1.0, e < -20 ? -20 : e > 20 ? 20 : (int)e);
+}
+
+void prt_compress_joint_params(const prt_scene *s, const prt_transfer *t, prt_compress_params *p)
+{
+    if (!t->glossy_count) {
+        p->joint = false;
+        p->diffuse = true;
+        return;
+    }
+    p->joint = true;
+    p->diffuse = false;
+    p->joint_weight = prt_compress_joint_weight(s, t);
+    if (p->pca < 0 && !(p->target_error > 0))
+        p->pca = PRT_COMPRESS_DEFAULT_JOINT_PCA;
+}
+
+typedef struct joint_measure {
+    const prt_cpca *j;
+    const float *X;
+    uint32_t dd;
+    double *r2; /* per item: diffuse residual, diffuse norm, glossy residual, glossy norm (squared) */
+    float *scratch;
+} joint_measure;
+
+static void joint_measure_fn(void *user, int thread, size_t item)
+{
+    joint_measure *m = user;
+    uint32_t dim = m->j->dim, dd = m->dd;
+    float *rec = m->scratch + (size_t)thread * dim;
+    const float *x = m->X + item * dim;
+    prt_cpca_reconstruct(m->j, (uint32_t)item, rec);
+    double *r = m->r2 + 4 * item;
+    r[0] = prt_cpca_dist2(x, rec, dd);
+    r[1] = prt_cpca_dot(x, x, dd);
+    r[2] = prt_cpca_dist2(x + dd, rec + dd, dim - dd);
+    r[3] = prt_cpca_dot(x + dd, x + dd, dim - dd);
+}
+
+/* prt_cpca_measure's figures for one part (offset 0 diffuse, 2 glossy) of
+ * the joint items, over the items with slot[i] >= 0 (all when slot is
+ * NULL), the worst as an index into the part's own items. */
+static void part_errors(const double *r2, int part, uint32_t n, const int32_t *slot, prt_cpca *c)
+{
+    double r = 0, x = 0, worst = 0;
+    uint32_t count = 0, wi = 0;
+    for (uint32_t i = 0; i < n; i++)
+        if (!slot || slot[i] >= 0) {
+            r += r2[4 * i + part];
+            x += r2[4 * i + part + 1];
+            count++;
+        }
+    double floor2 = count ? x / count : 0;
+    for (uint32_t i = 0; i < n; i++) {
+        if (slot && slot[i] < 0)
+            continue;
+        double n2 = r2[4 * i + part + 1] > floor2 ? r2[4 * i + part + 1] : floor2;
+        double e = n2 > 0 ? sqrt(r2[4 * i + part] / n2) : (r2[4 * i + part] > 0 ? INFINITY : 0);
+        if (e > worst) {
+            worst = e;
+            wi = slot ? (uint32_t)slot[i] : i;
+        }
+    }
+    c->rel_error = (float)(x > 0 ? sqrt(r / x) : (r > 0 ? INFINITY : 0));
+    c->worst_error = (float)worst;
+    c->worst_item = wi;
+}
+
+/* The diffuse part's figures are those of the scaled items: a power-of-two
+ * scale cancels exactly in every ratio. */
+static bool joint_errors(const prt_cpca *j, const float *X, uint32_t dd, const int32_t *slot, int threads,
+                         prt_cpca *dc, prt_cpca *gc)
+{
+    if (threads <= 0)
+        threads = prt_parallel_default_threads();
+    joint_measure m = {j, X, dd, malloc(sizeof(double) * 4 * j->items + 1),
+                       malloc(sizeof(float) * (size_t)j->dim * PRT_PARALLEL_MAX_THREADS)};
+    bool ok = m.r2 && m.scratch;
+    if (ok) {
+        prt_parallel_for(threads, j->items, joint_measure_fn, &m, NULL, NULL);
+        part_errors(m.r2, 0, j->items, NULL, dc);
+        part_errors(m.r2, 2, j->items, slot, gc);
+    }
+    free(m.r2);
+    free(m.scratch);
+    return ok;
+}
+
+static bool compress_joint(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st, prt_error *err)
+{
+    uint32_t n2 = (uint32_t)(t->order * t->order), ch = (uint32_t)t->channels;
+    uint32_t dd = ch * n2, dg = ch * n2 * n2, dim = dd + dg, nv = t->vertex_count;
+    double w = p->joint_weight > 0 ? p->joint_weight : 1;
+    float *X = malloc(sizeof(float) * (size_t)nv * dim + 1);
+    uint32_t *vertex = malloc(sizeof(uint32_t) * (t->glossy_count + 1));
+    if (!X || !vertex) {
+        free(X);
+        free(vertex);
+        return prt_fail(err, "compress: out of memory stacking the joint items");
+    }
+    for (uint32_t v = 0; v < nv; v++) {
+        float *x = X + (size_t)v * dim;
+        for (uint32_t e = 0; e < dd; e++)
+            x[e] = (float)(w * t->diffuse[(size_t)v * dd + e]);
+        int32_t g = t->glossy_slot ? t->glossy_slot[v] : -1;
+        if (g >= 0) {
+            memcpy(x + dd, t->glossy + (size_t)g * dg, sizeof(float) * dg);
+            vertex[g] = v;
+        } else
+            memset(x + dd, 0, sizeof(float) * dg);
+    }
+    if (p->release_dense) { /* X holds it now */
+        free(t->glossy);
+        t->glossy = NULL;
+    }
+    prt_cpca *j = NULL;
+    bool ok = compress_array(X, nv, dim, p, "joint", &j, st, err);
+    if (!ok) {
+        free(X);
+        free(vertex);
+        return false;
+    }
+    /* The file stores the shared weights as float16 (their rounding,
+     * 2^-11 of a weight, is far below the fit's error); measured after. */
+    for (size_t e = 0; e < (size_t)nv * j->pca; e++) {
+        float v = j->weights[e] > 65504.0f ? 65504.0f : j->weights[e] < -65504.0f ? -65504.0f : j->weights[e];
+        j->weights[e] = prt_half_to_float(prt_float_to_half(v));
+    }
+    prt_cpca *dc = joint_part(j, 0, dd, w, nv, NULL);
+    prt_cpca *gc = joint_part(j, dd, dg, 1, t->glossy_count, vertex);
+    free(vertex);
+    ok = dc && gc && joint_errors(j, X, dd, t->glossy_slot, p->threads, dc, gc);
+    prt_cpca_destroy(&j);
+    free(X);
+    if (!ok) {
+        prt_cpca_destroy(&dc);
+        prt_cpca_destroy(&gc);
+        return prt_fail(err, "compress: out of memory");
+    }
+    prt_cpca_destroy(&t->diffuse_cpca);
+    prt_cpca_destroy(&t->glossy_cpca);
+    t->diffuse_cpca = dc;
+    t->glossy_cpca = gc;
+    t->cpca_joint = true;
+    t->cpca_joint_weight = (float)w;
+    return true;
+}
+
 bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_compress_stats *st, prt_error *err)
 {
     double t0 = prt_now_seconds();
@@ -200,6 +394,16 @@ bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_co
     uint32_t n2 = (uint32_t)(t->order * t->order), ch = (uint32_t)t->channels;
     if (t->glossy_count && !t->glossy)
         return prt_fail(err, "compress: the glossy transfer is already compressed (expand it first)");
+    if (p->joint && t->glossy_count) {
+        if (!compress_joint(t, p, st, err))
+            return false;
+        if (st)
+            st->seconds = prt_now_seconds() - t0;
+        return true;
+    }
+    if (t->cpca_joint) /* the diffuse part of an earlier joint fit */
+        prt_cpca_destroy(&t->diffuse_cpca);
+    t->cpca_joint = false;
     if (t->glossy_count &&
         !compress_array(t->glossy, t->glossy_count, ch * n2 * n2, p, "glossy", &t->glossy_cpca, st, err))
         return false;
@@ -208,7 +412,7 @@ bool prt_compress_transfer(prt_transfer *t, const prt_compress_params *p, prt_co
         dp.target_error = p->diffuse_target_error;
         dp.pca = -1;
     }
-    if (p->diffuse && !compress_array(t->diffuse, t->vertex_count, ch * n2, &dp, "diffuse", &t->diffuse_cpca, st, err))
+    if ((p->diffuse || p->joint) && !compress_array(t->diffuse, t->vertex_count, ch * n2, &dp, "diffuse", &t->diffuse_cpca, st, err))
         return false;
     if (st)
         st->seconds = prt_now_seconds() - t0;
@@ -236,5 +440,6 @@ bool prt_compress_expand(prt_transfer *t, prt_error *err)
         }
         prt_cpca_destroy(&t->diffuse_cpca);
     }
+    t->cpca_joint = false;
     return true;
 }
