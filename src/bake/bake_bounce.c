@@ -12,6 +12,38 @@
 
 /* ---- Exit transfer at hits ---------------------------------------------- */
 
+/* interpolate_exit of e_one rows: channel ch of a corner is albedo[ch] x
+ * its transfer, the same product exit_transfer would have stored (the same
+ * bits), from a row a third the size: the corners' rows are the cold reads
+ * of the first bounce. */
+static inline __attribute__((always_inline)) void interpolate_one(const float *const e[3], int n2, int n2p,
+                                                                  v8f a, v8f b, v8f d, float *eq)
+{
+    typedef int v8i __attribute__((vector_size(32)));
+    const int nb = n2p / 8;
+    const v8i lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    const v8i tail = lane < (n2 - 8 * (nb - 1)); /* the last block's lanes past n2 hold the albedo */
+    v8f al[3][3];
+    for (int corner = 0; corner < 3; corner++)
+        for (int ch = 0; ch < 3; ch++) {
+            const float x = e[corner][n2 + ch];
+            al[corner][ch] = (v8f){x, x, x, x, x, x, x, x};
+        }
+    for (int k = 0; k < nb; k++) {
+        v8f t0, t1, t2;
+        memcpy(&t0, e[0] + 8 * k, sizeof t0);
+        memcpy(&t1, e[1] + 8 * k, sizeof t1);
+        memcpy(&t2, e[2] + 8 * k, sizeof t2);
+        for (int ch = 0; ch < 3; ch++) {
+            const v8f e0 = al[0][ch] * t0, e1 = al[1][ch] * t1, e2 = al[2][ch] * t2;
+            v8f r = a * e0 + b * e1 + d * e2;
+            if (k == nb - 1)
+                r = (v8f)((v8i)r & tail);
+            ((v8f *)(eq + (size_t)ch * n2p))[k] = r;
+        }
+    }
+}
+
 /* eq[c][k] (3 rows of n2p) = exit transfer of the previous bounce at a hit.
  * e_prev rows are the 3 x n2 values of a point back to back, padded to 8
  * (e_row floats: 80 at order 5 against 96 for three padded channels, one
@@ -32,6 +64,10 @@ PRT_SIMD_CLONES void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_
     }
     v8f a = {w0, w0, w0, w0, w0, w0, w0, w0}, b = {w1, w1, w1, w1, w1, w1, w1, w1};
     v8f d = {w2, w2, w2, w2, w2, w2, w2, w2};
+    if (c->e_one) {
+        interpolate_one(e, n2, c->n2p, a, b, d, eq);
+        return;
+    }
     typedef int v8i __attribute__((vector_size(32)));
     const v8i lane = {0, 1, 2, 3, 4, 5, 6, 7};
     const v8i tail = lane < (n2 - 8 * (nb - 1)); /* lanes of the last block inside the channel */
@@ -83,7 +119,19 @@ static void prefetch_exit(const prt_bake_ctx *c, const prt_bake_hit *rec)
 /* e_prev, the light each point sends on, from its transfer t (bake_internal.h). */
 void prt_bake_exit_transfer(prt_bake_ctx *c, const float *t, int channels)
 {
-    const size_t n2 = (size_t)c->n2, row = (size_t)c->e_row;
+    const size_t n2 = (size_t)c->n2;
+    c->e_one = channels == 1;
+    c->e_row = c->e_one ? (c->n2 + 3 + 7) & ~7 : (3 * c->n2 + 7) & ~7;
+    const size_t row = (size_t)c->e_row;
+    if (c->e_one) {
+        for (uint32_t p = 0; p < c->P; p++) {
+            float *e = c->e_prev + p * row;
+            memcpy(e, t + p * n2, sizeof(float) * n2);
+            memcpy(e + n2, c->albedo + 3 * (size_t)c->point_vertex[p], sizeof(float) * 3);
+            memset(e + n2 + 3, 0, sizeof(float) * (row - n2 - 3));
+        }
+        return;
+    }
     const size_t point_stride = (size_t)channels * n2, channel_stride = channels == 3 ? n2 : 0;
     for (uint32_t p = 0; p < c->P; p++) {
         const float *a = c->albedo + 3 * (size_t)c->point_vertex[p];

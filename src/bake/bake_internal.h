@@ -294,6 +294,10 @@ typedef struct prt_bake_ctx {
     float *tsh;                 /* P * n2, interreflected policies only */
     float *e_prev;              /* P rows of e_row = 3 * n2 rounded up to 8 (+ 8 floats read past the last) */
     int e_row;
+    /* e_prev of the direct transfer (one row for r, g, b): each row is the
+     * point's n2 transfer values, then its albedo (3), e_row = n2 + 3
+     * rounded up to 8 (2 cache lines a row at order 5 instead of 5) */
+    bool e_one;
     /* the bounce being gathered, P * 3 * n2: the output's own diffuse rows
      * where there are no back sides (P == V; no copy, no second array),
      * else t_buf */
@@ -441,7 +445,7 @@ void prt_bake_trace_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
 /* eq (3 rows of n2p, the padding zero) = exit transfer of the previous bounce at a hit. */
 void prt_bake_interpolate_exit(const prt_bake_ctx *c, const prt_bake_hit *rec, float *eq);
 /* e_prev = albedo x t, t the transfer of every point: `channels` rows of n2
- * (1: the same row for r, g, b). */
+ * (1: the same row for r, g, b, stored once beside the albedo: e_one). */
 void prt_bake_exit_transfer(prt_bake_ctx *c, const float *t, int channels);
 void prt_bake_bounce_chunk(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t chunk);
 
