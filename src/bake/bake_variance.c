@@ -70,6 +70,93 @@ PRT_SIMD_CLONES static void add_products(double *sum, double *sq, double yj, dou
     }
 }
 
+/* The diffuse sums of one ray: for each entry i < n2 the samples x[k] of
+ * policies k0 .. k1 - 1 (u, s, i r, g, b: w y, vis w y, vis w y + w eq[ch],
+ * + 0.0 without a reflecting hit) into sum[k n2 + i], x x into sq. Four
+ * entries at a time, each with the scalar operations. */
+PRT_SIMD_CLONES static void add_diffuse(double *sum, double *sq, int n2, int k0, int k1, double w, double vis,
+                                        const float *y, const float *eq, int eq_stride)
+{
+    const v4d wv = {w, w, w, w}, vv = {vis, vis, vis, vis}, zero = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= n2; i += 4) {
+        v4f yf;
+        memcpy(&yf, y + i, sizeof yf);
+        v4d x[5];
+        x[0] = wv * __builtin_convertvector(yf, v4d);
+        x[1] = vv * x[0];
+        for (int ch = 0; ch < 3; ch++) {
+            v4d e = zero;
+            if (eq) {
+                v4f ef;
+                memcpy(&ef, eq + (size_t)ch * eq_stride + i, sizeof ef);
+                e = wv * __builtin_convertvector(ef, v4d);
+            }
+            x[2 + ch] = x[1] + e;
+        }
+        for (int k = k0; k < k1; k++) {
+            v4d sv, qv;
+            memcpy(&sv, sum + k * n2 + i, sizeof sv);
+            memcpy(&qv, sq + k * n2 + i, sizeof qv);
+            sv += x[k];
+            qv += x[k] * x[k];
+            memcpy(sum + k * n2 + i, &sv, sizeof sv);
+            memcpy(sq + k * n2 + i, &qv, sizeof qv);
+        }
+    }
+    for (; i < n2; i++) {
+        double x[5];
+        x[0] = w * y[i];
+        x[1] = vis * x[0];
+        for (int ch = 0; ch < 3; ch++)
+            x[2 + ch] = x[1] + (eq ? w * eq[ch * eq_stride + i] : 0.0);
+        for (int k = k0; k < k1; k++) {
+            sum[k * n2 + i] += x[k];
+            sq[k * n2 + i] += x[k] * x[k];
+        }
+    }
+}
+
+/* add_products of the three channels of interreflected transfer, rows
+ * sum + ch * stride, sq + ch * stride: vis (yj y[k]) is the same for all
+ * three, formed once (each entry keeps add_products' operations); without
+ * eq (no reflecting hit) the channels add the same x and x x. */
+PRT_SIMD_CLONES static void add_products3(double *sum, double *sq, size_t stride, double yj, double vis,
+                                          const float *y, const float *eq, int eq_stride, int n)
+{
+    const v4d yv = {yj, yj, yj, yj}, vv = {vis, vis, vis, vis};
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+        v4f yf;
+        memcpy(&yf, y + k, sizeof yf);
+        const v4d x = vv * (yv * __builtin_convertvector(yf, v4d)), xx = x * x;
+        for (int ch = 0; ch < 3; ch++) {
+            double *sp = sum + ch * stride + k, *qp = sq + ch * stride + k;
+            v4d s, q, xc = x, xxc = xx;
+            if (eq) {
+                v4f ef;
+                memcpy(&ef, eq + (size_t)ch * eq_stride + k, sizeof ef);
+                xc = x + yv * __builtin_convertvector(ef, v4d);
+                xxc = xc * xc;
+            }
+            memcpy(&s, sp, sizeof s);
+            memcpy(&q, qp, sizeof q);
+            s += xc;
+            q += xxc;
+            memcpy(sp, &s, sizeof s);
+            memcpy(qp, &q, sizeof q);
+        }
+    }
+    for (; k < n; k++) {
+        const double x = vis * (yj * y[k]);
+        for (int ch = 0; ch < 3; ch++) {
+            const double xc = eq ? x + yj * eq[(size_t)ch * eq_stride + k] : x;
+            sum[ch * stride + k] += xc;
+            sq[ch * stride + k] += xc * xc;
+        }
+    }
+}
+
 /* Sample variance of the mean of every transfer entry at one vertex,
  * recomputing each sample's contribution X_s: sums of var over entries into
  * out[0..5] (diffuse u, s, i; glossy u, s, i). The iid formula: for the
@@ -128,17 +215,7 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
             prt_bake_interpolate_exit(c, rec, ts->eq);
         if (h == 1 && c->pass.glossy)
             prt_bake_glossy_exit(c, rec, dir, ts->eq);
-        for (int i = 0; i < n2; i++) {
-            double x[5];
-            x[0] = w * ts->y[i];
-            x[1] = vis * x[0];
-            for (int ch = 0; ch < 3; ch++)
-                x[2 + ch] = x[1] + (h == 1 ? w * ts->eq[ch * n2p + i] : 0.0);
-            for (int k = k0; k < k1; k++) {
-                sd[k * n2 + i] += x[k];
-                qd[k * n2 + i] += x[k] * x[k];
-            }
-        }
+        add_diffuse(sd, qd, n2, k0, k1, w, vis, ts->y, h == 1 ? ts->eq : NULL, n2p);
         if (!glossy)
             continue;
         /* Only the wanted entries; with a blocked ray every shadowed
@@ -154,9 +231,8 @@ static void variance_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t vi, do
             if (sum_s)
                 add_products(sg + n4 + e, qg + n4 + e, yj, vis, ts->y, NULL, n2);
             if (sum_i)
-                for (int ch = 0; ch < 3; ch++)
-                    add_products(sg + (2 + ch) * n4 + e, qg + (2 + ch) * n4 + e, yj, vis, ts->y,
-                                 h == 1 ? ts->eq + ch * n2p : NULL, n2);
+                add_products3(sg + 2 * n4 + e, qg + 2 * n4 + e, n4, yj, vis, ts->y, h == 1 ? ts->eq : NULL, n2p,
+                              n2);
         }
     }
     /* var of the mean = (sum x^2 - (sum x)^2 / S) / (S (S - 1)) */
