@@ -184,14 +184,30 @@ static uint32_t point_hits(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, con
     return n;
 }
 
+/* dst[k] = src[k] + s g[k], k < n (dst may be src), eight at a time: the
+ * scalar loop's products and sums (GCC left it scalar: the rows may alias). */
+static void add_scaled_row(float *dst, const float *src, float s, const float *g, int n)
+{
+    const v8f sv = {s, s, s, s, s, s, s, s};
+    int k = 0;
+    for (; k + 8 <= n; k += 8) {
+        v8f a, b;
+        memcpy(&a, src + k, sizeof a);
+        memcpy(&b, g + k, sizeof b);
+        a = a + sv * b;
+        memcpy(dst + k, &a, sizeof a);
+    }
+    for (; k < n; k++)
+        dst[k] = src[k] + s * g[k];
+}
+
 static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
 {
     const int n2 = c->n2, n2p = c->n2p, S = c->S;
     float *tc = c->t_cur + (size_t)p * 3 * n2;
     const float *tsh = c->tsh + (size_t)p * n2;
     for (int ch = 0; ch < 3; ch++)
-        for (int i = 0; i < n2; i++)
-            tc[ch * n2 + i] = tsh[i];
+        memcpy(tc + ch * n2, tsh, sizeof(float) * n2);
     if (!c->active[p])
         return;
     if (prt_bake_known(c, p) >= 0) { /* an earlier bake's point: its transfer after this bounce */
@@ -267,16 +283,13 @@ static void bounce_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p)
         const float ginv = (float)(2 * M_PI) / (float)S;
         for (int ch = 0; ch < 3; ch++)
             for (int j = 0; j < n2; j++)
-                for (int k = 0; k < n2; k++)
-                    m[(ch * n2 + j) * n2p + k] = m0[j * n2 + k] + ginv * ts->gm_i[((size_t)ch * n2 + j) * n2p + k];
+                add_scaled_row(m + (ch * n2 + j) * n2p, m0 + j * n2, ginv, ts->gm_i + ((size_t)ch * n2 + j) * n2p, n2);
     } else if (glossy) {
         float *m = c->pass.out->glossy + (size_t)g * 3 * n2 * n2;
         const float ginv = (float)(2 * M_PI) / (float)S;
         for (int ch = 2; ch >= 0; ch--) /* channel 0 holds the direct part: read it last */
             for (int j = 0; j < n2; j++)
-                for (int k = 0; k < n2; k++)
-                    m[(ch * n2 + j) * n2 + k] =
-                        m[j * n2 + k] + ginv * ts->gm_i[((size_t)ch * n2 + j) * n2p + k];
+                add_scaled_row(m + (ch * n2 + j) * n2, m + j * n2, ginv, ts->gm_i + ((size_t)ch * n2 + j) * n2p, n2);
     }
 }
 

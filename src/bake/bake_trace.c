@@ -82,25 +82,34 @@ bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3]
 
 /* One packet of W rays (RTCRayW / RTCRayHitW, rtcOccludedW / rtcIntersectW):
  * rays r0 .. r0 + m - 1 of the batch in lanes 0 .. m - 1, the other lanes
- * invalid. */
+ * invalid (copies of ray r0). A full packet's directions are copied as
+ * whole rows, the constant fields filled by loops the compiler vectorises
+ * (the lane-by-lane gather was most of this setup's time, perf). */
 #define PACKET_SETUP(q, W)                                                          \
     int valid[W] __attribute__((aligned(4 * W)));                                   \
     for (int l = 0; l < W; l++) {                                                   \
-        const int r = r0 + (l < m ? l : 0);                                         \
         valid[l] = l < m ? -1 : 0;                                                  \
         q.org_x[l] = o[0];                                                          \
         q.org_y[l] = o[1];                                                          \
         q.org_z[l] = o[2];                                                          \
         q.tnear[l] = 0.0f;                                                          \
-        q.dir_x[l] = x[r];                                                          \
-        q.dir_y[l] = y[r];                                                          \
-        q.dir_z[l] = z[r];                                                          \
         q.time[l] = 0.0f;                                                           \
         q.tfar[l] = INFINITY;                                                       \
         q.mask[l] = 0xFFFFFFFFu;                                                    \
         q.id[l] = 0;                                                                \
         q.flags[l] = 0;                                                             \
-    }
+    }                                                                               \
+    if (m == W) {                                                                   \
+        memcpy(q.dir_x, x + r0, sizeof q.dir_x);                                    \
+        memcpy(q.dir_y, y + r0, sizeof q.dir_y);                                    \
+        memcpy(q.dir_z, z + r0, sizeof q.dir_z);                                    \
+    } else                                                                          \
+        for (int l = 0; l < W; l++) {                                               \
+            const int r = r0 + (l < m ? l : 0);                                     \
+            q.dir_x[l] = x[r];                                                      \
+            q.dir_y[l] = y[r];                                                      \
+            q.dir_z[l] = z[r];                                                      \
+        }
 
 #define OCCLUDED_PACKET(W)                                                                              \
     static void occluded##W(prt_bake_ctx *c, struct RTCIntersectContext *ictx, const float o[3], int r0, \
