@@ -233,7 +233,7 @@ enum {
 /* The buffers of one worker thread, kept over all passes. */
 typedef struct prt_bake_thread {
     float *y;                 /* PRT_BAKE_BATCH rows of n2p SH values (zero padded) */
-    float *y2;                /* the same, the unblocked rays' */
+    float *y2;                /* the same, the unblocked rays' (2 x PRT_BAKE_BATCH rows with unshadowed sums) */
     float *acc_u, *acc_s;     /* n2p diffuse sums */
     float *acc_i;             /* 3 * n2p */
     float *eq;                /* PRT_BAKE_BATCH rows of 3 * n2p interpolated exit transfer */

@@ -41,7 +41,9 @@ bool prt_bake_thread_init(prt_bake_ctx *c, prt_bake_thread *t)
     size_t n2p = (size_t)c->n2p, n2 = (size_t)c->n2;
     const size_t batch = PRT_BAKE_BATCH;
     t->y = prt_bake_aligned_zalloc(sizeof(float) * batch * n2p);
-    t->y2 = prt_bake_aligned_zalloc(sizeof(float) * batch * n2p);
+    /* pass 0's unblocked rays carried over to the next batch: with the
+     * unshadowed sums their SH rows too (bake_trace.c, open_rays) */
+    t->y2 = prt_bake_aligned_zalloc(sizeof(float) * (c->want_u && c->trace ? 2 : 1) * batch * n2p);
     t->acc_u = prt_bake_aligned_zalloc(sizeof(float) * n2p);
     t->acc_s = prt_bake_aligned_zalloc(sizeof(float) * n2p);
     t->acc_i = prt_bake_aligned_zalloc(sizeof(float) * 3 * n2p);

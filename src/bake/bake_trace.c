@@ -242,6 +242,37 @@ static void batch_dirs(const prt_bake_frame *f, const prt_bake_samples *tab, int
     prt_bake_frame_dirs(f, tab, s0, n, b->x, b->y, b->z, b->w);
 }
 
+/* A point's unblocked rays not yet summed: a batch's are carried over to
+ * the next until PRT_BAKE_BATCH are there, so that the SH values and glossy
+ * sums run on full batches (a batch's unblocked rays are rarely a multiple
+ * of 8; its last group of SH lanes was partly idle and stored lane by lane).
+ * The sums add the rays in the same order whatever the batches, so the
+ * bits are the same (bake_kernels.c). Their SH rows are rows of ts->y2. */
+typedef struct open_rays {
+    int n;
+    float x[2 * PRT_BAKE_BATCH], y[2 * PRT_BAKE_BATCH], z[2 * PRT_BAKE_BATCH], w[2 * PRT_BAKE_BATCH];
+} open_rays;
+
+/* The shadowed sums of the first n rays of o (their SH rows in ts->y2 with
+ * the unshadowed sums, else evaluated here); the rest move to the front. */
+static void sum_open(const prt_bake_ctx *c, prt_bake_thread *ts, open_rays *o, int n, bool want_u, bool glossy)
+{
+    const int n2p = c->n2p;
+    if (!want_u) /* blocked rays need no SH values */
+        prt_bake_sh_eval_batch(&c->sh, n, o->x, o->y, o->z, ts->y2, n2p);
+    prt_bake_accumulate(ts->acc_s, n2p, ts->y2, o->w, n);
+    if (glossy)
+        prt_bake_rank_upper(ts->gm_s, c->n2, n2p, ts->y2, n);
+    const int rest = o->n - n;
+    memmove(o->x, o->x + n, sizeof(float) * rest);
+    memmove(o->y, o->y + n, sizeof(float) * rest);
+    memmove(o->z, o->z + n, sizeof(float) * rest);
+    memmove(o->w, o->w + n, sizeof(float) * rest);
+    if (want_u)
+        memmove(ts->y2, ts->y2 + (size_t)n * n2p, sizeof(float) * rest * n2p);
+    o->n = rest;
+}
+
 /* The unshadowed sums of batch b (SH values in ts->y). */
 static void accumulate_unshadowed(const prt_bake_ctx *c, prt_bake_thread *ts, const ray_batch *b, bool glossy)
 {
@@ -316,7 +347,8 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
     if (moved && c->want_u)
         unshadowed_at_vertex(c, ts, p, glossy_u);
     uint64_t rays = 0;
-    ray_batch b, open; /* open: the batch's unblocked rays */
+    ray_batch b;
+    open_rays open = {.n = 0};
     uint8_t h[PRT_BAKE_BATCH];
     prt_bake_hit recs[PRT_BAKE_BATCH];
     for (int s0 = 0; s0 < S; s0 += PRT_BAKE_BATCH) {
@@ -332,7 +364,6 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
             prt_bake_hit_batch(c, f.origin, b.n, b.x, b.y, b.z, h, recs);
         else
             prt_bake_occluded_batch(c, f.origin, b.n, b.x, b.y, b.z, h);
-        open.n = 0;
         for (int r = 0; r < b.n; r++) {
             if (record && h[r] == 1)
                 record_hit(ts, mask, s0 + r, &recs[r]);
@@ -345,12 +376,11 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
             open.z[open.n] = b.z[r];
             open.w[open.n++] = b.w[r];
         }
-        if (!want_u) /* blocked rays need no SH values */
-            prt_bake_sh_eval_batch(&c->sh, open.n, open.x, open.y, open.z, ts->y2, n2p);
-        prt_bake_accumulate(ts->acc_s, n2p, ts->y2, open.w, open.n);
-        if (glossy_s)
-            prt_bake_rank_upper(ts->gm_s, n2, n2p, ts->y2, open.n);
+        if (open.n >= PRT_BAKE_BATCH)
+            sum_open(c, ts, &open, PRT_BAKE_BATCH, want_u, glossy_s);
     }
+    if (open.n)
+        sum_open(c, ts, &open, open.n, want_u, glossy_s);
     ts->tmp_start[li + 1] = (uint32_t)ts->tmp_n;
     atomic_fetch_add_explicit(&c->rays, rays, memory_order_relaxed);
 
