@@ -108,16 +108,31 @@ PRT_SIMD_CLONES void prt_bake_sh_eval_batch(const prt_bake_sh *t, int n, const f
     }
 }
 
-/* acc (n2p floats) += w_r y_r for the n rows y_r = y + r * n2p, in row order. */
+/* acc (n2p floats) += w_r y_r for the n rows y_r = y + r * n2p, in row order:
+ * four blocks of 8 held in registers over the rows (not loaded and stored
+ * per row). */
 PRT_SIMD_CLONES void prt_bake_accumulate(float *acc, int n2p, const float *y, const float *w, int n)
 {
     v8f *a = (v8f *)acc;
-    for (int r = 0; r < n; r++) {
-        const v8f *yr = (const v8f *)(y + (size_t)r * n2p);
-        const float wr = w[r];
-        const v8f wv = splat(wr);
-        for (int b = 0; b < (n2p >> 3); b++)
-            a[b] += wv * yr[b];
+    const int nb = n2p >> 3;
+    int b = 0;
+    for (; b + 4 <= nb; b += 4) {
+        v8f a0 = a[b], a1 = a[b + 1], a2 = a[b + 2], a3 = a[b + 3];
+        for (int r = 0; r < n; r++) {
+            const v8f *yr = (const v8f *)(y + (size_t)r * n2p) + b;
+            const v8f wv = splat(w[r]);
+            a0 += wv * yr[0];
+            a1 += wv * yr[1];
+            a2 += wv * yr[2];
+            a3 += wv * yr[3];
+        }
+        a[b] = a0, a[b + 1] = a1, a[b + 2] = a2, a[b + 3] = a3;
+    }
+    for (; b < nb; b++) {
+        v8f a0 = a[b];
+        for (int r = 0; r < n; r++)
+            a0 += splat(w[r]) * ((const v8f *)(y + (size_t)r * n2p))[b];
+        a[b] = a0;
     }
 }
 

@@ -125,28 +125,43 @@ PRT_SIMD_CLONES static void add_products3(double *sum, double *sq, size_t stride
                                           const float *y, const float *eq, int eq_stride, int n)
 {
     const v4d yv = {yj, yj, yj, yj}, vv = {vis, vis, vis, vis};
+    double *s0 = sum, *s1 = sum + stride, *s2 = sum + 2 * stride, *q0 = sq, *q1 = sq + stride, *q2 = sq + 2 * stride;
+#define ADD4(sp, qp, xv, xxv)                \
+    do {                                     \
+        v4d s_, q_;                          \
+        memcpy(&s_, (sp) + k, sizeof s_);    \
+        memcpy(&q_, (qp) + k, sizeof q_);    \
+        s_ += (xv);                          \
+        q_ += (xxv);                         \
+        memcpy((sp) + k, &s_, sizeof s_);    \
+        memcpy((qp) + k, &q_, sizeof q_);    \
+    } while (0)
     int k = 0;
-    for (; k + 4 <= n; k += 4) {
-        v4f yf;
-        memcpy(&yf, y + k, sizeof yf);
-        const v4d x = vv * (yv * __builtin_convertvector(yf, v4d)), xx = x * x;
-        for (int ch = 0; ch < 3; ch++) {
-            double *sp = sum + ch * stride + k, *qp = sq + ch * stride + k;
-            v4d s, q, xc = x, xxc = xx;
-            if (eq) {
-                v4f ef;
-                memcpy(&ef, eq + (size_t)ch * eq_stride + k, sizeof ef);
-                xc = x + yv * __builtin_convertvector(ef, v4d);
-                xxc = xc * xc;
-            }
-            memcpy(&s, sp, sizeof s);
-            memcpy(&q, qp, sizeof q);
-            s += xc;
-            q += xxc;
-            memcpy(sp, &s, sizeof s);
-            memcpy(qp, &q, sizeof q);
+    if (eq) {
+        const float *e0 = eq, *e1 = eq + eq_stride, *e2 = eq + 2 * (size_t)eq_stride;
+        for (; k + 4 <= n; k += 4) {
+            v4f yf, f0, f1, f2;
+            memcpy(&yf, y + k, sizeof yf);
+            memcpy(&f0, e0 + k, sizeof f0);
+            memcpy(&f1, e1 + k, sizeof f1);
+            memcpy(&f2, e2 + k, sizeof f2);
+            const v4d x = vv * (yv * __builtin_convertvector(yf, v4d));
+            const v4d x0 = x + yv * __builtin_convertvector(f0, v4d), x1 = x + yv * __builtin_convertvector(f1, v4d);
+            const v4d x2 = x + yv * __builtin_convertvector(f2, v4d);
+            ADD4(s0, q0, x0, x0 * x0);
+            ADD4(s1, q1, x1, x1 * x1);
+            ADD4(s2, q2, x2, x2 * x2);
         }
-    }
+    } else
+        for (; k + 4 <= n; k += 4) {
+            v4f yf;
+            memcpy(&yf, y + k, sizeof yf);
+            const v4d x = vv * (yv * __builtin_convertvector(yf, v4d)), xx = x * x;
+            ADD4(s0, q0, x, xx);
+            ADD4(s1, q1, x, xx);
+            ADD4(s2, q2, x, xx);
+        }
+#undef ADD4
     for (; k < n; k++) {
         const double x = vis * (yj * y[k]);
         for (int ch = 0; ch < 3; ch++) {
