@@ -44,8 +44,12 @@ static int classify_hit(const prt_bake_ctx *c, const float d[3], const float ng[
     bool back = ng[0] * d[0] + ng[1] * d[1] + ng[2] * d[2] > 0;
     if (back && !c->tri_double[prim])
         return 2;
-    u = fminf(fmaxf(u, 0.0f), 1.0f);
-    v = fminf(fmaxf(v, 0.0f), 1.0f);
+    /* fminf(fmaxf(u, 0), 1) without libm's calls (they were not inlined):
+     * the same value, a NaN included (0); a zero's sign rounds away below. */
+    u = u > 0.0f ? u : 0.0f;
+    u = u < 1.0f ? u : 1.0f;
+    v = v > 0.0f ? v : 0.0f;
+    v = v < 1.0f ? v : 1.0f;
     rec->prim = prim | (back ? PRT_BAKE_BACK_BIT : 0);
     rec->b1 = (uint16_t)(u * 65535.0f + 0.5f);
     rec->b2 = (uint16_t)(v * 65535.0f + 0.5f);
