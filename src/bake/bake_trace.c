@@ -44,8 +44,12 @@ static int classify_hit(const prt_bake_ctx *c, const float d[3], const float ng[
     bool back = ng[0] * d[0] + ng[1] * d[1] + ng[2] * d[2] > 0;
     if (back && !c->tri_double[prim])
         return 2;
-    u = fminf(fmaxf(u, 0.0f), 1.0f);
-    v = fminf(fmaxf(v, 0.0f), 1.0f);
+    /* fminf(fmaxf(u, 0), 1) without libm's calls (they were not inlined):
+     * the same value, a NaN included (0); a zero's sign rounds away below. */
+    u = u > 0.0f ? u : 0.0f;
+    u = u < 1.0f ? u : 1.0f;
+    v = v > 0.0f ? v : 0.0f;
+    v = v < 1.0f ? v : 1.0f;
     rec->prim = prim | (back ? PRT_BAKE_BACK_BIT : 0);
     rec->b1 = (uint16_t)(u * 65535.0f + 0.5f);
     rec->b2 = (uint16_t)(v * 65535.0f + 0.5f);
@@ -82,25 +86,34 @@ bool prt_bake_trace_occluded(prt_bake_ctx *c, const float o[3], const float d[3]
 
 /* One packet of W rays (RTCRayW / RTCRayHitW, rtcOccludedW / rtcIntersectW):
  * rays r0 .. r0 + m - 1 of the batch in lanes 0 .. m - 1, the other lanes
- * invalid. */
+ * invalid (copies of ray r0). A full packet's directions are copied as
+ * whole rows, the constant fields filled by loops the compiler vectorises
+ * (the lane-by-lane gather was most of this setup's time, perf). */
 #define PACKET_SETUP(q, W)                                                          \
     int valid[W] __attribute__((aligned(4 * W)));                                   \
     for (int l = 0; l < W; l++) {                                                   \
-        const int r = r0 + (l < m ? l : 0);                                         \
         valid[l] = l < m ? -1 : 0;                                                  \
         q.org_x[l] = o[0];                                                          \
         q.org_y[l] = o[1];                                                          \
         q.org_z[l] = o[2];                                                          \
         q.tnear[l] = 0.0f;                                                          \
-        q.dir_x[l] = x[r];                                                          \
-        q.dir_y[l] = y[r];                                                          \
-        q.dir_z[l] = z[r];                                                          \
         q.time[l] = 0.0f;                                                           \
         q.tfar[l] = INFINITY;                                                       \
         q.mask[l] = 0xFFFFFFFFu;                                                    \
         q.id[l] = 0;                                                                \
         q.flags[l] = 0;                                                             \
-    }
+    }                                                                               \
+    if (m == W) {                                                                   \
+        memcpy(q.dir_x, x + r0, sizeof q.dir_x);                                    \
+        memcpy(q.dir_y, y + r0, sizeof q.dir_y);                                    \
+        memcpy(q.dir_z, z + r0, sizeof q.dir_z);                                    \
+    } else                                                                          \
+        for (int l = 0; l < W; l++) {                                               \
+            const int r = r0 + (l < m ? l : 0);                                     \
+            q.dir_x[l] = x[r];                                                      \
+            q.dir_y[l] = y[r];                                                      \
+            q.dir_z[l] = z[r];                                                      \
+        }
 
 #define OCCLUDED_PACKET(W)                                                                              \
     static void occluded##W(prt_bake_ctx *c, struct RTCIntersectContext *ictx, const float o[3], int r0, \
@@ -233,6 +246,37 @@ static void batch_dirs(const prt_bake_frame *f, const prt_bake_samples *tab, int
     prt_bake_frame_dirs(f, tab, s0, n, b->x, b->y, b->z, b->w);
 }
 
+/* A point's unblocked rays not yet summed: a batch's are carried over to
+ * the next until PRT_BAKE_BATCH are there, so that the SH values and glossy
+ * sums run on full batches (a batch's unblocked rays are rarely a multiple
+ * of 8; its last group of SH lanes was partly idle and stored lane by lane).
+ * The sums add the rays in the same order whatever the batches, so the
+ * bits are the same (bake_kernels.c). Their SH rows are rows of ts->y2. */
+typedef struct open_rays {
+    int n;
+    float x[2 * PRT_BAKE_BATCH], y[2 * PRT_BAKE_BATCH], z[2 * PRT_BAKE_BATCH], w[2 * PRT_BAKE_BATCH];
+} open_rays;
+
+/* The shadowed sums of the first n rays of o (their SH rows in ts->y2 with
+ * the unshadowed sums, else evaluated here); the rest move to the front. */
+static void sum_open(const prt_bake_ctx *c, prt_bake_thread *ts, open_rays *o, int n, bool want_u, bool glossy)
+{
+    const int n2p = c->n2p;
+    if (!want_u) /* blocked rays need no SH values */
+        prt_bake_sh_eval_batch(&c->sh, n, o->x, o->y, o->z, ts->y2, n2p);
+    prt_bake_accumulate(ts->acc_s, n2p, ts->y2, o->w, n);
+    if (glossy)
+        prt_bake_rank_upper(ts->gm_s, c->n2, n2p, ts->y2, n);
+    const int rest = o->n - n;
+    memmove(o->x, o->x + n, sizeof(float) * rest);
+    memmove(o->y, o->y + n, sizeof(float) * rest);
+    memmove(o->z, o->z + n, sizeof(float) * rest);
+    memmove(o->w, o->w + n, sizeof(float) * rest);
+    if (want_u)
+        memmove(ts->y2, ts->y2 + (size_t)n * n2p, sizeof(float) * rest * n2p);
+    o->n = rest;
+}
+
 /* The unshadowed sums of batch b (SH values in ts->y). */
 static void accumulate_unshadowed(const prt_bake_ctx *c, prt_bake_thread *ts, const ray_batch *b, bool glossy)
 {
@@ -307,7 +351,8 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
     if (moved && c->want_u)
         unshadowed_at_vertex(c, ts, p, glossy_u);
     uint64_t rays = 0;
-    ray_batch b, open; /* open: the batch's unblocked rays */
+    ray_batch b;
+    open_rays open = {.n = 0};
     uint8_t h[PRT_BAKE_BATCH];
     prt_bake_hit recs[PRT_BAKE_BATCH];
     for (int s0 = 0; s0 < S; s0 += PRT_BAKE_BATCH) {
@@ -323,7 +368,6 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
             prt_bake_hit_batch(c, f.origin, b.n, b.x, b.y, b.z, h, recs);
         else
             prt_bake_occluded_batch(c, f.origin, b.n, b.x, b.y, b.z, h);
-        open.n = 0;
         for (int r = 0; r < b.n; r++) {
             if (record && h[r] == 1)
                 record_hit(ts, mask, s0 + r, &recs[r]);
@@ -336,12 +380,11 @@ static void trace_point(prt_bake_ctx *c, prt_bake_thread *ts, uint32_t p, uint32
             open.z[open.n] = b.z[r];
             open.w[open.n++] = b.w[r];
         }
-        if (!want_u) /* blocked rays need no SH values */
-            prt_bake_sh_eval_batch(&c->sh, open.n, open.x, open.y, open.z, ts->y2, n2p);
-        prt_bake_accumulate(ts->acc_s, n2p, ts->y2, open.w, open.n);
-        if (glossy_s)
-            prt_bake_rank_upper(ts->gm_s, n2, n2p, ts->y2, open.n);
+        if (open.n >= PRT_BAKE_BATCH)
+            sum_open(c, ts, &open, PRT_BAKE_BATCH, want_u, glossy_s);
     }
+    if (open.n)
+        sum_open(c, ts, &open, open.n, want_u, glossy_s);
     ts->tmp_start[li + 1] = (uint32_t)ts->tmp_n;
     atomic_fetch_add_explicit(&c->rays, rays, memory_order_relaxed);
 
