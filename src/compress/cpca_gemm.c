@@ -10,15 +10,9 @@
  * loads, never how a product is summed. */
 #include "compress/cpca_gemm.h"
 
-#include <string.h>
+#include "compress/cpca_clones.h"
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(PRT_NO_SIMD_CLONES)
-#define CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define CLONES
-#endif
-#define INLINE static inline __attribute__((always_inline))
+#include <string.h>
 
 typedef float v8f __attribute__((vector_size(32), may_alias));
 typedef double v4d __attribute__((vector_size(32), may_alias));

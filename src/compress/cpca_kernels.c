@@ -9,15 +9,9 @@
  * round exactly as the baseline build. */
 #include "compress/cpca_kernels.h"
 
-#include <string.h>
+#include "compress/cpca_clones.h"
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(PRT_NO_SIMD_CLONES)
-#define CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define CLONES
-#endif
-#define INLINE static inline __attribute__((always_inline))
+#include <string.h>
 
 typedef double v4d __attribute__((vector_size(32), may_alias));
 typedef float v4f __attribute__((vector_size(16), may_alias));
