@@ -115,6 +115,34 @@ static const char *glossy_reason(const prt_material *m, uint32_t verts, uint32_t
     return "stored";
 }
 
+static bool fit_recorded(const prt_fit_record *r)
+{
+    return r->sample_levels || r->sample_threshold != 0 || r->dense_triangles || r->smoothness != 0 ||
+           r->max_depth || r->vertex_budget != 0;
+}
+
+/* The fit's parameters beyond the header's (files before the record: none). */
+static void print_fit_record(const prt_fit_record *r)
+{
+    if (!fit_recorded(r))
+        return;
+    printf("%20sfit parameters:", "");
+    if (r->sample_levels) {
+        printf(" samples %d level%s", r->sample_levels, r->sample_levels == 1 ? "" : "s");
+        if (r->sample_threshold > 0)
+            printf(" (level 2 only where level 1 scores over %.3g: %u triangles)", r->sample_threshold,
+                   r->dense_triangles);
+        printf(", smoothness %.3g", r->smoothness);
+    }
+    if (r->max_depth) {
+        printf("%s refinement at most %d round%s", r->sample_levels ? ";" : "", r->max_depth,
+               r->max_depth == 1 ? "" : "s");
+        if (r->vertex_budget > 0)
+            printf(", vertex budget %.3gx", r->vertex_budget);
+    }
+    printf("\n");
+}
+
 static void print_json(const char *path, const prt_file *f)
 {
     const prt_scene *s = &f->scene;
@@ -145,6 +173,11 @@ static void print_json(const char *path, const prt_file *f)
                (double)st.file_bytes / t->vertex_count, t->half_max_rel_error, t->half_rms_rel_error,
                t->back_count, t->back_glossy_count, prt_fit_name(t->fit), t->refined_vertices,
                t->refine_threshold);
+        const prt_fit_record *fr = &t->fit_record;
+        printf(", \"fit_record\": {\"recorded\": %s, \"sample_levels\": %d, \"sample_threshold\": %.6g, "
+               "\"dense_triangles\": %u, \"smoothness\": %.6g, \"max_depth\": %d, \"vertex_budget\": %.6g}",
+               fit_recorded(fr) ? "true" : "false", fr->sample_levels, fr->sample_threshold, fr->dense_triangles,
+               fr->smoothness, fr->max_depth, fr->vertex_budget);
         print_cpca_json("glossy", t->glossy_cpca, f->stored_half);
         print_cpca_json("diffuse", t->diffuse_cpca, f->stored_half);
         printf("}");
@@ -203,6 +236,7 @@ static void print_text(const char *path, const prt_file *f)
             printf("; adaptive refinement (threshold %.3g) added %u vertices", t->refine_threshold,
                    t->refined_vertices);
         printf("\n");
+        print_fit_record(&t->fit_record);
         printf("%20sdiffuse stderr %.3g (RMS Monte Carlo standard error per entry)\n", "", t->diffuse_stderr);
         if (t->glossy_count)
             printf("%20sglossy: %u vertices, %dx%d matrix per channel, stderr %.3g\n", "", t->glossy_count,

@@ -399,6 +399,15 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         out[i].fit = fit->fit;
         out[i].refined_vertices = fstats->added_vertices;
         out[i].refine_threshold = depth_max ? fit->adaptive : 0;
+        /* What the header has no room for (transfer.h prt_fit_record). */
+        out[i].fit_record = (prt_fit_record){
+            .sample_levels = ls ? levels : 0,
+            .sample_threshold = dense ? fit->sample_threshold : 0,
+            .dense_triangles = fstats->dense_triangles,
+            .smoothness = ls ? fit->smoothness : 0,
+            .max_depth = depth_max,
+            .vertex_budget = depth_max ? fit->vertex_budget : 0,
+        };
     }
     /* The refined mesh replaces the scene's (materials and textures stay). */
     if (fstats->added_vertices || mesh.triangle_count != scene->triangle_count) {

@@ -33,7 +33,12 @@
  * (transfer.h): 'BACK' k {u32 back count B, u32 back glossy count GB, u32 0[2]},
  * u32[B] vertices (increasing), i32[B] back glossy slots, then the back
  * diffuse values [b][c][i] and back glossy values [g][c][j][k] in the
- * transfer's value size. Readers that predate it skip the section. */
+ * transfer's value size. Readers that predate it skip the section.
+ * Optional, per fitted transfer k (transfer.h prt_fit_record; the 64-byte
+ * transfer header is full): 'FITP' k, 32 bytes {i32 sample levels, f32 sample
+ * threshold, u32 triangles given level-2 samples, f32 smoothness, i32
+ * refinement rounds allowed, f32 vertex budget, u32 0[2]}; absent: not
+ * recorded (all zero). Readers that predate it skip it too. */
 #include "prtfile/prtfile.h"
 
 #include <math.h>
@@ -83,6 +88,10 @@ enum {
     TAG_BACK = TAG('B', 'A', 'C', 'K'),
 };
 #define BACK_HEADER_SIZE 16u
+/* The fit-parameters record (prt_fit_record), after the enum so that other
+ * tags keep their place. */
+#define TAG_FITP TAG('F', 'I', 'T', 'P')
+#define FIT_RECORD_SIZE 32u
 
 static uint64_t fnv1a64(const unsigned char *p, size_t n)
 {
@@ -301,6 +310,25 @@ static void write_transfer_header(unsigned char *p, const prt_transfer *t, bool 
     putf(p + 60, t->refine_threshold);
 }
 
+static bool fit_record_present(const prt_fit_record *r)
+{
+    return r->sample_levels || r->sample_threshold != 0 || r->dense_triangles || r->smoothness != 0 ||
+           r->max_depth || r->vertex_budget != 0;
+}
+
+static void write_fit_record(unsigned char *p, const prt_fit_record *r)
+{
+    if (!p)
+        return;
+    memset(p, 0, FIT_RECORD_SIZE);
+    put32(p, (uint32_t)r->sample_levels);
+    putf(p + 4, r->sample_threshold);
+    put32(p + 8, r->dense_triangles);
+    putf(p + 12, r->smoothness);
+    put32(p + 16, (uint32_t)r->max_depth);
+    putf(p + 20, r->vertex_budget);
+}
+
 static void write_cpca(unsigned char *p, const prt_cpca *c, bool half)
 {
     if (!p)
@@ -391,6 +419,8 @@ static void lay_out(out_file *o, const prt_file *f, bool half)
                     write_floats(p + nb * vb, t->back_glossy, nbg, half);
             }
         }
+        if (fit_record_present(&t->fit_record))
+            write_fit_record(add_section(o, TAG_FITP, k, FIT_RECORD_SIZE), &t->fit_record);
     }
 }
 
@@ -696,6 +726,32 @@ static bool read_back(in_file *in, uint32_t k, uint32_t value_bytes, prt_transfe
     return true;
 }
 
+/* The optional fit-parameters record of transfer k (section 'FITP'). */
+static bool read_fit_record(in_file *in, uint32_t k, const prt_transfer *t, prt_fit_record *r)
+{
+    const unsigned char *p;
+    memset(r, 0, sizeof *r);
+    if (!find_section(in, TAG_FITP, k, FIT_RECORD_SIZE, false, &p, NULL))
+        return false;
+    if (!p)
+        return true;
+    r->sample_levels = (int32_t)get32(p);
+    r->sample_threshold = getf(p + 4);
+    r->dense_triangles = get32(p + 8);
+    r->smoothness = getf(p + 12);
+    r->max_depth = (int32_t)get32(p + 16);
+    r->vertex_budget = getf(p + 20);
+    const float f[3] = {r->sample_threshold, r->smoothness, r->vertex_budget};
+    for (int i = 0; i < 3; i++)
+        if (!(f[i] >= 0) || !isfinite(f[i]))
+            return CORRUPT(in, "transfer %u's fit record has a bad threshold, smoothness or budget", k);
+    if (r->sample_levels < 0 || r->sample_levels > 16 || r->max_depth < 0 || r->max_depth > 64 ||
+        (r->dense_triangles > 0 && t->fit != PRT_FIT_LEAST_SQUARES))
+        return CORRUPT(in, "transfer %u's fit record has %d sample levels, %d rounds, %u dense triangles", k,
+                       r->sample_levels, r->max_depth, r->dense_triangles);
+    return true;
+}
+
 static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, prt_transfer *t)
 {
     const unsigned char *h, *p;
@@ -792,7 +848,7 @@ static bool read_transfer(in_file *in, uint32_t k, uint32_t nv, uint32_t flags, 
         for (uint32_t v = 0; v < nv; v++)
             t->glossy_slot[v] = -1;
     }
-    return read_back(in, k, value_bytes, t);
+    return read_back(in, k, value_bytes, t) && read_fit_record(in, k, t, &t->fit_record);
 }
 
 static bool read_material(in_file *in, const unsigned char *p, uint32_t index, uint32_t texture_count,

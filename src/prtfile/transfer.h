@@ -52,6 +52,19 @@ typedef enum prt_fit {
     PRT_FIT_LEAST_SQUARES = 1, /* least-squares fit to samples inside the triangles */
 } prt_fit;
 
+/* How a fitted bake was configured beyond the transfer header's fit and
+ * refinement fields (bake/bake_fit.h: prt_bake_fit_params), stored in the
+ * optional 'FITP' section (prtfile.c). All zero: not recorded (vertex
+ * sampling, or a file written before it). */
+typedef struct prt_fit_record {
+    int32_t sample_levels;    /* least squares: subdivisions of the samples */
+    float sample_threshold;   /* level-2 samples only where the level-1 ones score over this; 0: everywhere */
+    uint32_t dense_triangles; /* triangles that threshold gave level-2 samples */
+    float smoothness;         /* weight of the edge regulariser */
+    int32_t max_depth;        /* refinement rounds allowed (0: no refinement) */
+    float vertex_budget;      /* refinement's vertex cap, times the input's; 0: none */
+} prt_fit_record;
+
 typedef struct prt_transfer {
     prt_policy policy;
     int32_t bounces;          /* interreflected policies only, else 0 */
@@ -75,6 +88,7 @@ typedef struct prt_transfer {
     int32_t fit;              /* prt_fit (files before it: vertex) */
     uint32_t refined_vertices; /* vertices adaptive refinement added to the input mesh */
     float refine_threshold;   /* its threshold, 0 for none */
+    prt_fit_record fit_record; /* the rest of the fit's parameters (zero: not recorded) */
     /* Set by prt_file_read (0 when stored as float32): the float16 rounding
      * error measured when the file was written, |half(x) - x| / max(|x|, 2^-14)
      * over all diffuse and glossy entries. */

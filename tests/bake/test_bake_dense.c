@@ -296,6 +296,13 @@ static void check_bake(void)
         traced[k] = fs.traced_points;
         printf("%s: %llu points traced, %u sample points, %u triangles with level-2 samples, plane RMS %.5f\n",
                name[k], (unsigned long long)fs.traced_points, fs.sample_points, fs.dense_triangles, rms[k]);
+        /* What the .prt's fit record keeps (transfer.h prt_fit_record). */
+        const prt_fit_record *fr = &t.fit_record;
+        CHECK(fr->sample_levels == (k ? (fits[k].sample_levels ? fits[k].sample_levels : 1) : 0) &&
+                  fr->sample_threshold == fits[k].sample_threshold && fr->dense_triangles == fs.dense_triangles &&
+                  fr->max_depth == 0 && fr->vertex_budget == 0,
+              "%s: fit record (levels %d, threshold %g, %u dense triangles)", name[k], fr->sample_levels,
+              fr->sample_threshold, fr->dense_triangles);
         if (k == 3) {
             CHECK(fs.dense_triangles > 0 && fs.dense_triangles < s.triangle_count / 2,
                   "level 2 in some triangles, not most (%u of %u)", fs.dense_triangles, s.triangle_count);

@@ -42,7 +42,9 @@ int main(void)
     const char *want[] = {"49 vertices", "72 triangles", "2 materials", "1 texture", "float32", "synthetic/grid.gltf",
                           "unshadowed", "shadowed", "interreflected", "order 3 (9 coefficients)", "1024 samples",
                           "2 bounces", "3 channels", "glossy red", "Phong s 61.2", "not needed (k_s = 0",
-                          "stored (28 of 28 vertices)", "per vertex"};
+                          "stored (28 of 28 vertices)", "per vertex",
+                          /* shadowed's fit record (synthetic.h) */
+                          "level 2 only where level 1 scores over 0.03: 17 triangles", "vertex budget 1.5x"};
     for (size_t k = 0; k < sizeof want / sizeof *want; k++)
         CHECK(strstr(out, want[k]) != NULL, "text output lacks '%s'", want[k]);
     snprintf(cmd, sizeof cmd, "'%s' info '%s' 2>&1", exe, p16);

@@ -33,6 +33,7 @@ static void compare_header(const prt_transfer *a, const prt_transfer *b)
               a->glossy_stderr == b->glossy_stderr && a->fit == b->fit &&
               a->refined_vertices == b->refined_vertices && a->refine_threshold == b->refine_threshold,
           "transfer header of policy %d", (int)a->policy);
+    CHECK(!memcmp(&a->fit_record, &b->fit_record, sizeof a->fit_record), "fit record of policy %d", (int)a->policy);
     CHECK(!memcmp(a->glossy_slot, b->glossy_slot, a->vertex_count * 4), "glossy slots");
 }
 
