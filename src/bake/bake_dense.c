@@ -37,13 +37,13 @@ bool prt_fit_dense_mesh(const prt_scene *mesh, const prt_fit_samples *s1, float 
     return ok;
 }
 
-bool prt_fit_dense_assemble(const prt_scene *mesh, const prt_fit_samples *d, prt_fit_samples *out, prt_error *err)
+bool prt_fit_dense_assemble(const prt_scene *mesh, prt_fit_samples *d, prt_fit_samples *out, prt_error *err)
 {
     memset(out, 0, sizeof *out);
     out->levels = 2;
     if (!prt_fit_mesh_clone(&out->mesh, mesh, err) || !prt_scene_subdivide(&out->mesh, 2, err))
         return false;
-    const uint32_t V = mesh->vertex_count, T = mesh->triangle_count, V2 = out->mesh.vertex_count;
+    const uint32_t T = mesh->triangle_count, V2 = out->mesh.vertex_count;
     const uint32_t *idx = out->mesh.indices;
     int32_t *from = prt_fit_match_points(&d->mesh, &out->mesh);
     uint32_t *end = malloc(sizeof *end * 2 * (V2 ? V2 : 1));
@@ -79,57 +79,22 @@ bool prt_fit_dense_assemble(const prt_scene *mesh, const prt_fit_samples *d, prt
         free(end);
         return prt_fail(err, "bake: the dense samples do not match the level-2 samples (internal error)");
     }
-    for (uint32_t v = 0; v < V2; v++)
-        out->buried[v] = from[v] >= 0 ? d->buried[from[v]]
-                                      : (uint8_t)(d->buried[from[end[2 * v]]] || d->buried[from[end[2 * v + 1]]]);
-    for (int k = 0; ok && k < d->count; k++) {
-        const prt_transfer *ft = &d->t[k];
-        prt_transfer *t = &out->t[k];
-        out->count = k + 1;
-        *t = *ft;
-        t->vertex_count = V2;
-        t->diffuse = t->glossy = NULL;
-        t->glossy_slot = NULL;
-        /* The fit keeps the mesh vertices' own back sides (the first V). */
-        ok = prt_fit_copy_back_sides(ft, V, t);
-        t->glossy_slot = malloc(sizeof(int32_t) * (V2 ? V2 : 1));
-        if (!ok || !t->glossy_slot)
-            break;
-        t->glossy_count = 0;
-        for (uint32_t v = 0; v < V2; v++) {
-            bool g = from[v] >= 0 ? ft->glossy_slot[from[v]] >= 0
-                                  : ft->glossy_slot[from[end[2 * v]]] >= 0 && ft->glossy_slot[from[end[2 * v + 1]]] >= 0;
-            t->glossy_slot[v] = g ? (int32_t)t->glossy_count++ : -1;
-        }
-        const size_t dl = (size_t)ft->channels * ft->order * ft->order, gl = dl * ft->order * ft->order;
-        t->diffuse = malloc(sizeof(float) * V2 * dl + 1);
-        t->glossy = t->glossy_count ? malloc(sizeof(float) * t->glossy_count * gl) : NULL;
-        if (!t->diffuse || (t->glossy_count && !t->glossy)) {
-            ok = false;
-            break;
-        }
-        for (uint32_t v = 0; v < V2; v++) {
-            float *dst = t->diffuse + v * dl, *gdst = t->glossy_slot[v] >= 0 ? t->glossy + t->glossy_slot[v] * gl : NULL;
-            if (from[v] >= 0) {
-                const uint32_t q = (uint32_t)from[v];
-                memcpy(dst, ft->diffuse + q * dl, sizeof(float) * dl);
-                if (gdst)
-                    memcpy(gdst, ft->glossy + ft->glossy_slot[q] * gl, sizeof(float) * gl);
-                continue;
-            }
-            const uint32_t a = (uint32_t)from[end[2 * v]], b = (uint32_t)from[end[2 * v + 1]];
-            for (size_t i = 0; i < dl; i++)
-                dst[i] = 0.5f * (ft->diffuse[a * dl + i] + ft->diffuse[b * dl + i]);
-            if (gdst) {
-                const float *ga = ft->glossy + ft->glossy_slot[a] * gl, *gb = ft->glossy + ft->glossy_slot[b] * gl;
-                for (size_t i = 0; i < gl; i++)
-                    gdst[i] = 0.5f * (ga[i] + gb[i]);
-            }
-        }
+    /* A mean's ends as d's rows (end[] reused in place). */
+    for (uint32_t v = 0; v < V2; v++) {
+        if (from[v] >= 0)
+            continue;
+        end[2 * v] = (uint32_t)from[end[2 * v]];
+        end[2 * v + 1] = (uint32_t)from[end[2 * v + 1]];
     }
-    free(from);
-    free(end);
-    if (!ok)
-        return prt_fail(err, "bake: out of memory assembling %u dense samples", V2);
+    for (uint32_t v = 0; v < V2; v++)
+        out->buried[v] = from[v] >= 0 ? d->buried[from[v]] : (uint8_t)(d->buried[end[2 * v]] || d->buried[end[2 * v + 1]]);
+    out->row = from;
+    out->mean_of = end;
+    out->count = d->count;
+    for (int k = 0; k < d->count; k++) {
+        out->t[k] = d->t[k];
+        memset(&d->t[k], 0, sizeof d->t[k]);
+    }
+    d->count = 0;
     return true;
 }

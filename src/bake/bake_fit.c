@@ -128,19 +128,58 @@ static double *csr_at(fit_csr *m, uint32_t i, uint32_t j)
 
 /* ---- One field's system --------------------------------------------------- */
 
-/* Rows of a transfer array: row of vertex v at data + slot[v] * len (slot
- * NULL: v; -1: none). */
+/* Rows of a transfer array: row q at data + slot[q] * len (slot NULL: q;
+ * -1: none); sample vertex v's row q = v, or with dense samples
+ * (prt_fit_samples.row) q = row[v], or where that is < 0 the mean of rows
+ * mean_of[2 v], mean_of[2 v + 1]. */
 typedef struct fit_rows {
     const float *data;
     const int32_t *slot;
     size_t len;
+    const int32_t *row;
+    const uint32_t *mean_of;
 } fit_rows;
 
-static const float *row_of(const fit_rows *r, uint32_t v)
+static const float *stored_row(const fit_rows *r, uint32_t q)
 {
     if (!r->slot)
-        return r->data + (size_t)v * r->len;
-    return r->slot[v] >= 0 ? r->data + (size_t)r->slot[v] * r->len : NULL;
+        return r->data + (size_t)q * r->len;
+    return r->slot[q] >= 0 ? r->data + (size_t)r->slot[q] * r->len : NULL;
+}
+
+/* Sample vertex v's entries c0 .. c0 + nc - 1: a pointer into its stored
+ * row, or, for a mean, buf filled with 0.5 (a + b) in float (the value a
+ * copied level-2 sample would hold, bit for bit). */
+static const float *row_block(const fit_rows *r, uint32_t v, size_t c0, int nc, float *buf)
+{
+    if (!r->row || r->row[v] >= 0) {
+        const float *p = stored_row(r, r->row ? (uint32_t)r->row[v] : v);
+        return p ? p + c0 : NULL;
+    }
+    const float *a = stored_row(r, r->mean_of[2 * (size_t)v]), *b = stored_row(r, r->mean_of[2 * (size_t)v + 1]);
+    if (!a || !b)
+        return NULL;
+    for (int c = 0; c < nc; c++)
+        buf[c] = 0.5f * (a[c0 + c] + b[c0 + c]);
+    return buf;
+}
+
+float prt_fit_sample_value(const prt_fit_samples *s, int k, uint32_t v, size_t i)
+{
+    const prt_transfer *t = &s->t[k];
+    fit_rows r = {t->diffuse, NULL, (size_t)t->channels * t->order * t->order, s->row, s->mean_of};
+    float buf[1];
+    return *row_block(&r, v, i, 1, buf);
+}
+
+bool prt_fit_sample_glossy(const prt_fit_samples *s, int k, uint32_t v)
+{
+    const int32_t *slot = s->t[k].glossy_slot;
+    if (!s->row)
+        return slot[v] >= 0;
+    if (s->row[v] >= 0)
+        return slot[s->row[v]] >= 0;
+    return slot[s->mean_of[2 * (size_t)v]] >= 0 && slot[s->mean_of[2 * (size_t)v + 1]] >= 0;
 }
 
 /* A sample triangle's part of b: b_u[i] += sum_a w[i][a] f(sample[a]). */
@@ -374,18 +413,20 @@ static void solve_block(void *user, int thread, size_t block)
     memset(b, 0, sizeof *b * n * W);
     memset(x, 0, sizeof *x * n * W);
     /* x0 = 0 (the result leans on no start); b = M_fs f + anchor y. */
+    float buf[3][FIT_BLOCK];
     for (size_t u = 0; u < n; u++) {
-        const float *y = row_of(&s->fine, s->vertex[u]);
+        const float *y = row_block(&s->fine, s->vertex[u], c0, nc, buf[0]);
         for (int c = 0; c < nc; c++)
-            b[u * W + c] = s->anchor[u] * y[c0 + c];
+            b[u * W + c] = s->anchor[u] * y[c];
     }
     for (size_t k = 0; k < s->tri_count; k++) {
         const fit_sample_tri *t = &s->tris[k];
-        const float *f[3] = {row_of(&s->fine, t->sample[0]), row_of(&s->fine, t->sample[1]),
-                             row_of(&s->fine, t->sample[2])};
+        const float *f[3] = {row_block(&s->fine, t->sample[0], c0, nc, buf[0]),
+                             row_block(&s->fine, t->sample[1], c0, nc, buf[1]),
+                             row_block(&s->fine, t->sample[2], c0, nc, buf[2])};
         for (int i = 0; i < 3; i++)
             for (int c = 0; c < nc; c++)
-                b[t->u[i] * W + c] += t->w[i][0] * f[0][c0 + c] + t->w[i][1] * f[1][c0 + c] + t->w[i][2] * f[2][c0 + c];
+                b[t->u[i] * W + c] += t->w[i][0] * f[0][c] + t->w[i][1] * f[1][c] + t->w[i][2] * f[2][c];
     }
     matvec(&s->a, x, q);
     double bb[FIT_BLOCK] = {0}, rz[FIT_BLOCK] = {0}, rr[FIT_BLOCK] = {0};
@@ -552,7 +593,7 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
         t->glossy_slot = malloc(sizeof(int32_t) * (V ? V : 1));
         ok = ok && t->glossy_slot != NULL;
         for (uint32_t v = 0; ok && v < V; v++)
-            t->glossy_slot[v] = ft->glossy_slot[v] >= 0 ? (int32_t)t->glossy_count++ : -1;
+            t->glossy_slot[v] = prt_fit_sample_glossy(sm, k, v) ? (int32_t)t->glossy_count++ : -1;
         t->diffuse = malloc(sizeof(float) * V * dl + 1);
         t->glossy = t->glossy_count ? malloc(sizeof(float) * t->glossy_count * gl) : NULL;
         ok = ok && t->diffuse && (!t->glossy_count || t->glossy);
@@ -563,7 +604,7 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
             memset(tri_in, 1, T);
             for (uint32_t v = 0; v < Vs; v++)
                 ok_s[v] = sm->buried[v] == 0;
-            fit_rows rows = {ft->diffuse, NULL, dl};
+            fit_rows rows = {ft->diffuse, NULL, dl, sm->row, sm->mean_of};
             ok = fit_field(mesh, sm, &rows, uidx, V, tri_in, ok_s, fp->smoothness, threads, t->diffuse,
                            &fs->cg_iterations, &fs->cg_residual);
         }
@@ -575,8 +616,8 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
                 tri_in[f] = uidx[c[0]] >= 0 && uidx[c[1]] >= 0 && uidx[c[2]] >= 0;
             }
             for (uint32_t v = 0; v < Vs; v++)
-                ok_s[v] = sm->buried[v] == 0 && ft->glossy_slot[v] >= 0;
-            fit_rows rows = {ft->glossy, ft->glossy_slot, gl};
+                ok_s[v] = sm->buried[v] == 0 && prt_fit_sample_glossy(sm, k, v);
+            fit_rows rows = {ft->glossy, ft->glossy_slot, gl, sm->row, sm->mean_of};
             ok = fit_field(mesh, sm, &rows, uidx, t->glossy_count, tri_in, ok_s, fp->smoothness, threads,
                            t->glossy, &fs->cg_iterations, &fs->cg_residual);
         }

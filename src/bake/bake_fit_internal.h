@@ -29,9 +29,21 @@ typedef struct prt_fit_samples {
     prt_transfer t[PRT_POLICY_COUNT]; /* one per policy baked (up to all four) */
     int count;
     uint8_t *buried;
+    /* Dense samples (prt_fit_dense_assemble): t holds the baked dense
+     * points' transfers, and sample vertex v's values are t's row row[v],
+     * or, where row[v] < 0, the mean 0.5 (a + b) of t's rows mean_of[2 v]
+     * and mean_of[2 v + 1], computed when read (prt_fit_sample_value).
+     * NULL: t's rows are the sample vertices' own. */
+    int32_t *row;
+    uint32_t *mean_of;
 } prt_fit_samples;
-/* Frees s's mesh, transfers and buried flags and zeroes it. */
+/* Frees s's mesh, transfers, buried flags and rows and zeroes it. */
 void prt_fit_samples_free(prt_fit_samples *s);
+/* Sample vertex v's diffuse entry i of transfer k (through s->row). */
+float prt_fit_sample_value(const prt_fit_samples *s, int k, uint32_t v, size_t i);
+/* Whether sample vertex v has a glossy matrix in transfer k: its own, or,
+ * for a mean, both ends. */
+bool prt_fit_sample_glossy(const prt_fit_samples *s, int k, uint32_t v);
 
 /* Barycentric coordinates (with respect to its coarse triangle) of the
  * corners of local child `local` (0 .. 4^levels - 1) of a coarse triangle. */
@@ -95,7 +107,9 @@ bool prt_fit_dense_mesh(const prt_scene *mesh, const prt_fit_samples *s1, float 
  * the piecewise-linear signal the fit integrates there is the level-1
  * samples' own; buried where either end is (as a level-1 sample triangle
  * with a buried corner is out of the integral, so are all four of its
- * halves' triangles). */
-bool prt_fit_dense_assemble(const prt_scene *mesh, const prt_fit_samples *d, prt_fit_samples *out, prt_error *err);
+ * halves' triangles). The values are not copied: out takes d's transfers
+ * (d is left without them) and reads them through out->row and
+ * out->mean_of (prt_fit_samples). */
+bool prt_fit_dense_assemble(const prt_scene *mesh, prt_fit_samples *d, prt_fit_samples *out, prt_error *err);
 
 #endif

@@ -81,6 +81,8 @@ void prt_fit_samples_free(prt_fit_samples *s)
     for (int k = 0; k < s->count; k++)
         prt_transfer_free(&s->t[k]);
     free(s->buried);
+    free(s->row);
+    free(s->mean_of);
     memset(s, 0, sizeof *s);
 }
 

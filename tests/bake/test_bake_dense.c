@@ -217,7 +217,7 @@ static void check_assembly(void)
         for (uint32_t v = 0; v < a.mesh.vertex_count; v++)
             for (int i = 0; i < n2; i++) {
                 double want = linear(i, &a.mesh.positions[3 * (size_t)v]);
-                worst = fmax(worst, fabs(a.t[0].diffuse[(size_t)v * n2 + i] - want) / (1 + fabs(want)));
+                worst = fmax(worst, fabs(prt_fit_sample_value(&a, 0, v, (size_t)i) - want) / (1 + fabs(want)));
             }
         CHECK(worst < 1e-6, "a linear signal's assembled samples are linear (worst %.3g, %u chosen)", worst, sel);
         prt_transfer t;
@@ -256,9 +256,13 @@ static void check_assembly(void)
     level_samples(&g, 2, order, wavy, &s2);
     if (assembled(&g, order, wavy, 1e-6f, &a, &sel)) {
         CHECK(sel == g.triangle_count, "every triangle chosen at 1e-6 (%u of %u)", sel, g.triangle_count);
-        CHECK(a.mesh.vertex_count == s2.mesh.vertex_count &&
-                  memcmp(a.t[0].diffuse, s2.t[0].diffuse, sizeof(float) * n2 * s2.mesh.vertex_count) == 0,
-              "everything chosen: the level-2 samples bit for bit");
+        bool same = a.mesh.vertex_count == s2.mesh.vertex_count;
+        for (uint32_t v = 0; same && v < s2.mesh.vertex_count; v++)
+            for (int i = 0; i < n2; i++) {
+                float x = prt_fit_sample_value(&a, 0, v, (size_t)i);
+                same = same && memcmp(&x, &s2.t[0].diffuse[(size_t)v * n2 + i], sizeof x) == 0;
+            }
+        CHECK(same, "everything chosen: the level-2 samples bit for bit");
         prt_fit_samples_free(&a);
     }
     prt_fit_samples_free(&s2);
