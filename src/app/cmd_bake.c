@@ -20,7 +20,7 @@ static const char usage[] =
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
     "                [--subdivide L [--smooth-subdivide]] [--fit vertex|least-squares]\n"
     "                [--sample-levels L [--sample-threshold T]] [--smoothness W]\n"
-    "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R]]\n"
+    "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R] [--smooth-refine]]\n"
     "                [--compress K,P]\n"
     "\n"
     "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
@@ -61,6 +61,9 @@ static const char usage[] =
     "              2); the refined mesh is what the .prt stores\n"
     "  --vertex-budget  refinement adds vertices up to R times the input's (R >= 1),\n"
     "              the largest disagreements first (default: no cap)\n"
+    "  --smooth-refine  refinement places its new vertices on the edges' Phong\n"
+    "              tessellation (as --smooth-subdivide) instead of flat midpoints:\n"
+    "              where it splits, the facets approach the shading normals\n"
     "  --compress  K,P: compress the glossy matrices by clustered PCA, K clusters of\n"
     "              P basis matrices each (prt compress has more options)\n"
     "Glossy matrices are baked only for vertices of glossy materials.\n";
@@ -95,7 +98,7 @@ int prt_cmd_bake(int argc, char **argv)
     const char *in_path = NULL, *out_path = NULL, *policy_text = "shadowed", *compress_text = NULL;
     int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
     int seed = 0, subdivide = 0;
-    bool half = false, bounces_set = false, smooth_subdivide = false;
+    bool half = false, bounces_set = false, smooth_subdivide = false, smooth_refine = false;
     /* Least squares by default: at the same bytes it had the lower image
      * error in every measured case (README "Accuracy", issue 17). */
     const char *fit_text = "least-squares";
@@ -124,6 +127,8 @@ int prt_cmd_bake(int argc, char **argv)
             half = true;
         } else if (prt_cli_flag(&cli, "--smooth-subdivide")) {
             smooth_subdivide = true;
+        } else if (prt_cli_flag(&cli, "--smooth-refine")) {
+            smooth_refine = true;
         } else if (prt_cli_positional(&cli, &in_path)) {
         } else
             prt_cli_unknown(&cli);
@@ -155,6 +160,8 @@ int prt_cmd_bake(int argc, char **argv)
         prt_warn("bake: --max-depth applies to --adaptive only");
     if (vertex_budget > 0 && adaptive <= 0)
         prt_warn("bake: --vertex-budget applies to --adaptive only");
+    if (smooth_refine && adaptive <= 0)
+        prt_warn("bake: --smooth-refine applies to --adaptive only");
     if (smoothness > 0 && fit != PRT_FIT_LEAST_SQUARES)
         prt_warn("bake: --smoothness applies to --fit least-squares only");
     if (sample_levels && fit != PRT_FIT_LEAST_SQUARES)
@@ -188,7 +195,8 @@ int prt_cmd_bake(int argc, char **argv)
     prt_bake_stats st;
     prt_bake_fit_params fp = {.fit = fit, .smoothness = (float)smoothness, .adaptive = (float)adaptive,
                               .max_depth = max_depth, .vertex_budget = (float)vertex_budget,
-                              .sample_levels = sample_levels, .sample_threshold = (float)sample_threshold};
+                              .sample_levels = sample_levels, .sample_threshold = (float)sample_threshold,
+                              .smooth_refine = smooth_refine};
     prt_bake_fit_stats fst = {0};
     bool ok = prt_bake_fitted(&f.scene, &params, &fp, transfers, &st, &fst, &err);
     if (bar.tty)

@@ -118,7 +118,7 @@ static const char *glossy_reason(const prt_material *m, uint32_t verts, uint32_t
 static bool fit_recorded(const prt_fit_record *r)
 {
     return r->sample_levels || r->sample_threshold != 0 || r->dense_triangles || r->smoothness != 0 ||
-           r->max_depth || r->vertex_budget != 0;
+           r->max_depth || r->vertex_budget != 0 || r->smooth_refine;
 }
 
 /* The fit's parameters beyond the header's (files before the record: none). */
@@ -139,6 +139,7 @@ static void print_fit_record(const prt_fit_record *r)
                r->max_depth == 1 ? "" : "s");
         if (r->vertex_budget > 0)
             printf(", vertex budget %.3gx", r->vertex_budget);
+        printf(", %s midpoints", r->smooth_refine ? "smooth (Phong)" : "flat");
     }
     printf("\n");
 }
@@ -175,9 +176,10 @@ static void print_json(const char *path, const prt_file *f)
                t->refine_threshold);
         const prt_fit_record *fr = &t->fit_record;
         printf(", \"fit_record\": {\"recorded\": %s, \"sample_levels\": %d, \"sample_threshold\": %.6g, "
-               "\"dense_triangles\": %u, \"smoothness\": %.6g, \"max_depth\": %d, \"vertex_budget\": %.6g}",
+               "\"dense_triangles\": %u, \"smoothness\": %.6g, \"max_depth\": %d, \"vertex_budget\": %.6g, "
+               "\"smooth_refine\": %s}",
                fit_recorded(fr) ? "true" : "false", fr->sample_levels, fr->sample_threshold, fr->dense_triangles,
-               fr->smoothness, fr->max_depth, fr->vertex_budget);
+               fr->smoothness, fr->max_depth, fr->vertex_budget, fr->smooth_refine ? "true" : "false");
         print_cpca_json("glossy", t->glossy_cpca, f->stored_half);
         print_cpca_json("diffuse", t->diffuse_cpca, f->stored_half);
         printf("}");

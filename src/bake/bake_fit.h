@@ -110,6 +110,7 @@ typedef struct prt_bake_fit_params {
     int max_depth;         /* refinement rounds at most; 0 = default */
     float vertex_budget;   /* refinement: at most this many times the input vertices (>= 1); 0 = no cap */
     bool no_reuse;         /* refinement: trace every round's points afresh (to compare; default reuses) */
+    bool smooth_refine;    /* refinement: new vertices on their edge's Phong tessellation (else flat midpoints) */
 } prt_bake_fit_params;
 
 typedef struct prt_bake_fit_stats {

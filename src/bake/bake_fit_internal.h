@@ -72,7 +72,7 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *s, cons
  * no more than add max_new vertices, closes the split (bake_fit.h), and
  * replaces mesh's arrays. *split is the number of edges split (0: mesh
  * unchanged). */
-bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, uint32_t *split,
+bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, bool smooth, uint32_t *split,
                     prt_error *err);
 
 /* from[v] = the vertex of prev with mesh vertex v's position, normal and

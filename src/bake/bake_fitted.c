@@ -332,7 +332,7 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
                 uint64_t used = mesh.vertex_count - scene->vertex_count;
                 max_new = cap > used ? (cap - used) / (uint64_t)(depth_max - round) : 0;
             }
-            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, max_new, &split, err)) {
+            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, max_new, fit->smooth_refine, &split, err)) {
                 ok = false;
                 break;
             }
@@ -409,6 +409,7 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
             .smoothness = ls ? fit->smoothness : 0,
             .max_depth = depth_max,
             .vertex_budget = depth_max ? fit->vertex_budget : 0,
+            .smooth_refine = depth_max && fit->smooth_refine,
         };
     }
     /* The refined mesh replaces the scene's (materials and textures stay). */

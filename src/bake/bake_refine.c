@@ -305,6 +305,26 @@ static void mix_attr(float *arr, int n, uint32_t out, uint32_t a, uint32_t b)
         arr[(size_t)n * out + k] = 0.5f * (arr[(size_t)n * a + k] + arr[(size_t)n * b + k]);
 }
 
+/* Smooth refinement (prt_bake_fit_params.smooth_refine): midpoint out of
+ * edge (a, b) moved onto the edge's Phong tessellation with alpha 1/2, as
+ * prt_scene_subdivide_smooth does (scene/subdivide_smooth.c):
+ *   m' = m + 1/8 ((d . n_b) n_b - (d . n_a) n_a),  d = p_b - p_a,
+ * symmetric in a, b bit for bit (d negates exactly), so seams and both
+ * sides of an edge move alike. Why: a flat midpoint keeps the angle between
+ * its facets' plane and the shading normals, and directions in that wedge
+ * are blocked inside a facet but open at its corners, where the bake's
+ * vertices are (README "Accuracy", issue 17 at 256 x 256). */
+static void phong_midpoint(prt_scene *mesh, uint32_t out, uint32_t a, uint32_t b)
+{
+    const float *pa = &mesh->positions[3 * (size_t)a], *pb = &mesh->positions[3 * (size_t)b];
+    const float *na = &mesh->normals[3 * (size_t)a], *nb = &mesh->normals[3 * (size_t)b];
+    const float d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    const float da = d[0] * na[0] + d[1] * na[1] + d[2] * na[2], db = d[0] * nb[0] + d[1] * nb[1] + d[2] * nb[2];
+    float *m = &mesh->positions[3 * (size_t)out];
+    for (int k = 0; k < 3; k++)
+        m[k] += 0.125f * (db * nb[k] - da * na[k]);
+}
+
 static bool grow(void **p, size_t bytes)
 {
     void *q = realloc(*p, bytes ? bytes : 1);
@@ -434,8 +454,8 @@ static double criterion_score(const fit_criterion *cr, const prt_scene *mesh, co
 /* Splits mesh's index edges whose welded ends are in marked (closed), one
  * new vertex per index edge, and replaces mesh's arrays; *nsplit: the
  * welded edges split (0: mesh unchanged). */
-static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *marked, uint32_t *nsplit_out,
-                         prt_error *err)
+static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *marked, bool smooth,
+                         uint32_t *nsplit_out, prt_error *err)
 {
     const uint32_t V = mesh->vertex_count, T = mesh->triangle_count;
     *nsplit_out = 0;
@@ -459,6 +479,41 @@ static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *ma
         map_free(&mids);
         return prt_fail(err, "bake: out of memory refining %u triangles", T);
     }
+    /* Smooth: a welded edge whose index edges disagree in their ends'
+     * normals (a hard edge) keeps flat midpoints, else its sides would
+     * move apart (crack). hard.values: first index edge 3 t + e, then
+     * UINT32_MAX once found hard. */
+    u64_map hard = {0};
+    if (smooth && !map_init(&hard, 3 * (size_t)T)) {
+        free(tris);
+        map_free(&mids);
+        map_free(&hard);
+        return prt_fail(err, "bake: out of memory refining %u triangles", T);
+    }
+    for (uint32_t t = 0; smooth && t < T; t++)
+        for (int e = 0; e < 3; e++) {
+            uint32_t a = mesh->indices[3 * t + e], b = mesh->indices[3 * t + (e + 1) % 3];
+            if (!map_has(marked, pair_key(wid[a], wid[b])))
+                continue;
+            bool found;
+            uint64_t slot = map_slot(&hard, pair_key(wid[a], wid[b]), &found);
+            if (!found) {
+                hard.values[slot] = 3 * t + (uint32_t)e;
+                continue;
+            }
+            if (hard.values[slot] == UINT32_MAX)
+                continue;
+            uint32_t f = hard.values[slot] / 3, fe = hard.values[slot] % 3;
+            uint32_t a0 = mesh->indices[3 * f + fe], b0 = mesh->indices[3 * f + (fe + 1) % 3];
+            if (wid[a0] != wid[a]) {
+                uint32_t x = a0;
+                a0 = b0;
+                b0 = x;
+            }
+            if (memcmp(&mesh->normals[3 * (size_t)a], &mesh->normals[3 * (size_t)a0], 12) ||
+                memcmp(&mesh->normals[3 * (size_t)b], &mesh->normals[3 * (size_t)b0], 12))
+                hard.values[slot] = UINT32_MAX;
+        }
     uint32_t nv = V, nt = 0;
     for (uint32_t t = 0; t < T; t++) {
         const uint32_t c[3] = {mesh->indices[3 * t], mesh->indices[3 * t + 1], mesh->indices[3 * t + 2]};
@@ -478,6 +533,14 @@ static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *ma
                 /* 0.5 (p_a + p_b) is symmetric in a, b: welded seams get
                  * bit-identical midpoints. */
                 mix_attr(mesh->positions, 3, nv, a, b);
+                bool moved_ok = false;
+                if (smooth) {
+                    bool hf;
+                    uint64_t hs = map_slot(&hard, pair_key(wid[a], wid[b]), &hf);
+                    moved_ok = hard.values[hs] != UINT32_MAX;
+                }
+                if (moved_ok)
+                    phong_midpoint(mesh, nv, a, b);
                 mix_attr(mesh->normals, 3, nv, a, b);
                 float *nn = &mesh->normals[3 * (size_t)nv];
                 float len = sqrtf(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
@@ -522,13 +585,14 @@ static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *ma
     free(mesh->indices);
     mesh->indices = tris;
     map_free(&mids);
+    map_free(&hard);
     *nsplit_out = (uint32_t)nsplit;
     mesh->vertex_count = nv;
     mesh->triangle_count = nt;
     return true;
 }
 
-bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, uint32_t *split,
+bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, uint64_t max_new, bool smooth, uint32_t *split,
                     prt_error *err)
 {
     *split = 0;
@@ -581,7 +645,7 @@ bool prt_fit_refine(prt_scene *mesh, const prt_fit_samples *s, float threshold, 
         k_ok = lo;
         mark_first(mesh, wid, cand, k_ok, &marked, &scratch);
     }
-    ok = split_marked(mesh, wid, &marked, split, err);
+    ok = split_marked(mesh, wid, &marked, smooth, split, err);
 done:
     criterion_free(&cr);
     free(cand);
@@ -633,7 +697,7 @@ bool prt_fit_split_triangles(prt_scene *mesh, const uint8_t *selected, uint32_t 
             }
     }
     close_marks(mesh, wid, &marked);
-    ok = split_marked(mesh, wid, &marked, split, err);
+    ok = split_marked(mesh, wid, &marked, false, split, err);
     free(wid);
     map_free(&marked);
     return ok;
