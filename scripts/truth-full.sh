@@ -65,7 +65,7 @@ cases=(
     "256 $teapot:least-squares:adaptive=0.05:depth=2:budget=1.5:levels=2:sample-threshold=0.03 5"
     # The same with refinement's new vertices on the Phong tessellation (--smooth-refine; README
     # "Where the 256x256 error lives"): studio S/I +0.87%/+0.91% (<= 0.96%/1.00%, I fails by
-    # rounding), grace <= 0.67% (2026-12-17, v17b); a second round (depth 2, 1.38x) does not help, studio S +0.92% (<= 1.01%).
+    # rounding; +0.96%, <= 1.01% from a 2048-spp reference), grace <= 0.67% (2026-12-17, v17b); a second round (depth 2, 1.38x) does not help, studio S +0.92% (<= 1.01%).
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine 5"
     "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
     # The default scene's CI configuration (default_order5; order 3 likewise)
