@@ -19,7 +19,7 @@ static const char usage[] =
     "usage: prt bake SCENE.gltf|SCENE.glb -o OUT.prt [--policy P[,P...]|all] [--bounces B]\n"
     "                [--order N] [--samples S] [--threads T] [--seed X] [--half]\n"
     "                [--subdivide L [--smooth-subdivide]] [--fit vertex|least-squares]\n"
-    "                [--sample-levels L [--sample-threshold T]] [--smoothness W]\n"
+    "                [--sample-levels L [--sample-threshold T]] [--smoothness W] [--moved-samples]\n"
     "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R] [--smooth-refine]]\n"
     "                [--compress K,P]\n"
     "\n"
@@ -54,6 +54,8 @@ static const char usage[] =
     "              (noise included; e.g. 0.03), level 1 elsewhere: level 2's\n"
     "              accuracy for a fraction of its points\n"
     "  --smoothness  least squares: weight of the edge regulariser (default 0)\n"
+    "  --moved-samples  least squares: samples inside other geometry that the bake\n"
+    "              moved just outside enter the fit (default: left out)\n"
     "  --adaptive  split only edges whose baked midpoint differs from the mean\n"
     "              of their ends by more than THRESHOLD x the largest exit\n"
     "              radiance per unit light (transfer times rho_d, glossy times\n"
@@ -98,7 +100,8 @@ int prt_cmd_bake(int argc, char **argv)
     const char *in_path = NULL, *out_path = NULL, *policy_text = "shadowed", *compress_text = NULL;
     int bounces = 0, order = PRT_BAKE_DEFAULT_ORDER, samples = PRT_BAKE_DEFAULT_SAMPLES, threads = 0;
     int seed = 0, subdivide = 0;
-    bool half = false, bounces_set = false, smooth_subdivide = false, smooth_refine = false;
+    bool half = false, bounces_set = false, smooth_subdivide = false, smooth_refine = false,
+         moved_samples = false;
     /* Least squares by default: at the same bytes it had the lower image
      * error in every measured case (README "Accuracy", issue 17). */
     const char *fit_text = "least-squares";
@@ -129,6 +132,8 @@ int prt_cmd_bake(int argc, char **argv)
             smooth_subdivide = true;
         } else if (prt_cli_flag(&cli, "--smooth-refine")) {
             smooth_refine = true;
+        } else if (prt_cli_flag(&cli, "--moved-samples")) {
+            moved_samples = true;
         } else if (prt_cli_positional(&cli, &in_path)) {
         } else
             prt_cli_unknown(&cli);
@@ -160,6 +165,8 @@ int prt_cmd_bake(int argc, char **argv)
         prt_warn("bake: --max-depth applies to --adaptive only");
     if (vertex_budget > 0 && adaptive <= 0)
         prt_warn("bake: --vertex-budget applies to --adaptive only");
+    if (moved_samples && fit != PRT_FIT_LEAST_SQUARES)
+        prt_warn("bake: --moved-samples applies to --fit least-squares only");
     if (smooth_refine && adaptive <= 0)
         prt_warn("bake: --smooth-refine applies to --adaptive only");
     if (smoothness > 0 && fit != PRT_FIT_LEAST_SQUARES)
@@ -196,7 +203,7 @@ int prt_cmd_bake(int argc, char **argv)
     prt_bake_fit_params fp = {.fit = fit, .smoothness = (float)smoothness, .adaptive = (float)adaptive,
                               .max_depth = max_depth, .vertex_budget = (float)vertex_budget,
                               .sample_levels = sample_levels, .sample_threshold = (float)sample_threshold,
-                              .smooth_refine = smooth_refine};
+                              .smooth_refine = smooth_refine, .moved_samples = moved_samples};
     prt_bake_fit_stats fst = {0};
     bool ok = prt_bake_fitted(&f.scene, &params, &fp, transfers, &st, &fst, &err);
     if (bar.tty)

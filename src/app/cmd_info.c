@@ -118,7 +118,7 @@ static const char *glossy_reason(const prt_material *m, uint32_t verts, uint32_t
 static bool fit_recorded(const prt_fit_record *r)
 {
     return r->sample_levels || r->sample_threshold != 0 || r->dense_triangles || r->smoothness != 0 ||
-           r->max_depth || r->vertex_budget != 0 || r->smooth_refine;
+           r->max_depth || r->vertex_budget != 0 || r->smooth_refine || r->moved_samples;
 }
 
 /* The fit's parameters beyond the header's (files before the record: none). */
@@ -132,7 +132,7 @@ static void print_fit_record(const prt_fit_record *r)
         if (r->sample_threshold > 0)
             printf(" (level 2 only where level 1 scores over %.3g: %u triangles)", r->sample_threshold,
                    r->dense_triangles);
-        printf(", smoothness %.3g", r->smoothness);
+        printf(", smoothness %.3g%s", r->smoothness, r->moved_samples ? ", moved buried samples in" : "");
     }
     if (r->max_depth) {
         printf("%s refinement at most %d round%s", r->sample_levels ? ";" : "", r->max_depth,
@@ -177,9 +177,10 @@ static void print_json(const char *path, const prt_file *f)
         const prt_fit_record *fr = &t->fit_record;
         printf(", \"fit_record\": {\"recorded\": %s, \"sample_levels\": %d, \"sample_threshold\": %.6g, "
                "\"dense_triangles\": %u, \"smoothness\": %.6g, \"max_depth\": %d, \"vertex_budget\": %.6g, "
-               "\"smooth_refine\": %s}",
+               "\"smooth_refine\": %s, \"moved_samples\": %s}",
                fit_recorded(fr) ? "true" : "false", fr->sample_levels, fr->sample_threshold, fr->dense_triangles,
-               fr->smoothness, fr->max_depth, fr->vertex_budget, fr->smooth_refine ? "true" : "false");
+               fr->smoothness, fr->max_depth, fr->vertex_budget, fr->smooth_refine ? "true" : "false",
+               fr->moved_samples ? "true" : "false");
         print_cpca_json("glossy", t->glossy_cpca, f->stored_half);
         print_cpca_json("diffuse", t->diffuse_cpca, f->stored_half);
         printf("}");

@@ -37,6 +37,13 @@ bool prt_fit_dense_mesh(const prt_scene *mesh, const prt_fit_samples *s1, float 
     return ok;
 }
 
+/* A mean's buried state (bake.h): filled (1) where either end is, else
+ * moved (2) where either end is. */
+static uint8_t mean_state(uint8_t a, uint8_t b)
+{
+    return a == 1 || b == 1 ? 1 : a || b ? 2 : 0;
+}
+
 bool prt_fit_dense_assemble(const prt_scene *mesh, prt_fit_samples *d, prt_fit_samples *out, prt_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -87,7 +94,7 @@ bool prt_fit_dense_assemble(const prt_scene *mesh, prt_fit_samples *d, prt_fit_s
         end[2 * v + 1] = (uint32_t)from[end[2 * v + 1]];
     }
     for (uint32_t v = 0; v < V2; v++)
-        out->buried[v] = from[v] >= 0 ? d->buried[from[v]] : (uint8_t)(d->buried[end[2 * v]] || d->buried[end[2 * v + 1]]);
+        out->buried[v] = from[v] >= 0 ? d->buried[from[v]] : mean_state(d->buried[end[2 * v]], d->buried[end[2 * v + 1]]);
     out->row = from;
     out->mean_of = end;
     out->count = d->count;

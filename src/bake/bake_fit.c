@@ -572,6 +572,15 @@ bool prt_fit_copy_back_sides(const prt_transfer *ft, uint32_t V, prt_transfer *t
     return true;
 }
 
+/* Whether sample vertex v enters the integral: not buried, or, with
+ * moved_samples, buried but baked just outside (bake.h: its value is the
+ * light at the junction, which the visible part of its sample triangles
+ * runs into); a filled point never does. */
+static bool sample_visible(const prt_fit_samples *sm, const prt_bake_fit_params *fp, uint32_t v)
+{
+    return sm->buried[v] == 0 || (fp->moved_samples && sm->buried[v] == 2);
+}
+
 bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, const prt_bake_fit_params *fp,
                            int threads, prt_transfer *out, prt_bake_fit_stats *fs)
 {
@@ -603,7 +612,7 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
         if (ok) {
             memset(tri_in, 1, T);
             for (uint32_t v = 0; v < Vs; v++)
-                ok_s[v] = sm->buried[v] == 0;
+                ok_s[v] = sample_visible(sm, fp, v);
             fit_rows rows = {ft->diffuse, NULL, dl, sm->row, sm->mean_of};
             ok = fit_field(mesh, sm, &rows, uidx, V, tri_in, ok_s, fp->smoothness, threads, t->diffuse,
                            &fs->cg_iterations, &fs->cg_residual);
@@ -616,7 +625,7 @@ bool prt_fit_least_squares(const prt_scene *mesh, const prt_fit_samples *sm, con
                 tri_in[f] = uidx[c[0]] >= 0 && uidx[c[1]] >= 0 && uidx[c[2]] >= 0;
             }
             for (uint32_t v = 0; v < Vs; v++)
-                ok_s[v] = sm->buried[v] == 0 && prt_fit_sample_glossy(sm, k, v);
+                ok_s[v] = sample_visible(sm, fp, v) && prt_fit_sample_glossy(sm, k, v);
             fit_rows rows = {ft->glossy, ft->glossy_slot, gl, sm->row, sm->mean_of};
             ok = fit_field(mesh, sm, &rows, uidx, t->glossy_count, tri_in, ok_s, fp->smoothness, threads,
                            t->glossy, &fs->cg_iterations, &fs->cg_residual);

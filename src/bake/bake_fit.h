@@ -25,7 +25,10 @@
  * area: zero for a linear signal, so the fit still reproduces one exactly.
  * Sample triangles with a buried corner (bake.h, "Buried points": inside
  * other geometry, invisible) are left out of the integral, so they never
- * pull the visible part of a triangle; the anchor ties a vertex with no
+ * pull the visible part of a triangle (with moved_samples only those with
+ * a filled corner: a moved one carries the light just outside the junction,
+ * and leaving its triangles out leaves the visible strip along a crevice
+ * without samples); the anchor ties a vertex with no
  * visible samples to its own (moved or filled) bake and keeps A
  * well-conditioned. Solved by Jacobi-preconditioned conjugate gradients per
  * right-hand side (Wathen 1987: the Jacobi-scaled mass matrix of linear
@@ -111,6 +114,7 @@ typedef struct prt_bake_fit_params {
     float vertex_budget;   /* refinement: at most this many times the input vertices (>= 1); 0 = no cap */
     bool no_reuse;         /* refinement: trace every round's points afresh (to compare; default reuses) */
     bool smooth_refine;    /* refinement: new vertices on their edge's Phong tessellation (else flat midpoints) */
+    bool moved_samples;    /* least squares: buried samples baked just outside (moved) enter the fit */
 } prt_bake_fit_params;
 
 typedef struct prt_bake_fit_stats {

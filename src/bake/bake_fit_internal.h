@@ -105,7 +105,8 @@ bool prt_fit_dense_mesh(const prt_scene *mesh, const prt_fit_samples *s1, float 
  * baked carries its values; one d did not bake (the midpoint of a level-1
  * sample edge outside the selection) the mean of its edge's ends, so that
  * the piecewise-linear signal the fit integrates there is the level-1
- * samples' own; buried where either end is (as a level-1 sample triangle
+ * samples' own; buried where either end is, filled where one is filled,
+ * else moved (as a level-1 sample triangle
  * with a buried corner is out of the integral, so are all four of its
  * halves' triangles). The values are not copied: out takes d's transfers
  * (d is left without them) and reads them through out->row and

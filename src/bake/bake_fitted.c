@@ -410,6 +410,7 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
             .max_depth = depth_max,
             .vertex_budget = depth_max ? fit->vertex_budget : 0,
             .smooth_refine = depth_max && fit->smooth_refine,
+            .moved_samples = ls && fit->moved_samples,
         };
     }
     /* The refined mesh replaces the scene's (materials and textures stay). */

@@ -38,7 +38,7 @@
  * transfer header is full): 'FITP' k, 32 bytes {i32 sample levels, f32 sample
  * threshold, u32 triangles given level-2 samples, f32 smoothness, i32
  * refinement rounds allowed, f32 vertex budget, u32 smooth refinement (0
- * or 1), u32 0}; absent: not
+ * or 1), u32 moved samples (0 or 1)}; absent: not
  * recorded (all zero). Readers that predate it skip it too. */
 #include "prtfile/prtfile.h"
 
@@ -314,7 +314,7 @@ static void write_transfer_header(unsigned char *p, const prt_transfer *t, bool 
 static bool fit_record_present(const prt_fit_record *r)
 {
     return r->sample_levels || r->sample_threshold != 0 || r->dense_triangles || r->smoothness != 0 ||
-           r->max_depth || r->vertex_budget != 0 || r->smooth_refine;
+           r->max_depth || r->vertex_budget != 0 || r->smooth_refine || r->moved_samples;
 }
 
 static void write_fit_record(unsigned char *p, const prt_fit_record *r)
@@ -329,6 +329,7 @@ static void write_fit_record(unsigned char *p, const prt_fit_record *r)
     put32(p + 16, (uint32_t)r->max_depth);
     putf(p + 20, r->vertex_budget);
     put32(p + 24, (uint32_t)r->smooth_refine);
+    put32(p + 28, (uint32_t)r->moved_samples);
 }
 
 static void write_cpca(unsigned char *p, const prt_cpca *c, bool half)
@@ -744,12 +745,13 @@ static bool read_fit_record(in_file *in, uint32_t k, const prt_transfer *t, prt_
     r->max_depth = (int32_t)get32(p + 16);
     r->vertex_budget = getf(p + 20);
     r->smooth_refine = (int32_t)get32(p + 24);
+    r->moved_samples = (int32_t)get32(p + 28);
     const float f[3] = {r->sample_threshold, r->smoothness, r->vertex_budget};
     for (int i = 0; i < 3; i++)
         if (!(f[i] >= 0) || !isfinite(f[i]))
             return CORRUPT(in, "transfer %u's fit record has a bad threshold, smoothness or budget", k);
     if (r->sample_levels < 0 || r->sample_levels > 16 || r->max_depth < 0 || r->max_depth > 64 ||
-        (r->smooth_refine != 0 && r->smooth_refine != 1) ||
+        (r->smooth_refine != 0 && r->smooth_refine != 1) || (r->moved_samples != 0 && r->moved_samples != 1) ||
         (r->dense_triangles > 0 && t->fit != PRT_FIT_LEAST_SQUARES))
         return CORRUPT(in, "transfer %u's fit record has %d sample levels, %d rounds, %u dense triangles", k,
                        r->sample_levels, r->max_depth, r->dense_triangles);

@@ -64,6 +64,7 @@ typedef struct prt_fit_record {
     int32_t max_depth;        /* refinement rounds allowed (0: no refinement) */
     float vertex_budget;      /* refinement's vertex cap, times the input's; 0: none */
     int32_t smooth_refine;    /* 1: refinement's new vertices on the Phong tessellation, 0: flat */
+    int32_t moved_samples;    /* 1: moved buried samples entered the least-squares fit */
 } prt_fit_record;
 
 typedef struct prt_transfer {

@@ -22,7 +22,9 @@
  *   front is uniformly lit is split where its back side is shadowed;
  * - smooth refinement (smooth_refine) puts the new vertices of a coarse
  *   sphere on the edges' Phong tessellation, outside the flat midpoints and
- *   closer to the sphere, crack-free and the same on 1 and 2 threads. */
+ *   closer to the sphere, crack-free and the same on 1 and 2 threads;
+ * - moved_samples: buried samples moved just outside enter the fit, filled
+ *   ones never do. */
 #include "bake/bake_fit.h"
 #include "bake/bake_fit_internal.h"
 #include "test.h"
@@ -183,6 +185,47 @@ static uint32_t back_side_refinement(bool sphere, uint32_t *near_centre, uint32_
     return ok ? fs.added_vertices : 0;
 }
 
+/* moved_samples: buried samples that the bake moved just outside (state 2)
+ * enter the fit with it and stay out without it; filled ones (1) never
+ * enter. Worst relative error of the fitted linear signal. */
+static double moved_fit(const prt_scene *mesh, uint8_t state, bool garbage, bool moved_samples)
+{
+    const int n2 = 9;
+    prt_fit_samples sm;
+    linear_samples(mesh, 1, n2, true, &sm);
+    for (uint32_t v = 0; v < sm.mesh.vertex_count; v++)
+        if (sm.buried[v]) {
+            sm.buried[v] = state;
+            for (int i = 0; !garbage && i < n2; i++)
+                sm.t[0].diffuse[(size_t)v * n2 + i] = (float)linear(i, &sm.mesh.positions[3 * v]);
+        }
+    prt_bake_fit_params fp = {.fit = PRT_FIT_LEAST_SQUARES, .moved_samples = moved_samples};
+    prt_bake_fit_stats fs = {0};
+    prt_transfer out = {0};
+    CHECK(prt_fit_least_squares(mesh, &sm, &fp, 2, &out, &fs), "moved samples: fit");
+    double worst = 0;
+    for (uint32_t v = 0; out.diffuse && v < mesh->vertex_count; v++)
+        for (int i = 0; i < n2; i++) {
+            double want = linear(i, &mesh->positions[3 * v]);
+            worst = fmax(worst, fabs(out.diffuse[(size_t)v * n2 + i] - want) / (1 + fabs(want)));
+        }
+    prt_transfer_free(&out);
+    samples_free(&sm);
+    return worst;
+}
+
+static void check_moved_samples(const prt_scene *mesh)
+{
+    double off = moved_fit(mesh, 2, true, false), on = moved_fit(mesh, 2, true, true);
+    double filled = moved_fit(mesh, 1, true, true), valid = moved_fit(mesh, 2, false, true);
+    printf("moved samples (garbage): left out %.3g, taken in %.3g; filled with the flag %.3g; valid moved %.3g\n",
+           off, on, filled, valid);
+    CHECK(off < 1e-4, "moved samples stay out without moved_samples (worst %.3g)", off);
+    CHECK(on > 1e-2, "moved samples enter the fit with moved_samples (garbage pulls: worst %.3g)", on);
+    CHECK(filled < 1e-4, "filled samples stay out even with moved_samples (worst %.3g)", filled);
+    CHECK(valid < 1e-4, "valid moved samples keep a linear signal exact (worst %.3g)", valid);
+}
+
 /* Mean |1 - |p|| of the vertices refinement added to a unit sphere (6 x 12:
  * its unshadowed transfer bends with the normal between the vertices), and
  * the mesh; smooth or flat midpoints. */
@@ -255,6 +298,7 @@ int main(void)
     check_linear("flat, L = 2, smoothness 1", &flat, 2, 1.0f, false);
     check_linear("flat, L = 1, buried garbage samples", &flat, 1, 0, true);
     check_linear("flat, L = 2, smoothness 0.1, buried garbage samples", &flat, 2, 0.1f, true);
+    check_moved_samples(&flat);
     tm_free(&flat);
     prt_scene sph;
     tm_begin(&sph, 1);

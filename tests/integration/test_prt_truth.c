@@ -11,9 +11,10 @@
  * :smoothness=W, :levels=L (the least-squares samples' subdivision levels,
  * bake_fit.h), :sample-threshold=T (level 2 only where the level-1 samples
  * disagree), :smooth-refine (refinement's new vertices on the Phong
- * tessellation) bake it as prt bake --fit least-squares, --adaptive T,
- * --max-depth D, --vertex-budget R, --smoothness W, --sample-levels L,
- * --sample-threshold T, --smooth-refine do, bake/bake_fit.h;
+ * tessellation), :moved-samples (moved buried samples enter the fit) bake
+ * it as prt bake --fit least-squares, --adaptive T, --max-depth D,
+ * --vertex-budget R, --smoothness W, --sample-levels L, --sample-threshold
+ * T, --smooth-refine, --moved-samples do, bake/bake_fit.h;
  * :smooth subdivides onto the smooth surface, prt bake --smooth-subdivide; SPP: the reference's samples per pixel
  * to start with; limits are relative RMSE, their reasons in meson.build;
  * PRT_TRUTH_SAMPLES=S overrides the bake's 4096 samples, PRT_TRUTH_DUMP=DIR
@@ -826,6 +827,8 @@ int main(int argc, char **argv)
                 fp.sample_levels = atoi(tok + 7);
             else if (strcmp(tok, "smooth-refine") == 0)
                 fp.smooth_refine = true;
+            else if (strcmp(tok, "moved-samples") == 0)
+                fp.moved_samples = true;
             else if (strncmp(tok, "sample-threshold=", 17) == 0)
                 fp.sample_threshold = (float)atof(tok + 17);
             else {

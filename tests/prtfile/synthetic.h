@@ -106,7 +106,7 @@ static void synth_file(prt_file *f, int order, int grid)
         if (t->fit == PRT_FIT_LEAST_SQUARES) /* the 'FITP' record; vertex sampling's stays zero (absent) */
             t->fit_record = (prt_fit_record){.sample_levels = 2, .sample_threshold = 0.03f, .dense_triangles = 17,
                                              .smoothness = 0.25f, .max_depth = 1, .vertex_budget = 1.5f,
-                                             .smooth_refine = 1};
+                                             .smooth_refine = 1, .moved_samples = 1};
         size_t nd = (size_t)nv * (size_t)t->channels * (size_t)n2;
         t->diffuse = malloc(nd * sizeof(float));
         for (size_t i = 0; i < nd; i++)

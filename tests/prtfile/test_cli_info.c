@@ -44,7 +44,8 @@ int main(void)
                           "2 bounces", "3 channels", "glossy red", "Phong s 61.2", "not needed (k_s = 0",
                           "stored (28 of 28 vertices)", "per vertex",
                           /* shadowed's fit record (synthetic.h) */
-                          "level 2 only where level 1 scores over 0.03: 17 triangles", "vertex budget 1.5x, smooth (Phong) midpoints"};
+                          "level 2 only where level 1 scores over 0.03: 17 triangles", "vertex budget 1.5x, smooth (Phong) midpoints",
+                          "moved buried samples in"};
     for (size_t k = 0; k < sizeof want / sizeof *want; k++)
         CHECK(strstr(out, want[k]) != NULL, "text output lacks '%s'", want[k]);
     snprintf(cmd, sizeof cmd, "'%s' info '%s' 2>&1", exe, p16);

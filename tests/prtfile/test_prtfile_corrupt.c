@@ -243,7 +243,7 @@ int main(void)
     crafted("BACK", 2, 16 + 8 * nback, &nan, 4, "NaN", "NaN back-side value");
 
     /* The optional fit record ('FITP', written for transfer 1's least-squares
-     * fit only): {levels, threshold, dense triangles, smoothness, rounds, budget, smooth, 0}. */
+     * fit only): {levels, threshold, dense triangles, smoothness, rounds, budget, smooth, moved}. */
     CHECK(section("FITP", 1, NULL) && !section("FITP", 0, NULL), "fit record for the fitted transfer only");
     int32_t minus = -1;
     float neg = -1;
@@ -252,6 +252,7 @@ int main(void)
     crafted("FITP", 1, 0, &minus, 4, "fit record", "negative sample levels");
     crafted("FITP", 1, 16, &big, 4, "fit record", "huge refinement depth");
     crafted("FITP", 1, 24, &big, 4, "fit record", "smooth refinement flag neither 0 nor 1");
+    crafted("FITP", 1, 28, &big, 4, "fit record", "moved-samples flag neither 0 nor 1");
 
     /* Version 2's compressed sections ('GCPC', 'DCPC'). */
     make_good("corrupt_good_compressed.prt", true);
