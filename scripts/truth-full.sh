@@ -67,6 +67,11 @@ cases=(
     # "Where the 256x256 error lives"): studio S/I +0.87%/+0.91% (<= 0.96%/1.00%, I fails by
     # rounding; +0.96%, <= 1.01% from a 2048-spp reference), grace <= 0.67% (2026-12-17, v17b); a second round (depth 2, 1.38x) does not help, studio S +0.92% (<= 1.01%).
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine 5"
+    # With --moved-samples too (moved buried samples enter the fit): every check passes, studio
+    # S/I +0.85%/+0.81% (<= 0.93%/0.91%; from a 2048-spp reference +0.88%/+0.88%, <= 0.93%/0.93%),
+    # grace <= 0.57% (2026-12-17, v17b): the issue-17 target at
+    # 256 x 256 for the teapot at order 5 (4744 vertices, 1.30x).
+    "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine:moved-samples 5"
     "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
     # The default scene's CI configuration (default_order5; order 3 likewise)
     # at full size: both pass every check (2026-12-17, README Accuracy).
