@@ -69,7 +69,7 @@ cases=(
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine 5"
     # With --moved-samples too (moved buried samples enter the fit): every check passes, studio
     # S/I +0.85%/+0.81% (<= 0.93%/0.91%; from a 2048-spp reference +0.88%/+0.88%, <= 0.93%/0.93%),
-    # grace <= 0.57% (2026-12-17, v17b): the issue-17 target at
+    # grace <= 0.57%, all 55 checks (2026-12-17, v17b; 227 CPU s): the issue-17 target at
     # 256 x 256 for the teapot at order 5 (4744 vertices, 1.30x).
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine:moved-samples 5"
     "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
