@@ -24,7 +24,12 @@
 # it traces 39.7k and still passes every check (4744 vertices, 1.30x:
 # studio S/I +0.83% / +0.83%, <= 0.90% / 0.92%, 2026-12-17), so
 # teapot_order5 bakes that instead of @2: 141 CPU s for the whole case
-# against @2's 175 (back to back, machine shared; README Performance). The least-squares fit is not checked at the vertices
+# against @2's 175 (back to back, machine shared; README Performance).
+# Since 2026-12-17 (v17b) with :smooth-refine:moved-samples (refinement's
+# new vertices on the Phong tessellation, moved buried samples in the fit,
+# bake_fit.h), the configuration that also meets 1% at 256 x 256 (all 55
+# checks; README Accuracy, issue 17): here studio S/I +0.79% / +0.82%
+# (<= 0.86% / 0.92%), grace <= 0.75%, 144 CPU s, 40.2k points traced. The least-squares fit is not checked at the vertices
 # (51 checks against @2's 70: its vertices are not its samples). The bunny's fitted
 # bake traces at least its @1's points (round 0 is @1's point set), so that
 # case keeps @1. The default scene at order 3 (default_order3 and
@@ -102,7 +107,7 @@ truth_maps = ['env/debevec/grace_latlong.hdr', 'env/polyhaven-1k/studio_small_03
 foreach c : [
     # name, model@subdivision or model:fit options, order
     ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
-    ['teapot_order5', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03', '5'],
+    ['teapot_order5', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine:moved-samples', '5'],
     ['bunny_order3', 'models/stanford-bunny/bunny.glb@1', '3'],
     ['default_order3', 'default:least-squares:adaptive=0.02:depth=2:budget=2', '3'],
   ]
