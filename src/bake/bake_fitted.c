@@ -81,6 +81,8 @@ void prt_fit_samples_free(prt_fit_samples *s)
     for (int k = 0; k < s->count; k++)
         prt_transfer_free(&s->t[k]);
     free(s->buried);
+    free(s->row);
+    free(s->mean_of);
     memset(s, 0, sizeof *s);
 }
 
@@ -330,7 +332,7 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
                 uint64_t used = mesh.vertex_count - scene->vertex_count;
                 max_new = cap > used ? (cap - used) / (uint64_t)(depth_max - round) : 0;
             }
-            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, max_new, &split, err)) {
+            if (!prt_fit_refine(&mesh, &sm, fit->adaptive, max_new, fit->smooth_refine, &split, err)) {
                 ok = false;
                 break;
             }
@@ -399,6 +401,17 @@ bool prt_bake_fitted(prt_scene *scene, const prt_bake_params *params, const prt_
         out[i].fit = fit->fit;
         out[i].refined_vertices = fstats->added_vertices;
         out[i].refine_threshold = depth_max ? fit->adaptive : 0;
+        /* What the header has no room for (transfer.h prt_fit_record). */
+        out[i].fit_record = (prt_fit_record){
+            .sample_levels = ls ? levels : 0,
+            .sample_threshold = dense ? fit->sample_threshold : 0,
+            .dense_triangles = fstats->dense_triangles,
+            .smoothness = ls ? fit->smoothness : 0,
+            .max_depth = depth_max,
+            .vertex_budget = depth_max ? fit->vertex_budget : 0,
+            .smooth_refine = depth_max && fit->smooth_refine,
+            .moved_samples = ls && fit->moved_samples,
+        };
     }
     /* The refined mesh replaces the scene's (materials and textures stay). */
     if (fstats->added_vertices || mesh.triangle_count != scene->triangle_count) {

@@ -19,7 +19,12 @@
  *   squares, with all four policies at once (the fit's sample transfers
  *   hold one per policy);
  * - adaptive refinement compares back sides too: a double-sided sheet whose
- *   front is uniformly lit is split where its back side is shadowed. */
+ *   front is uniformly lit is split where its back side is shadowed;
+ * - smooth refinement (smooth_refine) puts the new vertices of a coarse
+ *   sphere on the edges' Phong tessellation, outside the flat midpoints and
+ *   closer to the sphere, crack-free and the same on 1 and 2 threads;
+ * - moved_samples: buried samples moved just outside enter the fit, filled
+ *   ones never do. */
 #include "bake/bake_fit.h"
 #include "bake/bake_fit_internal.h"
 #include "test.h"
@@ -180,8 +185,109 @@ static uint32_t back_side_refinement(bool sphere, uint32_t *near_centre, uint32_
     return ok ? fs.added_vertices : 0;
 }
 
+/* moved_samples: buried samples that the bake moved just outside (state 2)
+ * enter the fit with it and stay out without it; filled ones (1) never
+ * enter. Worst relative error of the fitted linear signal. */
+static double moved_fit(const prt_scene *mesh, uint8_t state, bool garbage, bool moved_samples)
+{
+    const int n2 = 9;
+    prt_fit_samples sm;
+    linear_samples(mesh, 1, n2, true, &sm);
+    for (uint32_t v = 0; v < sm.mesh.vertex_count; v++)
+        if (sm.buried[v]) {
+            sm.buried[v] = state;
+            for (int i = 0; !garbage && i < n2; i++)
+                sm.t[0].diffuse[(size_t)v * n2 + i] = (float)linear(i, &sm.mesh.positions[3 * v]);
+        }
+    prt_bake_fit_params fp = {.fit = PRT_FIT_LEAST_SQUARES, .moved_samples = moved_samples};
+    prt_bake_fit_stats fs = {0};
+    prt_transfer out = {0};
+    CHECK(prt_fit_least_squares(mesh, &sm, &fp, 2, &out, &fs), "moved samples: fit");
+    double worst = 0;
+    for (uint32_t v = 0; out.diffuse && v < mesh->vertex_count; v++)
+        for (int i = 0; i < n2; i++) {
+            double want = linear(i, &mesh->positions[3 * v]);
+            worst = fmax(worst, fabs(out.diffuse[(size_t)v * n2 + i] - want) / (1 + fabs(want)));
+        }
+    prt_transfer_free(&out);
+    samples_free(&sm);
+    return worst;
+}
+
+static void check_moved_samples(const prt_scene *mesh)
+{
+    double off = moved_fit(mesh, 2, true, false), on = moved_fit(mesh, 2, true, true);
+    double filled = moved_fit(mesh, 1, true, true), valid = moved_fit(mesh, 2, false, true);
+    printf("moved samples (garbage): left out %.3g, taken in %.3g; filled with the flag %.3g; valid moved %.3g\n",
+           off, on, filled, valid);
+    CHECK(off < 1e-4, "moved samples stay out without moved_samples (worst %.3g)", off);
+    CHECK(on > 1e-2, "moved samples enter the fit with moved_samples (garbage pulls: worst %.3g)", on);
+    CHECK(filled < 1e-4, "filled samples stay out even with moved_samples (worst %.3g)", filled);
+    CHECK(valid < 1e-4, "valid moved samples keep a linear signal exact (worst %.3g)", valid);
+}
+
+/* Mean |1 - |p|| of the vertices refinement added to a unit sphere (6 x 12:
+ * its unshadowed transfer bends with the normal between the vertices), and
+ * the mesh; smooth or flat midpoints. */
+static double sphere_refined(bool smooth, prt_scene *s, uint32_t *added)
+{
+    tm_begin(s, 1);
+    tm_material(s, 0, 0.8f, 0, 0);
+    double c[3] = {0, 0, 0};
+    tm_sphere(s, c, 1, 0, 6, 12, 0, 0);
+    for (size_t k = 0; k < 3 * (size_t)s->vertex_count; k++)
+        if (fabsf(s->positions[k]) < 1e-6f)
+            s->positions[k] = 0;
+    tm_bounds(s);
+    const uint32_t v0 = s->vertex_count;
+    prt_bake_params bp = {.policies = PRT_BAKE_POLICY_BIT(PRT_POLICY_UNSHADOWED), .order = 3, .samples = 512,
+                          .threads = 2, .seed = 3};
+    prt_bake_fit_params fp = {.fit = PRT_FIT_LEAST_SQUARES, .adaptive = 0.002f, .max_depth = 1,
+                              .smooth_refine = smooth};
+    prt_transfer t;
+    prt_error err;
+    *added = 0;
+    if (!prt_bake_fitted(s, &bp, &fp, &t, NULL, NULL, &err)) {
+        CHECK(false, "sphere refinement: %s", err.message);
+        return NAN;
+    }
+    prt_transfer_free(&t);
+    double dev = 0;
+    for (uint32_t v = v0; v < s->vertex_count; v++) {
+        const float *p = &s->positions[3 * v];
+        dev += fabs(1 - sqrt((double)p[0] * p[0] + (double)p[1] * p[1] + (double)p[2] * p[2]));
+    }
+    *added = s->vertex_count - v0;
+    return *added ? dev / *added : NAN;
+}
+
+static void check_smooth_refine(void)
+{
+    prt_scene flat, smooth, again;
+    uint32_t nf, ns, na;
+    double df = sphere_refined(false, &flat, &nf), ds = sphere_refined(true, &smooth, &ns);
+    printf("sphere refinement: flat %u vertices added, mean |1 - r| %.5f; smooth %u, %.5f\n", nf, df, ns, ds);
+    CHECK(nf > 0 && nf == ns, "both split the same edges (%u, %u added)", nf, ns);
+    /* A flat midpoint of a 30-degree chord sits 1 - cos 15 deg = 0.034
+     * inside (more on the longer ones); the Phong midpoint with alpha 1/2
+     * adds the arc's sagitta to second order (measured: 0.065 -> 0.006). */
+    CHECK(ds < 0.25 * df, "smooth midpoints lie on the sphere (mean |1 - r| %.5f against flat %.5f)", ds, df);
+    long bad = unshared_edges(&smooth);
+    CHECK(bad == 0, "smooth refinement is crack-free (%ld edges not shared by two)", bad);
+    CHECK(total_area(&smooth) > total_area(&flat), "smooth refinement grows the area toward the sphere's");
+    /* The same on 1 thread (the bake is; the midpoints are per edge). */
+    sphere_refined(true, &again, &na);
+    CHECK(again.vertex_count == smooth.vertex_count &&
+              memcmp(again.positions, smooth.positions, 12 * (size_t)smooth.vertex_count) == 0,
+          "smooth refinement: the same mesh again");
+    tm_free(&flat);
+    tm_free(&smooth);
+    tm_free(&again);
+}
+
 int main(void)
 {
+    check_smooth_refine();
     /* Linear reproduction. */
     prt_scene flat;
     tm_begin(&flat, 1);
@@ -192,6 +298,7 @@ int main(void)
     check_linear("flat, L = 2, smoothness 1", &flat, 2, 1.0f, false);
     check_linear("flat, L = 1, buried garbage samples", &flat, 1, 0, true);
     check_linear("flat, L = 2, smoothness 0.1, buried garbage samples", &flat, 2, 0.1f, true);
+    check_moved_samples(&flat);
     tm_free(&flat);
     prt_scene sph;
     tm_begin(&sph, 1);
