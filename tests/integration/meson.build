@@ -25,9 +25,12 @@
 # studio S/I +0.83% / +0.83%, <= 0.90% / 0.92%, 2026-12-17), so
 # teapot_order5 bakes that instead of @2: 141 CPU s for the whole case
 # against @2's 175 (back to back, machine shared; README Performance). The least-squares fit is not checked at the vertices
-# (51 checks against @2's 70: its vertices are not its samples). The bunny's fitted
-# bake traces at least its @1's points (round 0 is @1's point set), so that
-# case keeps @1. The default scene at order 3 (default_order3 and
+# (51 checks against @2's 70: its vertices are not its samples). The bunny
+# at order 3 bakes its own 35947 vertices fitted by least squares alone
+# (level-1 samples, no refinement: 1.0x its vertices, 140k traced points,
+# the same point set as @1's 140k vertices): every check passes (55, no
+# vertex checks), at a quarter of @1's vertices and bytes and about its CPU
+# time (measured list below). The default scene at order 3 (default_order3 and
 # default_glossy_order3) bakes its fitted configuration (as default_order5)
 # since 2026-12-17: default@1 fails the bounce premise below (hit_point_check,
 # studio +3.25%, <= 3.56%), so its derived interreflected vertex limit is not
@@ -79,7 +82,15 @@
 #   S/I +0.51% / +0.70%). At 256 x 256 it misses: studio S +0.96%
 #   (<= 1.01%); with :levels=2 it passes there (studio S +0.80%, <= 0.85%),
 #   scripts/truth-full.sh.
-# - bunny@1 order 3: studio S/I +0.65% / +0.65% (<= 0.78% / 0.79%).
+# - bunny@1 order 3 (the CI case until 2026-12-17): studio S/I +0.65% /
+#   +0.65% (<= 0.78% / 0.79%), grace <= 0.42%; 79 checks.
+# - bunny order 3, least squares (35947 vertices, 1.0x): studio U/S/I
+#   +0.80% / +0.84% / +0.73% (<= 0.81% / 0.95% / 0.86%), grace <= 0.59%;
+#   55 checks. Back to back with bunny@1 (load 6-15, 2026-12-17): 372 CPU s
+#   (12:56 wall, 1.0 GB peak) against @1's 363 (12:39, 1.0 GB; the fit
+#   19 s wall). Less margin than @1 (S <= 0.95% against
+#   0.78%), chiefly unshadowed (0.81% against 0.28%: the noisy normals'
+#   variation inside the triangles, which 1.0x the vertices cannot follow).
 # Two cases do NOT meet 1% in this configuration, so they are not CI cases
 # (a failing case blocks landing) but run in scripts/truth-full.sh, where
 # they fail until the method improves (issue 17):
@@ -103,7 +114,7 @@ foreach c : [
     # name, model@subdivision or model:fit options, order
     ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
     ['teapot_order5', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03', '5'],
-    ['bunny_order3', 'models/stanford-bunny/bunny.glb@1', '3'],
+    ['bunny_order3', 'models/stanford-bunny/bunny.glb:least-squares', '3'],
     ['default_order3', 'default:least-squares:adaptive=0.02:depth=2:budget=2', '3'],
   ]
   test('prt_truth_' + c[0], truth_exe,
