@@ -64,6 +64,10 @@ cases=(
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03 5"
     "256 $teapot:least-squares:adaptive=0.05:depth=2:budget=1.5:levels=2:sample-threshold=0.03 5"
     "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
+    # The bunny's order-3 CI configuration (bunny_order3: least squares on its own
+    # 35947 vertices, 1.0x) at full size; passes at 96 x 96 (studio S <= 0.95%,
+    # 2026-12-17), not yet measured here.
+    "256 $bunny:least-squares 3"
     # The default scene's CI configuration (default_order5; order 3 likewise)
     # at full size: both pass every check (2026-12-17, README Accuracy).
     "256 default:least-squares:adaptive=0.02:depth=2:budget=2 3"
