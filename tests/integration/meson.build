@@ -105,7 +105,9 @@
 #   CI case default_glossy_order5.
 # - bunny@1 order 5, studio: S +1.07% (<= 1.18%), I +0.95% (<= 1.07%); at
 #   the vertices <= 0.35% (interpolation: bunny@2 is the configuration that
-#   carries the order-5 claim, 256 x 256 in scripts/truth-full.sh).
+#   carries the order-5 claim, 256 x 256 in scripts/truth-full.sh). Least
+#   squares on its own vertices (the order-3 CI configuration) misses too:
+#   studio S +1.27% (<= 1.33%), I +1.02% (<= 1.13%), 2026-12-17 (README).
 truth_exe = executable('test_prt_truth', 'test_prt_truth.c', dependencies : test_dep)
 truth_env = test_env
 truth_env.set('PRT_VALIDATION', '1')
