@@ -88,7 +88,11 @@
 #   +0.80% / +0.84% / +0.73% (<= 0.81% / 0.95% / 0.86%), grace <= 0.59%;
 #   55 checks. Back to back with bunny@1 (load 6-15, 2026-12-17): 372 CPU s
 #   (12:56 wall, 1.0 GB peak) against @1's 363 (12:39, 1.0 GB; the fit
-#   19 s wall). Less margin than @1 (S <= 0.95% against
+#   19 s wall); again at load 0.4-6: 276 CPU s (6:03) against 283 (7:01).
+#   With :adaptive=0.05:depth=1:budget=1.5 (38757 vertices, 1.08x, 153k
+#   points) studio S/I <= 0.67% / 0.66%, U <= 0.38%, 276 CPU s (5:03) in
+#   the same series: more margin for 1.09x the points and bytes.
+#   Less margin than @1 (S <= 0.95% against
 #   0.78%), chiefly unshadowed (0.81% against 0.28%: the noisy normals'
 #   variation inside the triangles, which 1.0x the vertices cannot follow).
 # Two cases do NOT meet 1% in this configuration, so they are not CI cases
