@@ -77,6 +77,7 @@ cases=(
     # 35947 vertices, 1.0x) at full size; passes at 96 x 96 (studio S <= 0.95%,
     # 2026-12-17), not yet measured here.
     "256 $bunny:least-squares 3"
+    "256 $bunny:least-squares:adaptive=0.05:depth=1:budget=1.5:smooth-refine:moved-samples 5"
     # The default scene's CI configuration (default_order5; order 3 likewise)
     # at full size: both pass every check (2026-12-17, README Accuracy).
     "256 default:least-squares:adaptive=0.02:depth=2:budget=2 3"

@@ -127,6 +127,13 @@ foreach c : [
     ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
     ['teapot_order5', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine:moved-samples', '5'],
     ['bunny_order3', 'models/stanford-bunny/bunny.glb:least-squares', '3'],
+    # The bunny at order 5 (2026-12-17, lead, idle AVX2 VM): least squares +
+    # adaptive refinement with the refinement's vertices on the smooth surface
+    # and moved buried samples in the fit: 38457 vertices (1.07x), 154k points
+    # traced; all 55 checks, studio U/S/I +0.47% / +0.72% / +0.59% (<= 0.49% /
+    # 0.87% / 0.76%), grace <= 0.49%; 342 CPU s, 4.1 GiB peak. Without the two
+    # flags it misses (studio S <= 1.05%; @1 <= 1.18%).
+    ['bunny_order5', 'models/stanford-bunny/bunny.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:smooth-refine:moved-samples', '5'],
     ['default_order3', 'default:least-squares:adaptive=0.02:depth=2:budget=2', '3'],
   ]
   test('prt_truth_' + c[0], truth_exe,
