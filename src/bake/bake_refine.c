@@ -305,26 +305,6 @@ static void mix_attr(float *arr, int n, uint32_t out, uint32_t a, uint32_t b)
         arr[(size_t)n * out + k] = 0.5f * (arr[(size_t)n * a + k] + arr[(size_t)n * b + k]);
 }
 
-/* Smooth refinement (prt_bake_fit_params.smooth_refine): midpoint out of
- * edge (a, b) moved onto the edge's Phong tessellation with alpha 1/2, as
- * prt_scene_subdivide_smooth does (scene/subdivide_smooth.c):
- *   m' = m + 1/8 ((d . n_b) n_b - (d . n_a) n_a),  d = p_b - p_a,
- * symmetric in a, b bit for bit (d negates exactly), so seams and both
- * sides of an edge move alike. Why: a flat midpoint keeps the angle between
- * its facets' plane and the shading normals, and directions in that wedge
- * are blocked inside a facet but open at its corners, where the bake's
- * vertices are (README "Accuracy", issue 17 at 256 x 256). */
-static void phong_midpoint(prt_scene *mesh, uint32_t out, uint32_t a, uint32_t b)
-{
-    const float *pa = &mesh->positions[3 * (size_t)a], *pb = &mesh->positions[3 * (size_t)b];
-    const float *na = &mesh->normals[3 * (size_t)a], *nb = &mesh->normals[3 * (size_t)b];
-    const float d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-    const float da = d[0] * na[0] + d[1] * na[1] + d[2] * na[2], db = d[0] * nb[0] + d[1] * nb[1] + d[2] * nb[2];
-    float *m = &mesh->positions[3 * (size_t)out];
-    for (int k = 0; k < 3; k++)
-        m[k] += 0.125f * (db * nb[k] - da * na[k]);
-}
-
 static bool grow(void **p, size_t bytes)
 {
     void *q = realloc(*p, bytes ? bytes : 1);
@@ -533,6 +513,12 @@ static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *ma
                 /* 0.5 (p_a + p_b) is symmetric in a, b: welded seams get
                  * bit-identical midpoints. */
                 mix_attr(mesh->positions, 3, nv, a, b);
+                /* Smooth refinement (prt_bake_fit_params.smooth_refine):
+                 * the midpoint on the edge's Phong tessellation, as
+                 * --smooth-subdivide: a flat midpoint keeps the wedge
+                 * between its facets' plane and the shading normals,
+                 * blocked inside a facet but open at the corners where
+                 * the bake's vertices are (README "Accuracy", issue 17). */
                 bool moved_ok = false;
                 if (smooth) {
                     bool hf;
@@ -540,7 +526,7 @@ static bool split_marked(prt_scene *mesh, const uint32_t *wid, const u64_map *ma
                     moved_ok = hard.values[hs] != UINT32_MAX;
                 }
                 if (moved_ok)
-                    phong_midpoint(mesh, nv, a, b);
+                    prt_scene_phong_midpoint(mesh, nv, a, b);
                 mix_attr(mesh->normals, 3, nv, a, b);
                 float *nn = &mesh->normals[3 * (size_t)nv];
                 float len = sqrtf(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);

@@ -99,14 +99,19 @@ void prt_scene_update_bounds(prt_scene *scene);
 bool prt_scene_subdivide(prt_scene *scene, int levels, prt_error *err);
 
 /* The same connectivity and attributes, the new vertices moved onto the
- * smooth surface the normals describe: the Phong tessellation (alpha 3/4) of
- * each original triangle at the vertex's barycentrics, normals the normalised
- * barycentric blend (subdivide_smooth.c). The facets then converge to the
- * shaded surface (the angle between a facet and its shading normals halves
- * with each level), which the flat subdivision never does. Watertight; edges
- * whose ends are duplicated with different normals (hard edges) stay flat.
- * Bounds are updated. */
+ * smooth surface the normals describe: each level's edge midpoints by the
+ * Phong tessellation (alpha 1/2) of their edge (subdivide_smooth.c), so the
+ * facets converge to the shaded surface (the angle between a facet and its
+ * shading normals halves with each level), which the flat subdivision never
+ * does. Watertight; edges whose ends are duplicated with different normals
+ * (hard edges) stay flat. Bounds are updated. */
 bool prt_scene_subdivide_smooth(prt_scene *scene, int levels, prt_error *err);
+
+/* Moves vertex mid, the flat midpoint of edge (a, b), onto the edge's Phong
+ * tessellation (alpha 1/2) from a's and b's positions and normals: the step
+ * of prt_scene_subdivide_smooth, also used by the bake's smooth refinement.
+ * Symmetric in a, b bit for bit, so both sides of a shared edge move alike. */
+void prt_scene_phong_midpoint(prt_scene *scene, uint32_t mid, uint32_t a, uint32_t b);
 
 /* Frees everything and zeroes the struct; accepts a zeroed or half-built scene. */
 void prt_scene_free(prt_scene *scene);

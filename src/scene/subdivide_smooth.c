@@ -83,6 +83,17 @@ static uint64_t note_edge(pos_edge_map *m, const prt_scene *s, uint32_t a, uint3
     }
 }
 
+void prt_scene_phong_midpoint(prt_scene *s, uint32_t mid, uint32_t a, uint32_t b)
+{
+    const float *pa = s->positions + 3 * (size_t)a, *pb = s->positions + 3 * (size_t)b;
+    const float *na = s->normals + 3 * (size_t)a, *nb = s->normals + 3 * (size_t)b;
+    float d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    float da = d[0] * na[0] + d[1] * na[1] + d[2] * na[2];
+    float db = d[0] * nb[0] + d[1] * nb[1] + d[2] * nb[2];
+    for (int k = 0; k < 3; k++)
+        s->positions[3 * (size_t)mid + k] += SMOOTH_ALPHA / 4 * (db * nb[k] - da * na[k]);
+}
+
 static bool smooth_once(prt_scene *s, prt_error *err)
 {
     const uint32_t V = s->vertex_count;
@@ -105,13 +116,7 @@ static bool smooth_once(prt_scene *s, prt_error *err)
         uint32_t a = par[2 * (v - V)], b = par[2 * (v - V) + 1];
         if (m.hard[note_edge(&m, s, a, b)])
             continue;
-        const float *pa = s->positions + 3 * (size_t)a, *pb = s->positions + 3 * (size_t)b;
-        const float *na = s->normals + 3 * (size_t)a, *nb = s->normals + 3 * (size_t)b;
-        float d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-        float da = d[0] * na[0] + d[1] * na[1] + d[2] * na[2];
-        float db = d[0] * nb[0] + d[1] * nb[1] + d[2] * nb[2];
-        for (int k = 0; k < 3; k++)
-            s->positions[3 * (size_t)v + k] += SMOOTH_ALPHA / 4 * (db * nb[k] - da * na[k]);
+        prt_scene_phong_midpoint(s, v, a, b);
     }
     free(par);
     free(m.keys);
