@@ -275,35 +275,6 @@ static void joint_measure_fn(void *user, int thread, size_t item)
     r[3] = prt_cpca_dot(x + dd, x + dd, dim - dd);
 }
 
-/* prt_cpca_measure's figures for one part (offset 0 diffuse, 2 glossy) of
- * the joint items, over the items with slot[i] >= 0 (all when slot is
- * NULL), the worst as an index into the part's own items. */
-static void part_errors(const double *r2, int part, uint32_t n, const int32_t *slot, prt_cpca *c)
-{
-    double r = 0, x = 0, worst = 0;
-    uint32_t count = 0, wi = 0;
-    for (uint32_t i = 0; i < n; i++)
-        if (!slot || slot[i] >= 0) {
-            r += r2[4 * i + part];
-            x += r2[4 * i + part + 1];
-            count++;
-        }
-    double floor2 = count ? x / count : 0;
-    for (uint32_t i = 0; i < n; i++) {
-        if (slot && slot[i] < 0)
-            continue;
-        double n2 = r2[4 * i + part + 1] > floor2 ? r2[4 * i + part + 1] : floor2;
-        double e = n2 > 0 ? sqrt(r2[4 * i + part] / n2) : (r2[4 * i + part] > 0 ? INFINITY : 0);
-        if (e > worst) {
-            worst = e;
-            wi = slot ? (uint32_t)slot[i] : i;
-        }
-    }
-    c->rel_error = (float)(x > 0 ? sqrt(r / x) : (r > 0 ? INFINITY : 0));
-    c->worst_error = (float)worst;
-    c->worst_item = wi;
-}
-
 /* The diffuse part's figures are those of the scaled items: a power-of-two
  * scale cancels exactly in every ratio. */
 static bool joint_errors(const prt_cpca *j, const float *X, uint32_t dd, const int32_t *slot, int threads,
@@ -316,8 +287,9 @@ static bool joint_errors(const prt_cpca *j, const float *X, uint32_t dd, const i
     bool ok = m.r2 && m.scratch;
     if (ok) {
         prt_parallel_for(threads, j->items, joint_measure_fn, &m, NULL, NULL);
-        part_errors(m.r2, 0, j->items, NULL, dc);
-        part_errors(m.r2, 2, j->items, slot, gc);
+        /* per item: diffuse residual, norm, then glossy's (joint_measure_fn) */
+        prt_cpca_error_summary(m.r2, m.r2 + 1, 4, j->items, NULL, dc);
+        prt_cpca_error_summary(m.r2 + 2, m.r2 + 3, 4, j->items, slot, gc);
     }
     free(m.r2);
     free(m.scratch);

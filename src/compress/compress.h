@@ -91,6 +91,11 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
 
 /* Measures out->rel_error, worst_error, worst_item against X. */
 void prt_cpca_measure(prt_cpca *c, const float *X, int threads);
+/* prt_cpca_measure's figures from per-item squared residuals r2[i * stride]
+ * and squared norms x2[i * stride], over the items with slot[i] >= 0 (all
+ * when slot is NULL; the worst item then named by its slot). */
+void prt_cpca_error_summary(const double *r2, const double *x2, size_t stride, uint32_t n, const int32_t *slot,
+                            prt_cpca *c);
 
 /* Compresses t's glossy matrices (if any) and, with p->diffuse, its
  * diffuse vectors: sets t->glossy_cpca / t->diffuse_cpca, replacing earlier

@@ -27,6 +27,36 @@ static void measure_fn(void *user, int thread, size_t item)
     m->x2[i] = prt_cpca_dot(x, x, dim);
 }
 
+void prt_cpca_error_summary(const double *r2, const double *x2, size_t stride, uint32_t n, const int32_t *slot,
+                            prt_cpca *c)
+{
+    double r = 0, x = 0, worst = 0;
+    uint32_t count = 0, wi = 0;
+    for (uint32_t i = 0; i < n; i++)
+        if (!slot || slot[i] >= 0) {
+            r += r2[i * stride];
+            x += x2[i * stride];
+            count++;
+        }
+    /* Relative to the item's norm, floored at the RMS norm: an item near
+     * zero (a vertex in full shadow) is judged by the scale of the others
+     * instead of giving an infinite ratio. */
+    double floor2 = count ? x / count : 0;
+    for (uint32_t i = 0; i < n; i++) {
+        if (slot && slot[i] < 0)
+            continue;
+        double n2 = x2[i * stride] > floor2 ? x2[i * stride] : floor2;
+        double e = n2 > 0 ? sqrt(r2[i * stride] / n2) : (r2[i * stride] > 0 ? INFINITY : 0);
+        if (e > worst) {
+            worst = e;
+            wi = slot ? (uint32_t)slot[i] : i;
+        }
+    }
+    c->rel_error = (float)(x > 0 ? sqrt(r / x) : (r > 0 ? INFINITY : 0));
+    c->worst_error = (float)worst;
+    c->worst_item = wi;
+}
+
 void prt_cpca_measure(prt_cpca *c, const float *X, int threads)
 {
     if (threads <= 0)
@@ -39,27 +69,7 @@ void prt_cpca_measure(prt_cpca *c, const float *X, int threads)
         c->worst_item = 0;
     } else {
         prt_parallel_for(threads, c->items, measure_fn, &m, NULL, NULL);
-        double r = 0, x = 0, worst = 0;
-        uint32_t wi = 0;
-        for (uint32_t i = 0; i < c->items; i++) {
-            r += m.r2[i];
-            x += m.x2[i];
-        }
-        /* Relative to the item's norm, floored at the RMS norm: an item
-         * near zero (a vertex in full shadow) is judged by the scale of the
-         * others instead of giving an infinite ratio. */
-        double floor2 = c->items ? x / c->items : 0;
-        for (uint32_t i = 0; i < c->items; i++) {
-            double n2 = m.x2[i] > floor2 ? m.x2[i] : floor2;
-            double e = n2 > 0 ? sqrt(m.r2[i] / n2) : (m.r2[i] > 0 ? INFINITY : 0);
-            if (e > worst) {
-                worst = e;
-                wi = i;
-            }
-        }
-        c->rel_error = (float)(x > 0 ? sqrt(r / x) : (r > 0 ? INFINITY : 0));
-        c->worst_error = (float)worst;
-        c->worst_item = wi;
+        prt_cpca_error_summary(m.r2, m.x2, 1, c->items, NULL, c);
     }
     free(m.r2);
     free(m.x2);
