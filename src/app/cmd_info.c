@@ -163,16 +163,10 @@ static const char *glossy_reason(const prt_material *m, uint32_t verts, uint32_t
     return "stored";
 }
 
-static bool fit_recorded(const prt_fit_record *r)
-{
-    return r->sample_levels || r->sample_threshold != 0 || r->dense_triangles || r->smoothness != 0 ||
-           r->max_depth || r->vertex_budget != 0 || r->smooth_refine || r->moved_samples;
-}
-
 /* The fit's parameters beyond the header's (files before the record: none). */
 static void print_fit_record(const prt_fit_record *r)
 {
-    if (!fit_recorded(r))
+    if (!prt_fit_record_present(r))
         return;
     printf("%20sfit parameters:", "");
     if (r->sample_levels) {
@@ -226,7 +220,7 @@ static void print_json(const char *path, const prt_file *f)
         printf(", \"fit_record\": {\"recorded\": %s, \"sample_levels\": %d, \"sample_threshold\": %.6g, "
                "\"dense_triangles\": %u, \"smoothness\": %.6g, \"max_depth\": %d, \"vertex_budget\": %.6g, "
                "\"smooth_refine\": %s, \"moved_samples\": %s}",
-               fit_recorded(fr) ? "true" : "false", fr->sample_levels, fr->sample_threshold, fr->dense_triangles,
+               prt_fit_record_present(fr) ? "true" : "false", fr->sample_levels, fr->sample_threshold, fr->dense_triangles,
                fr->smoothness, fr->max_depth, fr->vertex_budget, fr->smooth_refine ? "true" : "false",
                fr->moved_samples ? "true" : "false");
         print_cpca_json("glossy", t->cpca_joint ? NULL : t->glossy_cpca, f->stored_half);

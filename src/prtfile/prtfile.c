@@ -379,7 +379,7 @@ static void write_transfer_header(unsigned char *p, const prt_transfer *t, bool 
     putf(p + 60, t->refine_threshold);
 }
 
-static bool fit_record_present(const prt_fit_record *r)
+bool prt_fit_record_present(const prt_fit_record *r)
 {
     return r->sample_levels || r->sample_threshold != 0 || r->dense_triangles || r->smoothness != 0 ||
            r->max_depth || r->vertex_budget != 0 || r->smooth_refine || r->moved_samples;
@@ -535,7 +535,7 @@ static void lay_out(out_file *o, const prt_file *f, bool half)
                     write_floats(p + nb * vb, t->back_glossy, nbg, half);
             }
         }
-        if (fit_record_present(&t->fit_record))
+        if (prt_fit_record_present(&t->fit_record))
             write_fit_record(add_section(o, TAG_FITP, k, FIT_RECORD_SIZE), &t->fit_record);
     }
 }

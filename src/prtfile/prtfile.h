@@ -44,6 +44,10 @@ void prt_transfer_round_half(prt_transfer *t);
  * glossy, compressed or not; section headers and back sides left out) with
  * value_bytes (4 or 2) per value: what the compression ratio compares. */
 uint64_t prt_file_transfer_bytes(const prt_transfer *t, uint32_t value_bytes);
+
+/* Whether a fit record holds anything (all zero: not recorded, and not
+ * written: the 'FITP' section is optional). */
+bool prt_fit_record_present(const prt_fit_record *r);
 /* The transfer of a policy, or NULL. */
 const prt_transfer *prt_file_find(const prt_file *f, prt_policy policy);
 
