@@ -11,7 +11,14 @@
  *    k_s int_{n.w > 0} L_N(w) K_N(R.w) dw against a deterministic quadrature.
  * 5. Interreflection with the control variate (indirect minus L_N at hits):
  *    the hemispherical bowl of test_ref_interreflect under a constant sky,
- *    a F sum_{k <= B} (a (1 - F))^k with F = 1/2, at order 2. */
+ *    a F sum_{k <= B} (a (1 - F))^k with F = 1/2, at order 2.
+ * 6. Shadowed glossy, occluded, toward oblique views (what the truth
+ *    harness's hit_point_check takes at a glossy hit): a point under a disk
+ *    that hides the cone of half-angle alpha about its normal, constant sky
+ *    c, so the open directions are a zone about n (cos theta in (0, x),
+ *    x = cos alpha) and by Funk-Hecke
+ *      k_s c sum_l f_l P_l(n.v) (2l + 1) / 2 int_0^x P_l(t) dt
+ *    = k_s c sum_l f_l P_l(n.v) / 2 [P_(l+1) - P_(l-1)]_0^x  (P_(-1) = 0). */
 #include "image/envmap.h"
 #include "reference/reference_internal.h"
 #include "ref_scenes.h"
@@ -211,8 +218,67 @@ static void bowl(void)
     ref_scene_free(&scene);
 }
 
+static void occluded_glossy(void)
+{
+    const double ks = 0.4, height = 0.5, radius = 0.6, x = height / sqrt(height * height + radius * radius);
+    prt_scene scene = {0};
+    uint32_t m = ref_scene_material(&scene, 0, ks, 4, 0);
+    /* The disk: a fan of 512 triangles facing down (its circumference's
+     * polygon hides a solid angle 1 - 2.5e-5 of the disk's). */
+    const int fan = 512;
+    const double down[3] = {0, -1, 0};
+    uint32_t centre = ref_scene_vertex(&scene, (double[3]){0, height, 0}, down, m);
+    for (int i = 0; i < fan; i++) {
+        double a = 2 * M_PI * i / fan;
+        ref_scene_vertex(&scene, (double[3]){radius * cos(a), height, radius * sin(a)}, down, m);
+    }
+    for (int i = 0; i < fan; i++)
+        ref_scene_triangle(&scene, centre, centre + 1 + (uint32_t)((i + 1) % fan), centre + 1 + (uint32_t)i);
+    prt_image env = ref_constant_env(64, 32, 1.0);
+    const int orders[2] = {3, 5};
+    const double phong_s[2] = {4, 30}, nv[3] = {1, 0.5, 0.15};
+    for (int o = 0; o < 2; o++) {
+        prt_reference *ref = NULL;
+        prt_error err;
+        prt_reference_params p = {.policy = PRT_POLICY_SHADOWED, .env_order = orders[o]};
+        bool ok = prt_reference_create(&ref, &scene, &env, &p, &err);
+        CHECK(ok, "create: %s", err.message);
+        for (int e = 0; ok && e < 2; e++)
+            for (int k = 0; k < 3; k++) {
+                double f[PRT_SH_MAX_ORDER], want = 0, open = 0; /* open: without the disk (x = 1) */
+                prt_ref_phong_factors(orders[o], phong_s[e], f);
+                for (int l = 0; l < orders[o]; l++) {
+                    const double at0 = legendre(l + 1, 0) - (l > 0 ? legendre(l - 1, 0) : 0);
+                    want += ks * f[l] * legendre(l, nv[k]) / 2 *
+                            (legendre(l + 1, x) - (l > 0 ? legendre(l - 1, x) : 0) - at0);
+                    open += ks * f[l] * legendre(l, nv[k]) / 2 * (1 - (l > 0 ? 1 : 0) - at0);
+                }
+                prt_reference_point pt = {.n = {0, 1, 0}, .ng = {0, 1, 0}, .k_s = {ks, ks, ks},
+                                          .phong_s = phong_s[e]};
+                double v[3] = {sqrt(1 - nv[k] * nv[k]), nv[k], 0}, mean[3], se[3];
+                prt_reference_exit_radiance(ref, &pt, v, 200000, 60 + 3 * e + k, mean, se);
+                char what[96];
+                snprintf(what, sizeof what, "occluded glossy, order %d, s %.0f, n.v %.2f", orders[o], phong_s[e],
+                         nv[k]);
+                /* 5 standard errors + the projection's quadrature error of a
+                 * constant 64 x 32 map and the fan's polygon (both < 1e-3). */
+                for (int c = 0; c < 3; c++)
+                    CHECK_NEAR(mean[c], want, 5 * se[c] + 2e-3 * fabs(want), what);
+                /* The case has power: toward the normal (the lobe inside
+                 * the hidden cone) the estimate tells the disk from none. */
+                if (k == 0)
+                    CHECK(open - mean[0] > 10 * se[0] && open - want > 0.2 * open,
+                          "%s: the disk hides too little (%.4f open, %.4f)", what, open, want);
+            }
+        prt_reference_destroy(&ref);
+    }
+    prt_image_free(&env);
+    ref_scene_free(&scene);
+}
+
 int main(void)
 {
+    occluded_glossy();
     constant_env();
     bowl();
     phong_factors();
