@@ -56,7 +56,9 @@
  * baked beside a policy checked alone), goes to the points their bounce
  * gathers from, seen by the camera or not
  * (hit_point_check): the shadowed transfer interpolated there against the
- * reference, the premise of the interreflected vertex limit. */
+ * reference (and under glossy-interreflected, at glossy hits, the glossy
+ * exit radiance from the interpolated glossy matrices toward the ray's
+ * origin), the premise of the interreflected vertex limit. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -499,8 +501,21 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
  *                               q (its shading normal and side), HIT_SAMPLES
  *                               samples.
  * With rho_q the albedo there (the reference's), X_i = rho_q (E~ - E) and
- * Y_i = rho_q E per ray (0 where it escapes), the vertex's K-ray quadrature
- * of its bounce's interpolation error and of its bounce are
+ * Y_i = rho_q E per ray (0 where it escapes). Under glossy-interreflected
+ * the bounce also takes, at a hit on a glossy triangle, q's glossy exit
+ * radiance toward the ray's origin, and X_i, Y_i add that part:
+ *   H~(q) = k_s sum_j f_j Y_j(R) (sum_k w_k M_k L)_j  what the bake takes
+ *                               (glossy_exit_bake: the shadowed glossy
+ *                               matrices interpolated, R the ray mirrored
+ *                               about the blended normal);
+ *   H(q)                         the reference's shadowed glossy exit
+ *                               radiance at q toward the ray's origin (its
+ *                               k_s and lobe, K_N-truncated; HIT_SAMPLES
+ *                               samples of their own),
+ * X_i += H~ - H, Y_i += H: the whole light the vertex gathers from q, which
+ * is the G of the derivation (the reference's bounce_shares measure it from
+ * the same policy). Then the vertex's K-ray quadrature of its bounce's
+ * interpolation error and of its bounce are
  *   D_p = mean X_i  (E D_p = dG(p), the interpolation part of premise (2))
  *   M_p = mean Y_i  (E M_p = G(p), under L_N: as in bounce_shares)
  * and their noise (the rays' directions and the reference's at each q, all
@@ -513,7 +528,11 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
  * within; a resolution above the limit fails as unresolved. Printed beside
  * it: the same error point by point (each hit its own term, e_H: the
  * interpolation error at the hit points in the bounce's own measure, not
- * averaged over a hemisphere), and split by the hit's material. Why K = 256
+ * averaged over a hemisphere), split by the hit's material, and under
+ * glossy-interreflected the diffuse and the glossy part each alone (its own
+ * B and T) with the glossy hits' count; only the whole is checked, the
+ * premise itself (the glossy part alone is 7-13% of the sphere-plate's
+ * bounce and resolves to only 1.5-1.8% at K = 256, 2026-12-18). Why K = 256
  * rays of M = 256 samples: the noise of D_p is (R + N / M) / K, R the
  * spread of rho dE over the rays, N / M the reference's at a hit; on the
  * default scene (order 3, studio) N / 1024 was about 1.6 R, so rays buy more
@@ -579,6 +598,81 @@ static const float *back_row(const prt_transfer *t, uint32_t v)
                : NULL;
 }
 
+/* The glossy exit radiance the glossy-interreflected bake's first bounce
+ * takes at a hit on triangle prim (barycentrics bw) along the ray direction
+ * d, per channel (bake_glossy.c, prt_bake_glossy_exit, with M_q the
+ * shadowed glossy matrix of its corners, which is the bake's g_direct:
+ * prt_bake_glossy_start):
+ *   k_s sum_j f_j Y_j(R) sum_k w_k (M_k L)_j,
+ * the material and its k_s, f (Phong factors at the bake's order) from the
+ * triangle's first corner, R = d mirrored about the corners' normals
+ * blended by w, corners without a matrix adding nothing. Returns 0 where the
+ * triangle is not glossy, 1 where out holds the value, -1 on the back side
+ * of a double-sided glossy material whose back matrices ts does not keep
+ * (the shadowed policy keeps none; transfer.h): left out of the check. */
+static int glossy_exit_bake(const prt_scene *sc, const prt_transfer *ts, uint32_t prim, bool back,
+                            const double bw[3], const double d[3], const double *coeffs, double out[3])
+{
+    const uint32_t *tri = sc->indices + 3 * (size_t)prim;
+    const uint32_t mi = sc->vertex_material ? sc->vertex_material[tri[0]] : 0;
+    if (mi >= sc->material_count || !prt_material_is_glossy(&sc->materials[mi]))
+        return 0;
+    if (back && !ts->back_glossy)
+        return -1;
+    const prt_material *m = &sc->materials[mi];
+    const int order = ts->order, n2 = order * order;
+    const size_t msize = (size_t)n2 * n2;
+    const float *mat[3];
+    double n[3] = {0, 0, 0};
+    for (int k = 0; k < 3; k++) {
+        const float *nk = sc->normals + 3 * (size_t)tri[k];
+        const double nl = sqrt((double)nk[0] * nk[0] + (double)nk[1] * nk[1] + (double)nk[2] * nk[2]);
+        for (int i = 0; i < 3; i++)
+            n[i] += nl > 0 ? bw[k] * nk[i] / nl : 0; /* the side's sign does not change R */
+        int32_t slot = -1;
+        if (!back) {
+            slot = ts->glossy_slot[tri[k]];
+            mat[k] = slot >= 0 ? ts->glossy + (size_t)slot * ts->channels * msize : NULL;
+        } else {
+            const float *row = back_row(ts, tri[k]); /* its index b: back_glossy_slot[b] */
+            const long b = row ? (long)((row - ts->back_diffuse) / ((size_t)ts->channels * n2)) : -1;
+            slot = b >= 0 ? ts->back_glossy_slot[b] : -1;
+            mat[k] = slot >= 0 ? ts->back_glossy + (size_t)slot * ts->channels * msize : NULL;
+        }
+    }
+    const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    out[0] = out[1] = out[2] = 0;
+    if (!(nn > 0))
+        return 1;
+    const double nd = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]) / nn;
+    double r[3] = {d[0] - 2 * nd * n[0], d[1] - 2 * nd * n[1], d[2] - 2 * nd * n[2]};
+    const double rl = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    for (int i = 0; i < 3; i++)
+        r[i] /= rl;
+    double fy[PRT_SH_MAX_COEFFS], f[PRT_SH_MAX_ORDER];
+    prt_sh_eval_d(order, r, fy);
+    prt_sh_kernel_phong(order, m->phong_s, f);
+    for (int l = 0; l < order; l++)
+        for (int j = l * l; j < (l + 1) * (l + 1); j++)
+            fy[j] *= f[l];
+    for (int k = 0; k < 3; k++) {
+        if (!mat[k])
+            continue;
+        for (int c = 0; c < 3; c++) {
+            const float *mc = mat[k] + (size_t)(ts->channels == 3 ? c : 0) * msize;
+            double s = 0;
+            for (int j = 0; j < n2; j++) {
+                double cj = 0;
+                for (int i = 0; i < n2; i++)
+                    cj += mc[(size_t)j * n2 + i] * coeffs[3 * i + c];
+                s += fy[j] * cj;
+            }
+            out[c] += bw[k] * m->k_s[c] * s;
+        }
+    }
+    return 1;
+}
+
 static double hit_rand(uint64_t *s)
 {
     *s += 0x9e3779b97f4a7c15ull;
@@ -586,9 +680,15 @@ static double hit_rand(uint64_t *s)
 }
 
 /* One vertex's rays (a parallel-for item: its result depends on the vertex
- * alone). Per vertex: d, v, m, w (3 each, see above); per vertex and hit
- * material (stats, 4 each): sum of (rho dE)^2 - var, of (rho E)^2 - var, of
- * var, and the hits; back sides counted in stats[4 * nmat]. */
+ * alone). Per vertex (dvmw, HIT_PARTS x 12): d, v, m, w (3 each, see above)
+ * of the whole bounce (part 0: diffuse + glossy, what the vertex gathers),
+ * its diffuse part (1) and its glossy part (2; zero unless the policy
+ * gathers glossy exit radiance); per vertex and hit material (stats, 4
+ * each): sum of (X)^2 - var, of (Y)^2 - var, of var, and the hits, for the
+ * whole bounce; then the hits on back sides, on glossy triangles (the
+ * glossy part taken), and on back sides of glossy ones whose matrix the
+ * transfer lacks (left out of the glossy part: glossy_exit_bake). */
+enum { HIT_PARTS = 3, HIT_EXTRA = 3 };
 typedef struct hit_job {
     const prt_scene *sc;
     const prt_reference *ref;
@@ -597,6 +697,7 @@ typedef struct hit_job {
     const double *coeffs;
     const uint32_t *vs;
     int rays, samples;
+    bool glossy; /* the bounce gathers glossy exit radiance (glossy-interreflected) */
     double *dvmw, *stats;
 } hit_job;
 
@@ -608,7 +709,7 @@ static void hit_vertex(void *user, int thread, size_t i)
     const prt_ref_scene *rs = &j->ref->scene;
     const prt_transfer *ts = j->ts;
     const uint32_t vi = j->vs[i], nmat = sc->material_count;
-    double *out = j->dvmw + 12 * i, *st = j->stats + (4 * (size_t)nmat + 1) * i;
+    double *out = j->dvmw + 12 * HIT_PARTS * i, *st = j->stats + (4 * (size_t)nmat + HIT_EXTRA) * i;
     const float *nf = sc->normals + 3 * (size_t)vi;
     double nn[3] = {nf[0], nf[1], nf[2]}, t1[3], t2[3], o[3];
     prt_ref_normalize3(nn);
@@ -618,7 +719,8 @@ static void hit_vertex(void *user, int thread, size_t i)
     t2[0] = b, t2[1] = sg + nn[1] * nn[1] * a, t2[2] = -nn[1];
     for (int k = 0; k < 3; k++)
         o[k] = sc->positions[3 * (size_t)vi + k] - rs->centre[k] + rs->offset * nn[k];
-    double sx[3] = {0, 0, 0}, sxx[3] = {0, 0, 0}, sy[3] = {0, 0, 0}, syy[3] = {0, 0, 0};
+    /* [part][c]: sums over the rays of X, X^2, Y, Y^2 */
+    double sx[HIT_PARTS][3] = {{0}}, sxx[HIT_PARTS][3] = {{0}}, sy[HIT_PARTS][3] = {{0}}, syy[HIT_PARTS][3] = {{0}};
     uint64_t seed = prt_hash_mix64(0x68697473ull ^ ((uint64_t)vi << 20));
     for (int r = 0; r < j->rays; r++) {
         /* Independent rays (not stratified): the sample variance over them
@@ -661,38 +763,66 @@ static void hit_vertex(void *user, int thread, size_t i)
             pt.ng[k] = q.ng[k];
         }
         prt_reference_exit_radiance(j->ref, &pt, pt.n, j->samples, prt_hash_mix64(seed), e, se);
+        /* The glossy part: the bake's glossy exit toward the ray's origin
+         * against the reference's (its k_s and lobe at q, no diffuse term,
+         * toward wo; independent samples). */
+        double gt[3] = {0, 0, 0}, ge[3] = {0, 0, 0}, gse[3] = {0, 0, 0};
+        const int gl = j->glossy ? glossy_exit_bake(sc, ts, prim, back, bw, dir, j->coeffs, gt) : 0;
+        if (gl > 0) {
+            prt_reference_point gp = pt;
+            for (int c = 0; c < 3; c++) {
+                gp.rho_d[c] = 0;
+                gp.k_s[c] = q.ks[c];
+            }
+            gp.phong_s = q.s;
+            prt_reference_exit_radiance(j->ref, &gp, wo, j->samples, prt_hash_mix64(seed ^ 0x676c6f7373ull), ge,
+                                        gse);
+        } else {
+            gt[0] = gt[1] = gt[2] = 0;
+        }
         double *sm = st + 4 * (size_t)rs->tri_mat[prim];
         for (int c = 0; c < 3; c++) {
-            double x = q.rho[c] * (et[c] - e[c]), y = q.rho[c] * e[c], vq = q.rho[c] * q.rho[c] * se[c] * se[c];
-            sx[c] += x, sxx[c] += x * x, sy[c] += y, syy[c] += y * y;
-            sm[0] += x * x - vq, sm[1] += y * y - vq, sm[2] += vq;
+            const double xd = q.rho[c] * (et[c] - e[c]), yd = q.rho[c] * e[c], xg = gt[c] - ge[c], yg = ge[c];
+            const double x[HIT_PARTS] = {xd + xg, xd, xg}, y[HIT_PARTS] = {yd + yg, yd, yg};
+            const double vq = q.rho[c] * q.rho[c] * se[c] * se[c] + gse[c] * gse[c];
+            for (int k = 0; k < HIT_PARTS; k++)
+                sx[k][c] += x[k], sxx[k][c] += x[k] * x[k], sy[k][c] += y[k], syy[k][c] += y[k] * y[k];
+            sm[0] += x[0] * x[0] - vq, sm[1] += y[0] * y[0] - vq, sm[2] += vq;
         }
         sm[3] += 1;
         st[4 * nmat] += back;
+        st[4 * nmat + 1] += gl > 0;
+        st[4 * nmat + 2] += gl < 0;
     }
     const double K = j->rays;
-    for (int c = 0; c < 3; c++) {
-        out[c] = sx[c] / K;
-        out[3 + c] = fmax(sxx[c] - sx[c] * sx[c] / K, 0) / (K - 1) / K;
-        out[6 + c] = sy[c] / K;
-        out[9 + c] = fmax(syy[c] - sy[c] * sy[c] / K, 0) / (K - 1) / K;
-    }
+    for (int k = 0; k < HIT_PARTS; k++)
+        for (int c = 0; c < 3; c++) {
+            double *ok = out + 12 * k;
+            ok[c] = sx[k][c] / K;
+            ok[3 + c] = fmax(sxx[k][c] - sx[k][c] * sx[k][c] / K, 0) / (K - 1) / K;
+            ok[6 + c] = sy[k][c] / K;
+            ok[9 + c] = fmax(syy[k][c] - sy[k][c] * sy[k][c] / K, 0) / (K - 1) / K;
+        }
 }
 
 /* checked: apply the limit (vertex sampling, where the derived vertex limit
- * rests on it); else print only. */
+ * rests on it); else print only. glossy: the policy's bounce gathers glossy
+ * exit radiance too (glossy-interreflected): the checked quantity is then
+ * the whole light the bounce takes from each hit, diffuse plus glossy, and
+ * the two parts are printed apart. */
 static bool hit_point_check(const prt_scene *sc, const prt_image *env, int order, const prt_transfer *ts,
                             const float *ts_relight, const double *coeffs, const uint8_t *skip,
-                            const uint8_t *drawn, double limit, bool checked, prt_error *err)
+                            const uint8_t *drawn, double limit, bool checked, bool glossy, prt_error *err)
 {
     const double t0 = prt_now_seconds();
     const int rays = hit_env("PRT_TRUTH_HIT_RAYS", HIT_RAYS), samples = hit_env("PRT_TRUTH_HIT_SAMPLES", HIT_SAMPLES);
     const uint32_t nmat = sc->material_count;
+    const size_t nst = 4 * (size_t)nmat + HIT_EXTRA;
     prt_reference *ref = NULL;
     prt_reference_params rpar = {.policy = PRT_POLICY_SHADOWED, .env_order = order};
     uint32_t *vs = malloc(sizeof(uint32_t) * (sc->vertex_count + 1));
     const size_t nv = sc->vertex_count / (sc->vertex_count / 400 + 1) + 2;
-    double *dvmw = malloc(sizeof(double) * 12 * nv), *stats = calloc((4 * (size_t)nmat + 1) * nv, sizeof(double));
+    double *dvmw = malloc(sizeof(double) * 12 * HIT_PARTS * nv), *stats = calloc(nst * nv, sizeof(double));
     double *part = malloc(sizeof(double) * 12 * nv);
     bool ok = vs && dvmw && stats && part ? prt_reference_create(&ref, sc, env, &rpar, err)
                                           : prt_fail(err, "out of memory");
@@ -700,6 +830,10 @@ static bool hit_point_check(const prt_scene *sc, const prt_image *env, int order
     if (ok && (rs->triangle_count != sc->triangle_count ||
                memcmp(rs->idx, sc->indices, sizeof(uint32_t) * 3 * (size_t)sc->triangle_count) != 0))
         ok = prt_fail(err, "the reference's triangles are not the scene's");
+    /* The glossy part reads the shadowed transfer's glossy matrices (the
+     * bake's g_direct): dense, uncompressed. */
+    if (ok && glossy && ts->glossy_count > 0 && (!ts->glossy || ts->glossy_cpca))
+        ok = prt_fail(err, "hit points: the glossy part needs the shadowed transfer's dense glossy matrices");
     long n = ok ? pick_vertices(sc, skip, drawn, vs) : 0;
     /* The relight output is the transfer's dot product with the light
      * (what transfer_at computes for the back rows). */
@@ -714,13 +848,13 @@ static bool hit_point_check(const prt_scene *sc, const prt_image *env, int order
             max_val = fmax(max_val, fabs(x));
         }
     if (ok) {
-        hit_job job = {sc, ref, ts, ts_relight, coeffs, vs, rays, samples, dvmw, stats};
+        hit_job job = {sc, ref, ts, ts_relight, coeffs, vs, rays, samples, glossy, dvmw, stats};
         prt_parallel_for(prt_parallel_default_threads(), (size_t)n, hit_vertex, &job, NULL, NULL);
     }
     if (ok) {
-        double pm[4 * 64 + 4] = {0}, bh = 0, th = 0, vh = 0, hits = 0, backs = 0;
+        double pm[4 * 64 + 4] = {0}, bh = 0, th = 0, vh = 0, hits = 0, backs = 0, ghits = 0, gmissing = 0;
         for (long i = 0; i < n; i++) {
-            const double *st = stats + (4 * (size_t)nmat + 1) * i;
+            const double *st = stats + nst * i;
             for (uint32_t k = 0; k < nmat; k++) {
                 bh += st[4 * k], th += st[4 * k + 1], vh += st[4 * k + 2], hits += st[4 * k + 3];
                 if (k < 64)
@@ -728,6 +862,8 @@ static bool hit_point_check(const prt_scene *sc, const prt_image *env, int order
                         pm[4 * k + q] += st[4 * k + q];
             }
             backs += st[4 * nmat];
+            ghits += st[4 * nmat + 1];
+            gmissing += st[4 * nmat + 2];
         }
         printf("  bounce hit points: %ld vertices x %d rays, %.0f hits (%.0f on back sides), %d reference samples "
                "each, %.1f s; ", n, rays, hits, backs, samples, prt_now_seconds() - t0);
@@ -737,30 +873,53 @@ static bool hit_point_check(const prt_scene *sc, const prt_image *env, int order
             printf("the shadowed transfer baked beside the policy, dotted with L here\n");
         CHECK(max_dev <= 1e-4 * max_val + 1e-6, "hit points: the relight output is not the transfer's dot "
               "product with the light (%.3g off)", max_dev);
+        if (glossy) {
+            printf("  glossy part: %.0f hits on glossy triangles (%.1f%% of the hits)", ghits,
+                   hits > 0 ? 100 * ghits / hits : 0.0);
+            if (gmissing > 0)
+                printf(", %.0f on back sides of glossy ones left out (no back matrices in the shadowed transfer)",
+                       gmissing);
+            printf("\n");
+        }
         if (th > 0)
             printf("  at the hit points one by one: rel RMSE %+.4f (reference noise %.4f)\n",
                    copysign(sqrt(fabs(bh) / th), bh), sqrt(vh / th));
         for (uint32_t k = 0; k < nmat && k < 64; k++)
             if (pm[4 * k + 3] > 0 && pm[4 * k + 1] > 0)
-                printf("  at hit points on material %u (%.0f): rel RMSE %+.4f\n", k, pm[4 * k + 3],
+                printf("  at hit points on material %u%s (%.0f): rel RMSE %+.4f\n", k,
+                       prt_material_is_glossy(&sc->materials[k]) ? ", glossy" : "", pm[4 * k + 3],
                        copysign(sqrt(fabs(pm[4 * k]) / pm[4 * k + 1]), pm[4 * k]));
+        prt_noisy_compare c[HIT_PARTS];
         double *d = part, *v = d + 3 * n, *m = v + 3 * n, *w = m + 3 * n;
-        for (long i = 0; i < n; i++)
-            for (int c = 0; c < 3; c++) {
-                d[3 * i + c] = dvmw[12 * i + c];
-                v[3 * i + c] = dvmw[12 * i + 3 + c];
-                m[3 * i + c] = dvmw[12 * i + 6 + c];
-                w[3 * i + c] = dvmw[12 * i + 9 + c];
-            }
-        prt_noisy_compare c;
-        hit_measure(n, rays, d, v, m, w, &c);
-        if (!(c.sum_t2 > 0))
+        for (int k = 0; k < (glossy ? HIT_PARTS : 1); k++) {
+            for (long i = 0; i < n; i++)
+                for (int ch = 0; ch < 3; ch++) {
+                    const double *o = dvmw + 12 * (HIT_PARTS * i + k);
+                    d[3 * i + ch] = o[ch];
+                    v[3 * i + ch] = o[3 + ch];
+                    m[3 * i + ch] = o[6 + ch];
+                    w[3 * i + ch] = o[9 + ch];
+                }
+            hit_measure(n, rays, d, v, m, w, &c[k]);
+        }
+        /* Diagnostic, printed: each part against its own size; the glossy
+         * part's share of the bounce, sqrt(T_glossy / T). */
+        if (glossy) {
+            const char *name[HIT_PARTS] = {NULL, "diffuse part", "glossy part"};
+            for (int k = 1; k < HIT_PARTS; k++)
+                if (c[k].sum_t2 > 0)
+                    printf("  bounce's %s alone: rel RMSE %+.4f (+2sd: %.4f, resolution %.4f), %.1f%% of the "
+                           "bounce\n", name[k], c[k].rel, c[k].rel_upper, c[k].resolution,
+                           c[0].sum_t2 > 0 ? 100 * sqrt(c[k].sum_t2 / c[0].sum_t2) : 0.0);
+        }
+        const char *what = glossy ? "bounce's error (diffuse + glossy), vertices" : "bounce's interpolation error, vertices";
+        if (!(c[0].sum_t2 > 0))
             printf("  bounce at the vertices: no bounced light above its noise (nothing to check)\n");
         else if (checked)
-            check_measure("bounce's interpolation error, vertices", &c, limit, false);
+            check_measure(what, &c[0], limit, false);
         else
             printf("  %-44s rel RMSE %+.4f (+2sd: %.4f, resolution %.4f; least squares: not checked)\n",
-                   "bounce's interpolation error, vertices", c.rel, c.rel_upper, c.resolution);
+                   what, c[0].rel, c[0].rel_upper, c[0].resolution);
     }
     prt_reference_destroy(&ref);
     free(vs);
@@ -1027,12 +1186,18 @@ int main(int argc, char **argv)
                  *     light every point, hit points included, with the order-N
                  *     L_N, and T_q . L = int L_N V_q cos / pi exactly (L_N lies in
                  *     the span T_q was projected on), so the bake's bounce is the
-                 *     reference's bounce under L_N term by term (the glossy lobe's
-                 *     K_N, applied by both at every bounce, is glossy-
-                 *     interreflected's; this check is diffuse only).
-                 * (2) Interpolation at the hit points, E~_S(q) - E_S(q): the same
-                 *     interpolation of the same shadowed transfer that the image
-                 *     limit bounds where the camera sees it.
+                 *     reference's bounce under L_N term by term. Glossy-
+                 *     interreflected also gathers q's glossy exit radiance toward
+                 *     p, H_S(q) = k_s int L_N V_q K_N(R.w) dw, and the bake's
+                 *     k_s sum_j f_j Y_j(R) (M_q L)_j is that integral exactly too
+                 *     (M_q L is the projection of L_N V_q, and K_N(R.w) =
+                 *     sum_j f_j Y_j(R) Y_j(w) lies in the same span): both
+                 *     truncate the lobe to K_N at every bounce.
+                 * (2) Interpolation at the hit points, E~_S(q) - E_S(q) (and
+                 *     H~_S(q) - H_S(q) from the interpolated glossy matrices at
+                 *     glossy hits): the same interpolation of the same shadowed
+                 *     transfer that the image limit bounds where the camera sees
+                 *     it.
                  * (3) Noise: G~ uses the direct term's S stratified rays, and B
                  *     counts the bake's noise as error for either policy.
                  * With e_S = ||dE_S|| / ||E_S|| (the shadowed vertex check, <=
@@ -1050,8 +1215,15 @@ int main(int argc, char **argv)
                  * 22 vertices at order 3, 2026-12-17) would carry their error
                  * unbounded, so hit_point_check measures e_G's interpolation
                  * part itself at the bounce's own hit points, against the
-                 * same image limit. This replaces a fixed +0.5% that came
-                 * from measurement. */
+                 * same image limit: the diffuse part for interreflected, the
+                 * diffuse plus the glossy part (at glossy hits, toward the
+                 * ray's origin) for glossy-interreflected, i.e. all that G~
+                 * gathers in one bounce. Not covered: the bake's noise (3),
+                 * which the vertex check itself counts, and the back sides of
+                 * double-sided glossy materials (the shadowed transfer keeps
+                 * no back matrices; such hits are counted and left out of
+                 * the glossy part, none in the CI cases). This replaces a
+                 * fixed +0.5% that came from measurement. */
                 double lv = limit_v;
                 if (prt_policy_interreflects(policy)) {
                     double s_share = 1, g_share = 0;
@@ -1071,7 +1243,8 @@ int main(int argc, char **argv)
                     const prt_transfer *ts = extra_shadowed ? &shadowed_extra : prt_file_find(&f, PRT_POLICY_SHADOWED);
                     if (ts && (shadowed_relight || extra_shadowed)) {
                         ok = hit_point_check(&f.scene, &env, order, ts, shadowed_relight, coeffs, skip, drawn,
-                                             limit, fp.fit == PRT_FIT_VERTEX, &err);
+                                             limit, fp.fit == PRT_FIT_VERTEX,
+                                             policy == PRT_POLICY_GLOSSY_INTERREFLECTED, &err);
                         CHECK(ok, "%s", err.message);
                     } else {
                         printf("  bounce hit points: not checked (no shadowed transfer in this bake)\n");
