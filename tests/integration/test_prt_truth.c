@@ -531,8 +531,9 @@ static bool full_map_check(const prt_scene *sc, const prt_image *env, const char
  * averaged over a hemisphere), split by the hit's material, and under
  * glossy-interreflected the diffuse and the glossy part each alone (its own
  * B and T) with the glossy hits' count; only the whole is checked, the
- * premise itself (the glossy part alone is 7-13% of the sphere-plate's
- * bounce and resolves to only 1.5-1.8% at K = 256, 2026-12-18). Why K = 256
+ * premise itself (the glossy part alone, 7-17% of the sphere-plate's
+ * bounce, resolves to only 1.5-1.9% there at K = 256; on the glossy teapot,
+ * 43-51% of it, +0.8-1.1%, the bake brighter; 2026-12-18). Why K = 256
  * rays of M = 256 samples: the noise of D_p is (R + N / M) / K, R the
  * spread of rho dE over the rays, N / M the reference's at a hit; on the
  * default scene (order 3, studio) N / 1024 was about 1.6 R, so rays buy more
