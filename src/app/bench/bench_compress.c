@@ -12,6 +12,7 @@
 #include "app/bench/bench.h"
 #include "app/cli.h"
 #include "bake/bake.h"
+#include "bake/bake_fit.h"
 #include "compress/compress.h"
 #include "core/rotation.h"
 #include "core/timer.h"
@@ -24,11 +25,13 @@ static const char usage[] =
     "                          [--pca P[,P...]]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
     "                          [--glossy] [--diffuse [--diffuse-error E] | --joint] [--device N|NAME]\n"
+    "                          [--fit least-squares|vertex]\n"
     "\n"
-    "For each model and order: bakes (shadowed by default; S = 256 samples, prt bake's\n"
-    "default, with the vertex fit: a quarter of the default least-squares bake's\n"
-    "rays), compresses the glossy matrices (K = 64, P = 8 by default; lists sweep\n"
-    "every K x P: speed against error to pick from), and prints side by side:\n"
+    "For each model and order: bakes (shadowed by default; S = 256 samples and the\n"
+    "least-squares fit, prt bake's defaults; --fit vertex bakes the vertices alone,\n"
+    "about a quarter of the rays: c/bake is against the bake this run made),\n"
+    "compresses the glossy matrices (K = 64, P = 8 by default; lists sweep every\n"
+    "K x P: speed against error to pick from), and prints side by side:\n"
     "transfer bytes, the transfer's relative Frobenius error, the image error\n"
     "compression adds (relative RMSE over the object's pixels, compressed against\n"
     "uncompressed render, 256 x 256, under each of two maps), the relight and frame\n"
@@ -99,7 +102,7 @@ static uint64_t packed_bytes(const prt_transfer *t)
 
 typedef struct bench_opts {
     uint32_t clusters[MAX_SWEEP];
-    int pca[MAX_SWEEP], n_clusters, n_pca, samples, subdivide, frames;
+    int pca[MAX_SWEEP], n_clusters, n_pca, samples, subdivide, frames, fit;
     prt_policy policy;
     bool glossy, diffuse;
     double diffuse_error;
@@ -129,8 +132,9 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
     f.transfer_count = 1;
     f.transfers = calloc(1, sizeof *f.transfers);
     prt_bake_stats bs;
+    prt_bake_fit_params fp = {.fit = o->fit};
     double t0 = prt_now_seconds(), c0 = prt_cpu_seconds();
-    bool ok = f.transfers && prt_bake(&f.scene, &bp, f.transfers, &bs, err);
+    bool ok = f.transfers && prt_bake_fitted(&f.scene, &bp, &fp, f.transfers, &bs, NULL, err);
     double bake_s = prt_now_seconds() - t0, bake_cpu = prt_cpu_seconds() - c0, bake_mib = prt_peak_mib();
     prt_transfer *t = f.transfers;
     if (ok && !t->glossy_count) {
@@ -204,6 +208,7 @@ int prt_bench_compress(int argc, char **argv)
     const char *envs = "data/sky.exr,../shared/assets/env/debevec/grace_latlong.hdr", *policy = "shadowed";
     const char *device = NULL;
     const char *clusters = "64", *pcas = NULL;
+    const char *fit = "least-squares";
     bench_opts o = {.samples = PRT_BAKE_DEFAULT_SAMPLES, .frames = 10};
     prt_cli cli = prt_cli_begin("bench compress", argc, argv, usage);
     while (prt_cli_next(&cli)) {
@@ -215,6 +220,7 @@ int prt_bench_compress(int argc, char **argv)
         } else if (prt_cli_int(&cli, "--samples", 1, 1 << 16, &o.samples)) {
         } else if (prt_cli_int(&cli, "--subdivide", 0, 4, &o.subdivide)) {
         } else if (prt_cli_int(&cli, "--frames", 1, 256, &o.frames)) {
+        } else if (prt_cli_string(&cli, "--fit", &fit)) {
         } else if (prt_cli_string(&cli, "--env", &envs)) {
         } else if (prt_cli_string(&cli, "--device", &device)) {
         } else if (prt_cli_flag(&cli, "--glossy")) {
@@ -233,6 +239,9 @@ int prt_bench_compress(int argc, char **argv)
     if (pol < 0)
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s'", policy);
     o.policy = (prt_policy)pol;
+    o.fit = prt_fit_parse(fit);
+    if (o.fit < 0)
+        return prt_cli_usage_error(&cli, "--fit: unknown fit '%s' (vertex, least-squares)", fit);
     char lb[256];
     snprintf(lb, sizeof lb, "%s", clusters);
     char *sv = NULL;
@@ -264,9 +273,9 @@ int prt_bench_compress(int argc, char **argv)
     prt_gpu_params gp = {.device = device};
     if (!prt_gpu_create(&gpu, &gp, &err))
         return prt_report(&err);
-    printf("device: %s; %s, %d samples; image error under %s and %s (256 x 256); times: best wall clock of %d "
+    printf("device: %s; %s, %d samples, %s fit (c/bake: compression CPU s / this bake's); image error under %s and %s (256 x 256); times: best wall clock of %d "
            "frames at 512 x 512\n",
-           gpu.props.deviceName, policy, o.samples, o.env_name[0], o.env_name[1], o.frames);
+           gpu.props.deviceName, policy, o.samples, prt_fit_name(o.fit), o.env_name[0], o.env_name[1], o.frames);
     printf("%-14s %s %7s %7s  %8s %7s %7s  %-8s %7s  %8s %8s  %8s %7s %6s  %8s %7s %6s  %7s %7s %7s %7s %6s  %6s "
            "%6s\n",
            "model", "N", "verts", "glossy", "MB dense", "MB cpca", "ratio", "K, P", "T err", "img err1", "img err2",
