@@ -28,9 +28,14 @@
  * step, so over the CPCA iterations it keeps converging while the members
  * change). Half the products of a two-cycle Krylov step [V, C V], at half
  * the float cost each: on the bunny (order 5, K 64, P 8) the iteration's
- * residuals stay within 0.1% of those of two-cycle double steps. The
- * first step of a cluster, from the pseudo-random block, takes
- * COLD_PRODUCTS products.
+ * residuals stay within 0.1% of those of two-cycle double steps. Every
+ * product of a step is in float (V Y^T, the Ritz rotation, one Cholesky QR
+ * pass; only the b x b eigenproblem and factor are double): the written
+ * bases are converged in double anyway, and double Rayleigh-Ritz with two
+ * QR passes gave the same relative error to 6 digits on the teapot and the
+ * default scene (order 5) at twice the fixed cost per cluster. The first
+ * step of a cluster, from the pseudo-random block, takes COLD_PRODUCTS
+ * products.
  *
  * Everything runs on the calling thread in a fixed order (cpca_gemm.h,
  * cpca_eigen.h: no BLAS, no LAPACK), so the result depends on the
@@ -283,67 +288,82 @@ static bool krylov_pairs(const double *xc, uint32_t m, uint32_t dim, uint32_t wa
     return ok && converged;
 }
 
-/* Rows of Q (q x dim) orthonormalised in place, keeping the span of every
- * leading subset (as Gram-Schmidt does): each row scaled to unit length,
- * then Cholesky QR twice (Q Q^T = U^T U, Q <- U^-T Q), every sum in a
- * fixed order (a q x q factorisation and q^2 dim / 2 row operations: small
- * beside the products). False where a factorisation fails (rank lost). */
-static bool cholesky_qr(double *Q, uint32_t q, uint32_t dim, double *G)
+/* Rows of Q (q x dim floats) orthonormalised into out, keeping the span of
+ * every leading subset: one Cholesky QR pass in float products, Q Q^T =
+ * D^-1 U^T U D^-1 (D the rows' inverse norms, so that U factors a matrix of
+ * unit diagonal), out = W Q with W = U^-T D, the q x q factor in double.
+ * One pass leaves the rows orthonormal to about cond^2 of the float
+ * rounding, cond that of the unit-length rows: near 1 for a step's rows (C
+ * applied to Ritz vectors, nearly orthogonal), and a step only needs a
+ * block close to orthonormal (the next one's Rayleigh-Ritz and the written
+ * bases are orthonormalised again in double). False where a pivot falls
+ * below PIVOT_MIN (rank nearly lost; the caller falls back to Gram-Schmidt
+ * in double). Gf, Wf: q x q floats; G, L: q x q doubles; inv: q doubles. */
+#define PIVOT_MIN 1e-6 /* U_jj^2 of the unit-diagonal factor: 1e-3 of a row left, well above float noise */
+static bool cholesky_qr_f(const float *Q, uint32_t q, uint32_t dim, float *out, float *Gf, double *G, double *L,
+                          double *inv, float *Wf)
 {
+    prt_cpca_gemm_nt_upper_f(q, dim, Q, dim, Gf, q);
     for (uint32_t j = 0; j < q; j++) {
-        double n = sqrt(dot_d(Q + (size_t)j * dim, Q + (size_t)j * dim, dim));
+        double n = Gf[(size_t)j * q + j];
         if (!(n > 0))
             return false;
-        prt_cpca_divide(Q + (size_t)j * dim, n, dim);
+        inv[j] = 1.0 / sqrt(n);
     }
-    for (int pass = 0; pass < 2; pass++) {
-        prt_cpca_gemm_nt_upper_d(q, dim, Q, dim, G, q); /* the factorisation reads the upper triangle */
-        for (uint32_t j = 0; j < q; j++) { /* G <- U, upper (rows i < j of U done) */
-            double d = G[(size_t)j * q + j];
+    for (uint32_t j = 0; j < q; j++) { /* G <- U of D G D, upper (rows i < j of U done) */
+        double d = 1.0;
+        for (uint32_t i = 0; i < j; i++)
+            d -= G[(size_t)i * q + j] * G[(size_t)i * q + j];
+        if (!(d > PIVOT_MIN))
+            return false;
+        double u = sqrt(d);
+        G[(size_t)j * q + j] = u;
+        for (uint32_t l = j + 1; l < q; l++) {
+            double v = Gf[(size_t)j * q + l] * inv[j] * inv[l];
             for (uint32_t i = 0; i < j; i++)
-                d -= G[(size_t)i * q + j] * G[(size_t)i * q + j];
-            if (!(d > 1e-12)) /* U_jj <= 1e-6: a row (nearly) in the span of those before it */
-                return false;
-            double u = sqrt(d);
-            G[(size_t)j * q + j] = u;
-            for (uint32_t l = j + 1; l < q; l++) {
-                double v = G[(size_t)j * q + l];
-                for (uint32_t i = 0; i < j; i++)
-                    v -= G[(size_t)i * q + j] * G[(size_t)i * q + l];
-                G[(size_t)j * q + l] = v / u;
+                v -= G[(size_t)i * q + j] * G[(size_t)i * q + l];
+            G[(size_t)j * q + l] = v / u;
+        }
+    }
+    /* L = U^-T (lower triangular, forward substitution on the identity), W = L D. */
+    for (uint32_t j = 0; j < q; j++)
+        for (uint32_t c = 0; c < q; c++) {
+            double v = 0;
+            if (c <= j) {
+                v = c == j ? 1.0 : 0.0;
+                for (uint32_t i = c; i < j; i++)
+                    v -= G[(size_t)i * q + j] * L[(size_t)i * q + c];
+                v /= G[(size_t)j * q + j];
             }
+            L[(size_t)j * q + c] = v;
+            Wf[(size_t)j * q + c] = (float)(v * inv[c]);
         }
-        for (uint32_t j = 0; j < q; j++) { /* U^T Y = Q by forward substitution, row j from rows i < j */
-            double *y = Q + (size_t)j * dim;
-            for (uint32_t i = 0; i < j; i++)
-                prt_cpca_sub_scaled(y, Q + (size_t)i * dim, G[(size_t)i * q + j], dim);
-            prt_cpca_divide(y, G[(size_t)j * q + j], dim);
-        }
-    }
+    prt_cpca_gemm_tn_f(q, q, dim, Wf, 1, q, Q, dim, out, dim);
     return true;
 }
 
 /* A step (file comment): subspace iteration with Rayleigh-Ritz on the
- * float centred items xc (m x dim). Each product Y = C V (two sgemm, b
- * columns) gives the Ritz pairs of span V for these members (T = V Y^T,
- * b x b, by Eigen), and V advances to the orthonormalised Y Z, one
- * power step: the next call starts there. The last product's top `want`
- * Ritz pairs go to w and dirs. V starts from block (orthonormal rows left
- * by the last call; fixed pseudo-random rows when cold); block gets the
- * advanced V. */
+ * float centred items xc (m x dim), in float products. Each product Y = C V
+ * (two sgemm, b columns) gives the Ritz pairs of span V for these members
+ * (T = V Y^T, b x b, by Eigen in double), and V advances to the
+ * orthonormalised Y Z, one power step: the next call starts there. The
+ * last product's top `want` Ritz pairs go to w and dirs. V starts from
+ * block (orthonormal rows left by the last call; fixed pseudo-random rows
+ * when cold); block gets the advanced V. */
 static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want, uint32_t b, float *block,
                        bool cold, int products, double *w, double *dirs, prt_cpca_work *work)
 {
     size_t bd = (size_t)b * dim;
     float *V = prt_cpca_work_take(work, sizeof(float) * bd), *Y = prt_cpca_work_take(work, sizeof(float) * bd);
     float *tmp = prt_cpca_work_take(work, sizeof(float) * (size_t)m * b);
-    double *Vd = prt_cpca_work_take(work, sizeof(double) * bd), *Yd = prt_cpca_work_take(work, sizeof(double) * bd);
+    float *Qf = prt_cpca_work_take(work, sizeof(float) * bd), *dirf = prt_cpca_work_take(work, sizeof(float) * bd);
+    float *Tf = prt_cpca_work_take(work, sizeof(float) * (size_t)b * b);
+    float *Ztf = prt_cpca_work_take(work, sizeof(float) * (size_t)b * b);
     double *Q = prt_cpca_work_take(work, sizeof(double) * bd);
     double *T = prt_cpca_work_take(work, sizeof(double) * (size_t)b * b);
     double *Z = prt_cpca_work_take(work, sizeof(double) * (size_t)b * b);
-    double *Zt = prt_cpca_work_take(work, sizeof(double) * (size_t)b * b);
     double *theta = prt_cpca_work_take(work, sizeof(double) * b);
-    bool ok = V && Y && tmp && Vd && Yd && Q && T && Z && Zt && theta;
+    bool ok = V && Y && tmp && Qf && dirf && Tf && Ztf && Q && T && Z && theta;
     if (ok && cold) {
         for (uint32_t j = 0; j < b; j++)
             random_row(Q + (size_t)j * dim, j, dim);
@@ -355,34 +375,37 @@ static bool step_pairs(const float *xc, uint32_t m, uint32_t dim, uint32_t want,
     for (int s = 0; ok && s < products; s++) {
         prt_cpca_gemm_nt_f(m, b, dim, xc, dim, V, dim, tmp, b);
         prt_cpca_gemm_tn_f(m, b, dim, tmp, b, 1, xc, dim, Y, dim);
-        for (size_t e = 0; e < bd; e++) {
-            Vd[e] = V[e];
-            Yd[e] = Y[e];
-        }
-        prt_cpca_gemm_nt_d(b, b, dim, Vd, dim, Yd, dim, T, b);
+        prt_cpca_gemm_nt_f(b, b, dim, V, dim, Y, dim, Tf, b);
+        for (size_t e = 0; e < (size_t)b * b; e++)
+            T[e] = Tf[e];
         if (!ritz_pairs(T, b, theta, Z)) {
             ok = false;
             break;
         }
         for (uint32_t j = 0; j < b; j++) /* Ritz coefficients as rows, largest first */
             for (uint32_t r = 0; r < b; r++)
-                Zt[(size_t)j * b + r] = Z[(size_t)r * b + (b - 1 - j)];
+                Ztf[(size_t)j * b + r] = (float)Z[(size_t)r * b + (b - 1 - j)];
         if (s + 1 == products) {
-            prt_cpca_gemm_tn_d(b, want, dim, Zt, 1, b, Vd, dim, dirs, dim);
+            prt_cpca_gemm_tn_f(b, want, dim, Ztf, 1, b, V, dim, dirf, dim);
+            for (size_t e = 0; e < (size_t)want * dim; e++)
+                dirs[e] = dirf[e];
             for (uint32_t j = 0; j < want; j++)
                 w[j] = theta[b - 1 - j];
         }
-        prt_cpca_gemm_tn_d(b, b, dim, Zt, 1, b, Yd, dim, Q, dim);
-        if (!cholesky_qr(Q, b, dim, T)) { /* rank lost: Gram-Schmidt, fresh directions for what is gone */
+        prt_cpca_gemm_tn_f(b, b, dim, Ztf, 1, b, Y, dim, Qf, dim);
+        if (!cholesky_qr_f(Qf, b, dim, V, Tf, T, Z, theta, Ztf)) {
+            /* rank (nearly) lost: Gram-Schmidt in double, fresh directions for what is gone */
+            for (size_t e = 0; e < bd; e++)
+                Q[e] = Qf[e];
             uint32_t q = orthonormalise_rows(Q, 0, b, dim);
             for (uint32_t j = q; j < b && q == j; j++) {
                 random_row(Q + (size_t)j * dim, j, dim);
                 q = orthonormalise_rows(Q, j, j + 1, dim);
             }
             ok = q == b;
+            for (size_t e = 0; ok && e < bd; e++)
+                V[e] = (float)Q[e];
         }
-        for (size_t e = 0; ok && e < bd; e++)
-            V[e] = (float)Q[e];
     }
     if (ok)
         memcpy(block, V, sizeof(float) * bd);
