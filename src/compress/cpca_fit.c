@@ -30,7 +30,10 @@
  *
  * Convergence: besides "no item moved", the iteration stops when the total
  * squared residual fell by less than CONVERGED (relative) in an iteration:
- * the later iterations move a few items for no visible gain. */
+ * the later iterations move a few items for little gain (their gains decay
+ * slowly: stopping at 0.3% instead of 0.1% cost the one-channel bunny, order
+ * 5, K 64, P 8, two of twelve iterations and 0.3% of its relative error,
+ * 0.0502 -> 0.0504; the teapot and default scene 0.05% and 0.1%). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -49,7 +52,7 @@
 #define SEED_SAMPLE 8192 /* items k-means++ draws its centres from, at most */
 #define ASSIGN_BLOCK 64 /* items per matrix product in the assignment */
 #define BOUNDS_MAX_ENTRIES ((size_t)1 << 26) /* items x clusters: beyond, no bounds (their memory) */
-#define CONVERGED 1e-3  /* relative decrease of the total residual that ends the iteration */
+#define CONVERGED 3e-3  /* relative decrease of the total residual that ends the iteration */
 
 typedef struct fit {
     const float *X;
@@ -353,7 +356,12 @@ static void update_fn(void *user, int thread, size_t item)
 {
     fit *f = user;
     uint32_t k = (uint32_t)item;
-    if (!f->changed[k] && !f->stepped[k]) /* the same members give the same basis: keep it */
+    /* The same members give the same mean and, converged, the same basis:
+     * keep it. A step of unchanged members would only advance the block by
+     * one more power step, for a little less residual than it costs (default
+     * scene, order 5: 0.2% more relative error, 10-15% less time); the final
+     * update converges it anyway. */
+    if (!f->changed[k] && (!f->stepped[k] || f->step))
         return;
     f->changed[k] = 0;
     float *b = cluster_block(f, k);
