@@ -28,6 +28,17 @@
  * subspace-iteration product from the cluster's block of the previous
  * iteration; the final bases, those written, are converged.
  *
+ * Sampled fit: where the items are at least SAMPLED_MIN_ITEMS times the
+ * seeding's sample (and it holds SAMPLED_PER_CLUSTER items per cluster), the
+ * iteration runs first on that sample alone (sampled_start), every item
+ * then goes to its best cluster of that fit, and at most
+ * SAMPLED_ITERATIONS iterations on every item follow before the final
+ * bases: the usual subsample-then-assign of CPCA implementations, with the
+ * few full iterations for what the sample missed. On the bunny (order 5, K
+ * 64, P 8, 35,947 items, a sample of 7190) the relative error went 0.0502
+ * -> 0.0504 one channel and 0.0567 -> 0.0571 RGB (one full iteration
+ * instead of three: 0.0509, 0.0574) for a quarter less time.
+ *
  * Convergence: besides "no item moved", the iteration stops when the total
  * squared residual fell by less than CONVERGED (relative) in an iteration:
  * the later iterations move a few items for little gain (their gains decay
@@ -52,6 +63,9 @@
 #define SEED_SAMPLE 8192 /* items k-means++ draws its centres from, at most */
 #define ASSIGN_BLOCK 64 /* items per matrix product in the assignment */
 #define BOUNDS_MAX_ENTRIES ((size_t)1 << 26) /* items x clusters: beyond, no bounds (their memory) */
+#define SAMPLED_MIN_ITEMS 4   /* a sampled fit only where the items are this many times the seeding's sample */
+#define SAMPLED_PER_CLUSTER 64 /* and the sample has at least this many items per cluster */
+#define SAMPLED_ITERATIONS 3   /* iterations on every item after a sampled fit, at most */
 #define CONVERGED 3e-3  /* relative decrease of the total residual that ends the iteration */
 
 typedef struct fit {
@@ -582,6 +596,41 @@ static bool reseed_empty(fit *f)
     return moved;
 }
 
+/* The sampled fit: the CPCA iteration on the seeding's sample alone (every
+ * sample_stride-th item, the same k-means++ centres in the same order),
+ * then every item to its best cluster of that fit, bounded from the
+ * seeding as a first assignment is (centre_bounds), so that what follows
+ * (the last iterations and the final bases on every item) starts near the
+ * end. */
+static bool sampled_start(fit *f, int threads, prt_error *err)
+{
+    uint32_t ns = f->sample_count, dim = f->dim;
+    float *Xs = malloc(sizeof(float) * (size_t)ns * dim);
+    if (!Xs)
+        return false;
+    for (uint32_t j = 0; j < ns; j++)
+        memcpy(Xs + (size_t)j * dim, f->X + (size_t)j * f->sample_stride * dim, sizeof(float) * dim);
+    prt_compress_params sp = *f->p;
+    sp.progress = NULL;
+    sp.half = false;
+    prt_cpca sub = {0};
+    bool ok = prt_cpca_fit_from(Xs, ns, dim, f->K, f->P, &sp, f->stage, NULL, &sub, NULL, err);
+    free(Xs);
+    if (!ok)
+        return false;
+    memcpy(f->out->basis, sub.basis, sizeof(float) * (size_t)f->K * (f->P + 1) * dim);
+    prt_cpca_free(&sub);
+    for (uint32_t k = 0; k < f->K; k++)
+        cluster_dots(f, k);
+    f->bounded = centre_bounds(f, threads);
+    gather(f);
+    prt_parallel_for(threads, f->chunk_count, assign_fn, f, NULL, NULL);
+    f->bounded = !reseed_empty(f);
+    memcpy(f->assign, f->next, sizeof(uint32_t) * f->n);
+    memset(f->changed, 1, f->K);
+    return true;
+}
+
 static void weights_fn(void *user, int thread, size_t item)
 {
     fit *f = user;
@@ -663,12 +712,19 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
               f.prev && f.shift && f.tilt && f.flags && f.pick && f.chunk_start && f.rows && (f.lower != NULL) == (f.upper != NULL);
     double last_total = INFINITY;
     int iters = p->iterations > 0 ? p->iterations : PRT_COMPRESS_DEFAULT_ITERATIONS, it = 0;
+    bool sampled = false;
     if (ok) {
         prt_parallel_for(threads, blocks(&f), norm_fn, &f, NULL, NULL);
         if (start)
             memcpy(f.assign, start, sizeof(uint32_t) * n);
         else
             seed(&f, threads);
+        sampled = !start && f.lower && (size_t)f.sample_count * SAMPLED_MIN_ITEMS <= n &&
+                  f.sample_count >= (size_t)SAMPLED_PER_CLUSTER * clusters;
+        if (sampled) {
+            f.failed = !sampled_start(&f, threads, err);
+            iters = iters < SAMPLED_ITERATIONS ? iters : SAMPLED_ITERATIONS;
+        }
         for (it = 0; it < iters && !f.failed; it++) {
             gather(&f);
             f.step = true;
@@ -678,7 +734,7 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
                 prt_parallel_for(threads, clusters, drift_fn, &f, NULL, NULL);
             } else {
                 prt_parallel_for(threads, clusters, update_fn, &f, NULL, NULL);
-                if (it == 0 && !start && f.lower) /* the clusters of the seeding */
+                if (it == 0 && !start && !sampled && f.lower) /* the clusters of the seeding */
                     f.bounded = centre_bounds(&f, threads);
             }
             size_t assign_blocks = f.chunk_count;

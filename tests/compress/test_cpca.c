@@ -9,7 +9,11 @@
  *     clusters) gives the same answer on 1 and 2 threads;
  *   - the iterative (block Krylov) cluster basis, cold and warm-started,
  *     agrees with the direct solve (Eigen, limit derived below), and a fit
- *     large enough to take it is bit-identical for 1 and 2 threads.
+ *     large enough to take it is bit-identical for 1 and 2 threads;
+ *   - a fit large enough to be sampled first (40,000 items, at least four
+ *     times the seeding's sample: cpca_fit.c) is exact on rank-P data with
+ *     the generating clusters, and bit-identical for 1 and 2 threads on
+ *     noisy data.
  * "Exact" here is float arithmetic: an item x stored as floats (relative
  * rounding u = 2^-24 = 6e-8 per value), its mean and basis stored as
  * floats too, the weights computed in double from float inputs. The
@@ -270,6 +274,36 @@ int main(void)
         free(bi);
         free(md);
         free(bd);
+    }
+    {
+        /* The sampled fit (the iteration on the seeding's sample of 8000,
+         * then every item assigned and a few full iterations). */
+        const uint32_t sn = 40000, sd = 16, sk = 8, sp = 2;
+        float *S = rank_p_data(sn, sd, sk, sp);
+        prt_cpca s1, s2;
+        p.threads = 2;
+        CHECK(prt_cpca_fit(S, sn, sd, sk, sp, &p, "test", &s1, NULL, &err), "sampled fit: %s", err.message);
+        prt_cpca_measure(&s1, S, 2);
+        uint32_t off = 0;
+        for (uint32_t i = 0; i < sn; i++)
+            off += s1.cluster[i] != s1.cluster[i % sk];
+        CHECK(s1.rel_error < 2e-6 && s1.worst_error < 2e-6 && off == 0,
+              "sampled fit of rank-%u clusters: relative error %g, worst %g (limit 2e-6), %u items off their cluster",
+              sp, s1.rel_error, s1.worst_error, off);
+        prt_cpca_free(&s1);
+        for (size_t e = 0; e < (size_t)sn * sd; e++)
+            S[e] += (float)(2.0 * rnd());
+        p.threads = 1;
+        bool sok = prt_cpca_fit(S, sn, sd, sk, 4, &p, "test", &s1, NULL, &err);
+        p.threads = 2;
+        sok = sok && prt_cpca_fit(S, sn, sd, sk, 4, &p, "test", &s2, NULL, &err);
+        CHECK(sok, "sampled fits: %s", err.message);
+        if (sok) {
+            CHECK(same_fit(&s1, &s2), "1 and 2 threads give different sampled fits");
+            prt_cpca_free(&s1);
+            prt_cpca_free(&s2);
+        }
+        free(S);
     }
     prt_cpca_free(&c);
     free(X);
