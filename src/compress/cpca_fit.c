@@ -37,7 +37,12 @@
  * few full iterations for what the sample missed. On the bunny (order 5, K
  * 64, P 8, 35,947 items, a sample of 7190) the relative error went 0.0502
  * -> 0.0504 one channel and 0.0567 -> 0.0571 RGB (one full iteration
- * instead of three: 0.0509, 0.0574) for a quarter less time.
+ * instead of three: 0.0509, 0.0574) for a quarter less time. Not for
+ * items of fewer than SAMPLED_MIN_DIM values, nor joint items: on the same
+ * bunny the order-3 glossy matrices (81 values) lost 1.5% of their
+ * relative error (0.0221 -> 0.0224), the order-5 diffuse vectors (25) 2.3%
+ * and the joint items' diffuse part 3% (0.00527 -> 0.00543): those need
+ * more full iterations than the cap, which would leave little gain.
  *
  * Convergence: besides "no item moved", the iteration stops when the total
  * squared residual fell by less than CONVERGED (relative) in an iteration:
@@ -66,6 +71,7 @@
 #define SAMPLED_MIN_ITEMS 4   /* a sampled fit only where the items are this many times the seeding's sample */
 #define SAMPLED_PER_CLUSTER 64 /* and the sample has at least this many items per cluster */
 #define SAMPLED_ITERATIONS 3   /* iterations on every item after a sampled fit, at most */
+#define SAMPLED_MIN_DIM 256    /* and items of at least this many values, not joint (file comment) */
 #define CONVERGED 3e-3  /* relative decrease of the total residual that ends the iteration */
 
 typedef struct fit {
@@ -719,7 +725,8 @@ bool prt_cpca_fit_from(const float *X, uint32_t n, uint32_t dim, uint32_t cluste
             memcpy(f.assign, start, sizeof(uint32_t) * n);
         else
             seed(&f, threads);
-        sampled = !start && f.lower && (size_t)f.sample_count * SAMPLED_MIN_ITEMS <= n &&
+        sampled = !start && f.lower && !p->joint && dim >= SAMPLED_MIN_DIM &&
+                  (size_t)f.sample_count * SAMPLED_MIN_ITEMS <= n &&
                   f.sample_count >= (size_t)SAMPLED_PER_CLUSTER * clusters;
         if (sampled) {
             f.failed = !sampled_start(&f, threads, err);

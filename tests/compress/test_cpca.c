@@ -10,8 +10,8 @@
  *   - the iterative (block Krylov) cluster basis, cold and warm-started,
  *     agrees with the direct solve (Eigen, limit derived below), and a fit
  *     large enough to take it is bit-identical for 1 and 2 threads;
- *   - a fit large enough to be sampled first (40,000 items, at least four
- *     times the seeding's sample: cpca_fit.c) is exact on rank-P data with
+ *   - a fit large enough to be sampled first (40,000 items of 256 values,
+ *     at least four times the seeding's sample: cpca_fit.c) is exact on rank-P data with
  *     the generating clusters, and bit-identical for 1 and 2 threads on
  *     noisy data.
  * "Exact" here is float arithmetic: an item x stored as floats (relative
@@ -278,8 +278,17 @@ int main(void)
     {
         /* The sampled fit (the iteration on the seeding's sample of 8000,
          * then every item assigned and a few full iterations). */
-        const uint32_t sn = 40000, sd = 16, sk = 8, sp = 2;
+        const uint32_t sn = 40000, sd = 256, sk = 8, sp = 2; /* (sampled from 256 values an item) */
         float *S = rank_p_data(sn, sd, sk, sp);
+        /* The spread about each mean a quarter (exact in float: the
+         * directions' 0.3 per value spans ~2.8 at 256 values, close enough to
+         * the means' 14 for k-means++ to put two centres in one cluster now
+         * and then, a local minimum no CPCA iteration leaves). */
+        for (uint32_t i = 0; i < sn; i++)
+            for (uint32_t e = 0; e < sd; e++) {
+                float *x = S + (size_t)i * sd + e, m = e == i % sk ? 10.0f : 0.0f;
+                *x = m + 0.25f * (*x - m);
+            }
         prt_cpca s1, s2;
         p.threads = 2;
         CHECK(prt_cpca_fit(S, sn, sd, sk, sp, &p, "test", &s1, NULL, &err), "sampled fit: %s", err.message);
