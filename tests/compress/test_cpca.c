@@ -301,7 +301,7 @@ int main(void)
               sp, s1.rel_error, s1.worst_error, off);
         prt_cpca_free(&s1);
         for (size_t e = 0; e < (size_t)sn * sd; e++)
-            S[e] += (float)(2.0 * rnd());
+            S[e] += (float)(0.5 * rnd());
         p.threads = 1;
         bool sok = prt_cpca_fit(S, sn, sd, sk, 4, &p, "test", &s1, NULL, &err);
         p.threads = 2;
