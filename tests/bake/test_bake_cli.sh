@@ -117,5 +117,31 @@ expect 0 "bake --adaptive" -- "$prt" bake "$box" -o "$tmp/boxad.prt" --samples 1
 one_line "refinement added 0 vertices to 24 in 0 rounds"
 "$prt" info --json "$tmp/boxad.prt" | grep -q '"fit": "vertex", "refined_vertices": 0, "refine_threshold": 0.01' ||
     { echo "FAIL: prt info --json lacks the refinement"; "$prt" info --json "$tmp/boxad.prt"; fail=1; }
+# --moved-samples and --smooth-refine are opt-in (README issue 17: each one
+# measured worse on the teapot's order-3 CI case): off by default, recorded
+# in prt info when given, a warning where they do not apply. The teapot's
+# moved buried points change its least-squares fit; the box has none.
+"$prt" info "$tmp/teapot.prt" | grep -q "moved buried samples in" &&
+    { echo "FAIL: moved samples are in the fit by default"; fail=1; }
+expect 0 "bake the teapot --moved-samples" -- "$prt" bake "$teapot" -o "$tmp/teapotm.prt" --samples 16 --moved-samples
+"$prt" info "$tmp/teapotm.prt" | grep -q "fit parameters: samples 1 level, smoothness 0, moved buried samples in" ||
+    { echo "FAIL: prt info lacks the moved samples"; "$prt" info "$tmp/teapotm.prt"; fail=1; }
+cmp -s "$tmp/teapot.prt" "$tmp/teapotm.prt" && { echo "FAIL: --moved-samples did not change the teapot's fit"; fail=1; }
+"$prt" info --json "$tmp/teapotm.prt" | grep -q '"moved_samples": true' ||
+    { echo "FAIL: prt info --json lacks the moved samples"; fail=1; }
+expect 0 "bake --moved-samples --fit vertex" -- "$prt" bake "$box" -o "$tmp/a.prt" --samples 16 --fit vertex --moved-samples
+grep -q "moved-samples applies to --fit least-squares only" "$tmp/err.txt" ||
+    { echo "FAIL: no --moved-samples warning"; cat "$tmp/err.txt"; fail=1; }
+"$prt" info "$tmp/boxad.prt" | grep -q "refinement at most 3 rounds, vertex budget 1.5x, flat midpoints" ||
+    { echo "FAIL: refinement is not flat by default"; "$prt" info "$tmp/boxad.prt"; fail=1; }
+expect 0 "bake --adaptive --smooth-refine" -- "$prt" bake "$box" -o "$tmp/boxsr.prt" --samples 16 --adaptive 0.01 \
+    --smooth-refine
+"$prt" info "$tmp/boxsr.prt" | grep -q "smooth (Phong) midpoints" ||
+    { echo "FAIL: prt info lacks the smooth refinement"; "$prt" info "$tmp/boxsr.prt"; fail=1; }
+expect 0 "bake --smooth-refine alone" -- "$prt" bake "$box" -o "$tmp/a.prt" --samples 16 --smooth-refine
+grep -q "smooth-refine applies to --adaptive only" "$tmp/err.txt" ||
+    { echo "FAIL: no --smooth-refine warning"; cat "$tmp/err.txt"; fail=1; }
+"$prt" info --json "$tmp/a.prt" | grep -q '"smooth_refine": false' ||
+    { echo "FAIL: --smooth-refine without --adaptive was recorded"; fail=1; }
 ls -a "$tmp" | grep -q '\.tmp' && { echo "FAIL: temporary file left behind"; fail=1; }
 exit $fail
