@@ -57,6 +57,11 @@ cases=(
 [ $only_failing = 1 ] || cases+=(
     "256 $teapot@2 3" "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5 3"
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 3"
+    # The order-3 CI configuration with --smooth-refine --moved-samples: all 55 checks pass
+    # here, studio S/I +0.75%/+0.72% (<= 0.80%/0.79%), grace <= 0.52%, 18.6k points traced
+    # against :levels=2's 69.8k (2026-12-18, x17d); at 96 x 96 it fails studio I (<= 1.08%),
+    # so the flags stay opt-in and the CI case flat (README issue 17).
+    "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:smooth-refine:moved-samples 3"
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2 5"
     # Level 2 only where the level-1 samples disagree (the CI case teapot_order5), and with a
     # second refinement round (1.46x vertices): both miss here, studio S/I +1.01%/+1.01% and
