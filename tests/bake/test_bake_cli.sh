@@ -129,7 +129,7 @@ expect 0 "bake the teapot --moved-samples" -- "$prt" bake "$teapot" -o "$tmp/tea
 cmp -s "$tmp/teapot.prt" "$tmp/teapotm.prt" && { echo "FAIL: --moved-samples did not change the teapot's fit"; fail=1; }
 "$prt" info --json "$tmp/teapotm.prt" | grep -q '"moved_samples": true' ||
     { echo "FAIL: prt info --json lacks the moved samples"; fail=1; }
-expect 0 "bake --moved-samples --fit vertex" -- "$prt" bake "$box" -o "$tmp/a.prt" --samples 16 --fit vertex --moved-samples
+expect 0 "bake --moved-samples --fit vertex" -- "$prt" bake "$box" -o "$tmp/boxvm.prt" --samples 16 --fit vertex --moved-samples
 grep -q "moved-samples applies to --fit least-squares only" "$tmp/err.txt" ||
     { echo "FAIL: no --moved-samples warning"; cat "$tmp/err.txt"; fail=1; }
 "$prt" info "$tmp/boxad.prt" | grep -q "refinement at most 3 rounds, vertex budget 1.5x, flat midpoints" ||
@@ -138,10 +138,10 @@ expect 0 "bake --adaptive --smooth-refine" -- "$prt" bake "$box" -o "$tmp/boxsr.
     --smooth-refine
 "$prt" info "$tmp/boxsr.prt" | grep -q "smooth (Phong) midpoints" ||
     { echo "FAIL: prt info lacks the smooth refinement"; "$prt" info "$tmp/boxsr.prt"; fail=1; }
-expect 0 "bake --smooth-refine alone" -- "$prt" bake "$box" -o "$tmp/a.prt" --samples 16 --smooth-refine
+expect 0 "bake --smooth-refine alone" -- "$prt" bake "$box" -o "$tmp/boxsr0.prt" --samples 16 --smooth-refine
 grep -q "smooth-refine applies to --adaptive only" "$tmp/err.txt" ||
     { echo "FAIL: no --smooth-refine warning"; cat "$tmp/err.txt"; fail=1; }
-"$prt" info --json "$tmp/a.prt" | grep -q '"smooth_refine": false' ||
+"$prt" info --json "$tmp/boxsr0.prt" | grep -q '"smooth_refine": false' ||
     { echo "FAIL: --smooth-refine without --adaptive was recorded"; fail=1; }
 ls -a "$tmp" | grep -q '\.tmp' && { echo "FAIL: temporary file left behind"; fail=1; }
 exit $fail
