@@ -87,7 +87,14 @@
 #   <= 0.53% (2026-12-17; before reuse +0.64% / +0.81%; teapot@2 had studio
 #   S/I +0.51% / +0.70%). At 256 x 256 it misses: studio S +0.96%
 #   (<= 1.01%); with :levels=2 it passes there (studio S +0.80%, <= 0.85%),
-#   scripts/truth-full.sh.
+#   scripts/truth-full.sh. With :smooth-refine:moved-samples (2026-12-18,
+#   x17d) studio S falls to +0.54% (<= 0.71%) but studio I rises past the
+#   limit, +0.96% (<= 1.08%; either flag alone +0.91% / +0.95%, <= 1.03% /
+#   1.06%, the same 2048-spp reference), so this case stays flat and the
+#   flags opt-in; at 256 x 256 the two pass every check (studio S/I <=
+#   0.80% / 0.79%, truth-full.sh). On the default scene they change
+#   nothing (no buried samples; every refined edge's Phong midpoint is its
+#   flat one: the same points traced, the same figures; README issue 17).
 # - bunny@1 order 3 (the CI case until 2026-12-17): studio S/I +0.65% /
 #   +0.65% (<= 0.78% / 0.79%), grace <= 0.42%; 79 checks.
 # - bunny order 3, least squares (35947 vertices, 1.0x): studio U/S/I
