@@ -30,10 +30,12 @@
 /* Compressed transfer, second relight stage (relight_combine.comp) set 0.
  * The first stage is relight.comp run over the clusters' K (P + 1) basis
  * items; the second sums, per item, its cluster's results with its weights. */
-#define PRT_COMBINE_BIND_WEIGHTS 0  /* one chunk of (cluster id, P weights): RGBA32UI texel buffer, SoA */
-#define PRT_COMBINE_BIND_BASIS 1    /* samplerBuffer RGBA32F: the first stage's output, all clusters */
+#define PRT_COMBINE_BIND_RECORDS 0  /* one chunk of (item, P weights) records sorted by cluster: RGBA32UI texel buffer, SoA */
+#define PRT_COMBINE_BIND_BASIS 1    /* uniform block, dynamic offset: the dispatch's cluster's first-stage results */
 #define PRT_COMBINE_BIND_OUT 2      /* the chunk's slice of the exit data, vec4[] */
-#define PRT_COMBINE_BINDINGS 3
+#define PRT_COMBINE_BIND_BASIS2 3   /* joint: the second array's cluster results (else BASIS again) */
+#define PRT_COMBINE_BIND_OUT2 4     /* joint: the chunk's slice of the second array's exit data (else OUT again) */
+#define PRT_COMBINE_BINDINGS 5
 
 /* Raster descriptor set 0 (shade.vert, shade.frag, background.frag,
  * glossy.frag). There are no vertex attributes: shade.vert pulls its
@@ -77,7 +79,9 @@
 /* relight_combine.comp: */
 #define PRT_SPEC_COMBINE_PCA 0      /* int: P, basis vectors per cluster */
 #define PRT_SPEC_COMBINE_STRIDE 1   /* int: vec4s per output item (1 diffuse, GLOSSY_VEC4 glossy) */
-#define PRT_SPEC_COMBINE_COUNT 2
+#define PRT_SPEC_COMBINE_STRIDE2 2  /* int: vec4s per item of the second output (joint), 0 for none */
+#define PRT_SPEC_COMBINE_HALF 3     /* int: weights packed as float16 pairs */
+#define PRT_SPEC_COMBINE_COUNT 4
 /* The raster pipelines (shade.vert, shade.frag, glossy.frag; background.*
  * take none): one VkSpecializationInfo for both stages. */
 #define PRT_SPEC_SHADE_TEXTURES 0   /* int: sampler2D array size, max(1, texture count) */
@@ -174,6 +178,12 @@ _Static_assert(sizeof(prt_gpu_shade_push) <= 128, "guaranteed push-constant size
 typedef struct prt_gpu_relight_push {
     uint32_t count; /* items in this chunk, also the SoA stride of its transfer data */
 } prt_gpu_relight_push;
+
+/* relight_combine.comp: one cluster's records [first, first + count) of a
+ * chunk of `stride` records (the SoA stride). */
+typedef struct prt_gpu_combine_push {
+    uint32_t stride, first, count;
+} prt_gpu_combine_push;
 
 #endif
 

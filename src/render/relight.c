@@ -153,12 +153,18 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
         }
         dc = gc = NULL;
     }
-    /* The back sides' rows follow the vertices' (one upload of both). */
-    const uint32_t rows = dc ? dc->clusters * (dc->pca + 1) : r->vertex_count + r->back_count;
-    const float *diffuse = dc ? dc->basis : t->diffuse;
-    float *merged = NULL;
-    bool ok = true;
-    if (r->back_count) {
+    /* The back sides' rows follow the vertices' (one upload of both). A
+     * compressed array's basis goes in with `slots` rows per cluster, so
+     * that the second stage binds each cluster's results at an aligned
+     * uniform offset (relight_cpca.c). */
+    const uint32_t dslots = dc ? prt_render_combine_slots(r, dc->pca, 1) : 0;
+    const uint32_t gslots = gc ? prt_render_combine_slots(r, gc->pca, (uint32_t)gv4) : 0;
+    const uint32_t rows = dc ? dc->clusters * dslots : r->vertex_count + r->back_count;
+    const float *diffuse = t->diffuse, *gbasis = NULL;
+    float *merged = NULL, *dpadded = NULL, *gpadded = NULL;
+    bool ok = (!dc || prt_render_combine_basis(dc, dslots, &diffuse, &dpadded, err)) &&
+              (!gc || prt_render_combine_basis(gc, gslots, &gbasis, &gpadded, err));
+    if (ok && r->back_count) {
         size_t front = (size_t)r->vertex_count * t->channels * nc, back = (size_t)r->back_count * t->channels * nc;
         if ((ok = (merged = malloc(sizeof(float) * (front + back))) != NULL)) {
             memcpy(merged, t->diffuse, sizeof(float) * front);
@@ -175,20 +181,23 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
                                   &(transfer_rows){diffuse, (uint32_t)t->channels, (uint32_t)nc, r->half},
                                   "transfer data", err);
     free(merged);
-    const uint32_t gitems = gc ? gc->clusters * (gc->pca + 1) : t->glossy_count + r->back_glossy_offset;
+    free(dpadded);
+    const uint32_t gitems = gc ? gc->clusters * gslots : t->glossy_count + r->back_glossy_offset;
     if (!ok || !prt_render_plan_chunks(gitems, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
                                        &r->glossy_chunk_count, "glossy", err)) {
         free(expanded);
+        free(gpadded);
         return false;
     }
     /* Back sides' matrices: slot g + G holds the back side of front slot g's
      * vertex, or a copy of the front's where it has none. */
-    const float *gsrc = gc ? gc->basis : front_glossy;
+    const float *gsrc = gc ? gbasis : front_glossy;
     float *gmerged = NULL;
     if (r->back_glossy_offset) {
         const size_t per = (size_t)t->channels * nc * nc, G = t->glossy_count;
         if (!(gmerged = malloc(sizeof(float) * 2 * G * per))) {
             free(expanded);
+            free(gpadded);
             return prt_fail(err, "out of memory");
         }
         memcpy(gmerged, front_glossy, sizeof(float) * G * per);
@@ -206,12 +215,8 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
                                   "transfer data", err);
     free(gmerged);
     free(expanded);
-    if (!ok)
-        return false;
-    if ((dc && !prt_render_combine_upload(r, &rl->diffuse_combine, dc, 1, max_binding, align, "compressed diffuse",
-                                          err)) ||
-        (gc && !prt_render_combine_upload(r, &rl->glossy_combine, gc, (uint32_t)gv4, max_binding, align,
-                                          "compressed glossy", err)))
+    free(gpadded);
+    if (!ok || !prt_render_combine_upload(r, t, dc, gc, dslots, gslots, max_binding, align, err))
         return false;
 
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
@@ -245,14 +250,15 @@ bool prt_render_compute_pipeline(prt_renderer *r, const uint32_t *spv, size_t sp
 }
 
 bool prt_render_compute_layout(prt_renderer *r, const VkDescriptorSetLayoutBinding *bindings, uint32_t count,
-                               VkDescriptorSetLayout *set_layout, VkPipelineLayout *layout, prt_error *err)
+                               uint32_t push_bytes, VkDescriptorSetLayout *set_layout, VkPipelineLayout *layout,
+                               prt_error *err)
 {
     VkDevice dev = r->gpu->device;
     VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
                                            .bindingCount = count, .pBindings = bindings};
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, set_layout)))
         return false;
-    VkPushConstantRange pc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(prt_gpu_relight_push)};
+    VkPushConstantRange pc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
     VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
                                        .setLayoutCount = 1, .pSetLayouts = set_layout,
                                        .pushConstantRangeCount = 1, .pPushConstantRanges = &pc};
@@ -276,7 +282,8 @@ bool prt_render_relight_pipelines(prt_renderer *r, prt_error *err)
         {PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
-    return prt_render_compute_layout(r, rb, PRT_RELIGHT_BINDINGS, &rl->set_layout, &rl->layout, err) &&
+    return prt_render_compute_layout(r, rb, PRT_RELIGHT_BINDINGS, sizeof(prt_gpu_relight_push), &rl->set_layout,
+                                     &rl->layout, err) &&
            create_compute(r, 0, &rl->diffuse, err) && (!r->glossy_count || create_compute(r, 1, &rl->glossy, err)) &&
            prt_render_combine_pipelines(r, err);
 }

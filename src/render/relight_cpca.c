@@ -6,70 +6,253 @@
  * cluster's results with its P weights into the same per-vertex (or per
  * glossy slot) output the raster pass reads, so nothing downstream changes.
  * Per frame: K (P + 1) N^2 N^2 + V P N^2 multiply-adds instead of V N^4,
- * and 4 + 4 P bytes read per item instead of N^4 values. */
+ * and 4 + 2 P or 4 + 4 P bytes read per item instead of N^4 values.
+ *
+ * Stage 2 runs one dispatch per (chunk, cluster), the cluster's results
+ * bound as a uniform block at its offset: on lavapipe a uniform block read
+ * at a constant offset is one load for all lanes, where a per-lane index
+ * is a gather per lane (the records are sorted by cluster for this). A
+ * joint transfer (both arrays one fit) whose vertex v has glossy slot v
+ * sums both arrays in one dispatch from one fetch of the weights. */
 #include "render/renderer_internal.h"
 
+#include <stdlib.h>
 #include <string.h>
+
+#include "prtfile/half.h"
 
 #include "relight_combine.comp.h"
 
-/* Texels of one (cluster id, P weights) record. */
-static uint32_t record_texels(uint32_t pca)
+static uint32_t uniform_align(const prt_renderer *r)
 {
-    return (pca + 4) / 4;
+    uint64_t a = r->gpu->props.limits.minUniformBufferOffsetAlignment;
+    if (r->params.uniform_align > a)
+        a = r->params.uniform_align;
+    return a ? (uint32_t)a : 1;
 }
 
-/* One chunk's records, SoA by texel: word j of item i at
- * ((j / 4) count + i) 4 + j % 4; word 0 the cluster id, words 1 .. P the
- * weights' float32 bits, zero past them. */
+uint32_t prt_render_combine_slots(const prt_renderer *r, uint32_t pca, uint32_t stride)
+{
+    uint32_t slots = pca + 1, align = uniform_align(r);
+    while ((16ull * stride * slots) % align)
+        slots++;
+    return slots;
+}
+
+bool prt_render_combine_basis(const prt_cpca *c, uint32_t slots, const float **basis, float **owned, prt_error *err)
+{
+    *owned = NULL;
+    *basis = c->basis;
+    if (slots == c->pca + 1)
+        return true;
+    size_t per = (size_t)(c->pca + 1) * c->dim;
+    float *b = calloc((size_t)c->clusters * slots * c->dim, sizeof *b);
+    if (!b)
+        return prt_fail(err, "out of memory padding the compressed basis");
+    for (uint32_t k = 0; k < c->clusters; k++)
+        memcpy(b + (size_t)k * slots * c->dim, c->basis + k * per, sizeof(float) * per);
+    *owned = b;
+    *basis = b;
+    return true;
+}
+
+/* 32-bit words of one record: the item's index in its chunk, then the
+ * weights (float32, or float16 pairs). */
+static uint32_t record_words(uint32_t pca, bool half)
+{
+    return 1 + (half ? (pca + 1) / 2 : pca);
+}
+
+static uint32_t record_texels(uint32_t pca, bool half)
+{
+    return (record_words(pca, half) + 3) / 4;
+}
+
+/* Every weight an exact float16 (joint files store them so): then the
+ * records hold them as halves, the same values in half the words. */
+static bool weights_are_half(const prt_cpca *c)
+{
+    size_t n = (size_t)c->items * c->pca;
+    for (size_t i = 0; i < n; i++)
+        if (prt_half_to_float(prt_float_to_half(c->weights[i])) != c->weights[i])
+            return false;
+    return true;
+}
+
+typedef struct record_source {
+    const prt_cpca *c;
+    const prt_render_combine *cb;
+} record_source;
+
+/* One chunk's records, sorted by cluster (items in order within one), SoA
+ * by texel: word j of record r at ((j / 4) count + r) 4 + j % 4; and the
+ * chunk's cluster_first row. */
 static void fill_records(const void *user, const prt_render_chunk *ch, uint32_t *tmp)
 {
-    const prt_cpca *c = user;
+    const record_source *s = user;
+    const prt_cpca *c = s->c;
+    const prt_render_combine *cb = s->cb;
+    uint32_t K = c->clusters, *first = cb->cluster_first + (size_t)(ch - cb->chunks) * (K + 1);
+    memset(first, 0, sizeof *first * (K + 1));
+    for (uint32_t i = 0; i < ch->count; i++)
+        first[c->cluster[ch->first + i] + 1]++;
+    for (uint32_t k = 0; k < K; k++)
+        first[k + 1] += first[k];
+    uint32_t *next = malloc(sizeof *next * (K ? K : 1));
+    if (!next) { /* prt_render_combine_upload finds first[K] short of the count */
+        memset(first, 0, sizeof *first * (K + 1));
+        return;
+    }
+    memcpy(next, first, sizeof *next * K);
+    const uint32_t nw = record_words(c->pca, cb->half);
     for (uint32_t i = 0; i < ch->count; i++) {
-        uint32_t item = ch->first + i;
-        for (uint32_t j = 0; j <= c->pca; j++) {
-            uint32_t word;
+        uint32_t item = ch->first + i, rec = next[c->cluster[item]]++;
+        const float *w = c->weights + (size_t)item * c->pca;
+        for (uint32_t j = 0; j < nw; j++) {
+            uint32_t word = 0;
             if (j == 0)
-                word = c->cluster[item];
+                word = i;
+            else if (cb->half)
+                for (uint32_t h = 0; h < 2 && 2 * (j - 1) + h < c->pca; h++)
+                    word |= (uint32_t)prt_float_to_half(w[2 * (j - 1) + h]) << (16 * h);
             else
-                memcpy(&word, &c->weights[(size_t)item * c->pca + j - 1], 4);
-            tmp[((size_t)(j / 4) * ch->count + i) * 4 + j % 4] = word;
+                memcpy(&word, &w[j - 1], 4);
+            tmp[((size_t)(j / 4) * ch->count + rec) * 4 + j % 4] = word;
         }
     }
+    free(next);
 }
 
-bool prt_render_combine_upload(prt_renderer *r, prt_render_combine *cb, const prt_cpca *c, uint32_t stride,
-                               uint64_t max_binding, uint64_t align, const char *what, prt_error *err)
+/* The first stage's output buffer: read by the second stage as uniform blocks. */
+static bool basis_buffer(prt_renderer *r, prt_render_combine *cb, const char *what, prt_error *err)
+{
+    VkDeviceSize size = 16ull * cb->stride * cb->clusters * cb->slots;
+    uint64_t block = 16ull * cb->stride * (cb->pca + 1);
+    if (block > r->gpu->props.limits.maxUniformBufferRange)
+        return prt_fail_code(err, PRT_ERROR_LIMIT,
+                             "%s: a cluster's %u basis results (%llu bytes) exceed the device's uniform-buffer range "
+                             "of %u bytes",
+                             what, cb->pca + 1, (unsigned long long)block, r->gpu->props.limits.maxUniformBufferRange);
+    if (size > r->gpu->max_allocation)
+        return prt_fail(err, "%s: %llu bytes exceed the device's largest allocation (%llu bytes)", what,
+                        (unsigned long long)size, (unsigned long long)r->gpu->max_allocation);
+    return prt_gpu_buffer_create(r->gpu, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                 PRT_GPU_DEVICE, &cb->basis_out, err);
+}
+
+static void init_combine(prt_render_combine *cb, const prt_cpca *c, uint32_t stride, uint32_t slots)
 {
     cb->clusters = c->clusters;
     cb->pca = c->pca;
     cb->stride = stride;
-    uint64_t basis_bytes = 16ull * stride * c->clusters * (c->pca + 1);
-    /* Stage 2 reads every cluster's results through one texel view. */
-    uint64_t texels = basis_bytes / 16, max_texels = r->gpu->props.limits.maxTexelBufferElements;
-    if (texels > max_texels)
-        return prt_fail_code(err, PRT_ERROR_LIMIT,
-                             "%s: %u clusters x %u basis results (%llu texels) exceed the device's %llu texel-buffer "
-                             "elements",
-                             what, c->clusters, c->pca + 1, (unsigned long long)texels,
-                             (unsigned long long)max_texels);
-    uint64_t record = 16ull * record_texels(c->pca);
-    if (!prt_render_plan_chunks(c->items, record, 16ull * stride, max_binding, align, &cb->chunks, &cb->chunk_count,
-                                what, err) ||
-        !prt_render_upload_chunks(r->gpu, cb->chunks, cb->chunk_count, fill_records, c, "compressed transfer", err) ||
-        !prt_render_device_buffer(r, basis_bytes, &cb->basis_out, "compressed relight's first stage", err))
+    cb->slots = slots;
+}
+
+/* Records of c (one per item) in chunks whose output, out_bytes per item,
+ * stays within a binding; a fused joint's chunks must also start at an
+ * aligned offset of the diffuse output (false in *misaligned, nothing
+ * uploaded, when they do not). */
+static bool upload_records(prt_renderer *r, prt_render_combine *cb, const prt_cpca *c, uint64_t out_bytes,
+                           uint64_t max_binding, uint64_t align, bool *misaligned, const char *what, prt_error *err)
+{
+    uint64_t record = 16ull * record_texels(c->pca, cb->half);
+    if (!prt_render_plan_chunks(c->items, record, out_bytes, max_binding, align, &cb->chunks, &cb->chunk_count, what,
+                                err))
         return false;
+    if (misaligned) {
+        *misaligned = false;
+        for (uint32_t q = 0; q < cb->chunk_count; q++)
+            if ((16ull * cb->chunks[q].first) % align || 16ull * cb->chunks[q].count > max_binding)
+                *misaligned = true;
+        if (*misaligned) {
+            free(cb->chunks);
+            cb->chunks = NULL;
+            cb->chunk_count = 0;
+            return true;
+        }
+    }
+    if (!(cb->cluster_first = calloc((size_t)cb->chunk_count * (c->clusters + 1), sizeof *cb->cluster_first)))
+        return prt_fail(err, "out of memory");
+    if (!prt_render_upload_chunks(r->gpu, cb->chunks, cb->chunk_count, fill_records, &(record_source){c, cb},
+                                  "compressed transfer", err))
+        return false;
+    for (uint32_t q = 0; q < cb->chunk_count; q++)
+        if (cb->cluster_first[(size_t)q * (c->clusters + 1) + c->clusters] != cb->chunks[q].count)
+            return prt_fail(err, "out of memory sorting %s records", what);
     r->transfer_bytes += record * c->items;
-    r->combine_chunk_count += cb->chunk_count;
+    for (uint32_t q = 0; q < cb->chunk_count; q++)
+        for (uint32_t k = 0; k < c->clusters; k++)
+            r->combine_chunk_count += cb->cluster_first[(size_t)q * (c->clusters + 1) + k + 1] >
+                                      cb->cluster_first[(size_t)q * (c->clusters + 1) + k];
+    return true;
+}
+
+/* Both arrays one fit with the same items: vertex v's glossy slot is v, and
+ * its cluster and weights are the same in both. */
+static bool joint_same_items(const prt_transfer *t, const prt_cpca *dc, const prt_cpca *gc)
+{
+    if (!t->cpca_joint || !dc || !gc || dc->items != gc->items || dc->pca != gc->pca || dc->clusters != gc->clusters ||
+        t->glossy_count != t->vertex_count)
+        return false;
+    for (uint32_t v = 0; v < t->vertex_count; v++)
+        if (t->glossy_slot[v] != (int32_t)v)
+            return false;
+    return !memcmp(dc->cluster, gc->cluster, sizeof *dc->cluster * dc->items) &&
+           !memcmp(dc->weights, gc->weights, sizeof *dc->weights * dc->items * dc->pca);
+}
+
+bool prt_render_combine_upload(prt_renderer *r, const prt_transfer *t, const prt_cpca *dc, const prt_cpca *gc,
+                               uint32_t dslots, uint32_t gslots, uint64_t max_binding, uint64_t align,
+                               prt_error *err)
+{
+    prt_render_relight *rl = &r->state->relight;
+    prt_render_combine *d = &rl->diffuse_combine, *g = &rl->glossy_combine;
+    uint32_t gv4 = (uint32_t)PRT_GPU_GLOSSY_VEC4(r->order);
+    if (dc)
+        init_combine(d, dc, 1, dslots);
+    if (gc)
+        init_combine(g, gc, gv4, gslots);
+    if ((dc && !basis_buffer(r, d, "compressed diffuse", err)) || (gc && !basis_buffer(r, g, "compressed glossy", err)))
+        return false;
+    if (joint_same_items(t, dc, gc)) {
+        bool misaligned;
+        d->half = weights_are_half(dc);
+        d->stride2 = gv4;
+        if (!upload_records(r, d, dc, 16ull * gv4, max_binding, align, &misaligned, "compressed joint", err))
+            return false;
+        if (!misaligned) {
+            g->fused = true;
+            return true;
+        }
+        d->stride2 = 0;
+    }
+    if (dc) {
+        d->half = weights_are_half(dc);
+        if (!upload_records(r, d, dc, 16, max_binding, align, NULL, "compressed diffuse", err))
+            return false;
+    }
+    if (gc) {
+        g->half = weights_are_half(gc);
+        if (!upload_records(r, g, gc, 16ull * gv4, max_binding, align, NULL, "compressed glossy", err))
+            return false;
+    }
     return true;
 }
 
 static bool create_pipeline(prt_renderer *r, prt_render_combine *cb, prt_error *err)
 {
     int32_t values[PRT_SPEC_COMBINE_COUNT] = {[PRT_SPEC_COMBINE_PCA] = (int32_t)cb->pca,
-                                              [PRT_SPEC_COMBINE_STRIDE] = (int32_t)cb->stride};
+                                              [PRT_SPEC_COMBINE_STRIDE] = (int32_t)cb->stride,
+                                              [PRT_SPEC_COMBINE_STRIDE2] = (int32_t)cb->stride2,
+                                              [PRT_SPEC_COMBINE_HALF] = cb->half};
     return prt_render_compute_pipeline(r, prt_spv_relight_combine_comp, sizeof prt_spv_relight_combine_comp, values,
                                        PRT_SPEC_COMBINE_COUNT, r->state->relight.combine_layout, &cb->pipeline, err);
+}
+
+/* A second stage of its own (not fused into the other array's). */
+static bool runs(const prt_render_combine *cb)
+{
+    return cb->clusters && !cb->fused;
 }
 
 bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err)
@@ -77,29 +260,37 @@ bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err)
     prt_render_relight *rl = &r->state->relight;
     if (!rl->diffuse_combine.clusters && !rl->glossy_combine.clusters)
         return true;
+    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
     const VkDescriptorSetLayoutBinding b[PRT_COMBINE_BINDINGS] = {
-        {PRT_COMBINE_BIND_WEIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
-        {PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
-        {PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
-    return prt_render_compute_layout(r, b, PRT_COMBINE_BINDINGS, &rl->combine_set_layout, &rl->combine_layout, err) &&
-           (!rl->diffuse_combine.clusters || create_pipeline(r, &rl->diffuse_combine, err)) &&
-           (!rl->glossy_combine.clusters || create_pipeline(r, &rl->glossy_combine, err));
+        {PRT_COMBINE_BIND_RECORDS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, NULL},
+        {PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1, cs, NULL},
+        {PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, NULL},
+        {PRT_COMBINE_BIND_BASIS2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1, cs, NULL},
+        {PRT_COMBINE_BIND_OUT2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, NULL}};
+    return prt_render_compute_layout(r, b, PRT_COMBINE_BINDINGS, sizeof(prt_gpu_combine_push), &rl->combine_set_layout,
+                                     &rl->combine_layout, err) &&
+           (!runs(&rl->diffuse_combine) || create_pipeline(r, &rl->diffuse_combine, err)) &&
+           (!runs(&rl->glossy_combine) || create_pipeline(r, &rl->glossy_combine, err));
 }
 
-static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer *out, prt_error *err)
+/* cb's records against its first-stage results (one cluster's block bound
+ * at a dynamic offset) and out; with stride2, also against cb2's results
+ * and out2 (else those bindings repeat the first pair, unread). */
+static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer *out, const prt_render_combine *cb2,
+                         prt_gpu_buffer *out2, prt_error *err)
 {
     VkDevice dev = r->gpu->device;
     prt_render_relight *rl = &r->state->relight;
     VkDescriptorSetAllocateInfo ai = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
                                       .descriptorPool = r->state->pool, .descriptorSetCount = 1,
                                       .pSetLayouts = &rl->combine_set_layout};
-    if (!cb->clusters)
+    if (!runs(cb))
         return true;
-    VkBufferViewCreateInfo bvci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
-                                   .buffer = cb->basis_out.buffer, .format = VK_FORMAT_R32G32B32A32_SFLOAT,
-                                   .range = VK_WHOLE_SIZE};
-    if (!VK_CHECK(vkCreateBufferView(dev, &bvci, NULL, &cb->basis_view)))
-        return false;
+    if (!cb->stride2) {
+        cb2 = cb;
+        out2 = out;
+    }
+    uint32_t stride2 = cb->stride2 ? cb->stride2 : cb->stride;
     for (uint32_t q = 0; q < cb->chunk_count; q++) {
         prt_render_chunk *c = &cb->chunks[q];
         VkBufferViewCreateInfo vci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
@@ -108,18 +299,22 @@ static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer
         if (!VK_CHECK(vkCreateBufferView(dev, &vci, NULL, &c->view)) ||
             !VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &c->set)))
             return false;
-        VkWriteDescriptorSet w[3];
-        VkDescriptorBufferInfo bi;
-        prt_render_write_buffer(&w[0], &bi, c->set, PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                out->buffer, c->out_offset, c->out_bytes);
-        w[1] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
-                                      .dstBinding = PRT_COMBINE_BIND_WEIGHTS, .descriptorCount = 1,
+        VkWriteDescriptorSet w[5];
+        VkDescriptorBufferInfo bi[4];
+        prt_render_write_buffer(&w[0], &bi[0], c->set, PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                out->buffer, 16ull * cb->stride * c->first, 16ull * cb->stride * c->count);
+        prt_render_write_buffer(&w[1], &bi[1], c->set, PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC,
+                                cb->basis_out.buffer, 0, 16ull * cb->stride * (cb->pca + 1));
+        prt_render_write_buffer(&w[2], &bi[2], c->set, PRT_COMBINE_BIND_OUT2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                out2->buffer, 16ull * stride2 * c->first, 16ull * stride2 * c->count);
+        prt_render_write_buffer(&w[3], &bi[3], c->set, PRT_COMBINE_BIND_BASIS2,
+                                VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, cb2->basis_out.buffer, 0,
+                                16ull * stride2 * (cb2->pca + 1));
+        w[4] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
+                                      .dstBinding = PRT_COMBINE_BIND_RECORDS, .descriptorCount = 1,
                                       .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                                       .pTexelBufferView = &c->view};
-        w[2] = w[1];
-        w[2].dstBinding = PRT_COMBINE_BIND_BASIS;
-        w[2].pTexelBufferView = &cb->basis_view;
-        vkUpdateDescriptorSets(dev, 3, w, 0, NULL);
+        vkUpdateDescriptorSets(dev, 5, w, 0, NULL);
     }
     return true;
 }
@@ -127,19 +322,30 @@ static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer
 bool prt_render_combine_sets(prt_renderer *r, prt_error *err)
 {
     prt_render_relight *rl = &r->state->relight;
-    return combine_sets(r, &rl->diffuse_combine, &rl->diffuse_out, err) &&
-           combine_sets(r, &rl->glossy_combine, &rl->glossy_out, err);
+    return combine_sets(r, &rl->diffuse_combine, &rl->diffuse_out, &rl->glossy_combine, &rl->glossy_out, err) &&
+           combine_sets(r, &rl->glossy_combine, &rl->glossy_out, NULL, NULL, err);
 }
 
-static void dispatch(prt_renderer *r, VkCommandBuffer cmd, const prt_render_combine *cb)
+static void dispatch(prt_renderer *r, VkCommandBuffer cmd, const prt_render_combine *cb,
+                     const prt_render_combine *cb2)
 {
     VkPipelineLayout layout = r->state->relight.combine_layout;
+    if (!cb->stride2)
+        cb2 = cb;
+    uint32_t stride2 = cb->stride2 ? cb->stride2 : cb->stride, K = cb->clusters;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cb->pipeline);
     for (uint32_t q = 0; q < cb->chunk_count; q++) {
-        prt_gpu_relight_push pc = {cb->chunks[q].count};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &cb->chunks[q].set, 0, NULL);
-        vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-        vkCmdDispatch(cmd, (cb->chunks[q].count + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
+        const uint32_t *first = cb->cluster_first + (size_t)q * (K + 1);
+        for (uint32_t k = 0; k < K; k++) {
+            prt_gpu_combine_push pc = {cb->chunks[q].count, first[k], first[k + 1] - first[k]};
+            if (!pc.count)
+                continue;
+            uint32_t offsets[2] = {(uint32_t)(16ull * cb->stride * cb->slots * k),
+                                   (uint32_t)(16ull * stride2 * cb2->slots * k)};
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &cb->chunks[q].set, 2, offsets);
+            vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
+            vkCmdDispatch(cmd, (pc.count + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
+        }
     }
 }
 
@@ -150,18 +356,17 @@ void prt_render_combine_dispatch(prt_renderer *r, VkCommandBuffer cmd)
         return;
     /* The first stage's results, written by relight.comp, read here. */
     prt_render_memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
-    if (rl->diffuse_combine.clusters)
-        dispatch(r, cmd, &rl->diffuse_combine);
-    if (rl->glossy_combine.clusters)
-        dispatch(r, cmd, &rl->glossy_combine);
+                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_UNIFORM_READ_BIT);
+    if (runs(&rl->diffuse_combine))
+        dispatch(r, cmd, &rl->diffuse_combine, &rl->glossy_combine);
+    if (runs(&rl->glossy_combine))
+        dispatch(r, cmd, &rl->glossy_combine, NULL);
 }
 
 static void destroy(prt_renderer *r, prt_render_combine *cb)
 {
     prt_render_destroy_chunks(r->gpu, cb->chunks, cb->chunk_count);
-    if (cb->basis_view)
-        vkDestroyBufferView(r->gpu->device, cb->basis_view, NULL);
+    free(cb->cluster_first);
     prt_gpu_buffer_destroy(r->gpu, &cb->basis_out);
     if (cb->pipeline)
         vkDestroyPipeline(r->gpu->device, cb->pipeline, NULL);

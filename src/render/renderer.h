@@ -46,6 +46,7 @@ typedef struct prt_render_params {
     VkFormat color_format;          /* 0: VK_FORMAT_R32G32B32A32_SFLOAT */
     VkImageLayout final_layout;     /* 0: TRANSFER_SRC_OPTIMAL (read-back) */
     uint64_t max_binding_bytes;     /* 0: the device's maxStorageBufferRange; tests lower it */
+    uint32_t uniform_align;         /* 0: the device's minUniformBufferOffsetAlignment; tests raise it (a power of two) */
     bool timestamps;                /* GPU timestamps around compute and raster */
 } prt_render_params;
 
@@ -93,8 +94,8 @@ typedef struct prt_renderer {
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
     bool half;                      /* transfer kept as float16 (the file stores it so) */
     uint32_t diffuse_chunk_count, glossy_chunk_count; /* relight dispatches per frame */
-    /* Compressed transfer's second-stage dispatches (relight_combine.comp);
-     * 0 for uncompressed files. */
+    /* Compressed transfer's second-stage dispatches (relight_combine.comp:
+     * one per chunk and cluster); 0 for uncompressed files. */
     uint32_t combine_chunk_count;
     bool visibility;                /* glossy materials: visibility attachment + glossy subpass */
     prt_render_state *state;

@@ -23,7 +23,8 @@ static const char usage[] =
     "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K[,K...]]\n"
     "                          [--pca P[,P...]]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
-    "                          [--glossy] [--diffuse [--diffuse-error E] | --joint] [--device N|NAME]\n"
+    "                          [--glossy] [--diffuse [--diffuse-error E] | --joint] [--save OUT.prt]\n"
+    "                          [--device N|NAME]\n"
     "\n"
     "For each model and order: bakes (shadowed by default; S = 256 samples, prt bake's\n"
     "default, with the vertex fit: a quarter of the default least-squares bake's\n"
@@ -41,7 +42,8 @@ static const char usage[] =
     "--diffuse compresses the diffuse vectors too (same K and P; with --diffuse-error E\n"
     "the smallest P at K meeting relative error E instead); --joint fits each vertex's\n"
     "diffuse vector and glossy matrix as one item (prt compress --joint; P 16 unless\n"
-    "--pca).\n";
+    "--pca); --save writes the last row's compressed file (scene and transfer) to OUT.prt\n"
+    "(for `prt bench render OUT.prt`).\n";
 
 static bool render_image(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env, int order,
                          prt_image *img, prt_error *err)
@@ -104,6 +106,7 @@ typedef struct bench_opts {
     bool glossy, diffuse;
     double diffuse_error;
     bool joint;
+    const char *save; /* --save: the last row's compressed file */
     prt_image env[2];
     const char *env_name[2];
 } bench_opts;
@@ -190,6 +193,8 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
                        4.0 * t->channels * t->order * t->order);
             fflush(stdout);
         }
+    if (ok && o->save)
+        ok = prt_file_write(o->save, &f, NULL, err);
     for (int e = 0; e < 2; e++) {
         prt_image_free(&dense[e]);
         prt_image_free(&packed[e]);
@@ -224,6 +229,7 @@ int prt_bench_compress(int argc, char **argv)
         } else if (prt_cli_double(&cli, "--diffuse-error", 1e-9, 1, &o.diffuse_error)) {
         } else if (prt_cli_flag(&cli, "--joint")) {
             o.joint = true;
+        } else if (prt_cli_string(&cli, "--save", &o.save)) {
         } else
             prt_cli_unknown(&cli);
     }
