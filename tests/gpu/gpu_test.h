@@ -69,6 +69,7 @@ typedef enum prt_test_glossy {
     PRT_TEST_GLOSSY_RANDOM,     /* random matrices on every other vertex's slot (relight check only) */
     PRT_TEST_GLOSSY_HEMISPHERE, /* the unshadowed M's action on a constant environment: column 0 only */
     PRT_TEST_GLOSSY_IDENTITY,   /* M = I (L_in = L everywhere): rotation covariant */
+    PRT_TEST_GLOSSY_RANDOM_ALL, /* random matrices on every vertex, slot v for vertex v (relight check only) */
 } prt_test_glossy;
 
 typedef struct prt_test_sphere_params {
@@ -225,7 +226,7 @@ static inline void prt_test_sphere(prt_file *f, const prt_test_sphere_params *p)
                 for (int j = 0; j < nc; j++)
                     for (int k = 0; k < nc; k++) {
                         float val = 0;
-                        if (p->glossy == PRT_TEST_GLOSSY_RANDOM)
+                        if (p->glossy == PRT_TEST_GLOSSY_RANDOM || p->glossy == PRT_TEST_GLOSSY_RANDOM_ALL)
                             val = prt_test_randf(&state);
                         else if (p->glossy == PRT_TEST_GLOSSY_IDENTITY)
                             val = j == k;

@@ -3,7 +3,11 @@
  * evaluation of the same reconstruction: diffuse sum_k x~_ck L_ck and glossy
  * c_j = sum_k M~_cjk L_ck, x~ = mean + sum_p w_p b_p summed in double.
  * Orders 3 and 5, one and three channels, float16, bindings small enough
- * that both stages split into many chunks.
+ * that both stages split into many chunks, a uniform-offset alignment that
+ * pads each cluster's first-stage results, and joint fits (one cluster id
+ * and weights per vertex for both arrays, float16 weights): with every
+ * vertex glossy, slot v for vertex v, both arrays in one dispatch per
+ * cluster; with every other vertex glossy, one per array.
  *
  * Metric: |gpu - cpu| <= 1e-5 * S per output, S the sum of the magnitudes
  * the two float stages add up: sum_k |b_0k L_k| + sum_p |w_p| sum_k |b_pk L_k|
@@ -34,12 +38,24 @@ static void reconstructed_dot(const prt_cpca *c, uint32_t i, size_t row, int nc,
     }
 }
 
-static void check_config(prt_gpu *gpu, int order, int channels, uint64_t limit, bool half)
+typedef struct relight_config {
+    int order, channels;
+    uint64_t limit;        /* max_binding_bytes, 0 for the device's */
+    bool half;             /* float16 file */
+    uint32_t uniform_align; /* prt_render_params.uniform_align */
+    bool joint, all_glossy;
+} relight_config;
+
+static void check_config(prt_gpu *gpu, relight_config cfg)
 {
     prt_error err;
     prt_file f;
+    const int order = cfg.order, channels = cfg.channels;
+    const uint64_t limit = cfg.limit;
+    const bool half = cfg.half;
     prt_test_sphere_params sp = {.order = order, .channels = channels, .nlat = 9, .nlon = 14,
-                                 .glossy = PRT_TEST_GLOSSY_RANDOM, .rho_d = 0.5f, .k_s = 0.5f,
+                                 .glossy = cfg.all_glossy ? PRT_TEST_GLOSSY_RANDOM_ALL : PRT_TEST_GLOSSY_RANDOM,
+                                 .rho_d = 0.5f, .k_s = 0.5f,
                                  .phong_s = 10, .random_diffuse = true};
     prt_test_sphere(&f, &sp);
     prt_transfer *t = &f.transfers[0];
@@ -48,23 +64,34 @@ static void check_config(prt_gpu *gpu, int order, int channels, uint64_t limit, 
         f.stored_half = 1;
     }
     char what[128];
-    snprintf(what, sizeof what, "order %d, %d channel(s), binding limit %llu%s", order, channels,
-             (unsigned long long)limit, half ? ", float16" : "");
-    prt_compress_params cp = {.clusters = 5, .pca = 3, .diffuse = true, .half = half, .threads = 2};
+    snprintf(what, sizeof what, "order %d, %d channel(s), binding limit %llu%s%s%s, uniform align %u", order,
+             channels, (unsigned long long)limit, half ? ", float16" : "", cfg.joint ? ", joint" : "",
+             cfg.all_glossy ? ", all glossy" : "", cfg.uniform_align);
+    prt_compress_params cp = {.clusters = 5, .pca = 3, .diffuse = true, .half = half, .threads = 2,
+                              .joint = cfg.joint, .joint_weight = 4};
     if (!prt_compress_transfer(t, &cp, NULL, &err)) {
         CHECK(false, "%s: compress: %s", what, err.message);
         prt_test_file_free(&f);
         return;
     }
     prt_renderer r;
-    prt_render_params rp = {.policy = PRT_POLICY_UNSHADOWED, .max_binding_bytes = limit};
+    prt_render_params rp = {.policy = PRT_POLICY_UNSHADOWED, .max_binding_bytes = limit,
+                            .uniform_align = cfg.uniform_align};
     if (!prt_renderer_create(&r, gpu, &f, &rp, &err)) {
         CHECK(false, "%s: create: %s", what, err.message);
         prt_test_file_free(&f);
         return;
     }
-    CHECK(r.combine_chunk_count >= 2, "%s: %u second-stage dispatches (one per array at least)", what,
-          r.combine_chunk_count);
+    /* One dispatch per (chunk, cluster) holding items, per array; a joint
+     * fit over slots v = vertices v runs both arrays in the same ones. */
+    const uint32_t K = t->glossy_cpca->clusters;
+    if (cfg.joint && cfg.all_glossy && !limit)
+        CHECK(r.combine_chunk_count >= 1 && r.combine_chunk_count <= K,
+              "%s: %u second-stage dispatches, expected one per cluster (%u) for both arrays", what,
+              r.combine_chunk_count, K);
+    else
+        CHECK(r.combine_chunk_count >= 2, "%s: %u second-stage dispatches (one per array at least)", what,
+              r.combine_chunk_count);
     if (limit)
         CHECK(r.combine_chunk_count > 2 && r.glossy_chunk_count > 1, "%s: expected several chunks, got %u glossy, "
               "%u second stage", what, r.glossy_chunk_count, r.combine_chunk_count);
@@ -119,14 +146,23 @@ int main(void)
     prt_gpu gpu;
     prt_test_gpu_open(&gpu);
     printf("device: %s\n", gpu.props.deviceName);
-    check_config(&gpu, 3, 1, 0, false);
-    check_config(&gpu, 3, 3, 0, true);
-    check_config(&gpu, 5, 3, 0, false);
-    check_config(&gpu, 5, 1, 0, true);
+    check_config(&gpu, (relight_config){.order = 3, .channels = 1});
+    check_config(&gpu, (relight_config){.order = 3, .channels = 3, .half = true});
+    check_config(&gpu, (relight_config){.order = 5, .channels = 3});
+    check_config(&gpu, (relight_config){.order = 5, .channels = 1, .half = true});
     /* 1 KiB bindings: the records (16 B each, 1 KiB = 64 items) and the
      * glossy basis items (order 3, one channel: 432 B each) split into
      * chunks, the last ones partial. */
-    check_config(&gpu, 3, 1, 1024, false);
+    check_config(&gpu, (relight_config){.order = 3, .channels = 1, .limit = 1024});
+    /* Uniform offsets aligned to 256 bytes: each cluster's 4 results padded
+     * to 16 (16-byte diffuse results, 112-byte order-3 glossy ones). */
+    check_config(&gpu, (relight_config){.order = 3, .channels = 1, .uniform_align = 256});
+    check_config(&gpu, (relight_config){.order = 5, .channels = 1, .joint = true, .all_glossy = true});
+    check_config(&gpu, (relight_config){.order = 5, .channels = 3, .joint = true, .all_glossy = true,
+                                        .uniform_align = 256});
+    check_config(&gpu, (relight_config){.order = 3, .channels = 1, .joint = true, .all_glossy = true,
+                                        .limit = 1024});
+    check_config(&gpu, (relight_config){.order = 3, .channels = 1, .joint = true});
     prt_test_gpu_close(&gpu);
     return prt_test_end("test_relight_cpca");
 }
