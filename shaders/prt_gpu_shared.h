@@ -31,11 +31,14 @@
  * The first stage is relight.comp run over the clusters' K (P + 1) basis
  * items; the second sums, per item, its cluster's results with its weights. */
 #define PRT_COMBINE_BIND_RECORDS 0  /* one chunk of (item, P weights) records sorted by cluster: RGBA32UI texel buffer, SoA */
-#define PRT_COMBINE_BIND_BASIS 1    /* uniform block, dynamic offset: the dispatch's cluster's first-stage results */
+#define PRT_COMBINE_BIND_BASIS 1    /* samplerBuffer RGBA32F: the first stage's output, all clusters */
 #define PRT_COMBINE_BIND_OUT 2      /* the chunk's slice of the exit data, vec4[] */
-#define PRT_COMBINE_BIND_BASIS2 3   /* joint: the second array's cluster results (else BASIS again) */
+#define PRT_COMBINE_BIND_BASIS2 3   /* joint: the second array's first-stage output (else BASIS again) */
 #define PRT_COMBINE_BIND_OUT2 4     /* joint: the chunk's slice of the second array's exit data (else OUT again) */
 #define PRT_COMBINE_BINDINGS 5
+/* Items one second-stage invocation sums (of one cluster, each result
+ * fetched once for all of them). */
+#define PRT_COMBINE_PER_LANE 4
 
 /* Raster descriptor set 0 (shade.vert, shade.frag, background.frag,
  * glossy.frag). There are no vertex attributes: shade.vert pulls its
@@ -180,9 +183,10 @@ typedef struct prt_gpu_relight_push {
 } prt_gpu_relight_push;
 
 /* relight_combine.comp: one cluster's records [first, first + count) of a
- * chunk of `stride` records (the SoA stride). */
+ * chunk of `stride` records (the SoA stride), its first-stage results from
+ * texel ybase (ybase2 in the second array's, joint). */
 typedef struct prt_gpu_combine_push {
-    uint32_t stride, first, count;
+    uint32_t stride, first, count, ybase, ybase2;
 } prt_gpu_combine_push;
 
 #endif

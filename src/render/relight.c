@@ -153,18 +153,12 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
         }
         dc = gc = NULL;
     }
-    /* The back sides' rows follow the vertices' (one upload of both). A
-     * compressed array's basis goes in with `slots` rows per cluster, so
-     * that the second stage binds each cluster's results at an aligned
-     * uniform offset (relight_cpca.c). */
-    const uint32_t dslots = dc ? prt_render_combine_slots(r, dc->pca, 1) : 0;
-    const uint32_t gslots = gc ? prt_render_combine_slots(r, gc->pca, (uint32_t)gv4) : 0;
-    const uint32_t rows = dc ? dc->clusters * dslots : r->vertex_count + r->back_count;
-    const float *diffuse = t->diffuse, *gbasis = NULL;
-    float *merged = NULL, *dpadded = NULL, *gpadded = NULL;
-    bool ok = (!dc || prt_render_combine_basis(dc, dslots, &diffuse, &dpadded, err)) &&
-              (!gc || prt_render_combine_basis(gc, gslots, &gbasis, &gpadded, err));
-    if (ok && r->back_count) {
+    /* The back sides' rows follow the vertices' (one upload of both). */
+    const uint32_t rows = dc ? dc->clusters * (dc->pca + 1) : r->vertex_count + r->back_count;
+    const float *diffuse = dc ? dc->basis : t->diffuse;
+    float *merged = NULL;
+    bool ok = true;
+    if (r->back_count) {
         size_t front = (size_t)r->vertex_count * t->channels * nc, back = (size_t)r->back_count * t->channels * nc;
         if ((ok = (merged = malloc(sizeof(float) * (front + back))) != NULL)) {
             memcpy(merged, t->diffuse, sizeof(float) * front);
@@ -181,23 +175,20 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
                                   &(transfer_rows){diffuse, (uint32_t)t->channels, (uint32_t)nc, r->half},
                                   "transfer data", err);
     free(merged);
-    free(dpadded);
-    const uint32_t gitems = gc ? gc->clusters * gslots : t->glossy_count + r->back_glossy_offset;
+    const uint32_t gitems = gc ? gc->clusters * (gc->pca + 1) : t->glossy_count + r->back_glossy_offset;
     if (!ok || !prt_render_plan_chunks(gitems, gitem, 16 * gv4, max_binding, align, &rl->glossy_chunks,
                                        &r->glossy_chunk_count, "glossy", err)) {
         free(expanded);
-        free(gpadded);
         return false;
     }
     /* Back sides' matrices: slot g + G holds the back side of front slot g's
      * vertex, or a copy of the front's where it has none. */
-    const float *gsrc = gc ? gbasis : front_glossy;
+    const float *gsrc = gc ? gc->basis : front_glossy;
     float *gmerged = NULL;
     if (r->back_glossy_offset) {
         const size_t per = (size_t)t->channels * nc * nc, G = t->glossy_count;
         if (!(gmerged = malloc(sizeof(float) * 2 * G * per))) {
             free(expanded);
-            free(gpadded);
             return prt_fail(err, "out of memory");
         }
         memcpy(gmerged, front_glossy, sizeof(float) * G * per);
@@ -215,8 +206,7 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
                                   "transfer data", err);
     free(gmerged);
     free(expanded);
-    free(gpadded);
-    if (!ok || !prt_render_combine_upload(r, t, dc, gc, dslots, gslots, max_binding, align, err))
+    if (!ok || !prt_render_combine_upload(r, t, dc, gc, max_binding, align, err))
         return false;
 
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */

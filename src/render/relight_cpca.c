@@ -8,12 +8,12 @@
  * Per frame: K (P + 1) N^2 N^2 + V P N^2 multiply-adds instead of V N^4,
  * and 4 + 2 P or 4 + 4 P bytes read per item instead of N^4 values.
  *
- * Stage 2 runs one dispatch per (chunk, cluster), the cluster's results
- * bound as a uniform block at its offset: on lavapipe a uniform block read
- * at a constant offset is one load for all lanes, where a per-lane index
- * is a gather per lane (the records are sorted by cluster for this). A
- * joint transfer (both arrays one fit) whose vertex v has glossy slot v
- * sums both arrays in one dispatch from one fetch of the weights. */
+ * Stage 2 runs one dispatch per (chunk, cluster), each lane summing
+ * PRT_COMBINE_PER_LANE items of that cluster, so that each fetch of a first-
+ * stage result (a gather per lane on lavapipe, the stage's cost) serves
+ * that many items; the records are sorted by cluster for this. A joint
+ * transfer (both arrays one fit) whose vertex v has glossy slot v sums both
+ * arrays in one dispatch from one fetch of the weights. */
 #include "render/renderer_internal.h"
 
 #include <stdlib.h>
@@ -22,39 +22,6 @@
 #include "prtfile/half.h"
 
 #include "relight_combine.comp.h"
-
-static uint32_t uniform_align(const prt_renderer *r)
-{
-    uint64_t a = r->gpu->props.limits.minUniformBufferOffsetAlignment;
-    if (r->params.uniform_align > a)
-        a = r->params.uniform_align;
-    return a ? (uint32_t)a : 1;
-}
-
-uint32_t prt_render_combine_slots(const prt_renderer *r, uint32_t pca, uint32_t stride)
-{
-    uint32_t slots = pca + 1, align = uniform_align(r);
-    while ((16ull * stride * slots) % align)
-        slots++;
-    return slots;
-}
-
-bool prt_render_combine_basis(const prt_cpca *c, uint32_t slots, const float **basis, float **owned, prt_error *err)
-{
-    *owned = NULL;
-    *basis = c->basis;
-    if (slots == c->pca + 1)
-        return true;
-    size_t per = (size_t)(c->pca + 1) * c->dim;
-    float *b = calloc((size_t)c->clusters * slots * c->dim, sizeof *b);
-    if (!b)
-        return prt_fail(err, "out of memory padding the compressed basis");
-    for (uint32_t k = 0; k < c->clusters; k++)
-        memcpy(b + (size_t)k * slots * c->dim, c->basis + k * per, sizeof(float) * per);
-    *owned = b;
-    *basis = b;
-    return true;
-}
 
 /* 32-bit words of one record: the item's index in its chunk, then the
  * weights (float32, or float16 pairs). */
@@ -123,29 +90,25 @@ static void fill_records(const void *user, const prt_render_chunk *ch, uint32_t 
     free(next);
 }
 
-/* The first stage's output buffer: read by the second stage as uniform blocks. */
+/* The first stage's output buffer, read by the second stage as texels. */
 static bool basis_buffer(prt_renderer *r, prt_render_combine *cb, const char *what, prt_error *err)
 {
-    VkDeviceSize size = 16ull * cb->stride * cb->clusters * cb->slots;
-    uint64_t block = 16ull * cb->stride * (cb->pca + 1);
-    if (block > r->gpu->props.limits.maxUniformBufferRange)
+    uint64_t texels = (uint64_t)cb->stride * cb->clusters * (cb->pca + 1);
+    uint64_t max_texels = r->gpu->props.limits.maxTexelBufferElements;
+    if (texels > max_texels)
         return prt_fail_code(err, PRT_ERROR_LIMIT,
-                             "%s: a cluster's %u basis results (%llu bytes) exceed the device's uniform-buffer range "
-                             "of %u bytes",
-                             what, cb->pca + 1, (unsigned long long)block, r->gpu->props.limits.maxUniformBufferRange);
-    if (size > r->gpu->max_allocation)
-        return prt_fail(err, "%s: %llu bytes exceed the device's largest allocation (%llu bytes)", what,
-                        (unsigned long long)size, (unsigned long long)r->gpu->max_allocation);
-    return prt_gpu_buffer_create(r->gpu, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                 PRT_GPU_DEVICE, &cb->basis_out, err);
+                             "%s: %u clusters x %u basis results (%llu texels) exceed the device's %llu texel-buffer "
+                             "elements",
+                             what, cb->clusters, cb->pca + 1, (unsigned long long)texels,
+                             (unsigned long long)max_texels);
+    return prt_render_device_buffer(r, 16 * texels, &cb->basis_out, what, err);
 }
 
-static void init_combine(prt_render_combine *cb, const prt_cpca *c, uint32_t stride, uint32_t slots)
+static void init_combine(prt_render_combine *cb, const prt_cpca *c, uint32_t stride)
 {
     cb->clusters = c->clusters;
     cb->pca = c->pca;
     cb->stride = stride;
-    cb->slots = slots;
 }
 
 /* Records of c (one per item) in chunks whose output, out_bytes per item,
@@ -202,16 +165,15 @@ static bool joint_same_items(const prt_transfer *t, const prt_cpca *dc, const pr
 }
 
 bool prt_render_combine_upload(prt_renderer *r, const prt_transfer *t, const prt_cpca *dc, const prt_cpca *gc,
-                               uint32_t dslots, uint32_t gslots, uint64_t max_binding, uint64_t align,
-                               prt_error *err)
+                               uint64_t max_binding, uint64_t align, prt_error *err)
 {
     prt_render_relight *rl = &r->state->relight;
     prt_render_combine *d = &rl->diffuse_combine, *g = &rl->glossy_combine;
     uint32_t gv4 = (uint32_t)PRT_GPU_GLOSSY_VEC4(r->order);
     if (dc)
-        init_combine(d, dc, 1, dslots);
+        init_combine(d, dc, 1);
     if (gc)
-        init_combine(g, gc, gv4, gslots);
+        init_combine(g, gc, gv4);
     if ((dc && !basis_buffer(r, d, "compressed diffuse", err)) || (gc && !basis_buffer(r, g, "compressed glossy", err)))
         return false;
     if (joint_same_items(t, dc, gc)) {
@@ -263,9 +225,9 @@ bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err)
     const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
     const VkDescriptorSetLayoutBinding b[PRT_COMBINE_BINDINGS] = {
         {PRT_COMBINE_BIND_RECORDS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, NULL},
-        {PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1, cs, NULL},
+        {PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, NULL},
         {PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, NULL},
-        {PRT_COMBINE_BIND_BASIS2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1, cs, NULL},
+        {PRT_COMBINE_BIND_BASIS2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, cs, NULL},
         {PRT_COMBINE_BIND_OUT2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, NULL}};
     return prt_render_compute_layout(r, b, PRT_COMBINE_BINDINGS, sizeof(prt_gpu_combine_push), &rl->combine_set_layout,
                                      &rl->combine_layout, err) &&
@@ -273,11 +235,11 @@ bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err)
            (!runs(&rl->glossy_combine) || create_pipeline(r, &rl->glossy_combine, err));
 }
 
-/* cb's records against its first-stage results (one cluster's block bound
- * at a dynamic offset) and out; with stride2, also against cb2's results
- * and out2 (else those bindings repeat the first pair, unread). */
-static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer *out, const prt_render_combine *cb2,
-                         prt_gpu_buffer *out2, prt_error *err)
+/* cb's records against its first-stage results and out; with stride2,
+ * also against cb2's results and out2 (else those bindings repeat the
+ * first pair, unread). */
+static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer *out,
+                         const prt_render_combine *cb2, prt_gpu_buffer *out2, prt_error *err)
 {
     VkDevice dev = r->gpu->device;
     prt_render_relight *rl = &r->state->relight;
@@ -300,29 +262,39 @@ static bool combine_sets(prt_renderer *r, prt_render_combine *cb, prt_gpu_buffer
             !VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &c->set)))
             return false;
         VkWriteDescriptorSet w[5];
-        VkDescriptorBufferInfo bi[4];
+        VkDescriptorBufferInfo bi[2];
         prt_render_write_buffer(&w[0], &bi[0], c->set, PRT_COMBINE_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                 out->buffer, 16ull * cb->stride * c->first, 16ull * cb->stride * c->count);
-        prt_render_write_buffer(&w[1], &bi[1], c->set, PRT_COMBINE_BIND_BASIS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC,
-                                cb->basis_out.buffer, 0, 16ull * cb->stride * (cb->pca + 1));
-        prt_render_write_buffer(&w[2], &bi[2], c->set, PRT_COMBINE_BIND_OUT2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+        prt_render_write_buffer(&w[1], &bi[1], c->set, PRT_COMBINE_BIND_OUT2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                 out2->buffer, 16ull * stride2 * c->first, 16ull * stride2 * c->count);
-        prt_render_write_buffer(&w[3], &bi[3], c->set, PRT_COMBINE_BIND_BASIS2,
-                                VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, cb2->basis_out.buffer, 0,
-                                16ull * stride2 * (cb2->pca + 1));
-        w[4] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
-                                      .dstBinding = PRT_COMBINE_BIND_RECORDS, .descriptorCount = 1,
-                                      .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                                      .pTexelBufferView = &c->view};
+        const VkBufferView *views[3] = {&c->view, &cb->basis_view, &cb2->basis_view};
+        const uint32_t bindings[3] = {PRT_COMBINE_BIND_RECORDS, PRT_COMBINE_BIND_BASIS, PRT_COMBINE_BIND_BASIS2};
+        for (int k = 0; k < 3; k++)
+            w[2 + k] = (VkWriteDescriptorSet){.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, .dstSet = c->set,
+                                              .dstBinding = bindings[k], .descriptorCount = 1,
+                                              .descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                              .pTexelBufferView = views[k]};
         vkUpdateDescriptorSets(dev, 5, w, 0, NULL);
     }
     return true;
 }
 
+/* cb's first-stage results as a texel view, read by the second stage. */
+static bool combine_view(prt_renderer *r, prt_render_combine *cb, prt_error *err)
+{
+    if (!cb->clusters)
+        return true;
+    VkBufferViewCreateInfo bvci = {.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO,
+                                   .buffer = cb->basis_out.buffer, .format = VK_FORMAT_R32G32B32A32_SFLOAT,
+                                   .range = VK_WHOLE_SIZE};
+    return VK_CHECK(vkCreateBufferView(r->gpu->device, &bvci, NULL, &cb->basis_view));
+}
+
 bool prt_render_combine_sets(prt_renderer *r, prt_error *err)
 {
     prt_render_relight *rl = &r->state->relight;
-    return combine_sets(r, &rl->diffuse_combine, &rl->diffuse_out, &rl->glossy_combine, &rl->glossy_out, err) &&
+    return combine_view(r, &rl->diffuse_combine, err) && combine_view(r, &rl->glossy_combine, err) &&
+           combine_sets(r, &rl->diffuse_combine, &rl->diffuse_out, &rl->glossy_combine, &rl->glossy_out, err) &&
            combine_sets(r, &rl->glossy_combine, &rl->glossy_out, NULL, NULL, err);
 }
 
@@ -337,14 +309,14 @@ static void dispatch(prt_renderer *r, VkCommandBuffer cmd, const prt_render_comb
     for (uint32_t q = 0; q < cb->chunk_count; q++) {
         const uint32_t *first = cb->cluster_first + (size_t)q * (K + 1);
         for (uint32_t k = 0; k < K; k++) {
-            prt_gpu_combine_push pc = {cb->chunks[q].count, first[k], first[k + 1] - first[k]};
+            prt_gpu_combine_push pc = {cb->chunks[q].count, first[k], first[k + 1] - first[k],
+                                       cb->stride * (cb->pca + 1) * k, stride2 * (cb2->pca + 1) * k};
             if (!pc.count)
                 continue;
-            uint32_t offsets[2] = {(uint32_t)(16ull * cb->stride * cb->slots * k),
-                                   (uint32_t)(16ull * stride2 * cb2->slots * k)};
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &cb->chunks[q].set, 2, offsets);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &cb->chunks[q].set, 0, NULL);
             vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-            vkCmdDispatch(cmd, (pc.count + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
+            uint32_t lanes = (pc.count + PRT_COMBINE_PER_LANE - 1) / PRT_COMBINE_PER_LANE;
+            vkCmdDispatch(cmd, (lanes + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
         }
     }
 }
@@ -356,7 +328,7 @@ void prt_render_combine_dispatch(prt_renderer *r, VkCommandBuffer cmd)
         return;
     /* The first stage's results, written by relight.comp, read here. */
     prt_render_memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_UNIFORM_READ_BIT);
+                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
     if (runs(&rl->diffuse_combine))
         dispatch(r, cmd, &rl->diffuse_combine, &rl->glossy_combine);
     if (runs(&rl->glossy_combine))
@@ -367,6 +339,9 @@ static void destroy(prt_renderer *r, prt_render_combine *cb)
 {
     prt_render_destroy_chunks(r->gpu, cb->chunks, cb->chunk_count);
     free(cb->cluster_first);
+    if (cb->basis_view)
+        vkDestroyBufferView(r->gpu->device, cb->basis_view, NULL);
+
     prt_gpu_buffer_destroy(r->gpu, &cb->basis_out);
     if (cb->pipeline)
         vkDestroyPipeline(r->gpu->device, cb->pipeline, NULL);

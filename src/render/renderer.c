@@ -13,14 +13,13 @@
 static bool create_pool(prt_renderer *r, prt_error *err)
 {
     uint32_t relight_sets = r->diffuse_chunk_count + r->glossy_chunk_count, combine = r->combine_chunk_count;
-    VkDescriptorPoolSize sizes[5] = {
+    VkDescriptorPoolSize sizes[4] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, relight_sets + 1},
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, relight_sets + 2 * combine + 1},
-        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets + combine + 7},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1},
-        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 2 * combine + 1}};
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, relight_sets + 3 * combine + 7},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, r->texture_count + 1}};
     VkDescriptorPoolCreateInfo pci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
-                                      .maxSets = relight_sets + combine + 1, .poolSizeCount = 5,
+                                      .maxSets = relight_sets + combine + 1, .poolSizeCount = 4,
                                       .pPoolSizes = sizes};
     return VK_CHECK(vkCreateDescriptorPool(r->gpu->device, &pci, NULL, &r->state->pool));
 }

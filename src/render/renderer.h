@@ -46,7 +46,6 @@ typedef struct prt_render_params {
     VkFormat color_format;          /* 0: VK_FORMAT_R32G32B32A32_SFLOAT */
     VkImageLayout final_layout;     /* 0: TRANSFER_SRC_OPTIMAL (read-back) */
     uint64_t max_binding_bytes;     /* 0: the device's maxStorageBufferRange; tests lower it */
-    uint32_t uniform_align;         /* 0: the device's minUniformBufferOffsetAlignment; tests raise it (a power of two) */
     bool timestamps;                /* GPU timestamps around compute and raster */
 } prt_render_params;
 

@@ -53,12 +53,11 @@ typedef struct prt_render_mesh {
  * array is not compressed and relight.comp writes the output directly). */
 typedef struct prt_render_combine {
     uint32_t clusters, pca, stride; /* K, P, vec4s per output item */
-    uint32_t slots;                 /* first-stage results per cluster: P + 1, padded so that each cluster's
-                                     * block starts at a uniform-buffer offset the device takes */
     uint32_t stride2;               /* joint: vec4s per item of the glossy output the same records write */
     bool half;                      /* weights uploaded as float16 pairs (every one an exact float16) */
     bool fused;                     /* joint: this array's second stage runs in the diffuse array's */
-    prt_gpu_buffer basis_out;       /* the first stage's output: K slots results */
+    prt_gpu_buffer basis_out;       /* the first stage's output: K (P + 1) results */
+    VkBufferView basis_view;        /* RGBA32F view of it, read by the second stage */
     prt_render_chunk *chunks;       /* over the items: (item, weights) records sorted by cluster */
     uint32_t chunk_count;
     uint32_t *cluster_first;        /* chunk_count x (K + 1): chunk q's records of cluster k from [q (K + 1) + k] */
@@ -136,21 +135,12 @@ bool prt_render_upload_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n
                               const void *user, const char *what, prt_error *err);
 
 /* relight_cpca.c */
-/* First-stage results per cluster for P basis vectors and stride vec4s
- * each: P + 1, rounded up so that a cluster's block is a multiple of the
- * uniform-buffer offset alignment. */
-uint32_t prt_render_combine_slots(const prt_renderer *r, uint32_t pca, uint32_t stride);
-/* c's basis with slots rows per cluster (zero rows after its P + 1): c->basis
- * itself when slots == P + 1, else a copy in *owned (free it). */
-bool prt_render_combine_basis(const prt_cpca *c, uint32_t slots, const float **basis, float **owned, prt_error *err);
 /* The second stage of transfer t's compressed arrays dc and gc (either may
- * be NULL), dslots / gslots first-stage results per cluster: record chunks
- * and upload, the first stage's output buffers. A joint transfer whose
+ * be NULL): record chunks and upload, the first stage's output buffers. A joint transfer whose
  * every vertex has the glossy slot of its index runs both in one dispatch
  * per cluster. */
 bool prt_render_combine_upload(prt_renderer *r, const prt_transfer *t, const prt_cpca *dc, const prt_cpca *gc,
-                               uint32_t dslots, uint32_t gslots, uint64_t max_binding, uint64_t align,
-                               prt_error *err);
+                               uint64_t max_binding, uint64_t align, prt_error *err);
 bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err);
 bool prt_render_combine_sets(prt_renderer *r, prt_error *err);
 /* After the first stage's dispatches: a barrier, then the second stage. */

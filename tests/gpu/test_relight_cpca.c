@@ -3,8 +3,7 @@
  * evaluation of the same reconstruction: diffuse sum_k x~_ck L_ck and glossy
  * c_j = sum_k M~_cjk L_ck, x~ = mean + sum_p w_p b_p summed in double.
  * Orders 3 and 5, one and three channels, float16, bindings small enough
- * that both stages split into many chunks, a uniform-offset alignment that
- * pads each cluster's first-stage results, and joint fits (one cluster id
+ * that both stages split into many chunks, and joint fits (one cluster id
  * and weights per vertex for both arrays, float16 weights): with every
  * vertex glossy, slot v for vertex v, both arrays in one dispatch per
  * cluster; with every other vertex glossy, one per array.
@@ -42,7 +41,6 @@ typedef struct relight_config {
     int order, channels;
     uint64_t limit;        /* max_binding_bytes, 0 for the device's */
     bool half;             /* float16 file */
-    uint32_t uniform_align; /* prt_render_params.uniform_align */
     bool joint, all_glossy;
 } relight_config;
 
@@ -64,9 +62,9 @@ static void check_config(prt_gpu *gpu, relight_config cfg)
         f.stored_half = 1;
     }
     char what[128];
-    snprintf(what, sizeof what, "order %d, %d channel(s), binding limit %llu%s%s%s, uniform align %u", order,
-             channels, (unsigned long long)limit, half ? ", float16" : "", cfg.joint ? ", joint" : "",
-             cfg.all_glossy ? ", all glossy" : "", cfg.uniform_align);
+    snprintf(what, sizeof what, "order %d, %d channel(s), binding limit %llu%s%s%s", order, channels,
+             (unsigned long long)limit, half ? ", float16" : "", cfg.joint ? ", joint" : "",
+             cfg.all_glossy ? ", all glossy" : "");
     prt_compress_params cp = {.clusters = 5, .pca = 3, .diffuse = true, .half = half, .threads = 2,
                               .joint = cfg.joint, .joint_weight = 4};
     if (!prt_compress_transfer(t, &cp, NULL, &err)) {
@@ -75,8 +73,7 @@ static void check_config(prt_gpu *gpu, relight_config cfg)
         return;
     }
     prt_renderer r;
-    prt_render_params rp = {.policy = PRT_POLICY_UNSHADOWED, .max_binding_bytes = limit,
-                            .uniform_align = cfg.uniform_align};
+    prt_render_params rp = {.policy = PRT_POLICY_UNSHADOWED, .max_binding_bytes = limit};
     if (!prt_renderer_create(&r, gpu, &f, &rp, &err)) {
         CHECK(false, "%s: create: %s", what, err.message);
         prt_test_file_free(&f);
@@ -154,12 +151,8 @@ int main(void)
      * glossy basis items (order 3, one channel: 432 B each) split into
      * chunks, the last ones partial. */
     check_config(&gpu, (relight_config){.order = 3, .channels = 1, .limit = 1024});
-    /* Uniform offsets aligned to 256 bytes: each cluster's 4 results padded
-     * to 16 (16-byte diffuse results, 112-byte order-3 glossy ones). */
-    check_config(&gpu, (relight_config){.order = 3, .channels = 1, .uniform_align = 256});
     check_config(&gpu, (relight_config){.order = 5, .channels = 1, .joint = true, .all_glossy = true});
-    check_config(&gpu, (relight_config){.order = 5, .channels = 3, .joint = true, .all_glossy = true,
-                                        .uniform_align = 256});
+    check_config(&gpu, (relight_config){.order = 5, .channels = 3, .joint = true, .all_glossy = true});
     check_config(&gpu, (relight_config){.order = 3, .channels = 1, .joint = true, .all_glossy = true,
                                         .limit = 1024});
     check_config(&gpu, (relight_config){.order = 3, .channels = 1, .joint = true});
