@@ -24,7 +24,7 @@ static const char usage[] =
     "                          [--pca P[,P...]]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
     "                          [--glossy] [--diffuse [--diffuse-error E] | --joint] [--save OUT.prt]\n"
-    "                          [--device N|NAME]\n"
+    "                          [--save-dense DENSE.prt] [--device N|NAME]\n"
     "\n"
     "For each model and order: bakes (shadowed by default; S = 256 samples, prt bake's\n"
     "default, with the vertex fit: a quarter of the default least-squares bake's\n"
@@ -42,8 +42,8 @@ static const char usage[] =
     "--diffuse compresses the diffuse vectors too (same K and P; with --diffuse-error E\n"
     "the smallest P at K meeting relative error E instead); --joint fits each vertex's\n"
     "diffuse vector and glossy matrix as one item (prt compress --joint; P 16 unless\n"
-    "--pca); --save writes the last row's compressed file (scene and transfer) to OUT.prt\n"
-    "(for `prt bench render OUT.prt`).\n";
+    "--pca); --save writes the last row's compressed file (scene and transfer) to OUT.prt,\n"
+    "--save-dense the bake's uncompressed one (both for `prt bench render FILE`).\n";
 
 static bool render_image(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env, int order,
                          prt_image *img, prt_error *err)
@@ -106,7 +106,7 @@ typedef struct bench_opts {
     bool glossy, diffuse;
     double diffuse_error;
     bool joint;
-    const char *save; /* --save: the last row's compressed file */
+    const char *save, *save_dense; /* --save: the last row's compressed file; --save-dense: the bake's */
     prt_image env[2];
     const char *env_name[2];
 } bench_opts;
@@ -140,6 +140,8 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
         prt_file_free(&f);
         return prt_fail(err, "%s: no glossy vertices to compress (try --glossy)", model);
     }
+    if (ok && o->save_dense)
+        ok = prt_file_write(o->save_dense, &f, NULL, err);
     prt_image dense[2] = {{0}}, packed[2] = {{0}};
     double dense_relight = 0, dense_frame = 0, packed_relight = 0, packed_frame = 0;
     for (int e = 0; ok && e < 2; e++)
@@ -230,6 +232,7 @@ int prt_bench_compress(int argc, char **argv)
         } else if (prt_cli_flag(&cli, "--joint")) {
             o.joint = true;
         } else if (prt_cli_string(&cli, "--save", &o.save)) {
+        } else if (prt_cli_string(&cli, "--save-dense", &o.save_dense)) {
         } else
             prt_cli_unknown(&cli);
     }
