@@ -182,11 +182,10 @@ typedef struct prt_gpu_relight_push {
     uint32_t count; /* items in this chunk, also the SoA stride of its transfer data */
 } prt_gpu_relight_push;
 
-/* relight_combine.comp: one cluster's records [first, first + count) of a
- * chunk of `stride` records (the SoA stride), its first-stage results from
- * texel ybase (ybase2 in the second array's, joint). */
+/* relight_combine.comp: a chunk's `stride` records (the SoA stride), the
+ * first `lanes` x PRT_COMBINE_PER_LANE of them summed, PER_LANE per lane. */
 typedef struct prt_gpu_combine_push {
-    uint32_t stride, first, count, ybase, ybase2;
+    uint32_t stride, lanes;
 } prt_gpu_combine_push;
 
 #endif

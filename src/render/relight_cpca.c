@@ -8,10 +8,11 @@
  * Per frame: K (P + 1) N^2 N^2 + V P N^2 multiply-adds instead of V N^4,
  * and 4 + 2 P or 4 + 4 P bytes read per item instead of N^4 values.
  *
- * Stage 2 runs one dispatch per (chunk, cluster), each lane summing
- * PRT_COMBINE_PER_LANE items of that cluster, so that each fetch of a first-
+ * Stage 2 runs one dispatch per chunk, each invocation summing
+ * PRT_COMBINE_PER_LANE items of one cluster, so that each fetch of a first-
  * stage result (a gather per lane on lavapipe, the stage's cost) serves
- * that many items; the records are sorted by cluster for this. A joint
+ * that many items; the records are sorted by cluster and each cluster's
+ * run padded to whole invocations for this. A joint
  * transfer (both arrays one fit) whose vertex v has glossy slot v sums both
  * arrays in one dispatch from one fetch of the weights. */
 #include "render/renderer_internal.h"
@@ -23,11 +24,11 @@
 
 #include "relight_combine.comp.h"
 
-/* 32-bit words of one record: the item's index in its chunk, then the
- * weights (float32, or float16 pairs). */
+/* 32-bit words of one record: the item's index in its chunk, its cluster,
+ * then the weights (float32, or float16 pairs). */
 static uint32_t record_words(uint32_t pca, bool half)
 {
-    return 1 + (half ? (pca + 1) / 2 : pca);
+    return 2 + (half ? (pca + 1) / 2 : pca);
 }
 
 static uint32_t record_texels(uint32_t pca, bool half)
@@ -49,45 +50,65 @@ static bool weights_are_half(const prt_cpca *c)
 typedef struct record_source {
     const prt_cpca *c;
     const prt_render_combine *cb;
+    uint32_t *next; /* K entries of scratch */
 } record_source;
 
-/* One chunk's records, sorted by cluster (items in order within one), SoA
- * by texel: word j of record r at ((j / 4) count + r) 4 + j % 4; and the
- * chunk's cluster_first row. */
+/* Chunk q's padded record layout in cluster_first: cluster k's records from
+ * [k], each cluster's run padded to whole invocations (PRT_COMBINE_PER_LANE
+ * records of one cluster each), [K] the chunk's record count. */
+static uint32_t plan_records(const prt_cpca *c, const prt_render_combine *cb, uint32_t q)
+{
+    const prt_render_chunk *ch = &cb->chunks[q];
+    uint32_t K = c->clusters, *first = cb->cluster_first + (size_t)q * (K + 1);
+    memset(first, 0, sizeof *first * (K + 1));
+    for (uint32_t i = 0; i < ch->count; i++)
+        first[c->cluster[ch->first + i] + 1]++;
+    for (uint32_t k = 0; k < K; k++) {
+        uint32_t n = first[k + 1], pad = (PRT_COMBINE_PER_LANE - n % PRT_COMBINE_PER_LANE) % PRT_COMBINE_PER_LANE;
+        first[k + 1] = first[k] + n + pad;
+    }
+    return first[K];
+}
+
+static void put_record(const prt_cpca *c, const prt_render_combine *cb, const prt_render_chunk *ch, uint32_t i,
+                       uint32_t rec, uint32_t stride, uint32_t *tmp)
+{
+    uint32_t item = ch->first + i;
+    const float *w = c->weights + (size_t)item * c->pca;
+    const uint32_t nw = record_words(c->pca, cb->half);
+    for (uint32_t j = 0; j < nw; j++) {
+        uint32_t word = 0;
+        if (j == 0)
+            word = i;
+        else if (j == 1)
+            word = c->cluster[item];
+        else if (cb->half)
+            for (uint32_t h = 0; h < 2 && 2 * (j - 2) + h < c->pca; h++)
+                word |= (uint32_t)prt_float_to_half(w[2 * (j - 2) + h]) << (16 * h);
+        else
+            memcpy(&word, &w[j - 2], 4);
+        tmp[((size_t)(j / 4) * stride + rec) * 4 + j % 4] = word;
+    }
+}
+
+/* One chunk's records in its cluster_first layout (items in order within a
+ * cluster; a run's padding repeats its last record, which then writes the
+ * same values twice), SoA by texel: word j of record r at
+ * ((j / 4) stride + r) 4 + j % 4, stride the chunk's record count. */
 static void fill_records(const void *user, const prt_render_chunk *ch, uint32_t *tmp)
 {
     const record_source *s = user;
     const prt_cpca *c = s->c;
     const prt_render_combine *cb = s->cb;
-    uint32_t K = c->clusters, *first = cb->cluster_first + (size_t)(ch - cb->chunks) * (K + 1);
-    memset(first, 0, sizeof *first * (K + 1));
-    for (uint32_t i = 0; i < ch->count; i++)
-        first[c->cluster[ch->first + i] + 1]++;
-    for (uint32_t k = 0; k < K; k++)
-        first[k + 1] += first[k];
-    uint32_t *next = malloc(sizeof *next * (K ? K : 1));
-    if (!next) { /* prt_render_combine_upload finds first[K] short of the count */
-        memset(first, 0, sizeof *first * (K + 1));
-        return;
-    }
+    uint32_t K = c->clusters, *first = cb->cluster_first + (size_t)(ch - cb->chunks) * (K + 1), *next = s->next;
     memcpy(next, first, sizeof *next * K);
-    const uint32_t nw = record_words(c->pca, cb->half);
-    for (uint32_t i = 0; i < ch->count; i++) {
-        uint32_t item = ch->first + i, rec = next[c->cluster[item]]++;
-        const float *w = c->weights + (size_t)item * c->pca;
-        for (uint32_t j = 0; j < nw; j++) {
-            uint32_t word = 0;
-            if (j == 0)
-                word = i;
-            else if (cb->half)
-                for (uint32_t h = 0; h < 2 && 2 * (j - 1) + h < c->pca; h++)
-                    word |= (uint32_t)prt_float_to_half(w[2 * (j - 1) + h]) << (16 * h);
-            else
-                memcpy(&word, &w[j - 1], 4);
-            tmp[((size_t)(j / 4) * ch->count + rec) * 4 + j % 4] = word;
-        }
+    for (uint32_t i = 0; i < ch->count; i++)
+        put_record(c, cb, ch, i, next[c->cluster[ch->first + i]]++, first[K], tmp);
+    for (uint32_t i = ch->count; i-- > 0;) { /* each cluster's last item fills its run's padding */
+        uint32_t k = c->cluster[ch->first + i];
+        while (next[k] < first[k + 1])
+            put_record(c, cb, ch, i, next[k]++, first[K], tmp);
     }
-    free(next);
 }
 
 /* The first stage's output buffer, read by the second stage as texels. */
@@ -118,9 +139,10 @@ static void init_combine(prt_render_combine *cb, const prt_cpca *c, uint32_t str
 static bool upload_records(prt_renderer *r, prt_render_combine *cb, const prt_cpca *c, uint64_t out_bytes,
                            uint64_t max_binding, uint64_t align, bool *misaligned, const char *what, prt_error *err)
 {
-    uint64_t record = 16ull * record_texels(c->pca, cb->half);
-    if (!prt_render_plan_chunks(c->items, record, out_bytes, max_binding, align, &cb->chunks, &cb->chunk_count, what,
-                                err))
+    /* Room in each chunk's records for its clusters' padding. */
+    uint64_t record = 16ull * record_texels(c->pca, cb->half), pad = record * (PRT_COMBINE_PER_LANE - 1) * c->clusters;
+    if (!prt_render_plan_chunks(c->items, record, out_bytes, max_binding > 2 * pad ? max_binding - pad : max_binding / 2,
+                                align, &cb->chunks, &cb->chunk_count, what, err))
         return false;
     if (misaligned) {
         *misaligned = false;
@@ -134,19 +156,25 @@ static bool upload_records(prt_renderer *r, prt_render_combine *cb, const prt_cp
             return true;
         }
     }
-    if (!(cb->cluster_first = calloc((size_t)cb->chunk_count * (c->clusters + 1), sizeof *cb->cluster_first)))
+    uint32_t *next = malloc(sizeof *next * c->clusters);
+    if (!(cb->cluster_first = calloc((size_t)cb->chunk_count * (c->clusters + 1), sizeof *cb->cluster_first)) ||
+        !next) {
+        free(next);
         return prt_fail(err, "out of memory");
-    if (!prt_render_upload_chunks(r->gpu, cb->chunks, cb->chunk_count, fill_records, &(record_source){c, cb},
-                                  "compressed transfer", err))
+    }
+    uint64_t records = 0;
+    for (uint32_t q = 0; q < cb->chunk_count; q++) {
+        uint32_t n = plan_records(c, cb, q);
+        cb->chunks[q].bytes = record * n;
+        records += n;
+    }
+    bool ok = prt_render_upload_chunks(r->gpu, cb->chunks, cb->chunk_count, fill_records,
+                                       &(record_source){c, cb, next}, "compressed transfer", err);
+    free(next);
+    if (!ok)
         return false;
-    for (uint32_t q = 0; q < cb->chunk_count; q++)
-        if (cb->cluster_first[(size_t)q * (c->clusters + 1) + c->clusters] != cb->chunks[q].count)
-            return prt_fail(err, "out of memory sorting %s records", what);
-    r->transfer_bytes += record * c->items;
-    for (uint32_t q = 0; q < cb->chunk_count; q++)
-        for (uint32_t k = 0; k < c->clusters; k++)
-            r->combine_chunk_count += cb->cluster_first[(size_t)q * (c->clusters + 1) + k + 1] >
-                                      cb->cluster_first[(size_t)q * (c->clusters + 1) + k];
+    r->transfer_bytes += record * records;
+    r->combine_chunk_count += cb->chunk_count;
     return true;
 }
 
@@ -298,26 +326,16 @@ bool prt_render_combine_sets(prt_renderer *r, prt_error *err)
            combine_sets(r, &rl->glossy_combine, &rl->glossy_out, NULL, NULL, err);
 }
 
-static void dispatch(prt_renderer *r, VkCommandBuffer cmd, const prt_render_combine *cb,
-                     const prt_render_combine *cb2)
+static void dispatch(prt_renderer *r, VkCommandBuffer cmd, const prt_render_combine *cb)
 {
     VkPipelineLayout layout = r->state->relight.combine_layout;
-    if (!cb->stride2)
-        cb2 = cb;
-    uint32_t stride2 = cb->stride2 ? cb->stride2 : cb->stride, K = cb->clusters;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cb->pipeline);
     for (uint32_t q = 0; q < cb->chunk_count; q++) {
-        const uint32_t *first = cb->cluster_first + (size_t)q * (K + 1);
-        for (uint32_t k = 0; k < K; k++) {
-            prt_gpu_combine_push pc = {cb->chunks[q].count, first[k], first[k + 1] - first[k],
-                                       cb->stride * (cb->pca + 1) * k, stride2 * (cb2->pca + 1) * k};
-            if (!pc.count)
-                continue;
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &cb->chunks[q].set, 0, NULL);
-            vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-            uint32_t lanes = (pc.count + PRT_COMBINE_PER_LANE - 1) / PRT_COMBINE_PER_LANE;
-            vkCmdDispatch(cmd, (lanes + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
-        }
+        uint32_t records = cb->cluster_first[(size_t)q * (cb->clusters + 1) + cb->clusters];
+        prt_gpu_combine_push pc = {records, records / PRT_COMBINE_PER_LANE};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &cb->chunks[q].set, 0, NULL);
+        vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
+        vkCmdDispatch(cmd, (pc.lanes + PRT_RELIGHT_WG - 1) / PRT_RELIGHT_WG, 1, 1);
     }
 }
 
@@ -330,9 +348,9 @@ void prt_render_combine_dispatch(prt_renderer *r, VkCommandBuffer cmd)
     prt_render_memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
     if (runs(&rl->diffuse_combine))
-        dispatch(r, cmd, &rl->diffuse_combine, &rl->glossy_combine);
+        dispatch(r, cmd, &rl->diffuse_combine);
     if (runs(&rl->glossy_combine))
-        dispatch(r, cmd, &rl->glossy_combine, NULL);
+        dispatch(r, cmd, &rl->glossy_combine);
 }
 
 static void destroy(prt_renderer *r, prt_render_combine *cb)
