@@ -206,12 +206,7 @@ bool prt_render_relight_upload(prt_renderer *r, const prt_transfer *t, uint64_t 
                                   "transfer data", err);
     free(gmerged);
     free(expanded);
-    if (!ok)
-        return false;
-    if ((dc && !prt_render_combine_upload(r, &rl->diffuse_combine, dc, 1, max_binding, align, "compressed diffuse",
-                                          err)) ||
-        (gc && !prt_render_combine_upload(r, &rl->glossy_combine, gc, (uint32_t)gv4, max_binding, align,
-                                          "compressed glossy", err)))
+    if (!ok || !prt_render_combine_upload(r, t, dc, gc, max_binding, align, err))
         return false;
 
     /* Outputs: one vec4 per vertex, GV4 per glossy slot. */
@@ -245,14 +240,15 @@ bool prt_render_compute_pipeline(prt_renderer *r, const uint32_t *spv, size_t sp
 }
 
 bool prt_render_compute_layout(prt_renderer *r, const VkDescriptorSetLayoutBinding *bindings, uint32_t count,
-                               VkDescriptorSetLayout *set_layout, VkPipelineLayout *layout, prt_error *err)
+                               uint32_t push_bytes, VkDescriptorSetLayout *set_layout, VkPipelineLayout *layout,
+                               prt_error *err)
 {
     VkDevice dev = r->gpu->device;
     VkDescriptorSetLayoutCreateInfo lci = {.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
                                            .bindingCount = count, .pBindings = bindings};
     if (!VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, NULL, set_layout)))
         return false;
-    VkPushConstantRange pc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(prt_gpu_relight_push)};
+    VkPushConstantRange pc = {VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
     VkPipelineLayoutCreateInfo plci = {.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
                                        .setLayoutCount = 1, .pSetLayouts = set_layout,
                                        .pushConstantRangeCount = 1, .pPushConstantRanges = &pc};
@@ -276,7 +272,8 @@ bool prt_render_relight_pipelines(prt_renderer *r, prt_error *err)
         {PRT_RELIGHT_BIND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_RELIGHT_BIND_TRANSFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL},
         {PRT_RELIGHT_BIND_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, NULL}};
-    return prt_render_compute_layout(r, rb, PRT_RELIGHT_BINDINGS, &rl->set_layout, &rl->layout, err) &&
+    return prt_render_compute_layout(r, rb, PRT_RELIGHT_BINDINGS, sizeof(prt_gpu_relight_push), &rl->set_layout,
+                                     &rl->layout, err) &&
            create_compute(r, 0, &rl->diffuse, err) && (!r->glossy_count || create_compute(r, 1, &rl->glossy, err)) &&
            prt_render_combine_pipelines(r, err);
 }

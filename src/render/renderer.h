@@ -93,8 +93,8 @@ typedef struct prt_renderer {
     VkDeviceSize transfer_bytes;    /* transfer data read per frame (bench) */
     bool half;                      /* transfer kept as float16 (the file stores it so) */
     uint32_t diffuse_chunk_count, glossy_chunk_count; /* relight dispatches per frame */
-    /* Compressed transfer's second-stage dispatches (relight_combine.comp);
-     * 0 for uncompressed files. */
+    /* Compressed transfer's second-stage dispatches (relight_combine.comp:
+     * one per chunk and cluster); 0 for uncompressed files. */
     uint32_t combine_chunk_count;
     bool visibility;                /* glossy materials: visibility attachment + glossy subpass */
     prt_render_state *state;

@@ -24,8 +24,8 @@ static const char usage[] =
     "usage: prt bench compress [--model GLTF[,GLTF...]] [--orders N[,N...]] [--clusters K[,K...]]\n"
     "                          [--pca P[,P...]]\n"
     "                          [--policy P] [--samples S] [--subdivide L] [--env A,B] [--frames N]\n"
-    "                          [--glossy] [--diffuse [--diffuse-error E] | --joint] [--device N|NAME]\n"
-    "                          [--fit least-squares|vertex]\n"
+    "                          [--glossy] [--diffuse [--diffuse-error E] | --joint] [--save OUT.prt]\n"
+    "                          [--save-dense DENSE.prt] [--fit least-squares|vertex] [--device N|NAME]\n"
     "\n"
     "For each model and order: bakes (shadowed by default; S = 256 samples and the\n"
     "least-squares fit, prt bake's defaults; --fit vertex bakes the vertices alone,\n"
@@ -44,7 +44,8 @@ static const char usage[] =
     "--diffuse compresses the diffuse vectors too (same K and P; with --diffuse-error E\n"
     "the smallest P at K meeting relative error E instead); --joint fits each vertex's\n"
     "diffuse vector and glossy matrix as one item (prt compress --joint; P 16 unless\n"
-    "--pca).\n";
+    "--pca); --save writes the last row's compressed file (scene and transfer) to OUT.prt,\n"
+    "--save-dense the bake's uncompressed one (both for `prt bench render FILE`).\n";
 
 static bool render_image(prt_gpu *gpu, const prt_file *f, prt_policy policy, const prt_image *env, int order,
                          prt_image *img, prt_error *err)
@@ -107,6 +108,7 @@ typedef struct bench_opts {
     bool glossy, diffuse;
     double diffuse_error;
     bool joint;
+    const char *save, *save_dense; /* --save: the last row's compressed file; --save-dense: the bake's */
     prt_image env[2];
     const char *env_name[2];
 } bench_opts;
@@ -141,6 +143,8 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
         prt_file_free(&f);
         return prt_fail(err, "%s: no glossy vertices to compress (try --glossy)", model);
     }
+    if (ok && o->save_dense)
+        ok = prt_file_write(o->save_dense, &f, NULL, err);
     prt_image dense[2] = {{0}}, packed[2] = {{0}};
     double dense_relight = 0, dense_frame = 0, packed_relight = 0, packed_frame = 0;
     for (int e = 0; ok && e < 2; e++)
@@ -194,6 +198,8 @@ static bool bench_one(prt_gpu *gpu, const char *model, int order, const bench_op
                        4.0 * t->channels * t->order * t->order);
             fflush(stdout);
         }
+    if (ok && o->save)
+        ok = prt_file_write(o->save, &f, NULL, err);
     for (int e = 0; e < 2; e++) {
         prt_image_free(&dense[e]);
         prt_image_free(&packed[e]);
@@ -230,6 +236,8 @@ int prt_bench_compress(int argc, char **argv)
         } else if (prt_cli_double(&cli, "--diffuse-error", 1e-9, 1, &o.diffuse_error)) {
         } else if (prt_cli_flag(&cli, "--joint")) {
             o.joint = true;
+        } else if (prt_cli_string(&cli, "--save", &o.save)) {
+        } else if (prt_cli_string(&cli, "--save-dense", &o.save_dense)) {
         } else
             prt_cli_unknown(&cli);
     }
