@@ -76,7 +76,7 @@ for f in "$out"/*.log; do
             printf "%s\t%d\t%s\t%d\t%d\t%d\t%d\t%.0f\t%.0f\t%.0f\t%.0f\t%.2f\t%.0f-%.0f\t%s\t%.2f\t%s\t%s\t%s\t%s\n",
                 model, o, cfg, v, vin, bytes, traced, bake, fit, cpu, wall, peak, l0, l1,
                 checks ? checks : "?", worst, rc, maps, spp, start }' "$f"
-done | sort -t$'\t' -k1,1 -k2,2n -k6,6n |
+done | sort -t$'\t' -k1,1 -k2,2n -k6,6n -k7,7n |
     # column 5: vertices over the model's input mesh (a run without @L says how many it has)
     awk -F'\t' -v OFS='\t' '{ r[NR] = $0; m[NR] = $1; if ($3 !~ /^@[1-9]/) base[$1] = $5 }
         END { for (i = 1; i <= NR; i++) { $0 = r[i]; $5 = base[$1] ? sprintf("%.2f", $4 / base[$1]) : "?"; print } }' \
