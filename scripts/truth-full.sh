@@ -78,19 +78,30 @@ cases=(
     # 256 x 256 for the teapot at order 5 (4744 vertices, 1.30x).
     "256 $teapot:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine:moved-samples 5"
     "256 $teapot@2 5" "256 $bunny@1 3" "256 $bunny@1 5" "256 default@1 3" "256 default@1 5"
-    # The bunny's order-3 CI configuration (bunny_order3: least squares on its own
-    # 35947 vertices, 1.0x) at full size; passes at 96 x 96 (studio S <= 0.95%,
-    # 2026-12-17), not yet measured here.
+    # Least squares alone on the bunny's 35947 vertices (1.0x; CI's bunny_order3
+    # until 2026-12-18): passes at 96 x 96, misses here (studio S/I +1.00% /
+    # +1.00%, <= 1.04% / 1.05%, 2026-12-18).
     "256 $bunny:least-squares 3"
+    # The bunny's CI configuration at both orders (bunny_order3, bunny_order5:
+    # 1.08x / 1.07x): every check passes here, studio S/I <= 0.60% / 0.61% at
+    # order 3 and <= 0.81% / 0.85% at order 5 (2026-12-18).
+    "256 $bunny:least-squares:adaptive=0.05:depth=1:budget=1.5:smooth-refine:moved-samples 3"
     "256 $bunny:least-squares:adaptive=0.05:depth=1:budget=1.5:smooth-refine:moved-samples 5"
     # The default scene's CI configuration (default_order5; order 3 likewise)
     # at full size: both pass every check (2026-12-17, README Accuracy).
     "256 default:least-squares:adaptive=0.02:depth=2:budget=2 3"
     "256 default:least-squares:adaptive=0.02:depth=2:budget=2 5 - 2048"
+    # The knot's CI configuration (default_glossy_order3/5): passes here, grace /
+    # studio +0.28% / +0.09% (<= 0.38% / 0.41%) at order 3, +0.43% / +0.52%
+    # (<= 0.49% / 0.67%) at order 5 (2026-12-18).
+    "256 default:least-squares:adaptive=0.02:depth=2:budget=2 3 glossy-interreflected"
+    "256 default:least-squares:adaptive=0.02:depth=2:budget=2 5 glossy-interreflected 2048"
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
     # The glossy teapot subdivided onto its smooth surface (its CI cases'
-    # configuration; flat @2 misses 1% at its shadow terminator).
+    # configuration; flat @2 misses 1% at its shadow terminator). Order 3 misses
+    # here (studio +1.06%, <= 1.13%; grace +0.47%, 2026-12-18): its 1% holds at
+    # 96 x 96 only.
     "256 $teapot@2:smooth 3 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
     "256 $teapot@2:smooth 5 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
     "256 sphere-plate 3 glossy-interreflected PRT_TRUTH_CONTRAST=interreflected"

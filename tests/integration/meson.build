@@ -32,11 +32,14 @@
 # (<= 0.86% / 0.92%), grace <= 0.75%, 144 CPU s, 40.2k points traced. The
 # least-squares fit is not checked at the vertices (51 checks against @2's
 # 70: its vertices are not its samples). The bunny
-# at order 3 bakes its own 35947 vertices fitted by least squares alone
-# (level-1 samples, no refinement: 1.0x its vertices, 140k traced points,
-# the same point set as @1's 140k vertices): every check passes (55, no
-# vertex checks), at a quarter of @1's vertices and bytes and about its CPU
-# time (measured list below). The default scene at order 3 (default_order3 and
+# at order 3 bakes order 5's configuration since 2026-12-18: least squares
+# on its own 35947 vertices alone (1.0x, 140k traced points, the same point
+# set as @1's) passes every check here but misses 1% at 256 x 256 (studio
+# S/I +1.00% / +1.00%, <= 1.04% / 1.05%), while + adaptive 0.05 d1 b1.5 with
+# --smooth-refine --moved-samples (38757 vertices, 1.08x, 155k points) meets
+# it there (studio S/I <= 0.60% / 0.61%) and here (all 55 checks, worst U
+# studio +0.37% <= 0.38%; 325 CPU s at load 4-13 against 276-372 for least
+# squares alone, measured list below; README Accuracy). The default scene at order 3 (default_order3 and
 # default_glossy_order3) bakes its fitted configuration (as default_order5)
 # since 2026-12-17: default@1 fails the bounce premise below (hit_point_check,
 # studio +3.25%, <= 3.56%), so its derived interreflected vertex limit is not
@@ -133,7 +136,7 @@ foreach c : [
     # name, model@subdivision or model:fit options, order
     ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
     ['teapot_order5', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:levels=2:sample-threshold=0.03:smooth-refine:moved-samples', '5'],
-    ['bunny_order3', 'models/stanford-bunny/bunny.glb:least-squares', '3'],
+    ['bunny_order3', 'models/stanford-bunny/bunny.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:smooth-refine:moved-samples', '3'],
     # The bunny at order 5 (2026-12-17, lead, idle AVX2 VM): least squares +
     # adaptive refinement with the refinement's vertices on the smooth surface
     # and moved buried samples in the fit: 38457 vertices (1.07x), 154k points
