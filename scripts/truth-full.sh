@@ -99,9 +99,9 @@ cases=(
     "256 default@1 5 glossy-interreflected" "256 $teapot@2 3 glossy-interreflected"
     "256 $teapot@2 5 glossy-interreflected"
     # The glossy teapot subdivided onto its smooth surface (its CI cases'
-    # configuration; flat @2 misses 1% at its shadow terminator). Order 3 misses
-    # here (studio +1.06%, <= 1.13%; grace +0.47%, 2026-12-18): its 1% holds at
-    # 96 x 96 only.
+    # configuration; flat @2 misses 1% at its shadow terminator). Both miss here
+    # under studio (order 3 +1.06%, <= 1.13%; order 5 +1.23%, <= 1.31%; grace
+    # <= 0.58% / 0.67%, 2026-12-18): its 1% holds at 96 x 96 only.
     "256 $teapot@2:smooth 3 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
     "256 $teapot@2:smooth 5 glossy-interreflected PRT_TRUTH_GLOSSY=0.4,4"
     "256 sphere-plate 3 glossy-interreflected PRT_TRUTH_CONTRAST=interreflected"
