@@ -107,11 +107,11 @@ if command -v gnuplot >/dev/null && [ -s "$out/rows.tsv" ]; then
         gsub(/budget=/, "b", l); gsub(/levels=/, "lv", l); gsub(/sample-threshold=/, "st", l); gsub(/smooth-refine/, "sr", l)
         gsub(/moved-samples/, "ms", l); sub(/^:/, "", l); gsub(/:/, "+", l)
         f = dir "/series_" $1 "_o" $2 ".dat"; print $6, $15, l > f }' "$out/rows.tsv"
-    plots=""
+    plots=""; k=0 # one colour and point shape per series (the labels would take colour slots otherwise)
     for s in "$out"/series_*.dat; do
         t=$(basename "$s" .dat); t=${t#series_}
-        sort -n "$s" -o "$s"
-        plots+="'$s' using (\$1 / 1e6):2 with points pt 7 ps 1.3 title '$t', '$s' using (\$1 / 1e6):2:3 with labels offset 0,0.8 font ',7' notitle, "
+        sort -n "$s" -o "$s"; k=$((k + 1))
+        plots+="'$s' using (\$1 / 1e6):2 with points lc $k pt $((4 + 2 * k)) ps 1.3 title '$t', '$s' using (\$1 / 1e6):2:3 with labels offset 0,0.8 font ',7' tc rgb 'black' notitle, "
     done
     gnuplot -e "set terminal pngcairo size 1100,700 noenhanced; set output '$out/error_vs_bytes.png'; set title '${TITLE:-}';
         set logscale x; set xlabel 'transfer, MB (3 policies, float32)'; set ylabel 'worst image error, +2 sd upper bound (%)';
