@@ -198,15 +198,18 @@ bool prt_render_combine_upload(prt_renderer *r, const prt_transfer *t, const prt
     prt_render_relight *rl = &r->state->relight;
     prt_render_combine *d = &rl->diffuse_combine, *g = &rl->glossy_combine;
     uint32_t gv4 = (uint32_t)PRT_GPU_GLOSSY_VEC4(r->order);
-    if (dc)
+    if (dc) {
         init_combine(d, dc, 1);
-    if (gc)
+        d->half = weights_are_half(dc);
+    }
+    if (gc) {
         init_combine(g, gc, gv4);
+        g->half = weights_are_half(gc);
+    }
     if ((dc && !basis_buffer(r, d, "compressed diffuse", err)) || (gc && !basis_buffer(r, g, "compressed glossy", err)))
         return false;
     if (joint_same_items(t, dc, gc)) {
         bool misaligned;
-        d->half = weights_are_half(dc);
         d->stride2 = gv4;
         if (!upload_records(r, d, dc, 16ull * gv4, max_binding, align, &misaligned, "compressed joint", err))
             return false;
@@ -216,17 +219,8 @@ bool prt_render_combine_upload(prt_renderer *r, const prt_transfer *t, const prt
         }
         d->stride2 = 0;
     }
-    if (dc) {
-        d->half = weights_are_half(dc);
-        if (!upload_records(r, d, dc, 16, max_binding, align, NULL, "compressed diffuse", err))
-            return false;
-    }
-    if (gc) {
-        g->half = weights_are_half(gc);
-        if (!upload_records(r, g, gc, 16ull * gv4, max_binding, align, NULL, "compressed glossy", err))
-            return false;
-    }
-    return true;
+    return (!dc || upload_records(r, d, dc, 16, max_binding, align, NULL, "compressed diffuse", err)) &&
+           (!gc || upload_records(r, g, gc, 16ull * gv4, max_binding, align, NULL, "compressed glossy", err));
 }
 
 static bool create_pipeline(prt_renderer *r, prt_render_combine *cb, prt_error *err)
@@ -359,7 +353,6 @@ static void destroy(prt_renderer *r, prt_render_combine *cb)
     free(cb->cluster_first);
     if (cb->basis_view)
         vkDestroyBufferView(r->gpu->device, cb->basis_view, NULL);
-
     prt_gpu_buffer_destroy(r->gpu, &cb->basis_out);
     if (cb->pipeline)
         vkDestroyPipeline(r->gpu->device, cb->pipeline, NULL);

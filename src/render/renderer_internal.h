@@ -138,7 +138,7 @@ bool prt_render_upload_chunks(prt_gpu *gpu, prt_render_chunk *chunks, uint32_t n
 /* The second stage of transfer t's compressed arrays dc and gc (either may
  * be NULL): record chunks and upload, the first stage's output buffers. A joint transfer whose
  * every vertex has the glossy slot of its index runs both in one dispatch
- * per cluster. */
+ * per chunk, from one fetch of the weights. */
 bool prt_render_combine_upload(prt_renderer *r, const prt_transfer *t, const prt_cpca *dc, const prt_cpca *gc,
                                uint64_t max_binding, uint64_t align, prt_error *err);
 bool prt_render_combine_pipelines(prt_renderer *r, prt_error *err);
