@@ -21,7 +21,7 @@ static const char usage[] =
     "                [--subdivide L [--smooth-subdivide]] [--fit vertex|least-squares]\n"
     "                [--sample-levels L [--sample-threshold T]] [--smoothness W] [--moved-samples]\n"
     "                [--adaptive THRESHOLD [--max-depth D] [--vertex-budget R] [--smooth-refine]]\n"
-    "                [--compress K,P]\n"
+    "                [--compress K,P[,joint]]\n"
     "\n"
     "Precomputes per-vertex SH transfer (CONVENTIONS.md \"Shading model\").\n"
     "  --policy    unshadowed, shadowed, interreflected, glossy-interreflected, a\n"
@@ -67,7 +67,9 @@ static const char usage[] =
     "              tessellation (as --smooth-subdivide) instead of flat midpoints:\n"
     "              where it splits, the facets approach the shading normals\n"
     "  --compress  K,P: compress the glossy matrices by clustered PCA, K clusters of\n"
-    "              P basis matrices each (prt compress has more options)\n"
+    "              P basis matrices each; K,P,joint: one item per vertex, its diffuse\n"
+    "              vector beside its glossy matrix (prt compress --joint; prt\n"
+    "              compress has more options)\n"
     "Glossy matrices are baked only for vertices of glossy materials.\n";
 
 typedef struct bar_state {
@@ -149,12 +151,20 @@ int prt_cmd_bake(int argc, char **argv)
     if (!prt_parse_policies(policy_text, &policies, bad, sizeof bad))
         return prt_cli_usage_error(&cli, "--policy: unknown policy '%s' (unshadowed, shadowed, "
                                          "interreflected, glossy-interreflected, all)", bad);
-    int ck = 0, cp = 0;
-    char tail;
-    if (compress_text && (sscanf(compress_text, "%d,%d%c", &ck, &cp, &tail) != 2 || ck < 1 || cp < 0 ||
-                          cp > PRT_CPCA_MAX_PCA))
-        return prt_cli_usage_error(&cli, "--compress: '%s' is not K,P (K >= 1 clusters, P 0..%d basis vectors)",
-                                   compress_text, PRT_CPCA_MAX_PCA);
+    int ck = 0, cp = 0, used = 0;
+    bool joint = false;
+    if (compress_text) {
+        bool ok_text = sscanf(compress_text, "%d,%d%n", &ck, &cp, &used) == 2;
+        if (ok_text && !strcmp(compress_text + used, ",joint"))
+            joint = true;
+        else if (ok_text && compress_text[used])
+            ok_text = false;
+        if (!ok_text || ck < 1 || cp < 0 || cp > PRT_CPCA_MAX_PCA)
+            return prt_cli_usage_error(&cli,
+                                       "--compress: '%s' is not K,P or K,P,joint (K >= 1 clusters, P 0..%d basis "
+                                       "vectors)",
+                                       compress_text, PRT_CPCA_MAX_PCA);
+    }
     if (bounces_set && !(policies & (PRT_BAKE_POLICY_BIT(PRT_POLICY_INTERREFLECTED) |
                                      PRT_BAKE_POLICY_BIT(PRT_POLICY_GLOSSY_INTERREFLECTED))))
         prt_warn("bake: --bounces applies to the interreflected policies only");
@@ -215,7 +225,7 @@ int prt_cmd_bake(int argc, char **argv)
     f.transfers = transfers;
     f.transfer_count = (uint32_t)count;
     prt_write_options opt = {.half = half};
-    prt_compress_params cparams = {.clusters = (uint32_t)ck, .pca = cp, .threads = threads};
+    prt_compress_params cparams = {.clusters = (uint32_t)ck, .pca = cp, .joint = joint, .threads = threads};
     ok = (!compress_text || prt_app_compress_file(&f, &cparams, 0, half, &err)) &&
          prt_file_write(out_path, &f, &opt, &err);
     if (ok) {

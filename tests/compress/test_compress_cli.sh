@@ -87,6 +87,11 @@ grep -q '"joint_compressed": {"clusters": 8, "pca": 16' "$tmp/out.txt" || { echo
 expect 0 "bake --compress" -- "$prt" bake "$scene" -o "$tmp/b.prt" --order 3 --samples 32 --compress 8,2
 expect 0 "info of the baked file" -- "$prt" info "$tmp/b.prt"
 grep -q "glossy compressed: K 8 clusters, P 2" "$tmp/out.txt" || { echo "FAIL: bake --compress not applied"; fail=1; }
+expect 2 "bake --compress 8,2,x" -- "$prt" bake "$scene" -o "$tmp/x.prt" --compress 8,2,x
+expect 0 "bake --compress K,P,joint" -- "$prt" bake "$scene" -o "$tmp/bj.prt" --order 3 --samples 32 --compress 8,4,joint
+expect 0 "info of the joint bake" -- "$prt" info "$tmp/bj.prt"
+grep -q "joint compressed (diffuse vector x [0-9.e+-]* beside the glossy matrix, one item per vertex): K 8 clusters, P 4" \
+    "$tmp/out.txt" || { echo "FAIL: bake --compress K,P,joint not applied"; cat "$tmp/out.txt"; fail=1; }
 # The same file on every CPU: the output must not follow the BLAS kernels
 # OpenBLAS picks per CPU model (OPENBLAS_CORETYPE forces them: AVX2,
 # SSE3-only and AVX-512 ones). Order 5, K 16 P 4 on the default scene
