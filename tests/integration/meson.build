@@ -162,6 +162,31 @@ test('prt_truth_default_order5', truth_exe,
   args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
   env : truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 
+# Compressed transfer (issue 16): the fitted default scene rendered from its
+# transfer compressed by clustered PCA (PRT_TRUTH_COMPRESS=K,P; at order 5
+# prt compress's defaults, the glossy matrices at K 64 P 8; at order 3 the
+# joint items of prt compress --joint, K 64 P 16, diffuse vectors beside the
+# glossy matrices). Limit: the claim itself, 1%, now for the compressed
+# runtime's whole error (compression's own share is checked against the
+# uncompressed render in tests/render, render_cpca_*). Measured 2026-12-18
+# (lead, machine shared, load 4-6): order 5 (glossy relative error 5.6%
+# shadowed, 5.9% interreflected) all 58 checks, grace S/I +0.59% / +0.51%
+# (<= 0.72% / 0.64%), studio S/I +0.56% / +0.52% (<= 0.68% / 0.64%), 284 CPU
+# s (default_order5 uncompressed: +0.59% / +0.50%, +0.52% / +0.51%); order 3
+# joint (1.1% / 1.8%) all 58, grace S/I +0.59% / +0.49% (<= 0.75% / 0.67%),
+# studio +0.31% / -0.08% (<= 0.49% / 0.47%), 164 CPU s.
+compressed_truth_env = truth_env
+compressed_truth_env.set('PRT_TRUTH_COMPRESS', '64,8')
+test('prt_truth_default_compressed_order5', truth_exe,
+  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
+  env : compressed_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
+joint_truth_env = truth_env
+joint_truth_env.set('PRT_TRUTH_COMPRESS', '64,16')
+joint_truth_env.set('PRT_TRUTH_COMPRESS_JOINT', '1')
+test('prt_truth_default_joint_order3', truth_exe,
+  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
+  env : joint_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
+
 # glossy-interreflected (issue 18): the same harness with PRT_TRUTH_POLICY,
 # the policy alone (one bounce), the same metric and 1% limits. The default
 # scene's knot (19200 of 30663 vertices glossy) reflects itself and lights
