@@ -73,7 +73,7 @@ for f in "$out"/*.log; do
             n2 = o * o; bytes = (v * 5 * n2 + g * 5 * n2 * n2) * 4 + (g ? 12 * v : 0)
             maps = ""; for (i = 1; i <= k; i++) maps = maps (i > 1 ? (i % 3 == 1 ? " | " : " / ") : "") fig[i]
             # tab-separated: model order cfg vertices in bytes traced bake fit cpu wall peak load checks worst rc maps spp start
-            printf "%s\t%d\t%s\t%d\t%d\t%d\t%d\t%.0f\t%.0f\t%.0f\t%.0f\t%.2f\t%.0f-%.0f\t%s\t%.2f\t%s\t%s\t%s\t%s\n",
+            printf "%s\t%d\t%s\t%d\t%d\t%.0f\t%d\t%.0f\t%.0f\t%.0f\t%.0f\t%.2f\t%.0f-%.0f\t%s\t%.2f\t%s\t%s\t%s\t%s\n",
                 model, o, cfg, v, vin, bytes, traced, bake, fit, cpu, wall, peak, l0, l1,
                 checks ? checks : "?", worst, rc, maps, spp, start }' "$f"
 done | sort -t$'\t' -k1,1 -k2,2n -k6,6n -k7,7n |

@@ -49,6 +49,8 @@ cases=(
     # CI cases bake the fitted configuration instead.
     "96 default@1 3" "96 default@1 3 glossy-interreflected"
     "96 $bunny@1 5"
+    # bunny@2 order 5 at 256 x 256 (557k vertices, 11.9 GB peak, 1802 s bake):
+    # all 78 checks, studio S/I +0.78% / +0.90% (<= 0.88% / 0.98%), 2026-12-18.
     "256 $bunny@2 5"
     # The default scene's order-5 claim (every policy, and the knot under
     # glossy-interreflected) is carried by its least-squares + adaptive
