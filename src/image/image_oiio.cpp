@@ -54,7 +54,17 @@ extern "C" bool prt_image_read(const char *path, int want_channels, prt_image *i
                         path, w, h, (long long)st.st_size);
     }
     std::vector<float> raw((size_t)w * h * nc);
-    if (!in->read_image(0, 0, 0, nc, TypeDesc::FLOAT, raw.data())) {
+    /* Scanline files one scanline at a time: read_image converts through a
+     * buffer of up to 256 scanlines whatever the height, so a 60-byte .hdr
+     * claiming one 955555-pixel scanline made OpenImageIO allocate 2.9 GB
+     * (found by fuzz_image). Tiled files read whole (buffers of one tile row). */
+    bool ok = true;
+    if (spec.tile_width == 0)
+        for (int y = 0; y < h && ok; y++)
+            ok = in->read_scanline(spec.y + y, spec.z, TypeDesc::FLOAT, &raw[(size_t)y * w * nc]);
+    else
+        ok = in->read_image(0, 0, 0, nc, TypeDesc::FLOAT, raw.data());
+    if (!ok) {
         std::string msg = one_line(in->geterror());
         in->close();
         return prt_fail(err, "%s: cannot decode image: %s", path, msg.c_str());
