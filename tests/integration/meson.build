@@ -132,6 +132,8 @@ truth_exe = executable('test_prt_truth', 'test_prt_truth.c', dependencies : test
 truth_env = test_env
 truth_env.set('PRT_VALIDATION', '1')
 truth_maps = ['env/debevec/grace_latlong.hdr', 'env/polyhaven-1k/studio_small_03_1k.hdr']
+# The default scene's fitted configuration (issue 17), which its cases bake.
+default_fitted = 'default:least-squares:adaptive=0.02:depth=2:budget=2'
 foreach c : [
     # name, model@subdivision or model:fit options, order
     ['teapot_order3', 'models/newell-teapot/teapot.glb:least-squares:adaptive=0.05:depth=1:budget=1.5', '3'],
@@ -144,7 +146,7 @@ foreach c : [
     # 0.87% / 0.76%), grace <= 0.49%; 342 CPU s, 4.1 GiB peak. Without the two
     # flags it misses (studio S <= 1.05%; @1 <= 1.18%).
     ['bunny_order5', 'models/stanford-bunny/bunny.glb:least-squares:adaptive=0.05:depth=1:budget=1.5:smooth-refine:moved-samples', '5'],
-    ['default_order3', 'default:least-squares:adaptive=0.02:depth=2:budget=2', '3'],
+    ['default_order3', default_fitted, '3'],
   ]
   test('prt_truth_' + c[0], truth_exe,
     args : [c[1], c[2], '1024', '0.01', '0.01', '0.01'] + truth_maps,
@@ -159,7 +161,7 @@ endforeach
 # (<= 0.65% / 0.64%), grace S/I +0.59% / +0.50% (<= 0.72% / 0.63%),
 # unshadowed <= 0.20%; 3.4 CPU minutes.
 test('prt_truth_default_order5', truth_exe,
-  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
+  args : [default_fitted, '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
   env : truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 
 # Compressed transfer (issue 16): the fitted default scene rendered from its
@@ -178,13 +180,13 @@ test('prt_truth_default_order5', truth_exe,
 compressed_truth_env = truth_env
 compressed_truth_env.set('PRT_TRUTH_COMPRESS', '64,8')
 test('prt_truth_default_compressed_order5', truth_exe,
-  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
+  args : [default_fitted, '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
   env : compressed_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 joint_truth_env = truth_env
 joint_truth_env.set('PRT_TRUTH_COMPRESS', '64,16')
 joint_truth_env.set('PRT_TRUTH_COMPRESS_JOINT', '1')
 test('prt_truth_default_joint_order3', truth_exe,
-  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
+  args : [default_fitted, '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
   env : joint_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 
 # glossy-interreflected (issue 18): the same harness with PRT_TRUTH_POLICY,
@@ -199,10 +201,10 @@ test('prt_truth_default_joint_order3', truth_exe,
 glossy_truth_env = truth_env
 glossy_truth_env.set('PRT_TRUTH_POLICY', 'glossy-interreflected')
 test('prt_truth_default_glossy_order3', truth_exe,
-  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
+  args : [default_fitted, '3', '1024', '0.01', '0.01', '0.01'] + truth_maps,
   env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1200)
 test('prt_truth_default_glossy_order5', truth_exe,
-  args : ['default:least-squares:adaptive=0.02:depth=2:budget=2', '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
+  args : [default_fitted, '5', '2048', '0.01', '0.01', '0.01'] + truth_maps,
   env : glossy_truth_env, suite : ['gpu', 'integration'], timeout : 1800)
 
 # A glossy sphere over a diffuse plate (model "sphere-plate", built by the
